@@ -1,0 +1,105 @@
+"""The agent's body: an MJCF arm on a hopping base, and its forward model through MJX kinematics."""
+
+from __future__ import annotations
+
+import functools
+
+import jax
+import jax.numpy as jnp
+import mujoco
+import numpy as np
+from mujoco import mjx
+
+from mjx_space.checks import check_last_dim, check_range
+
+SEGMENT = 0.5
+EYE_HEIGHT = 1.6
+PITCH = 0.62
+FOVY_DEG = 70.0
+N_MOTORS = 4
+
+BODY_XML = f"""
+<mujoco model="agent">
+  <compiler angle="radian"/>
+  <worldbody>
+    <body name="base">
+      <joint name="base_x" type="slide" axis="1 0 0"/>
+      <joint name="base_y" type="slide" axis="0 1 0"/>
+      <geom type="cylinder" size="0.2 0.05" pos="0 0 0.05" rgba="0.3 0.3 0.3 1"
+            contype="0" conaffinity="0"/>
+      <geom type="cylinder" fromto="0 0 0 0 0 {EYE_HEIGHT}" size="0.03" rgba="0.3 0.3 0.3 1"
+            contype="0" conaffinity="0"/>
+      <body name="segment1" pos="0 0 {EYE_HEIGHT}">
+        <joint name="theta1" type="hinge" axis="0 0 1"/>
+        <geom type="capsule" fromto="0 0 0 {SEGMENT} 0 0" size="0.03" rgba="0.8 0.3 0.2 1"
+              contype="0" conaffinity="0"/>
+        <body name="segment2" pos="{SEGMENT} 0 0">
+          <joint name="theta2" type="hinge" axis="0 0 1"/>
+          <geom type="capsule" fromto="0 0 0 {SEGMENT} 0 0" size="0.03" rgba="0.2 0.6 0.3 1"
+                contype="0" conaffinity="0"/>
+          <body name="segment3" pos="{SEGMENT} 0 0">
+            <joint name="theta3" type="hinge" axis="0 0 1"/>
+            <geom type="capsule" fromto="0 0 0 {SEGMENT} 0 0" size="0.03" rgba="0.2 0.3 0.8 1"
+                  contype="0" conaffinity="0"/>
+            <body name="wrist" pos="{SEGMENT} 0 0">
+              <joint name="wrist" type="hinge" axis="0 0 1"/>
+              <site name="sensor" size="0.04"/>
+              <geom type="box" size="0.04 0.03 0.03" rgba="0.1 0.1 0.1 1" contype="0" conaffinity="0"/>
+              <camera name="eye" fovy="{FOVY_DEG}"
+                      xyaxes="0 -1 0 {np.sin(PITCH):.9f} 0 {np.cos(PITCH):.9f}"/>
+            </body>
+          </body>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>
+"""
+
+
+@functools.cache
+def body_model() -> mujoco.MjModel:
+    """The agent's MuJoCo model (cached: it never changes)."""
+    return mujoco.MjModel.from_xml_string(BODY_XML)
+
+
+@functools.cache
+def _mjx_model() -> mjx.Model:
+    return mjx.put_model(body_model())
+
+
+def motor_to_qpos(m: jax.Array, base_xy: jax.Array) -> jax.Array:
+    """Joint positions for motor states m (..., 4) and base positions (..., 2).
+
+    Relative joint angles are pi * m_1..m_3; m_4 is a distractor; the wrist turns by minus the
+    sum of the three so that the camera keeps the base's orientation (yaw 0).
+    """
+    theta = jnp.pi * m[..., :3]
+    wrist = -jnp.sum(theta, axis=-1, keepdims=True)
+    base_xy = jnp.broadcast_to(base_xy, m.shape[:-1] + (2,))
+    return jnp.concatenate([base_xy, theta, wrist], axis=-1)
+
+
+def _sensor_xy(qpos: jax.Array) -> jax.Array:
+    mx = _mjx_model()
+    d = mjx.make_data(mx).replace(qpos=qpos)
+    d = mjx.kinematics(mx, d)
+    return d.site_xpos[0, :2]
+
+
+def sensor_position(m: jax.Array, base_xy: jax.Array | tuple = (0.0, 0.0)) -> jax.Array:
+    """World (x, y) of the camera for motor states m (..., 4) and base positions (..., 2), via MJX.
+
+    Batched over any leading shape (m and base_xy broadcast); jit-able and vmappable.
+    """
+    check_last_dim("m", m, N_MOTORS, "motor states")
+    check_last_dim("base_xy", base_xy, 2, "base positions (x, y)")
+    check_range("m", m, -1.0, 1.0)
+    m = jnp.asarray(m, jnp.float32)
+    base_xy = jnp.asarray(base_xy, jnp.float32)
+    batch = jnp.broadcast_shapes(m.shape[:-1], base_xy.shape[:-1])
+    m = jnp.broadcast_to(m, batch + (N_MOTORS,))
+    qpos = motor_to_qpos(m, jnp.broadcast_to(base_xy, batch + (2,)))
+    flat = qpos.reshape(-1, qpos.shape[-1])
+    return jax.vmap(_sensor_xy)(flat).reshape(batch + (2,))
+

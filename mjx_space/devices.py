@@ -1,0 +1,71 @@
+"""Devices: expose the CPU cores to XLA as separate devices, and shard batches over all of them.
+
+XLA:CPU runs one jitted loop on one core; with `--xla_force_host_platform_device_count` set to
+the core count, work sharded over `jax.devices()` uses every core (and every GPU on a GPU host).
+This module must be imported before JAX initialises its backends: `mjx_space/__init__.py` does it
+first. Set MJX_SPACE_CPU_DEVICES=N to choose N (1 turns it off).
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+import sys
+
+_FLAG = "--xla_force_host_platform_device_count"
+
+
+def _expose_cpu_cores() -> None:
+    flags = os.environ.get("XLA_FLAGS", "")
+    if _FLAG in flags or "jax" in sys.modules and _backends_ready():
+        return
+    n = int(os.environ.get("MJX_SPACE_CPU_DEVICES", os.cpu_count() or 1))
+    if n > 1:
+        os.environ["XLA_FLAGS"] = f"{flags} {_FLAG}={n}".strip()
+
+
+def _backends_ready() -> bool:
+    try:
+        from jax._src import xla_bridge
+
+        return bool(xla_bridge._backends)
+    except Exception:
+        return True
+
+
+_expose_cpu_cores()
+
+import jax  # noqa: E402
+import jax.numpy as jnp  # noqa: E402
+from jax.sharding import Mesh, NamedSharding, PartitionSpec  # noqa: E402
+
+
+def mesh() -> Mesh:
+    """A one-axis mesh ("d") over every device of every process."""
+    return Mesh(jax.devices(), ("d",))
+
+
+@functools.cache
+def _sharded(fn, n_args: int, batch_argnums: tuple[int, ...]):
+    specs = tuple(PartitionSpec("d") if i in batch_argnums else PartitionSpec() for i in range(n_args))
+    return jax.jit(jax.shard_map(fn, mesh=mesh(), in_specs=specs, out_specs=PartitionSpec("d")))
+
+
+def shard_batch(fn, *args, batch_argnums: tuple[int, ...] = (1,)):
+    """Run fn(*args) with the leading axis of the batch arguments split over all devices.
+
+    fn must be hashable and stable (a module-level function or a cached partial) so that its
+    compiled program is reused. The batch is padded to a multiple of the device count and the
+    padding dropped again; the other arguments are replicated. With one device: a plain call.
+    """
+    n_dev = jax.device_count()
+    n = args[batch_argnums[0]].shape[0]
+    if n_dev == 1 or n < n_dev:
+        return fn(*args)
+    pad = (-n) % n_dev
+    padded = [
+        jnp.concatenate([a, jnp.repeat(a[-1:], pad, 0)]) if i in batch_argnums and pad else a
+        for i, a in enumerate(args)
+    ]
+    out = _sharded(fn, len(args), batch_argnums)(*padded)
+    return jax.tree.map(lambda x: x[:n], out)

@@ -1,0 +1,193 @@
+"""Procedural rooms as pytrees of fixed shape, and their export to MJCF for MuJoCo."""
+
+from __future__ import annotations
+
+import colorsys
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+from flax import struct
+
+HALF_SIZE = 3.5
+WALL_HEIGHT = 2.0
+GRID = (-2.49, -0.83, 0.83, 2.49)
+JITTER = 0.3
+N_OBJECTS = 16
+
+KINDS = ("box", "sphere", "cylinder", "capsule", "ellipsoid")
+SLOTS_PER_KIND = 4
+N_SLOTS = len(KINDS) * SLOTS_PER_KIND
+SLOT_KIND = np.repeat(np.arange(len(KINDS)), SLOTS_PER_KIND)
+# Per kind, the MuJoCo geom size (half extents for box, radii for ellipsoid, radius + half length
+# for cylinder and capsule) and the height of the centre above the floor. Capsules lie along their
+# local x axis; everything else stands on its local z axis. Sizes follow REFERENCE.md (0.85 m).
+KIND_SIZE = np.array(
+    [
+        [0.425, 0.425, 0.425],
+        [0.45, 0.45, 0.45],
+        [0.30, 0.425, 0.0],
+        [0.22, 0.205, 0.0],
+        [0.425, 0.26, 0.34],
+    ],
+    np.float32,
+)
+KIND_CENTRE_Z = np.array([0.425, 0.45, 0.425, 0.22, 0.34], np.float32)
+N_HUES = 12
+
+
+def hsv(h: jax.Array, s: float, v: float) -> jax.Array:
+    """HSV to RGB in [0, 1] (jnp, vectorised over h)."""
+    i = jnp.floor(h * 6.0)
+    f = h * 6.0 - i
+    p, q, t = v * (1 - s), v * (1 - f * s), v * (1 - (1 - f) * s)
+    i = i.astype(jnp.int32) % 6
+    r = jnp.choose(i, [v, q, p, p, t, v], mode="clip")
+    g = jnp.choose(i, [t, v, v, q, p, p], mode="clip")
+    b = jnp.choose(i, [p, p, t, v, v, q], mode="clip")
+    return jnp.stack([r, g, b], -1)
+
+
+@struct.dataclass
+class Room:
+    """One room: 20 object slots of static kind (`SLOT_KIND`), of which 16 are active, and textures.
+
+    Every kind has 4 slots; each room fills 3 of each kind plus a 4th of one kind drawn at random,
+    so the five shapes are drawn evenly and the arrays keep a fixed shape (rooms vmap).
+    """
+
+    active: jax.Array  # (20,) bool
+    centre: jax.Array  # (20, 3) world position of each object's centre
+    yaw: jax.Array  # (20,) rotation about z
+    size: jax.Array  # (20, 3) MuJoCo geom size, see KIND_SIZE
+    colour: jax.Array  # (20, 3) RGB in [0, 1]
+    floor_colours: jax.Array  # (2, 3) the two tile colours
+    floor_tile: jax.Array  # () tile side in metres
+    wall_colours: jax.Array  # (2, 3) the two panel colours
+    wall_panel: jax.Array  # () panel width in metres
+
+
+def sample_room(key: jax.Array) -> Room:
+    """Draw one room from a PRNG key: 16 objects on the jittered 4 x 4 grid, textures, colours."""
+    k_extra, k_cells, k_jit, k_yaw, k_hue, k_floor, k_wall, k_tile = jax.random.split(key, 8)
+    extra_kind = jax.random.randint(k_extra, (), 0, len(KINDS))
+    in_kind = np.tile(np.arange(SLOTS_PER_KIND), len(KINDS))
+    active = (in_kind < SLOTS_PER_KIND - 1) | (jnp.asarray(SLOT_KIND) == extra_kind)
+    order = jnp.cumsum(active) - 1
+    cells = jax.random.permutation(k_cells, N_OBJECTS)[jnp.clip(order, 0, N_OBJECTS - 1)]
+    grid = jnp.asarray(GRID, jnp.float32)
+    xy = jnp.stack([grid[cells // 4], grid[cells % 4]], -1)
+    xy = xy + jax.random.uniform(k_jit, (N_SLOTS, 2), minval=-JITTER, maxval=JITTER)
+    centre = jnp.concatenate([xy, jnp.asarray(KIND_CENTRE_Z[SLOT_KIND])[:, None]], -1)
+    yaw = jax.random.uniform(k_yaw, (N_SLOTS,), minval=-jnp.pi, maxval=jnp.pi)
+    hue = jax.random.randint(k_hue, (N_SLOTS,), 0, N_HUES) / N_HUES
+    colour = hsv(hue, 0.9, 0.9)
+    h_floor, h_wall = jax.random.uniform(k_floor, ()), jax.random.uniform(k_wall, ())
+    floor_colours = jnp.stack([hsv(h_floor, 0.45, 0.85), hsv(h_floor, 0.45, 0.62)])
+    wall_colours = jnp.stack([hsv(h_wall, 0.2, 0.42), hsv(h_wall, 0.2, 0.26)])
+    tile = jax.random.uniform(k_tile, (2,), minval=jnp.array([0.35, 0.4]), maxval=jnp.array([0.6, 0.9]))
+    return Room(
+        active=active,
+        centre=centre,
+        yaw=yaw,
+        size=jnp.asarray(KIND_SIZE[SLOT_KIND]),
+        colour=colour,
+        floor_colours=floor_colours,
+        floor_tile=tile[0],
+        wall_colours=wall_colours,
+        wall_panel=tile[1],
+    )
+
+
+def _rgba(c) -> str:
+    return " ".join(f"{float(v):.4f}" for v in c) + " 1"
+
+
+def _quat(yaw: float, lying: bool) -> str:
+    q_yaw = np.array([np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)])
+    if not lying:
+        return " ".join(f"{v:.8f}" for v in q_yaw)
+    q_zx = np.array([np.cos(np.pi / 4), 0.0, np.sin(np.pi / 4), 0.0])  # turns local z onto x
+    w1, x1, y1, z1 = q_yaw
+    w2, x2, y2, z2 = q_zx
+    q = np.array(
+        [
+            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+        ]
+    )
+    return " ".join(f"{v:.8f}" for v in q)
+
+
+def object_geom_name(slot: int) -> str:
+    """The MJCF geom name of object slot `slot` (segmentation maps back through it)."""
+    return f"object{slot}"
+
+
+def room_to_mjcf(room: Room, camera_xy: tuple[float, float] = (0.0, 0.0)) -> str:
+    """MJCF text of the same room (floor, walls, objects, light) plus the agent's camera `eye`.
+
+    Geometry matches the ray caster exactly; textures are MuJoCo's checker builtins in the room's
+    colours. The camera `eye` is the agent's (1.6 m, yaw 0, pitched down 0.62 rad, 70 deg fovy).
+    """
+    from mjx_space.body import EYE_HEIGHT, FOVY_DEG, PITCH
+    from mjx_space.camera import AMBIENT, DIFFUSE, LIGHT_DIR, SPECULAR
+
+    r = jax.tree.map(np.asarray, room)
+    if r.active.ndim != 1:
+        raise ValueError(f"room: expected one room (not a batch), got active of shape {r.active.shape}")
+    h, wh, t = HALF_SIZE, WALL_HEIGHT, 0.05
+    light = np.asarray(LIGHT_DIR) / np.linalg.norm(LIGHT_DIR)
+    n_tiles = 2 * h / float(r.floor_tile)
+    geoms = []
+    for slot in np.flatnonzero(r.active):
+        kind = KINDS[SLOT_KIND[slot]]
+        size = r.size[slot][: 3 if kind in ("box", "sphere", "ellipsoid") else 2]
+        if kind == "sphere":
+            size = size[:1]
+        pos = " ".join(f"{v:.6f}" for v in r.centre[slot])
+        geoms.append(
+            f'    <geom name="{object_geom_name(slot)}" type="{kind}" pos="{pos}" '
+            f'quat="{_quat(float(r.yaw[slot]), kind == "capsule")}" '
+            f'size="{" ".join(f"{v:.6f}" for v in size)}" rgba="{_rgba(r.colour[slot])}"/>'
+        )
+    walls = []
+    for name, pos, size in [
+        ("wall_px", (h + t, 0, wh / 2), (t, h + 2 * t, wh / 2)),
+        ("wall_nx", (-h - t, 0, wh / 2), (t, h + 2 * t, wh / 2)),
+        ("wall_py", (0, h + t, wh / 2), (h + 2 * t, t, wh / 2)),
+        ("wall_ny", (0, -h - t, wh / 2), (h + 2 * t, t, wh / 2)),
+    ]:
+        walls.append(
+            f'    <geom name="{name}" type="box" pos="{" ".join(map(str, pos))}" '
+            f'size="{" ".join(map(str, size))}" material="wall"/>'
+        )
+    sp, cp = np.sin(PITCH), np.cos(PITCH)
+    return f"""<mujoco model="room">
+  <visual>
+    <quality numslices="96" numstacks="48" shadowsize="4096"/>
+    <headlight ambient="0 0 0" diffuse="0 0 0" specular="0 0 0"/>
+    <global offwidth="1024" offheight="1024"/>
+  </visual>
+  <asset>
+    <texture name="floor" type="2d" builtin="checker" width="64" height="64"
+             rgb1="{_rgba(r.floor_colours[0])[:-2]}" rgb2="{_rgba(r.floor_colours[1])[:-2]}"/>
+    <material name="floor" texture="floor" texrepeat="{n_tiles / 2:.4f} {n_tiles / 2:.4f}"/>
+    <texture name="wall" type="2d" builtin="checker" width="64" height="64"
+             rgb1="{_rgba(r.wall_colours[0])[:-2]}" rgb2="{_rgba(r.wall_colours[1])[:-2]}"/>
+    <material name="wall" texture="wall" texrepeat="4 2" texuniform="false"/>
+  </asset>
+  <worldbody>
+    <light directional="true" castshadow="true" dir="{-light[0]:.6f} {-light[1]:.6f} {-light[2]:.6f}"
+           ambient="{AMBIENT} {AMBIENT} {AMBIENT}" diffuse="{DIFFUSE} {DIFFUSE} {DIFFUSE}"
+           specular="{SPECULAR} {SPECULAR} {SPECULAR}"/>
+    <geom name="floor" type="plane" size="{h} {h} 0.1" material="floor"/>
+{chr(10).join(walls)}
+{chr(10).join(geoms)}
+    <camera name="eye" pos="{camera_xy[0]} {camera_xy[1]} {EYE_HEIGHT}" fovy="{FOVY_DEG}"
+            xyaxes="0 -1 0 {sp:.9f} 0 {cp:.9f}"/>
+  </worldbody>
+</mujoco>
+"""
