@@ -10,7 +10,8 @@ import mujoco
 import numpy as np
 from mujoco import mjx
 
-from mjx_space.checks import check_last_dim, check_range
+from mjx_space.checks import check_last_dim, check_range, is_concrete
+from mjx_space.devices import shard_batch
 
 SEGMENT = 0.5
 EYE_HEIGHT = 1.6
@@ -87,10 +88,16 @@ def _sensor_xy(qpos: jax.Array) -> jax.Array:
     return d.site_xpos[0, :2]
 
 
+@jax.jit
+def _positions(qpos: jax.Array) -> jax.Array:
+    return jax.vmap(_sensor_xy)(qpos)
+
+
 def sensor_position(m: jax.Array, base_xy: jax.Array | tuple = (0.0, 0.0)) -> jax.Array:
     """World (x, y) of the camera for motor states m (..., 4) and base positions (..., 2), via MJX.
 
-    Batched over any leading shape (m and base_xy broadcast); jit-able and vmappable.
+    Batched over any leading shape (m and base_xy broadcast); jit-able and vmappable. Called on
+    concrete arrays, the batch is split over all devices.
     """
     check_last_dim("m", m, N_MOTORS, "motor states")
     check_last_dim("base_xy", base_xy, 2, "base positions (x, y)")
@@ -101,5 +108,5 @@ def sensor_position(m: jax.Array, base_xy: jax.Array | tuple = (0.0, 0.0)) -> ja
     m = jnp.broadcast_to(m, batch + (N_MOTORS,))
     qpos = motor_to_qpos(m, jnp.broadcast_to(base_xy, batch + (2,)))
     flat = qpos.reshape(-1, qpos.shape[-1])
-    return jax.vmap(_sensor_xy)(flat).reshape(batch + (2,))
-
+    out = shard_batch(_positions, flat, batch_argnums=(0,)) if is_concrete(flat) else _positions(flat)
+    return out.reshape(batch + (2,))

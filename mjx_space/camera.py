@@ -155,17 +155,38 @@ def _local(v, c, s, centre=None):
     return c * x + s * y, -s * x + c * y, z
 
 
-def _slot_frames(room: Room):
-    """Per object slot: (kind name, cos yaw, sin yaw, centre, size, active), slots in static order."""
-    c, s = jnp.cos(room.yaw), jnp.sin(room.yaw)
-    return [
-        (KINDS[SLOT_KIND[i]], c[i], s[i], tuple(room.centre[i]), tuple(room.size[i]), room.active[i])
-        for i in range(N_SLOTS)
-    ]
+def _over_slots(room: Room, o, d, init, update):
+    """Fold update(acc, t, slot, active) over every object slot's ray distances t.
+
+    A fori_loop over rounds of one slot per kind: a fifth of the program of a fully unrolled
+    loop (XLA compiles in seconds, not tens of seconds) at the cost of one materialised carry.
+    """
+    c_all, s_all = jnp.cos(room.yaw), jnp.sin(room.yaw)
+
+    def one_round(r, acc):
+        for k, kind in enumerate(KINDS):
+            i = k * SLOTS_PER_KIND + r
+            c, s = c_all[i], s_all[i]
+            t = _T_KIND[kind](_local(o, c, s, tuple(room.centre[i])), _local(d, c, s), tuple(room.size[i]))
+            acc = update(acc, t, i, room.active[i])
+        return acc
+
+    return jax.lax.fori_loop(0, SLOTS_PER_KIND, one_round, init)
+
+
+def _ray_shape(o, d) -> tuple:
+    return jnp.broadcast_shapes(*(jnp.shape(v) for v in tuple(o) + tuple(d)))
+
+
+def _any_object(room: Room, o, d):
+    """True where the rays o + t d (t > 0) meet any object."""
+    init = jnp.zeros(_ray_shape(o, d), bool)
+    return _over_slots(room, o, d, init, lambda acc, t, i, active: acc | (active & (t < _INF)))
 
 
 _ID_BITS = 5
 _ID_MASK = (1 << _ID_BITS) - 1
+_MISS = np.int32(np.iinfo(np.int32).max)
 
 
 def _pack(t, hit_id):
@@ -173,22 +194,23 @@ def _pack(t, hit_id):
 
     A running minimum over a single array keeps XLA from recomputing the whole chain of
     intersections for every extra output (distance, id, normal, colour); t loses 5 of 23 bits
-    (a relative error below 4e-6).
+    (a relative error below 4e-6). Misses (t = inf) all pack to _MISS.
     """
-    return (jax.lax.bitcast_convert_type(t, jnp.int32) & ~_ID_MASK) | hit_id
+    packed = (jax.lax.bitcast_convert_type(t, jnp.int32) & ~_ID_MASK) | hit_id
+    return jnp.where(t < _INF, packed, _MISS)
 
 
 def _unpack(key):
+    """(t, id) of packed keys; a miss is (FAR, SKY_ID)."""
+    miss = key == _MISS
     t = jax.lax.bitcast_convert_type(key & ~_ID_MASK, jnp.float32)
-    return t, key & _ID_MASK
+    return jnp.where(miss, FAR, t), jnp.where(miss, SKY_ID, key & _ID_MASK)
 
 
 def _nearest_key(room: Room, o, d):
-    """Packed (distance, id) of the nearest hit among objects, floor and walls (SKY_ID at inf)."""
-    key = _pack(jnp.float32(jnp.inf), SKY_ID)
-    for i, (kind, c, s, centre, size, active) in enumerate(_slot_frames(room)):
-        t = _T_KIND[kind](_local(o, c, s, centre), _local(d, c, s), size)
-        key = jnp.minimum(key, jnp.where(active, _pack(t, i), key))
+    """Packed (distance, id) of the nearest hit among objects, floor and walls (_MISS if none)."""
+    init = jnp.full(_ray_shape(o, d), _MISS)
+    key = _over_slots(room, o, d, init, lambda key, t, i, active: jnp.minimum(key, jnp.where(active, _pack(t, i), _MISS)))
     key = jnp.minimum(key, _pack(_floor_t(o, d), FLOOR_ID))
     for w, tw in zip(WALL_IDS, _walls_t(o, d)):
         key = jnp.minimum(key, _pack(tw, w))
@@ -208,15 +230,6 @@ def _object_normal(room: Room, slot, point):
     nx, ny, nz = c * n[0] - s * n[1], s * n[0] + c * n[1], n[2]
     inv = jax.lax.rsqrt(jnp.maximum(nx * nx + ny * ny + nz * nz, 1e-20))
     return nx * inv, ny * inv, nz * inv
-
-
-def _any_object(room: Room, o, d):
-    """True where the rays o + t d (t > 0) meet any object."""
-    blocked = False
-    for kind, c, s, centre, size, active in _slot_frames(room):
-        t = _T_KIND[kind](_local(o, c, s, centre), _local(d, c, s), size)
-        blocked = blocked | (active & (t < _INF))
-    return blocked
 
 
 def _walls_t(o, d):
@@ -248,7 +261,6 @@ def trace(room: Room, o, d) -> Hit:
 def hit_from_key(room: Room, o, d, key) -> Hit:
     """The full hit (point, normal, colour) of rays whose nearest hit is the packed `key`."""
     t, hit_id = _unpack(key)
-    t = jnp.where(hit_id == SKY_ID, FAR, t)
     point = tuple(o[i] + t * d[i] for i in range(3))
     slot = jnp.minimum(hit_id, N_SLOTS - 1)
     n_obj = _object_normal(room, slot, point)

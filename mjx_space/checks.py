@@ -30,7 +30,7 @@ def check_range(name: str, x, low: float, high: float) -> None:
     if v.size and not (np.all(np.isfinite(v)) and v.min() >= low and v.max() <= high):
         raise ValueError(
             f"{name}: values must be finite and in [{low}, {high}], got range "
-            f"[{np.nanmin(v):.4g}, {np.nanmax(v):.4g}]"
+            f"[{v.min():.4g}, {v.max():.4g}]"
         )
 
 

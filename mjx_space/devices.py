@@ -48,7 +48,7 @@ def mesh() -> Mesh:
 @functools.cache
 def _sharded(fn, n_args: int, batch_argnums: tuple[int, ...]):
     specs = tuple(PartitionSpec("d") if i in batch_argnums else PartitionSpec() for i in range(n_args))
-    return jax.jit(jax.shard_map(fn, mesh=mesh(), in_specs=specs, out_specs=PartitionSpec("d")))
+    return jax.jit(jax.shard_map(fn, mesh=mesh(), in_specs=specs, out_specs=PartitionSpec("d"), check_vma=False))
 
 
 def shard_batch(fn, *args, batch_argnums: tuple[int, ...] = (1,)):

@@ -1,0 +1,80 @@
+"""`python -m mjx_space.world`: pictures of a room and of what the agent sees in the three modes."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+import jax
+import numpy as np
+
+from mjx_space.camera import render_view
+from mjx_space.explore import MODES, explore
+from mjx_space.room import HALF_SIZE, room_to_mjcf
+
+
+def overview(room, resolution: int = 256) -> np.ndarray:
+    """A wide view from above a corner of the room, through the same ray caster (uint8 RGB)."""
+    eye = (-HALF_SIZE + 0.3, -HALF_SIZE + 0.3, 5.5)
+    return np.asarray(render_view(room, eye, (0.6, 0.6, 0.0), resolution=resolution, fovy_deg=68.0))
+
+
+def save_pictures(out: Path, seed: int = 0, n_pairs: int = 4) -> list[Path]:
+    """Write overview.png, sensations.png and room.xml (the room for MuJoCo) into out."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out.mkdir(parents=True, exist_ok=True)
+    rooms, data = explore(jax.random.key(seed), n_rooms=1, n_transitions=n_pairs)
+    room = jax.tree.map(lambda x: x[0], rooms)
+    written = []
+
+    path = out / "overview.png"
+    plt.imsave(path, overview(room))
+    written.append(path)
+
+    fig, axes = plt.subplots(len(MODES), 2 * n_pairs, figsize=(2 * n_pairs * 1.3, len(MODES) * 1.55))
+    for row, mode in enumerate(MODES):
+        for j in range(n_pairs):
+            for k, (s, p, b) in enumerate(
+                [(data.s_t, data.p_t, data.base_t), (data.s_tp1, data.p_tp1, data.base_tp1)]
+            ):
+                ax = axes[row, 2 * j + k]
+                ax.imshow(np.asarray(s[row, j]).reshape(16, 16, 3), interpolation="nearest")
+                ax.set_xticks([])
+                ax.set_yticks([])
+                eye = np.asarray(p[row, j] + b[row, j])
+                ax.set_title(f"{'t' if k == 0 else 't+1'} ({eye[0]:+.1f},{eye[1]:+.1f})", fontsize=6)
+            axes[row, 2 * j].set_ylabel(mode if j == 0 else "", fontsize=8)
+    fig.suptitle("What the agent sees (16 x 16): pairs s_t, s_t+1; eye position in the title", fontsize=8)
+    fig.tight_layout()
+    path = out / "sensations.png"
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    written.append(path)
+
+    path = out / "room.xml"
+    tmp = path.with_suffix(".xml.tmp")
+    tmp.write_text(room_to_mjcf(room))
+    os.replace(tmp, path)
+    written.append(path)
+    return written
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command line entry point."""
+    parser = argparse.ArgumentParser(prog="python -m mjx_space.world", description=__doc__)
+    parser.add_argument("--out", type=Path, default=Path("out/world"), help="output folder")
+    parser.add_argument("--seed", type=int, default=0, help="PRNG seed of the room and the moves")
+    args = parser.parse_args(argv)
+    for path in save_pictures(args.out, args.seed):
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,157 @@
+"""The ray caster against MuJoCo's own renderer, the camera's conventions, and bad input."""
+
+import jax
+import jax.numpy as jnp
+import mujoco
+import numpy as np
+import pytest
+
+import mjx_space as ms
+from mjx_space.body import PITCH
+from mjx_space.camera import FLOOR_ID, SKY_ID, WALL_IDS
+from mjx_space.room import N_SLOTS, object_geom_name
+
+RES = 32
+N_ROOMS = 8
+POSES_PER_ROOM = 6
+
+
+def mujoco_views(room, eyes, res=RES):
+    """Depth along each ray and segmentation from MuJoCo's renderer, camera `eye` moved to each pose."""
+    model = mujoco.MjModel.from_xml_string(ms.room_to_mjcf(room))
+    data = mujoco.MjData(model)
+    cam = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, "eye")
+    renderer = mujoco.Renderer(model, res, res)
+    depths, segs = [], []
+    for eye in eyes:
+        model.cam_pos[cam, :2] = eye
+        mujoco.mj_forward(model, data)
+        renderer.update_scene(data, camera="eye")
+        renderer.enable_depth_rendering()
+        depths.append(renderer.render().copy())
+        renderer.disable_depth_rendering()
+        renderer.enable_segmentation_rendering()
+        segs.append(renderer.render()[..., 0].copy())
+        renderer.disable_segmentation_rendering()
+    renderer.close()
+    # MuJoCo's depth is along the optical axis; ours is along each ray.
+    c = ((np.arange(res) + 0.5) / res * 2 - 1) * np.tan(np.deg2rad(70) / 2)
+    u, v = np.meshgrid(c, -c)
+    cos = 1.0 / np.sqrt(1 + u**2 + v**2)
+    names = {model.geom(g).name: g for g in range(model.ngeom)}
+    return np.stack(depths) / cos, np.stack(segs), names
+
+
+def our_ids_as_geoms(ids, names):
+    """Map our hit ids to MuJoCo geom ids."""
+    table = np.full(SKY_ID + 1, -1)
+    for slot in range(N_SLOTS):
+        table[slot] = names.get(object_geom_name(slot), -2)
+    table[FLOOR_ID] = names["floor"]
+    for w, name in zip(WALL_IDS, ("wall_px", "wall_nx", "wall_py", "wall_ny")):
+        table[w] = names[name]
+    return table[ids]
+
+
+@pytest.fixture(scope="module")
+def comparisons():
+    key = jax.random.key(123)
+    out = []
+    for i in range(N_ROOMS):
+        k_room, k_eye, key = jax.random.split(key, 3)
+        room = ms.sample_room(k_room)
+        eyes = np.asarray(jax.random.uniform(k_eye, (POSES_PER_ROOM, 2), minval=-3.0, maxval=3.0))
+        ours_t = np.asarray(ms.render_depth(room, eyes, resolution=RES))
+        ours_id = np.asarray(ms.render_ids(room, eyes, resolution=RES))
+        theirs_t, theirs_seg, names = mujoco_views(room, eyes)
+        out.append((ours_t, ours_id, theirs_t, theirs_seg, names))
+    return out
+
+
+def test_depth_agrees_with_mujoco(comparisons):
+    rel = np.concatenate([np.abs(o - t).ravel() / t.ravel() for o, _, t, _, _ in comparisons])
+    assert np.mean(rel < 0.02) >= 0.95, f"only {np.mean(rel < 0.02):.3f} of pixels within 2%"
+
+
+def test_depth_agrees_per_pose(comparisons):
+    for ours_t, _, theirs_t, _, _ in comparisons:
+        rel = np.abs(ours_t - theirs_t) / theirs_t
+        assert np.all(np.mean(rel < 0.02, axis=(1, 2)) >= 0.9)
+
+
+def test_segmentation_agrees_with_mujoco(comparisons):
+    agree = np.concatenate(
+        [(our_ids_as_geoms(ids, names) == seg).ravel() for _, ids, _, seg, names in comparisons]
+    )
+    assert agree.mean() >= 0.95, f"segmentation agrees on {agree.mean():.3f} of pixels"
+
+
+def test_every_object_kind_is_seen_and_matches(comparisons):
+    from mjx_space.room import SLOT_KIND
+
+    seen = set()
+    for _, ids, _, seg, names in comparisons:
+        mapped = our_ids_as_geoms(ids, names)
+        for slot in np.unique(ids[ids < N_SLOTS]):
+            mask = ids == slot
+            assert np.mean(seg[mask] == mapped[mask]) > 0.8
+            seen.add(int(SLOT_KIND[slot]))
+    assert seen == {0, 1, 2, 3, 4}
+
+
+def test_image_orientation_rows_and_columns():
+    """Row 0 is the top (walls, far away), the last row the floor near the agent; column 0 is +y."""
+    room = ms.sample_room(jax.random.key(0))
+    room = room.replace(active=jnp.zeros_like(room.active))  # an empty room
+    depth = np.asarray(ms.render_depth(room, np.zeros(2), resolution=16))
+    ids = np.asarray(ms.render_ids(room, np.zeros(2), resolution=16))
+    assert depth[0].mean() > depth[-1].mean()
+    np.testing.assert_allclose(depth[-1, 8], 1.6 / np.sin(PITCH + np.arctan(np.tan(np.deg2rad(35)) * 15 / 16)), rtol=0.02)
+    assert np.all(ids[-1] == FLOOR_ID)
+    # A sphere on the agent's left (+y) shows in the left half of the image.
+    room = room.replace(active=room.active.at[4].set(True), centre=room.centre.at[4].set(jnp.array([2.0, 1.0, 0.45])))
+    ids = np.asarray(ms.render_ids(room, np.zeros(2), resolution=16))
+    cols = np.nonzero(ids == 4)[1]
+    assert cols.size > 0 and cols.mean() < 8
+
+
+def test_render_batches_and_vmaps_over_rooms():
+    rooms = jax.vmap(ms.sample_room)(jax.random.split(jax.random.key(1), 3))
+    eyes = jnp.array([[[0.0, 0.0], [1.0, -1.0]]] * 3)
+    imgs = jax.jit(jax.vmap(lambda r, e: ms.render(r, e)))(rooms, eyes)
+    assert imgs.shape == (3, 2, 16, 16, 3) and imgs.dtype == jnp.uint8
+    one = ms.render(jax.tree.map(lambda x: x[2], rooms), eyes[2])
+    np.testing.assert_array_equal(imgs[2], one)
+    assert ms.render(jax.tree.map(lambda x: x[0], rooms), np.zeros((4, 5, 2)), resolution=8).shape == (4, 5, 8, 8, 3)
+
+
+def test_shadows_darken_and_light_matters():
+    room = ms.sample_room(jax.random.key(2))
+    eyes = np.random.default_rng(0).uniform(-3, 3, (64, 2))
+    lit = np.asarray(ms.render(room, eyes, shadows=False)).astype(int)
+    shadowed = np.asarray(ms.render(room, eyes)).astype(int)
+    assert np.all(shadowed <= lit + 1) and np.mean(shadowed < lit - 5) > 0.01
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(eye_xy=np.zeros((3, 3))), "eye_xy"),
+        (dict(eye_xy=np.array([[4.0, 0.0]])), "eye_xy"),
+        (dict(eye_xy=np.array([[np.nan, 0.0]])), "eye_xy"),
+        (dict(eye_xy=np.zeros(2), resolution=0), "resolution"),
+        (dict(eye_xy=np.zeros(2), resolution=-3), "resolution"),
+        (dict(eye_xy=np.zeros(2), resolution=2.5), "resolution"),
+    ],
+)
+def test_bad_input_raises_value_error(kwargs, match):
+    room = ms.sample_room(jax.random.key(0))
+    for fn in (ms.render, ms.render_depth, ms.render_ids):
+        with pytest.raises(ValueError, match=match):
+            fn(room, **kwargs)
+
+
+def test_batched_room_is_rejected():
+    rooms = jax.vmap(ms.sample_room)(jax.random.split(jax.random.key(1), 2))
+    with pytest.raises(ValueError, match="room"):
+        ms.render(rooms, np.zeros(2))

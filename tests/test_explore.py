@@ -1,0 +1,83 @@
+"""Exploration modes: each mode's defining property, shared rooms, and the evaluation grid."""
+
+import jax
+import numpy as np
+import pytest
+
+import mjx_space as ms
+from mjx_space.explore import MODES, explore, grid_positions, motor_grid
+
+
+@pytest.fixture(scope="module")
+def run():
+    return explore(jax.random.key(0), n_rooms=2, n_transitions=50)
+
+
+def test_shapes_and_types(run):
+    rooms, data = run
+    assert rooms.centre.shape[0] == 2
+    assert data.m_t.shape == (3, 100, 4) and data.s_t.shape == (3, 100, 768)
+    assert data.s_t.dtype == np.uint8
+    assert np.all(np.abs(np.asarray(data.m_t)) <= 1)
+
+
+def test_static_base_never_moves(run):
+    _, data = run
+    i = MODES.index("static")
+    assert np.all(np.asarray(data.base_t[i]) == 0) and np.all(np.asarray(data.base_tp1[i]) == 0)
+
+
+def test_nominal_same_base_at_t_and_t1(run):
+    _, data = run
+    i = MODES.index("nominal")
+    b0, b1 = np.asarray(data.base_t[i]), np.asarray(data.base_tp1[i])
+    np.testing.assert_array_equal(b0, b1)
+    assert np.all(np.abs(b0) <= 1.5) and b0.std() > 0.5
+
+
+def test_dynamic_independent_bases(run):
+    _, data = run
+    i = MODES.index("dynamic")
+    b0, b1 = np.asarray(data.base_t[i]), np.asarray(data.base_tp1[i])
+    assert np.all(b0 != b1)
+    assert abs(np.corrcoef(b0[:, 0], b1[:, 0])[0, 1]) < 0.35
+
+
+def test_sensations_are_renders_of_the_true_positions(run):
+    rooms, data = run
+    room = jax.tree.map(lambda x: x[1], rooms)
+    for mode in range(3):
+        eyes = np.asarray(data.p_tp1[mode, 50:55] + data.base_tp1[mode, 50:55])
+        np.testing.assert_array_equal(np.asarray(ms.render(room, eyes)).reshape(5, -1), data.s_tp1[mode, 50:55])
+        np.testing.assert_allclose(data.p_t[mode], ms.sensor_position(data.m_t[mode]), atol=1e-6)
+
+
+def test_modes_share_rooms_and_motor_draws():
+    rooms, data = explore(jax.random.key(0), n_rooms=2, n_transitions=50, modes=("dynamic",))
+    rooms3, data3 = run_all = explore(jax.random.key(0), n_rooms=2, n_transitions=50)
+    np.testing.assert_array_equal(rooms.centre, rooms3.centre)
+    np.testing.assert_array_equal(data.m_t[0], data3.m_t[2])
+    np.testing.assert_array_equal(data3.m_t[0], data3.m_t[1])
+
+
+def test_seeds_matter():
+    _, a = explore(jax.random.key(1), n_rooms=1, n_transitions=10)
+    _, b = explore(jax.random.key(2), n_rooms=1, n_transitions=10)
+    assert not np.array_equal(a.s_t, b.s_t)
+
+
+def test_grid():
+    m, p = grid_positions()
+    assert m.shape == (2401, 4)
+    assert len(np.unique(np.round(np.asarray(m), 6), axis=0)) == 2401
+    assert len(np.unique(np.round(np.asarray(p), 4), axis=0)) == 37
+    assert motor_grid(3).shape == (81, 4)
+
+
+def test_bad_arguments():
+    with pytest.raises(ValueError, match="mode"):
+        explore(jax.random.key(0), 1, 10, modes=("wandering",))
+    with pytest.raises(ValueError, match="n_transitions"):
+        explore(jax.random.key(0), 1, 0)
+    with pytest.raises(ValueError, match="n_rooms"):
+        explore(jax.random.key(0), -1, 10)
