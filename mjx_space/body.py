@@ -66,7 +66,9 @@ def body_model() -> mujoco.MjModel:
 
 @functools.cache
 def _mjx_model() -> mjx.Model:
-    return mjx.put_model(body_model())
+    """The MJX model, built eagerly even when first asked for inside a trace (it is cached)."""
+    with jax.ensure_compile_time_eval():
+        return mjx.put_model(body_model())
 
 
 def motor_to_qpos(m: jax.Array, base_xy: jax.Array) -> jax.Array:

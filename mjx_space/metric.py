@@ -1,0 +1,113 @@
+"""The paper's dissimilarity D_alpha between a motor representation h and the sensor positions p."""
+
+from __future__ import annotations
+
+import functools
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from mjx_space.checks import is_concrete
+
+BLOCK = 256
+WHOLE_MAX = 4096  # up to this many points, one block: a scan of smaller blocks is slower on CPU
+
+
+def project_positions(h: jax.Array, p: jax.Array) -> jax.Array:
+    """Positions mapped into h-space by the linear regression of h on p (with intercept): A p + b."""
+    x = jnp.concatenate([p, jnp.ones_like(p[:, :1])], 1)
+    coef, *_ = jnp.linalg.lstsq(x, h)
+    return x @ coef
+
+
+def _blocks(x: jax.Array, block: int):
+    n = x.shape[0]
+    pad = (-n) % block
+    xp = jnp.concatenate([x, jnp.zeros((pad, x.shape[1]), x.dtype)])
+    valid = jnp.arange(n + pad) < n
+    return xp.reshape(-1, block, x.shape[1]), valid.reshape(-1, block)
+
+
+def _sq_dist(a: jax.Array, b: jax.Array) -> jax.Array:
+    return sum((a[:, None, k] - b[None, :, k]) ** 2 for k in range(a.shape[1]))
+
+
+def _pairwise_fold(h: jax.Array, q: jax.Array, fn, init, block: int):
+    """Fold fn(acc, dh2, dq2, mask) over the pairs i < j in blocks: squared distances, bounded memory.
+
+    Only block pairs (I, J) with I <= J are visited (half the work); mask keeps i < j and real points.
+    """
+    hb, valid = _blocks(h, block)
+    qb, _ = _blocks(q, block)
+    nb = hb.shape[0]
+    bi, bj = np.triu_indices(nb)
+    local = np.arange(block)
+    upper = local[:, None] < local[None, :]
+
+    def step(acc, ij):
+        i, j = ij
+        mask = valid[i][:, None] & valid[j][None, :] & ((i < j) | upper)
+        return fn(acc, _sq_dist(hb[i], hb[j]), _sq_dist(qb[i], qb[j]), mask), None
+
+    return jax.lax.scan(step, init, (jnp.asarray(bi), jnp.asarray(bj)))[0]
+
+
+def _check(h, p) -> None:
+    if h.ndim != 2 or p.ndim != 2 or p.shape[1] != 2 or h.shape[0] != p.shape[0] or h.shape[0] < 2:
+        raise ValueError(f"h, p: expected h (N, k) and p (N, 2) with the same N >= 2, got {h.shape} and {p.shape}")
+
+
+def dissimilarity(h: jax.Array, p: jax.Array, alpha=0.0, block: int = BLOCK) -> jax.Array:
+    """The paper's D_alpha: mean over pairs i < j of |d_h - d_p| exp(-alpha d_p).
+
+    p is first mapped into h-space by linear regression; each set of pairwise distances is divided
+    by its own maximum. alpha may be a scalar or a 1-D array (a profile). Memory O(N^2) up to
+    WHOLE_MAX points, O(block^2) above (N = 20,000 runs in blocks).
+    """
+    h, p = jnp.asarray(h, jnp.float32), jnp.asarray(p, jnp.float32)
+    _check(h, p)
+    return _dissimilarity(h, p, jnp.asarray(alpha, jnp.float32), block, reference=False)
+
+
+def dissimilarity_reference_variant(h: jax.Array, p: jax.Array, alpha=0.0, block: int = BLOCK) -> jax.Array:
+    """The reference code's variant (not the paper's formula): mean of |dh - dq| / max(dh) exp(-alpha dq).
+
+    dh and dq are the raw distances of h and of the projected positions; only the h distances'
+    maximum normalises, and the weight uses the raw projected distances.
+    """
+    h, p = jnp.asarray(h, jnp.float32), jnp.asarray(p, jnp.float32)
+    _check(h, p)
+    return _dissimilarity(h, p, jnp.asarray(alpha, jnp.float32), block, reference=True)
+
+
+@functools.partial(jax.jit, static_argnames=("block", "reference"))
+def _dissimilarity(h, p, alpha, block, reference):
+    q = project_positions(h, p)
+    n = h.shape[0]
+    block = n if n <= WHOLE_MAX else min(block, n)
+
+    def maxima(acc, dh2, dq2, mask):
+        return jnp.maximum(acc, jnp.stack([jnp.max(jnp.where(mask, dh2, 0)), jnp.max(jnp.where(mask, dq2, 0))]))
+
+    m2 = _pairwise_fold(h, q, maxima, jnp.zeros(2), block)
+    inv_h, inv_q = 1.0 / jnp.maximum(jnp.sqrt(m2), 1e-30)
+    alphas = jnp.atleast_1d(alpha)
+
+    def total(acc, dh2, dq2, mask):
+        dh, dq = jnp.sqrt(dh2), jnp.sqrt(dq2)
+        if reference:
+            diff, weight_d = jnp.abs(dh - dq) * inv_h, dq
+        else:
+            diff, weight_d = jnp.abs(dh * inv_h - dq * inv_q), dq * inv_q
+        w = jnp.exp(-alphas[:, None, None] * weight_d[None])
+        return acc + jnp.sum(jnp.where(mask[None], diff[None] * w, 0.0), axis=(1, 2))
+
+    s = _pairwise_fold(h, q, total, jnp.zeros(alphas.shape), block)
+    return (s / (n * (n - 1) / 2)).reshape(jnp.shape(alpha))
+
+
+def singular_values(x: jax.Array) -> jax.Array:
+    """Singular values of x after removing its column means (x: (N, k) embedding or weights)."""
+    x = jnp.asarray(x, jnp.float32)
+    return jnp.linalg.svd(x - x.mean(0), compute_uv=False)
