@@ -1,0 +1,116 @@
+"""Figures from a sweep's results: the paper's Figure 2a and 2b, the D(alpha) profiles, spectra."""
+
+from __future__ import annotations
+
+import io
+import os
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+COLOURS = {"nominal": "#1b9e77", "static": "#7570b3", "dynamic": "#d95f02"}
+
+
+def _save(fig, path: Path) -> Path:
+    buf = io.BytesIO()
+    fig.savefig(buf, dpi=150, bbox_inches="tight")
+    plt.close(fig)
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    tmp.write_bytes(buf.getvalue())
+    os.replace(tmp, path)
+    return path
+
+
+def _by_mode(results: dict, key: str) -> dict[str, np.ndarray]:
+    modes = results["config"]["modes"]
+    return {m: np.array([r[key] for r in results["runs"] if r["mode"] == m], float) for m in modes}
+
+
+def dissimilarity_figure(results: dict):
+    """Figure 2a: D0 and D10 per exploration mode over runs (violins with the runs as dots)."""
+    fig, axes = plt.subplots(1, 2, figsize=(7, 3.2))
+    for ax, key in zip(axes, ("D0", "D10")):
+        vals = _by_mode(results, key)
+        modes = list(vals)
+        parts = ax.violinplot([vals[m] for m in modes], showmedians=True, showextrema=False)
+        for body, m in zip(parts["bodies"], modes):
+            body.set_facecolor(COLOURS.get(m, "grey"))
+            body.set_alpha(0.5)
+        rng = np.random.default_rng(0)
+        for i, m in enumerate(modes):
+            ax.scatter(i + 1 + rng.uniform(-0.06, 0.06, vals[m].size), vals[m], s=6, color=COLOURS.get(m, "k"), zorder=3)
+        ax.set_xticks(range(1, len(modes) + 1), modes)
+        ax.set_title(f"$D_{{{key[1:]}}}$")
+        ax.set_ylim(bottom=0)
+    n = len(_by_mode(results, "D0")[results["config"]["modes"][0]])
+    fig.suptitle(f"Dissimilarity of h and p over {n} runs ({results['experiment']})", fontsize=9)
+    return fig
+
+
+def embedding_figure(results: dict, embedding: dict):
+    """Figure 2b: run 0's h on the motor grid (dots) against the projected positions A p + b (crosses)."""
+    from mjx_space.explore import grid_positions
+    from mjx_space.metric import project_positions
+
+    _, p = grid_positions(results["config"]["grid_n"])
+    modes = [m for m in results["config"]["modes"] if m in embedding]
+    fig = plt.figure(figsize=(3.6 * len(modes), 3.6))
+    for k, mode in enumerate(modes):
+        h = np.asarray(embedding[mode])
+        q = np.asarray(project_positions(h, p))
+        ax = fig.add_subplot(1, len(modes), k + 1, projection="3d" if h.shape[1] >= 3 else None)
+        cols = (h.shape[1] >= 3) and 3 or 2
+        pts = [h[:, i] for i in range(cols)]
+        ax.scatter(*pts, s=2, c=np.asarray(p[:, 0]), cmap="viridis", alpha=0.5)
+        ax.scatter(*[q[:, i] for i in range(cols)], s=25, marker="x", color="red", linewidths=0.8)
+        rec = next(r for r in results["runs"] if r["run"] == 0 and r["mode"] == mode)
+        ax.set_title(f"{mode}: D0 {rec['D0']:.3f}, D10 {rec['D10']:.3f}", fontsize=8)
+        ax.tick_params(labelsize=6)
+    fig.suptitle("h on the 2401-state grid (dots, coloured by true x) vs projected positions (red x), run 0", fontsize=8)
+    return fig
+
+
+def profiles_figure(results: dict):
+    """D as a function of alpha per mode: median over runs and the interquartile band."""
+    alphas = np.asarray(results["alphas"])
+    fig, ax = plt.subplots(figsize=(4.5, 3.2))
+    for mode, prof in _by_mode(results, "profile").items():
+        med, lo, hi = np.median(prof, 0), np.quantile(prof, 0.25, 0), np.quantile(prof, 0.75, 0)
+        ax.plot(alphas, med, color=COLOURS.get(mode), label=mode)
+        ax.fill_between(alphas, lo, hi, color=COLOURS.get(mode), alpha=0.2)
+    ax.set_xlabel(r"$\alpha$")
+    ax.set_ylabel(r"$D_\alpha$")
+    ax.set_yscale("log")
+    ax.legend(fontsize=8)
+    ax.set_title("Dissimilarity profiles (median, quartiles)", fontsize=9)
+    return fig
+
+
+def spectra_figure(results: dict):
+    """Singular values of the embeddings h and of the predictor's first-layer weights on h_t, h_t+1."""
+    fig, axes = plt.subplots(1, 3, figsize=(9, 2.8))
+    for ax, key, title in zip(axes, ("sv_h", "sv_w_t", "sv_w_tp1"), ("embedding h", "weights on h_t", "weights on h_t+1")):
+        for mode, sv in _by_mode(results, key).items():
+            sv = sv / np.maximum(sv[:, :1], 1e-30)
+            x = np.arange(1, sv.shape[1] + 1)
+            ax.plot(x, np.median(sv, 0), "o-", color=COLOURS.get(mode), label=mode, ms=3)
+            ax.fill_between(x, np.quantile(sv, 0.25, 0), np.quantile(sv, 0.75, 0), color=COLOURS.get(mode), alpha=0.2)
+        ax.set_xticks(x)
+        ax.set_title(f"singular values: {title}", fontsize=8)
+        ax.set_ylim(0, 1.05)
+    axes[0].legend(fontsize=7)
+    return fig
+
+
+def save_all(out: Path, results: dict, embedding: dict) -> list[Path]:
+    """Write every figure of a sweep into out."""
+    written = [_save(dissimilarity_figure(results), out / "dissimilarity.png"),
+               _save(profiles_figure(results), out / "profiles.png"),
+               _save(spectra_figure(results), out / "spectra.png")]
+    if embedding:
+        written.append(_save(embedding_figure(results, embedding), out / "embedding.png"))
+    return written

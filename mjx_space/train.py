@@ -1,0 +1,119 @@
+"""Training: MSE + Adam with per-epoch exponential decay; one epoch is a lax.scan over shuffled batches.
+
+`make_train(cfg)` returns pure functions of PRNG keys and pytrees (purejaxrl style), written for
+one (run, mode) and vmapped over modes and runs by the caller:
+  init(key) -> TrainState, chunk(state, data, n_epochs) -> (state, losses), evaluate(params) -> metrics,
+and `experiment(key)`: data generation + all epochs + the metric as one program.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable, NamedTuple
+
+import jax
+import jax.numpy as jnp
+import optax
+from flax import struct
+
+from mjx_space.config import Config
+from mjx_space.explore import Transitions, _explore, grid_positions
+from mjx_space.metric import _dissimilarity, singular_values
+from mjx_space.model import PRECISIONS, Predictor, first_layer_on_h, scale_sensation
+
+
+@struct.dataclass
+class TrainState:
+    """Everything training needs to continue: parameters, optimiser state, epochs done, key."""
+
+    params: Any
+    opt_state: Any
+    epoch: jax.Array
+    key: jax.Array
+
+
+class Train(NamedTuple):
+    """The pure functions of one configuration."""
+
+    model: Predictor
+    init: Callable
+    chunk: Callable
+    evaluate: Callable
+    data: Callable
+    experiment: Callable
+    steps_per_epoch: int
+
+
+def alphas_profile(cfg: Config) -> jax.Array:
+    """The alphas of the dissimilarity profile, always including 0 and 10."""
+    return jnp.linspace(0.0, 10.0, cfg.n_alphas)
+
+
+def make_train(cfg: Config) -> Train:
+    """Build the model, optimiser and the pure training functions for cfg."""
+    model = Predictor(dim_h=cfg.dim_h, dim_s=3 * cfg.resolution**2, activation=cfg.activation,
+                      dtype=PRECISIONS[cfg.precision])
+    n_samples = cfg.n_rooms * cfg.n_transitions
+    steps = n_samples // cfg.batch_size
+    if steps < 1:
+        raise ValueError(f"batch_size: {cfg.batch_size} is larger than the {n_samples} transitions of a run")
+    schedule = optax.exponential_decay(cfg.lr, transition_steps=steps, decay_rate=cfg.lr_final_ratio ** (1 / cfg.n_epochs),
+                                       staircase=True)
+    tx = optax.adam(schedule)
+    grid_m, grid_p = grid_positions(cfg.grid_n)
+    alphas = alphas_profile(cfg)
+
+    def init(key: jax.Array) -> TrainState:
+        k_init, k_train = jax.random.split(key)
+        dim_s = 3 * cfg.resolution**2
+        params = model.init(k_init, jnp.zeros((1, 4)), jnp.zeros((1, dim_s)), jnp.zeros((1, 4)))
+        return TrainState(params, tx.init(params), jnp.int32(0), k_train)
+
+    def loss_fn(params, m_t, s_t, m_tp1, s_tp1):
+        pred = model.apply(params, m_t, scale_sensation(s_t), m_tp1)
+        return jnp.mean((pred - scale_sensation(s_tp1)) ** 2)
+
+    def batch_step(carry, idx, data: Transitions):
+        params, opt_state = carry
+        loss, grads = jax.value_and_grad(loss_fn)(params, data.m_t[idx], data.s_t[idx], data.m_tp1[idx], data.s_tp1[idx])
+        updates, opt_state = tx.update(grads, opt_state, params)
+        return (optax.apply_updates(params, updates), opt_state), loss
+
+    def epoch(state: TrainState, data: Transitions) -> tuple[TrainState, jax.Array]:
+        perm = jax.random.permutation(jax.random.fold_in(state.key, state.epoch), n_samples)
+        batches = perm[: steps * cfg.batch_size].reshape(steps, cfg.batch_size)
+        (params, opt_state), losses = jax.lax.scan(lambda c, i: batch_step(c, i, data), (state.params, state.opt_state), batches)
+        return state.replace(params=params, opt_state=opt_state, epoch=state.epoch + 1), jnp.mean(losses)
+
+    def chunk(state: TrainState, data: Transitions, n_epochs: int) -> tuple[TrainState, jax.Array]:
+        """n_epochs more epochs; the mean training loss of each."""
+        return jax.lax.scan(lambda s, _: epoch(s, data), state, None, length=n_epochs)
+
+    def evaluate(params) -> dict[str, jax.Array]:
+        """h on the motor grid against the true positions: D0, D10, the profile, singular values."""
+        h = model.apply(params, grid_m, method=Predictor.encode)
+        profile = _dissimilarity(h, grid_p, alphas, 2401 if grid_m.shape[0] <= 4096 else 256, False)
+        w_t, w_tp1 = first_layer_on_h(params, cfg.dim_h)
+        return {
+            "D0": _dissimilarity(h, grid_p, jnp.float32(0.0), 4096, False),
+            "D10": _dissimilarity(h, grid_p, jnp.float32(10.0), 4096, False),
+            "profile": profile,
+            "sv_h": singular_values(h),
+            "sv_w_t": jnp.linalg.svd(w_t, compute_uv=False),
+            "sv_w_tp1": jnp.linalg.svd(w_tp1, compute_uv=False),
+            "h": h,
+        }
+
+    def data(key: jax.Array) -> Transitions:
+        """One run's transitions for every mode of cfg: (n_modes, N, ...)."""
+        return _explore(key, cfg.n_rooms, cfg.n_transitions, cfg.mode_indices, cfg.resolution)[1]
+
+    def experiment(key: jax.Array) -> tuple[jax.Array, dict[str, jax.Array]]:
+        """One whole run, pure in its key: data, training of every mode, metrics. Returns (losses, metrics)."""
+        k_data, k_train = jax.random.split(key)
+        d = data(k_data)
+        state = init(k_train)
+        states = jax.tree.map(lambda x: jnp.broadcast_to(x, (len(cfg.modes),) + x.shape), state)
+        states, losses = jax.vmap(chunk, in_axes=(0, 0, None))(states, d, cfg.n_epochs)
+        return losses, jax.vmap(evaluate)(states.params)
+
+    return Train(model, init, chunk, evaluate, data, experiment, steps)
