@@ -21,7 +21,9 @@ def _expose_cpu_cores() -> None:
         return
     n = int(os.environ.get("MJX_SPACE_CPU_DEVICES", os.cpu_count() or 1))
     if n > 1:
-        os.environ["XLA_FLAGS"] = f"{flags} {_FLAG}={n}".strip()
+        # One thread per device: intra-op threads of two devices sharing one pool can deadlock
+        # (seen in the metric), and spinning BLAS threads only slow each other down.
+        os.environ["XLA_FLAGS"] = f"{flags} {_FLAG}={n} --xla_cpu_multi_thread_eigen=false".strip()
 
 
 def _backends_ready() -> bool:

@@ -168,7 +168,9 @@ class Checkpoints:
         self.manager.wait_until_finished()
 
     def restore(self, group: int, epoch: int, like: TrainState) -> TrainState:
-        abstract = jax.tree.map(lambda x: jax.ShapeDtypeStruct(x.shape, x.dtype, sharding=x.sharding), like)
+        abstract = jax.tree.map(
+            lambda x: jax.ShapeDtypeStruct(x.shape, x.dtype, sharding=x.sharding) if isinstance(x, jax.Array) else x, like
+        )
         return self.manager.restore(group * 1_000_000 + epoch, args=self.ocp.args.StandardRestore(abstract))
 
     def close(self) -> None:

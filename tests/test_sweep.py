@@ -1,0 +1,91 @@
+"""The sweep end to end on `smoke` settings: outputs, determinism, resume after SIGKILL, divergence."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from mjx_space.config import load_config, make_config
+from mjx_space.sweep import Diverged, run_sweep
+
+SMOKE = load_config("smoke")
+
+
+@pytest.fixture(scope="module")
+def smoke(tmp_path_factory):
+    out = tmp_path_factory.mktemp("smoke")
+    return out, run_sweep(SMOKE, out, "smoke", seed=0, progress=False, log=lambda *_: None)
+
+
+def numbers(results):
+    return [(r["run"], r["mode"], r["D0"], r["D10"], r["losses"]) for r in results["runs"]]
+
+
+def test_outputs(smoke):
+    out, res = smoke
+    for name in ("results.json", "results.csv", "dissimilarity.png", "embedding.png", "profiles.png", "spectra.png"):
+        assert (out / name).stat().st_size > 0
+    on_disk = json.loads((out / "results.json").read_text())
+    for key in ("experiment", "config", "seed", "versions", "timings_s", "runs", "summary", "devices"):
+        assert key in on_disk
+    assert {(r["run"], r["mode"]) for r in on_disk["runs"]} == {(i, m) for i in range(2) for m in SMOKE.modes}
+    assert set(on_disk["summary"]) == set(SMOKE.modes)
+    assert len((out / "results.csv").read_text().splitlines()) == 1 + 2 * 3
+    assert not list(out.glob(".*tmp*"))
+
+
+def test_same_seed_same_numbers_other_seed_other(smoke, tmp_path):
+    _, res = smoke
+    again = run_sweep(SMOKE, tmp_path / "a", "smoke", seed=0, progress=False, log=lambda *_: None)
+    assert numbers(again) == numbers(res)
+    other = run_sweep(SMOKE, tmp_path / "b", "smoke", seed=1, progress=False, log=lambda *_: None)
+    assert [r["D0"] for r in other["runs"]] != [r["D0"] for r in res["runs"]]
+
+
+def test_results_do_not_depend_on_grouping(smoke, tmp_path):
+    _, res = smoke
+    one_at_a_time = make_config({**SMOKE.to_dict(), "runs_per_step": 1})
+    alone = run_sweep(one_at_a_time, tmp_path / "c", "smoke", seed=0, progress=False, log=lambda *_: None)
+    for a, b in zip(numbers(alone), numbers(res)):
+        assert a[:2] == b[:2]
+        assert a[2] == pytest.approx(b[2], rel=1e-4) and a[3] == pytest.approx(b[3], rel=1e-4)
+
+
+def test_resume_after_sigkill_gives_identical_results(tmp_path):
+    cfg_file = tmp_path / "exp.yaml"
+    cfg_file.write_text(
+        "experiments:\n  kill:\n    n_runs: 3\n    n_rooms: 1\n    n_transitions: 256\n    n_epochs: 4\n"
+        "    batch_size: 64\n    chunk_epochs: 1\n    grid_n: 3\n    n_alphas: 3\n    runs_per_step: 1\n"
+    )
+    cmd = [sys.executable, "-m", "mjx_space.sweep", "--experiment", "kill", "--config", str(cfg_file), "--no-progress"]
+    ref = subprocess.run(cmd + ["--out", str(tmp_path / "ref")], capture_output=True, text=True)
+    assert ref.returncode == 0, ref.stderr
+    out = tmp_path / "killed"
+    proc = subprocess.Popen(cmd + ["--out", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    runs_file = out / "checkpoints" / "runs.json"
+    deadline = time.time() + 300
+    while time.time() < deadline and not (runs_file.exists() and (out / "checkpoints" / "state").exists()
+                                          and any((out / "checkpoints" / "state").iterdir())):
+        time.sleep(0.05)
+    time.sleep(0.3)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert not (out / "results.json").exists()
+    resumed = subprocess.run(cmd + ["--out", str(out), "--resume"], capture_output=True, text=True)
+    assert resumed.returncode == 0, resumed.stderr
+    a = json.loads((tmp_path / "ref" / "results.json").read_text())
+    b = json.loads((out / "results.json").read_text())
+    assert numbers(a) == numbers(b)
+
+
+def test_diverging_loss_stops_with_run_and_mode(tmp_path):
+    cfg = make_config({**SMOKE.to_dict(), "lr": 1e30, "n_epochs": 3})
+    with pytest.raises(Diverged, match=r"run \d+, mode (nominal|static|dynamic)"):
+        run_sweep(cfg, tmp_path / "nan", "nan", progress=False, log=lambda *_: None)
+    assert (tmp_path / "nan" / "checkpoints").exists()
+    assert not (tmp_path / "nan" / "results.json").exists()

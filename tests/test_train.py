@@ -1,0 +1,107 @@
+"""The model's shape and sharing, the optimiser's schedule, and that training learns."""
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import optax
+import pytest
+
+from mjx_space.config import make_config
+from mjx_space.explore import Transitions
+from mjx_space.model import Predictor, first_layer_on_h
+from mjx_space.train import make_train
+
+CFG = make_config(dict(n_runs=1, n_rooms=1, n_transitions=300, n_epochs=4, batch_size=64, grid_n=3, n_alphas=3))
+
+
+def test_model_shapes_and_shared_encoder():
+    model = Predictor(dim_h=5)
+    params = model.init(jax.random.PRNGKey(0), jnp.zeros((1, 4)), jnp.zeros((1, 768)), jnp.zeros((1, 4)))
+    sizes = jax.tree.map(jnp.shape, params["params"])
+    assert sizes["encoder"]["dense0"]["kernel"] == (4, 150)
+    assert sizes["encoder"]["dense3"]["kernel"] == (50, 5)
+    assert sizes["predictor"]["dense0"]["kernel"] == (2 * 5 + 768, 200)
+    assert sizes["predictor"]["dense3"]["kernel"] == (100, 768)
+    assert set(params["params"]) == {"encoder", "predictor"}  # one encoder for m_t and m_t+1
+    w_t, w_tp1 = first_layer_on_h(params, 5)
+    assert w_t.shape == w_tp1.shape == (5, 200)
+    n_weights = sum(x.size for x in jax.tree.leaves(Predictor(dim_h=3).init(
+        jax.random.PRNGKey(0), jnp.zeros((1, 4)), jnp.zeros((1, 768)), jnp.zeros((1, 4)))))
+    assert n_weights == 298_871  # REFERENCE.md
+
+
+def test_swapping_motor_states_swaps_h_inputs():
+    """The same encoder serves m_t and m_t+1: swapping them equals swapping the weight rows."""
+    model = Predictor()
+    params = model.init(jax.random.PRNGKey(1), jnp.zeros((1, 4)), jnp.zeros((1, 768)), jnp.zeros((1, 4)))
+    rng = np.random.default_rng(0)
+    m1, m2, s = rng.uniform(-1, 1, (8, 4)), rng.uniform(-1, 1, (8, 4)), rng.uniform(-1, 1, (8, 768))
+    w = params["params"]["predictor"]["dense0"]["kernel"]
+    swapped = jax.tree.map(lambda x: x, params)
+    swapped["params"]["predictor"]["dense0"]["kernel"] = jnp.concatenate([w[3:6], w[0:3], w[6:]])
+    np.testing.assert_allclose(model.apply(params, m1, s, m2), model.apply(swapped, m2, s, m1), atol=1e-5)
+
+
+def test_schedule_falls_to_ratio_after_n_epochs():
+    t = make_train(CFG)
+    assert t.steps_per_epoch == 300 // 64  # the last partial batch is dropped
+    sched = optax.exponential_decay(CFG.lr, t.steps_per_epoch, CFG.lr_final_ratio ** (1 / CFG.n_epochs), staircase=True)
+    np.testing.assert_allclose(sched(t.steps_per_epoch * CFG.n_epochs), CFG.lr * CFG.lr_final_ratio, rtol=1e-5)
+    np.testing.assert_allclose(sched(t.steps_per_epoch - 1), CFG.lr, rtol=1e-6)
+
+
+def synthetic(n=300, seed=0):
+    """s_t+1 is a function of m_t+1 alone: a learnable toy problem."""
+    rng = np.random.default_rng(seed)
+    m_t, m_tp1 = rng.uniform(-1, 1, (n, 4)), rng.uniform(-1, 1, (n, 4))
+    proj = rng.normal(size=(4, 768))
+    img = lambda m: np.clip(127.5 + 60 * np.tanh(m @ proj), 0, 255).astype(np.uint8)
+    z = np.zeros((n, 2))
+    return Transitions(jnp.asarray(m_t), jnp.asarray(img(m_t)), jnp.asarray(m_tp1), jnp.asarray(img(m_tp1)), z, z, z, z)
+
+
+def test_training_lowers_the_loss_and_is_pure():
+    t = make_train(CFG)
+    data = synthetic()
+    state = t.init(jax.random.PRNGKey(0))
+    chunk = jax.jit(t.chunk, static_argnums=2)
+    s1, losses = chunk(state, data, 4)
+    assert int(s1.epoch) == 4
+    assert losses[-1] < 0.6 * losses[0]
+    s2, losses2 = chunk(state, data, 4)
+    np.testing.assert_array_equal(losses, losses2)
+    # two chunks of two epochs are the same as one of four (the host loop's chunking changes nothing)
+    a, la = chunk(state, data, 2)
+    b, lb = chunk(a, data, 2)
+    np.testing.assert_allclose(np.r_[la, lb], losses, rtol=1e-6)
+    for x, y in zip(jax.tree.leaves(b.params), jax.tree.leaves(s1.params)):
+        np.testing.assert_allclose(x, y, rtol=1e-5, atol=1e-6)
+
+
+def test_each_epoch_reshuffles():
+    t = make_train(CFG)
+    state = t.init(jax.random.PRNGKey(0))
+    keys = [jax.random.permutation(jax.random.fold_in(state.key, e), 300) for e in range(2)]
+    assert not np.array_equal(keys[0], keys[1])
+
+
+def test_evaluate_gives_metrics_of_the_grid():
+    t = make_train(CFG)
+    out = t.evaluate(t.init(jax.random.PRNGKey(0)).params)
+    assert out["h"].shape == (81, 3) and out["profile"].shape == (3,)
+    np.testing.assert_allclose(out["profile"][0], out["D0"], rtol=1e-5)
+    np.testing.assert_allclose(out["profile"][-1], out["D10"], rtol=1e-5)
+
+
+def test_experiment_is_one_pure_program():
+    cfg = make_config(dict(n_rooms=1, n_transitions=64, n_epochs=1, batch_size=32, grid_n=3, n_alphas=2))
+    run = jax.jit(make_train(cfg).experiment)
+    losses, metrics = run(jax.random.PRNGKey(0))
+    assert losses.shape == (3, 1) and metrics["D0"].shape == (3,)
+    losses2, _ = run(jax.random.PRNGKey(0))
+    np.testing.assert_array_equal(losses, losses2)
+
+
+def test_batch_larger_than_data_is_refused():
+    with pytest.raises(ValueError, match="batch_size"):
+        make_train(CFG.__class__(n_rooms=1, n_transitions=10, batch_size=64))
