@@ -13,13 +13,14 @@ experiments:
     n_epochs: 50
     batch_size: 128
 
-  # The smallest experiment found to show the paper's qualitative result in minutes (see README).
+  # Minutes on two cores: the paper's data (10 rooms x 10,000 transitions) for 10 of its 50 epochs
+  # and 4 runs. Nominal separates clearly; see the README for what was tried and what it shows.
   quick:
-    n_runs: 6
+    n_runs: 4
     n_rooms: 10
-    n_transitions: 2000
-    n_epochs: 20
-    chunk_epochs: 5
+    n_transitions: 10000
+    n_epochs: 10
+    chunk_epochs: 2
 
   # Seconds: for tests and a first look.
   smoke:

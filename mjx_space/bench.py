@@ -41,11 +41,40 @@ def bench_kinematics(n: int = 262144, repeats: int = 5) -> float:
     return n / median_seconds(lambda: ms.sensor_position(m, base), repeats)
 
 
+def bench_train(precision: str = "float32", n_transitions: int = 12_800, repeats: int = 3) -> float:
+    """Training samples/s, aggregated over the runs (one per device) and modes trained together.
+
+    Uses the sweep's own compiled program on real exploration data; one epoch per timed call.
+    """
+    from mjx_space.config import make_config
+    from mjx_space.sweep import program
+
+    cfg = make_config({"n_rooms": 1, "n_transitions": n_transitions, "precision": precision})
+    prog = program(cfg, jax.device_count())
+    keys = prog.keys(list(range(prog.group)), seed=0)
+    data = jax.block_until_ready(prog.data(keys))
+    state = prog.init(keys)
+    chunk = prog.chunk(1)
+    samples = prog.group * len(cfg.modes) * prog.train.steps_per_epoch * cfg.batch_size
+    return samples / median_seconds(lambda: chunk((state, data)), repeats)
+
+
+def bench_metric(repeats: int = 7) -> float:
+    """Milliseconds for one D_alpha on the 2401-state grid."""
+    from mjx_space.explore import grid_positions
+
+    _, p = grid_positions()
+    h = jax.random.normal(jax.random.key(0), (p.shape[0], 3))
+    return 1e3 * median_seconds(lambda: ms.dissimilarity(h, p, 0.0), repeats)
+
+
 def run(repeats: int = 5) -> dict:
     """Every stage's figure, with the machine it was measured on."""
     return {
         "render_images_per_s": round(bench_render(repeats=repeats)),
         "kinematics_states_per_s": round(bench_kinematics(repeats=repeats)),
+        "train_samples_per_s": round(bench_train(repeats=max(3, repeats // 2))),
+        "metric_ms_2401": round(bench_metric(repeats=repeats + 2), 2),
         "devices": jax.device_count(),
         "platform": jax.default_backend(),
         "repeats": repeats,

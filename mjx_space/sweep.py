@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import functools
 import io
 import json
 import os
@@ -93,7 +94,9 @@ class Program:
 
         self.data = shard(data)
         self.init = shard(init)
-        self.evaluate = shard(jax.vmap(jax.vmap(t.evaluate)))
+        # The metric runs on one device: its LAPACK calls (lstsq, SVD) from two device threads at
+        # once were seen to deadlock on CPU. It is a small part of the time.
+        self._evaluate = jax.jit(jax.vmap(jax.vmap(t.evaluate)))
         self._chunks: dict[int, Any] = {}
         self._shard = shard
 
@@ -104,8 +107,18 @@ class Program:
             self._chunks[n_epochs] = self._shard(lambda sd: f(*sd))
         return self._chunks[n_epochs]
 
+    def evaluate(self, params):
+        """Metrics of every (run, mode) of a group, computed on the first device."""
+        return self._evaluate(jax.device_put(params, jax.devices()[0]))
+
     def keys(self, runs: list[int], seed: int) -> jax.Array:
         return jax.device_put(jnp.stack([run_key(seed, r) for r in runs]), self.sharding)
+
+
+@functools.cache
+def program(cfg: Config, group: int) -> Program:
+    """The Program of (cfg, group), compiled once per process."""
+    return Program(cfg, group)
 
 
 def groups(cfg: Config, group: int) -> list[list[int]]:
@@ -194,7 +207,7 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
     ckpt.check_identity()
     finished = ckpt.finished() if resume else []
     timings = {"data": 0.0, "train": 0.0, "metric": 0.0}
-    prog = Program(cfg, group)
+    prog = program(cfg, group)
     plan = groups(cfg, group)
     done_runs = {r["run"] for r in finished}
     latest = ckpt.latest() if resume else None
