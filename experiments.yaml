@@ -22,6 +22,14 @@ experiments:
     n_epochs: 10
     chunk_epochs: 2
 
+  # Ten runs on a tenth of the paper's data: paired comparisons (e.g. scripts/compare_precision.py).
+  small:
+    n_runs: 10
+    n_rooms: 10
+    n_transitions: 1000
+    n_epochs: 10
+    chunk_epochs: 5
+
   # Seconds: for tests and a first look.
   smoke:
     n_runs: 2
