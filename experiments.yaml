@@ -13,22 +13,23 @@ experiments:
     n_epochs: 50
     batch_size: 128
 
-  # Minutes on two cores: the paper's data (10 rooms x 10,000 transitions) for 10 of its 50 epochs
-  # and 4 runs. Nominal separates clearly; see the README for what was tried and what it shows.
+  # The smallest tried that shows the paper's three orderings (D0 nominal < static < dynamic, D10
+  # dynamic above both): 10 runs on a tenth of the paper's data, 10 epochs; about 1.5 minutes.
+  # With more data the D0 order of static and dynamic flips (see `medium` and the README).
   quick:
-    n_runs: 4
-    n_rooms: 10
-    n_transitions: 10000
-    n_epochs: 10
-    chunk_epochs: 2
-
-  # Ten runs on a tenth of the paper's data: paired comparisons (e.g. scripts/compare_precision.py).
-  small:
     n_runs: 10
     n_rooms: 10
     n_transitions: 1000
     n_epochs: 10
     chunk_epochs: 5
+
+  # The paper's data for 10 of its 50 epochs, 4 runs: about 4 minutes.
+  medium:
+    n_runs: 4
+    n_rooms: 10
+    n_transitions: 10000
+    n_epochs: 10
+    chunk_epochs: 2
 
   # Seconds: for tests and a first look.
   smoke:

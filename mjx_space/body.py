@@ -2,13 +2,17 @@
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import io
 
 import jax
 import jax.numpy as jnp
 import mujoco
 import numpy as np
-from mujoco import mjx
+
+with contextlib.redirect_stdout(io.StringIO()):  # MJX prints its optional warp backend's absence to stdout
+    from mujoco import mjx
 
 from mjx_space.checks import check_last_dim, check_range, is_concrete
 from mjx_space.devices import shard_batch

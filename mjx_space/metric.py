@@ -81,29 +81,42 @@ def dissimilarity_reference_variant(h: jax.Array, p: jax.Array, alpha=0.0, block
     return _dissimilarity(h, p, jnp.asarray(alpha, jnp.float32), block, reference=True)
 
 
+def _terms(dh, dq, inv_h, inv_q, alphas, reference: bool):
+    """|d_h - d_p| exp(-alpha d_p) per alpha (leading axis) for raw pair distances dh, dq."""
+    if reference:
+        diff, weight_d = jnp.abs(dh - dq) * inv_h, dq
+    else:
+        diff, weight_d = jnp.abs(dh * inv_h - dq * inv_q), dq * inv_q
+    return diff[None] * jnp.exp(-alphas.reshape((-1,) + (1,) * dh.ndim) * weight_d[None])
+
+
 @functools.partial(jax.jit, static_argnames=("block", "reference"))
 def _dissimilarity(h, p, alpha, block, reference):
     q = project_positions(h, p)
     n = h.shape[0]
-    block = n if n <= WHOLE_MAX else min(block, n)
-
-    def maxima(acc, dh2, dq2, mask):
-        return jnp.maximum(acc, jnp.stack([jnp.max(jnp.where(mask, dh2, 0)), jnp.max(jnp.where(mask, dq2, 0))]))
-
-    m2 = _pairwise_fold(h, q, maxima, jnp.zeros(2), block)
-    inv_h, inv_q = 1.0 / jnp.maximum(jnp.sqrt(m2), 1e-30)
     alphas = jnp.atleast_1d(alpha)
-
-    def total(acc, dh2, dq2, mask):
+    if n <= WHOLE_MAX and alphas.shape[0] > 1:
+        # A profile: the pair distances once, then one fused reduction per alpha (3x faster than
+        # the blocks below for 21 alphas); the diagonal adds nothing, so i < j is half the total.
+        dh2, dq2 = _sq_dist(h, h), _sq_dist(q, q)
+        inv_h, inv_q = jax.lax.rsqrt(jnp.maximum(jnp.stack([dh2.max(), dq2.max()]), 1e-30))
         dh, dq = jnp.sqrt(dh2), jnp.sqrt(dq2)
-        if reference:
-            diff, weight_d = jnp.abs(dh - dq) * inv_h, dq
-        else:
-            diff, weight_d = jnp.abs(dh * inv_h - dq * inv_q), dq * inv_q
-        w = jnp.exp(-alphas[:, None, None] * weight_d[None])
-        return acc + jnp.sum(jnp.where(mask[None], diff[None] * w, 0.0), axis=(1, 2))
+        s = jax.lax.map(lambda a: jnp.sum(_terms(dh, dq, inv_h, inv_q, a, reference)), alphas) / 2
+    else:
+        # One alpha: a single fused pass per block (the whole matrix as one block up to WHOLE_MAX).
+        block = n if n <= WHOLE_MAX else min(block, n)
 
-    s = _pairwise_fold(h, q, total, jnp.zeros(alphas.shape), block)
+        def maxima(acc, dh2, dq2, mask):
+            return jnp.maximum(acc, jnp.stack([jnp.max(jnp.where(mask, dh2, 0)), jnp.max(jnp.where(mask, dq2, 0))]))
+
+        m2 = _pairwise_fold(h, q, maxima, jnp.zeros(2), block)
+        inv_h, inv_q = jax.lax.rsqrt(jnp.maximum(m2, 1e-30))
+
+        def total(acc, dh2, dq2, mask):
+            terms = _terms(jnp.sqrt(dh2), jnp.sqrt(dq2), inv_h, inv_q, alphas, reference)
+            return acc + jnp.sum(jnp.where(mask[None], terms, 0.0), axis=(1, 2))
+
+        s = _pairwise_fold(h, q, total, jnp.zeros(alphas.shape), block)
     return (s / (n * (n - 1) / 2)).reshape(jnp.shape(alpha))
 
 

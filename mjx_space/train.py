@@ -17,7 +17,7 @@ from flax import struct
 
 from mjx_space.config import Config
 from mjx_space.explore import Transitions, _explore, grid_positions
-from mjx_space.metric import _dissimilarity, singular_values
+from mjx_space.metric import dissimilarity, singular_values
 from mjx_space.model import PRECISIONS, Predictor, first_layer_on_h, scale_sensation
 
 
@@ -91,11 +91,11 @@ def make_train(cfg: Config) -> Train:
     def evaluate(params) -> dict[str, jax.Array]:
         """h on the motor grid against the true positions: D0, D10, the profile, singular values."""
         h = model.apply(params, grid_m, method=Predictor.encode)
-        profile = _dissimilarity(h, grid_p, alphas, 2401 if grid_m.shape[0] <= 4096 else 256, False)
+        profile = dissimilarity(h, grid_p, alphas)  # alphas run from 0 to 10: D0 and D10 are its ends
         w_t, w_tp1 = first_layer_on_h(params, cfg.dim_h)
         return {
-            "D0": _dissimilarity(h, grid_p, jnp.float32(0.0), 4096, False),
-            "D10": _dissimilarity(h, grid_p, jnp.float32(10.0), 4096, False),
+            "D0": profile[0],
+            "D10": profile[-1],
             "profile": profile,
             "sv_h": singular_values(h),
             "sv_w_t": jnp.linalg.svd(w_t, compute_uv=False),

@@ -1,6 +1,6 @@
 """Paired comparison of training precisions: do D0 and D10 change when the products run in bfloat16?
 
-    python scripts/compare_precision.py [--experiment small] [--runs 10] [--out runs/precision]
+    python scripts/compare_precision.py [--experiment quick] [--runs 10] [--out runs/precision]
 
 Runs the same experiment (same seed, so the same rooms, motor draws and initial weights per run)
 in float32 and in bfloat16, and prints, per mode and measure, the medians, the median paired
@@ -22,7 +22,7 @@ from mjx_space.sweep import run_sweep
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--experiment", default="small")
+    parser.add_argument("--experiment", default="quick")
     parser.add_argument("--runs", type=int, default=10)
     parser.add_argument("--out", type=Path, default=Path("runs/precision"))
     args = parser.parse_args()
