@@ -253,11 +253,6 @@ def _floor_t(o, d):
     return jnp.where(ok, t, _INF)
 
 
-def trace(room: Room, o, d) -> Hit:
-    """Nearest hit of rays o + t d (o, d: (x, y, z) tuples of broadcastable arrays)."""
-    return hit_from_key(room, o, d, _nearest_key(room, o, d))
-
-
 def hit_from_key(room: Room, o, d, key) -> Hit:
     """The full hit (point, normal, colour) of rays whose nearest hit is the packed `key`."""
     t, hit_id = _unpack(key)
