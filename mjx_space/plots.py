@@ -106,6 +106,39 @@ def spectra_figure(results: dict):
     return fig
 
 
+def distances_figure(results: dict, embedding: dict, n_pairs: int = 20_000):
+    """Run 0: distances between h's against distances between the projected positions, each over its max.
+
+    D_0 is the mean distance of these points from the diagonal; D_10 weights the short p distances.
+    """
+    from mjx_space.explore import grid_positions
+    from mjx_space.metric import project_positions
+
+    _, p = grid_positions(results["config"]["grid_n"])
+    modes = [m for m in results["config"]["modes"] if m in embedding]
+    fig, axes = plt.subplots(1, len(modes), figsize=(3.2 * len(modes), 3.2), squeeze=False)
+    rng = np.random.default_rng(0)
+    n = p.shape[0]
+    i, j = rng.integers(0, n, (2, n_pairs))
+    keep = i != j
+    i, j = i[keep], j[keep]
+    for ax, mode in zip(axes[0], modes):
+        h = np.asarray(embedding[mode])
+        q = np.asarray(project_positions(h, p))
+        dh = np.linalg.norm(h[i] - h[j], axis=1)
+        dq = np.linalg.norm(q[i] - q[j], axis=1)
+        ax.scatter(dq / dq.max(), dh / dh.max(), s=1, alpha=0.15, color=COLOURS.get(mode, "k"), rasterized=True)
+        ax.plot([0, 1], [0, 1], "k--", lw=0.8)
+        ax.set_xlim(0, 1)
+        ax.set_ylim(0, 1)
+        ax.set_aspect("equal")
+        ax.set_xlabel("d(p_i, p_j) (projected)", fontsize=8)
+        ax.set_title(mode, fontsize=9)
+    axes[0, 0].set_ylabel("d(h_i, h_j)", fontsize=8)
+    fig.suptitle(f"Pairwise distances of run 0 ({len(i):,} random pairs of grid states), each over its max", fontsize=8)
+    return fig
+
+
 def save_all(out: Path, results: dict, embedding: dict) -> list[Path]:
     """Write every figure of a sweep into out."""
     written = [_save(dissimilarity_figure(results), out / "dissimilarity.png"),
@@ -113,4 +146,5 @@ def save_all(out: Path, results: dict, embedding: dict) -> list[Path]:
                _save(spectra_figure(results), out / "spectra.png")]
     if embedding:
         written.append(_save(embedding_figure(results, embedding), out / "embedding.png"))
+        written.append(_save(distances_figure(results, embedding), out / "distances.png"))
     return written

@@ -32,6 +32,7 @@ from jax.sharding import NamedSharding, PartitionSpec
 
 from mjx_space.config import DEFAULT_FILE, Config, ConfigError, load_config
 from mjx_space.explore import MODES
+from mjx_space.stats import claim_tests, format_tests
 from mjx_space.train import TrainState, alphas_profile, make_train
 
 EXIT_CONFIG, EXIT_DIVERGED = 2, 3
@@ -273,6 +274,7 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
         "alphas": [float(a) for a in np.asarray(alphas_profile(cfg))],
         "runs": finished,
         "summary": summarise(finished, cfg.modes),
+        "tests": claim_tests(finished),
     }
     if not embedding:
         embedding = _embedding_of_run0(cfg, out)
@@ -357,6 +359,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {e}; finished runs are kept in {out / 'checkpoints'}", file=sys.stderr)
         return EXIT_DIVERGED
     print(format_summary(results))
+    print("paired Wilcoxon signed-rank tests of the paper's claims:")
+    print(format_tests(results["tests"]))
     print(f"wall time: {results['timings_s']['total']:.1f} s on {results['devices']} device(s)")
     return 0
 

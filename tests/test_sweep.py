@@ -28,10 +28,11 @@ def numbers(results):
 
 def test_outputs(smoke):
     out, res = smoke
-    for name in ("results.json", "results.csv", "dissimilarity.png", "embedding.png", "profiles.png", "spectra.png"):
+    for name in ("results.json", "results.csv", "dissimilarity.png", "embedding.png", "profiles.png", "spectra.png",
+                 "distances.png"):
         assert (out / name).stat().st_size > 0
     on_disk = json.loads((out / "results.json").read_text())
-    for key in ("experiment", "config", "seed", "versions", "timings_s", "runs", "summary", "devices"):
+    for key in ("experiment", "config", "seed", "versions", "timings_s", "runs", "summary", "tests", "devices"):
         assert key in on_disk
     assert {(r["run"], r["mode"]) for r in on_disk["runs"]} == {(i, m) for i in range(2) for m in SMOKE.modes}
     assert set(on_disk["summary"]) == set(SMOKE.modes)
