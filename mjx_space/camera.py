@@ -1,8 +1,9 @@
 """A jitted ray-cast camera: analytic ray-primitive intersections, Lambert + ambient shading, hard shadows.
 
 Rays are traced in each object's local frame. The agent's camera only translates, so its ray
-directions are constants; per object, what depends on the eye only (its local origin) is computed
-once per image and what depends on the ray only (its local direction) once per room.
+directions are constants. A first loop keeps one packed int32 per ray (distance and id of the
+nearest hit); a second derives normals, colours and shadow rays from it and packs each pixel's
+colour into one uint32 (see `_pack` and `shade` for why single outputs matter to XLA).
 """
 
 from __future__ import annotations

@@ -200,10 +200,15 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
     n_dev = jax.device_count()
     group = cfg.runs_per_step or n_dev
     identity = {"experiment": experiment, "config": cfg.to_dict(), "seed": seed}
-    out.mkdir(parents=True, exist_ok=True)
     ckpt_dir = out / "checkpoints"
     if not resume and ckpt_dir.exists():
+        if not (out / "results.json").exists():
+            raise ConfigError(f"{out} holds an unfinished sweep: add --resume to continue it, "
+                              f"or delete {ckpt_dir} to start again")
         shutil.rmtree(ckpt_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    if not resume:
+        (out / "results.json").unlink(missing_ok=True)
     ckpt = Checkpoints(ckpt_dir, identity)
     ckpt.check_identity()
     finished = ckpt.finished() if resume else []

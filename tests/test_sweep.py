@@ -90,3 +90,14 @@ def test_diverging_loss_stops_with_run_and_mode(tmp_path):
         run_sweep(cfg, tmp_path / "nan", "nan", progress=False, log=lambda *_: None)
     assert (tmp_path / "nan" / "checkpoints").exists()
     assert not (tmp_path / "nan" / "results.json").exists()
+
+
+def test_unfinished_sweep_is_not_overwritten_without_resume(tmp_path, capsys):
+    from mjx_space.sweep import main
+
+    out = tmp_path / "o"
+    (out / "checkpoints").mkdir(parents=True)
+    (out / "checkpoints" / "meta.json").write_text("{}")
+    assert main(["--experiment", "smoke", "--out", str(out), "--no-progress"]) == 2
+    assert "--resume" in capsys.readouterr().err
+    assert (out / "checkpoints" / "meta.json").exists()
