@@ -33,7 +33,7 @@ from jax.sharding import NamedSharding, PartitionSpec
 from mjx_space.config import DEFAULT_FILE, Config, ConfigError, load_config
 from mjx_space.explore import MODES
 from mjx_space.stats import claim_tests, format_tests
-from mjx_space.train import TrainState, alphas_profile, make_train
+from mjx_space.train import TrainState, alphas_profile, make_train, run_subkeys
 
 EXIT_CONFIG, EXIT_DIVERGED = 2, 3
 METRICS = ("D0", "D10")
@@ -81,17 +81,12 @@ class Program:
         self.sharding = NamedSharding(self.mesh, spec)
         shard = lambda f: jax.jit(jax.shard_map(f, mesh=self.mesh, in_specs=spec, out_specs=spec, check_vma=False))
         t = self.train
-        n_modes = len(cfg.modes)
 
         def data(keys):
-            return jax.vmap(lambda k: t.data(jax.random.fold_in(k, 0)))(keys)
+            return jax.vmap(lambda k: t.data(run_subkeys(k)[0]))(keys)
 
         def init(keys):
-            def one(k):
-                s = t.init(jax.random.fold_in(k, 1))
-                return jax.tree.map(lambda x: jnp.broadcast_to(x, (n_modes,) + x.shape), s)
-
-            return jax.vmap(one)(keys)
+            return jax.vmap(lambda k: t.init_modes(run_subkeys(k)[1]))(keys)
 
         self.data = shard(data)
         self.init = shard(init)

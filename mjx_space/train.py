@@ -36,11 +36,17 @@ class Train(NamedTuple):
 
     model: Predictor
     init: Callable
+    init_modes: Callable
     chunk: Callable
     evaluate: Callable
     data: Callable
     experiment: Callable
     steps_per_epoch: int
+
+
+def run_subkeys(key: jax.Array) -> tuple[jax.Array, jax.Array]:
+    """A run's key -> (data key, initialisation key); the sweep and `experiment` share it."""
+    return jax.random.fold_in(key, 0), jax.random.fold_in(key, 1)
 
 
 def alphas_profile(cfg: Config) -> jax.Array:
@@ -67,6 +73,11 @@ def make_train(cfg: Config) -> Train:
         dim_s = 3 * cfg.resolution**2
         params = model.init(k_init, jnp.zeros((1, 4)), jnp.zeros((1, dim_s)), jnp.zeros((1, 4)))
         return TrainState(params, tx.init(params), jnp.int32(0), k_train)
+
+    def init_modes(key: jax.Array) -> TrainState:
+        """One initial state per mode of cfg, the same for all: the modes of a run start alike."""
+        state = init(key)
+        return jax.tree.map(lambda x: jnp.broadcast_to(x, (len(cfg.modes),) + x.shape), state)
 
     def loss_fn(params, m_t, s_t, m_tp1, s_tp1):
         pred = model.apply(params, m_t, scale_sensation(s_t), m_tp1)
@@ -109,11 +120,8 @@ def make_train(cfg: Config) -> Train:
 
     def experiment(key: jax.Array) -> tuple[jax.Array, dict[str, jax.Array]]:
         """One whole run, pure in its key: data, training of every mode, metrics. Returns (losses, metrics)."""
-        k_data, k_train = jax.random.split(key)
-        d = data(k_data)
-        state = init(k_train)
-        states = jax.tree.map(lambda x: jnp.broadcast_to(x, (len(cfg.modes),) + x.shape), state)
-        states, losses = jax.vmap(chunk, in_axes=(0, 0, None))(states, d, cfg.n_epochs)
+        k_data, k_init = run_subkeys(key)
+        states, losses = jax.vmap(chunk, in_axes=(0, 0, None))(init_modes(k_init), data(k_data), cfg.n_epochs)
         return losses, jax.vmap(evaluate)(states.params)
 
-    return Train(model, init, chunk, evaluate, data, experiment, steps)
+    return Train(model, init, init_modes, chunk, evaluate, data, experiment, steps)

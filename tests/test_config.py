@@ -56,7 +56,8 @@ def test_bad_config_one_line_exit_2_nothing_written(tmp_path, capsys, body, need
 def test_missing_experiment_and_file(tmp_path, capsys):
     path = write(tmp_path, GOOD)
     assert main(["--experiment", "nope", "--config", str(path), "--out", str(tmp_path / "o")]) == 2
-    assert "nope" in capsys.readouterr().err and "tiny" in capsys.readouterr().err + "tiny"
+    err = capsys.readouterr().err
+    assert "nope" in err and "tiny" in err
     assert main(["--experiment", "tiny", "--config", str(tmp_path / "missing.yaml"), "--out", str(tmp_path / "o")]) == 2
     assert "no such file" in capsys.readouterr().err
     assert not (tmp_path / "o").exists()
