@@ -22,12 +22,35 @@ class MLP(nn.Module):
     dtype: jnp.dtype = jnp.float32
 
     @nn.compact
-    def __call__(self, x: jax.Array) -> jax.Array:
+    def __call__(self, x: jax.Array, data: jax.Array | None = None) -> jax.Array:
+        """The MLP on x, or on x and data side by side (no gradient flows into data)."""
         for i, f in enumerate(self.features):
-            x = nn.Dense(f, dtype=self.dtype, param_dtype=jnp.float32, name=f"dense{i}")(x)
+            if i == 0 and data is not None:
+                x = InputDense(f, self.dtype, name="dense0")(x, data)
+            else:
+                x = nn.Dense(f, dtype=self.dtype, param_dtype=jnp.float32, name=f"dense{i}")(x)
             if i < len(self.features) - 1:
                 x = ACTIVATIONS[self.activation](x)
         return x
+
+
+class InputDense(nn.Module):
+    """A dense layer on (x, data) laid side by side, as nn.Dense on their concatenation (same parameters).
+
+    Written as x @ kernel[:n] + data @ kernel[n:] so that backpropagation skips the gradient
+    with respect to the data (the 768 pixels of s_t), a third of the first layer's work.
+    """
+
+    features: int
+    dtype: jnp.dtype = jnp.float32
+
+    @nn.compact
+    def __call__(self, x: jax.Array, data: jax.Array) -> jax.Array:
+        n = x.shape[-1]
+        kernel = self.param("kernel", nn.initializers.lecun_normal(), (n + data.shape[-1], self.features), jnp.float32)
+        bias = self.param("bias", nn.initializers.zeros_init(), (self.features,), jnp.float32)
+        kernel, x, data = kernel.astype(self.dtype), x.astype(self.dtype), jax.lax.stop_gradient(data).astype(self.dtype)
+        return x @ kernel[:n] + data @ kernel[n:] + bias.astype(self.dtype)
 
 
 class Predictor(nn.Module):
@@ -50,8 +73,7 @@ class Predictor(nn.Module):
         """The predicted s_t+1 (scaled to [-1, 1]) from m_t, s_t (scaled) and m_t+1."""
         h = self.encoder(jnp.concatenate([m_t, m_tp1], 0))
         h_t, h_tp1 = jnp.split(h, 2, axis=0)
-        x = jnp.concatenate([h_t, h_tp1, s_t.astype(h.dtype)], -1)
-        return self.predictor(x).astype(jnp.float32)
+        return self.predictor(jnp.concatenate([h_t, h_tp1], -1), s_t).astype(jnp.float32)
 
 
 def scale_sensation(s: jax.Array) -> jax.Array:

@@ -8,7 +8,7 @@ import pytest
 
 from mjx_space.config import make_config
 from mjx_space.explore import Transitions
-from mjx_space.model import Predictor, first_layer_on_h
+from mjx_space.model import InputDense, Predictor, first_layer_on_h
 from mjx_space.train import make_train
 
 CFG = make_config(dict(n_runs=1, n_rooms=1, n_transitions=300, n_epochs=4, batch_size=64, grid_n=3, n_alphas=3))
@@ -40,6 +40,22 @@ def test_swapping_motor_states_swaps_h_inputs():
     swapped = jax.tree.map(lambda x: x, params)
     swapped["params"]["predictor"]["dense0"]["kernel"] = jnp.concatenate([w[3:6], w[0:3], w[6:]])
     np.testing.assert_allclose(model.apply(params, m1, s, m2), model.apply(swapped, m2, s, m1), atol=1e-5)
+
+
+def test_input_dense_is_a_dense_layer_on_the_concatenation():
+    """Output and kernel gradient match numpy's dense layer on [x, data]; no gradient reaches data."""
+    rng = np.random.default_rng(2)
+    x, data = rng.normal(size=(16, 6)).astype(np.float32), rng.normal(size=(16, 768)).astype(np.float32)
+    layer = InputDense(200)
+    params = layer.init(jax.random.PRNGKey(0), x, data)
+    kernel = np.asarray(params["params"]["kernel"])
+    xd = np.concatenate([x, data], 1)
+    np.testing.assert_allclose(layer.apply(params, x, data), xd @ kernel, rtol=1e-4, atol=1e-4)
+    dy = rng.normal(size=(16, 200)).astype(np.float32)
+    g_params, g_data = jax.grad(lambda p, d: jnp.sum(layer.apply(p, x, d) * dy), argnums=(0, 1))(params, data)
+    np.testing.assert_allclose(g_params["params"]["kernel"], xd.T @ dy, rtol=1e-4, atol=1e-3)
+    np.testing.assert_allclose(g_params["params"]["bias"], dy.sum(0), rtol=1e-4, atol=1e-4)
+    assert not np.any(np.asarray(g_data))
 
 
 def test_schedule_falls_to_ratio_after_n_epochs():
