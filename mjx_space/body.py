@@ -69,10 +69,16 @@ def body_model() -> mujoco.MjModel:
 
 
 @functools.cache
-def _mjx_model() -> mjx.Model:
-    """The MJX model, built eagerly even when first asked for inside a trace (it is cached)."""
+def _mjx_model() -> tuple[mjx.Model, mjx.Data]:
+    """The MJX model and a data template, built eagerly even when first asked for inside a trace.
+
+    They are placed on this process's first device: MJX's default (jax.devices()[0]) belongs to
+    another process in a multi-process run.
+    """
     with jax.ensure_compile_time_eval():
-        return mjx.put_model(body_model())
+        device = jax.local_devices()[0]
+        mx = mjx.put_model(body_model(), device=device)
+        return mx, mjx.make_data(mx, device=device)
 
 
 def motor_to_qpos(m: jax.Array, base_xy: jax.Array) -> jax.Array:
@@ -88,8 +94,8 @@ def motor_to_qpos(m: jax.Array, base_xy: jax.Array) -> jax.Array:
 
 
 def _sensor_xy(qpos: jax.Array) -> jax.Array:
-    mx = _mjx_model()
-    d = mjx.make_data(mx).replace(qpos=qpos)
+    mx, d = _mjx_model()
+    d = d.replace(qpos=qpos)
     d = mjx.kinematics(mx, d)
     return d.site_xpos[0, :2]
 

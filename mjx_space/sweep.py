@@ -1,7 +1,7 @@
 """`python -m mjx_space.sweep`: the host loop over compiled chunks of training, with checkpoints.
 
-Runs are trained in groups (one run per device by default, sharded over `jax.devices()`; the
-modes of a run are vmapped). Between chunks of epochs the host draws progress and saves an Orbax
+Runs are trained in groups (one run per device by default, sharded over `jax.devices()` of every
+process, several hosts joining through `--coordinator`; the modes of a run are vmapped). Between chunks of epochs the host draws progress and saves an Orbax
 checkpoint; a finished group's results go to checkpoints/runs.json. Everything is a pure function
 of the seed, so `--resume` regenerates the group's data and continues from the checkpoint to the
 same numbers as an uninterrupted sweep.
@@ -28,6 +28,7 @@ from mjx_space import devices  # noqa: F401  (first: exposes the CPU cores befor
 import jax
 import jax.numpy as jnp
 import numpy as np
+from jax.experimental import multihost_utils
 from jax.sharding import NamedSharding, PartitionSpec
 
 from mjx_space.config import DEFAULT_FILE, Config, ConfigError, load_config
@@ -62,6 +63,20 @@ def versions() -> dict[str, str]:
         except metadata.PackageNotFoundError:
             pass
     return out
+
+
+def is_main() -> bool:
+    """Whether this process writes files and draws progress (the first of a multi-process run)."""
+    return jax.process_index() == 0
+
+
+def to_host(tree: Any) -> Any:
+    """Numpy copies of arrays that may span several processes, the same on every process."""
+    def one(x):
+        if isinstance(x, jax.Array) and not x.is_fully_addressable:
+            return multihost_utils.process_allgather(x, tiled=True)
+        return np.asarray(x)
+    return jax.tree.map(one, tree)
 
 
 def run_key(seed: int, run: int) -> jax.Array:
@@ -104,11 +119,13 @@ class Program:
         return self._chunks[n_epochs]
 
     def evaluate(self, params):
-        """Metrics of every (run, mode) of a group, computed on the first device."""
-        return self._evaluate(jax.device_put(params, jax.devices()[0]))
+        """Metrics of every (run, mode) of a group, computed on this process's first device."""
+        return self._evaluate(jax.device_put(to_host(params), jax.local_devices()[0]))
 
     def keys(self, runs: list[int], seed: int) -> jax.Array:
-        return jax.device_put(jnp.stack([run_key(seed, r) for r in runs]), self.sharding)
+        """The runs' keys, laid out over the devices of every process."""
+        host = np.stack([np.asarray(run_key(seed, r)) for r in runs])
+        return jax.make_array_from_callback(host.shape, self.sharding, lambda index: host[index])
 
 
 @functools.cache
@@ -158,14 +175,16 @@ class Checkpoints:
             if old != self.identity:
                 raise ConfigError(f"{self.root}: these checkpoints are of another sweep "
                                   f"(experiment/config/seed differ); use another --out or drop --resume")
-        atomic_write(path, json.dumps(self.identity, indent=1))
+        if is_main():
+            atomic_write(path, json.dumps(self.identity, indent=1))
 
     def finished(self) -> list[dict]:
         path = self.root / "runs.json"
         return json.loads(path.read_text()) if path.exists() else []
 
     def save_finished(self, runs: list[dict]) -> None:
-        atomic_write(self.root / "runs.json", json.dumps(runs))
+        if is_main():
+            atomic_write(self.root / "runs.json", json.dumps(runs))
 
     def latest(self) -> tuple[int, int] | None:
         """(group, epochs done) of the newest state checkpoint."""
@@ -200,10 +219,14 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
         if not (out / "results.json").exists():
             raise ConfigError(f"{out} holds an unfinished sweep: add --resume to continue it, "
                               f"or delete {ckpt_dir} to start again")
-        shutil.rmtree(ckpt_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    if not resume:
-        (out / "results.json").unlink(missing_ok=True)
+        if is_main():
+            shutil.rmtree(ckpt_dir)
+    if is_main():
+        out.mkdir(parents=True, exist_ok=True)
+        if not resume:
+            (out / "results.json").unlink(missing_ok=True)
+    if jax.process_count() > 1:
+        multihost_utils.sync_global_devices("mjx_space.sweep: folder ready")
     ckpt = Checkpoints(ckpt_dir, identity)
     ckpt.check_identity()
     finished = ckpt.finished() if resume else []
@@ -212,7 +235,7 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
     plan = groups(cfg, group)
     done_runs = {r["run"] for r in finished}
     latest = ckpt.latest() if resume else None
-    bar = tqdm(total=len(plan) * cfg.n_epochs, unit="epoch", desc=experiment, disable=not progress, file=sys.stderr,
+    bar = tqdm(total=len(plan) * cfg.n_epochs, unit="epoch", desc=experiment, disable=not (progress and is_main()), file=sys.stderr,
                dynamic_ncols=True)
     embedding = {}
     try:
@@ -235,7 +258,7 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
             while epoch < cfg.n_epochs:
                 n = min(cfg.chunk_epochs, cfg.n_epochs - epoch)
                 state, losses = prog.chunk(n)((state, data))
-                losses = np.asarray(losses)
+                losses = to_host(losses)
                 bad = ~np.isfinite(losses)
                 if bad.any():
                     i, j, k = map(int, np.argwhere(bad)[0])
@@ -248,7 +271,7 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
                 bar.set_postfix(loss=f"{losses[..., -1].mean():.4f}", runs=f"{runs[0]}-{runs[-1]}")
             timings["train"] += time.perf_counter() - t0
             t0 = time.perf_counter()
-            metrics = jax.tree.map(np.asarray, prog.evaluate(state.params))
+            metrics = to_host(prog.evaluate(state.params))
             timings["metric"] += time.perf_counter() - t0
             for i, r in enumerate(runs):
                 if r in done_runs:
@@ -257,7 +280,8 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
                 finished.extend(_run_record(r, mode, metrics, curve, i, j) for j, mode in enumerate(cfg.modes))
                 if r == 0:
                     embedding = {mode: metrics["h"][i, j] for j, mode in enumerate(cfg.modes)}
-                    atomic_write(ckpt.root / "embedding_run0.npz", _npz(embedding))
+                    if is_main():
+                        atomic_write(ckpt.root / "embedding_run0.npz", _npz(embedding))
             ckpt.save_finished(finished)
             del data
     finally:
@@ -269,6 +293,7 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
         **identity,
         "versions": versions(),
         "devices": n_dev,
+        "processes": jax.process_count(),
         "platform": jax.default_backend(),
         "timings_s": {k: round(v, 3) for k, v in timings.items()},
         "alphas": [float(a) for a in np.asarray(alphas_profile(cfg))],
@@ -278,7 +303,8 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
     }
     if not embedding:
         embedding = _embedding_of_run0(cfg, out)
-    write_outputs(out, results, embedding, log)
+    if is_main():
+        write_outputs(out, results, embedding, log)
     return results
 
 
@@ -341,9 +367,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0, help="PRNG seed (default 0)")
     parser.add_argument("--resume", action="store_true", help="continue from the checkpoints in --out")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    dist = parser.add_argument_group("several hosts (jax.distributed; run the same command on each)")
+    dist.add_argument("--coordinator", help="HOST:PORT of process 0, or 'auto' (Slurm, Open MPI, TPU)")
+    dist.add_argument("--num-processes", type=int, help="how many processes take part")
+    dist.add_argument("--process-id", type=int, help="this process's index, 0 to N-1")
     args = parser.parse_args(argv)
     try:
         cfg = load_config(args.experiment, args.config)
+        try:
+            devices.initialize_distributed(args.coordinator, args.num_processes, args.process_id)
+        except ValueError as e:
+            raise ConfigError(str(e)) from None
         out = args.out or Path("runs") / args.experiment
         if args.resume and not (out / "checkpoints" / "meta.json").exists():
             raise ConfigError(f"--resume: no checkpoints in {out / 'checkpoints'}")
@@ -358,10 +392,12 @@ def main(argv: list[str] | None = None) -> int:
     except Diverged as e:
         print(f"error: {e}; finished runs are kept in {out / 'checkpoints'}", file=sys.stderr)
         return EXIT_DIVERGED
-    print(format_summary(results))
-    print("paired Wilcoxon signed-rank tests of the paper's claims:")
-    print(format_tests(results["tests"]))
-    print(f"wall time: {results['timings_s']['total']:.1f} s on {results['devices']} device(s)")
+    if is_main():
+        print(format_summary(results))
+        print("paired Wilcoxon signed-rank tests of the paper's claims:")
+        print(format_tests(results["tests"]))
+        print(f"wall time: {results['timings_s']['total']:.1f} s on {results['devices']} device(s)"
+              f"{f' in {jax.process_count()} processes' if jax.process_count() > 1 else ''}")
     return 0
 
 

@@ -57,6 +57,57 @@ def test_results_do_not_depend_on_grouping(smoke, tmp_path):
         assert a[2] == pytest.approx(b[2], rel=1e-4) and a[3] == pytest.approx(b[3], rel=1e-4)
 
 
+def _smoke_in_subprocess(out: Path, env: dict, extra: tuple[str, ...] = ()) -> subprocess.Popen:
+    env = {k: v for k, v in os.environ.items() if k not in ("XLA_FLAGS", "MJX_SPACE_CPU_DEVICES")} | env
+    cmd = [sys.executable, "-m", "mjx_space.sweep", "--experiment", "smoke", "--no-progress", "--out", str(out), *extra]
+    return subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _finish(proc: subprocess.Popen) -> None:
+    stdout, stderr = proc.communicate(timeout=600)
+    assert proc.returncode == 0, stderr
+
+
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_two_devices_and_two_processes_give_the_numbers_of_one_device(tmp_path):
+    """The runs axis sharded over 2 XLA devices, or over 2 processes joined by jax.distributed, changes nothing."""
+    one = _smoke_in_subprocess(tmp_path / "one", {"MJX_SPACE_CPU_DEVICES": "1"})
+    _finish(one)
+    two = _smoke_in_subprocess(tmp_path / "two", {"XLA_FLAGS": "--xla_force_host_platform_device_count=2"})
+    _finish(two)
+    port = _free_port()
+    procs = [_smoke_in_subprocess(tmp_path / "procs", {"MJX_SPACE_CPU_DEVICES": "1"},
+                                  ("--coordinator", f"127.0.0.1:{port}", "--num-processes", "2", "--process-id", str(i)))
+             for i in range(2)]
+    for p in procs:
+        _finish(p)
+    ref = json.loads((tmp_path / "one" / "results.json").read_text())
+    assert ref["devices"] == 1
+    for name, devices in (("two", 2), ("procs", 2)):
+        res = json.loads((tmp_path / name / "results.json").read_text())
+        assert res["devices"] == devices
+        assert res["processes"] == (2 if name == "procs" else 1)
+        for a, b in zip(numbers(ref), numbers(res), strict=True):
+            assert a[:2] == b[:2]
+            assert a[2] == pytest.approx(b[2], rel=1e-4) and a[3] == pytest.approx(b[3], rel=1e-4)
+            assert a[4] == pytest.approx(b[4], rel=1e-4)
+
+
+def test_incomplete_distributed_flags_are_refused(tmp_path, capsys):
+    from mjx_space.sweep import main
+
+    assert main(["--experiment", "smoke", "--out", str(tmp_path / "x"), "--coordinator", "127.0.0.1:1234"]) == 2
+    assert "--num-processes" in capsys.readouterr().err
+    assert not (tmp_path / "x").exists()
+
+
 def test_resume_after_sigkill_gives_identical_results(tmp_path):
     cfg_file = tmp_path / "exp.yaml"
     cfg_file.write_text(
