@@ -68,6 +68,77 @@ def bench_metric(repeats: int = 7) -> float:
     return 1e3 * median_seconds(lambda: ms.dissimilarity(h, p, 0.0), repeats)
 
 
+def timed(fn: Callable[[], object]) -> tuple[object, float]:
+    """fn()'s result and its wall time in seconds."""
+    t0 = time.perf_counter()
+    out = jax.block_until_ready(fn())
+    return out, time.perf_counter() - t0
+
+
+def project(experiment: str = "paper", log=print) -> dict:
+    """Each stage of one group of `experiment` measured at full size, and the whole sweep projected.
+
+    Compiles and runs the sweep's own programs once (first call: compile + run) and again (run
+    only): the data of one group, one epoch of its training, and its metric. The projection is
+    compile + n_groups x (data + n_epochs x epoch + metric).
+    """
+    from mjx_space.config import load_config
+    from mjx_space.sweep import groups, program
+
+    cfg = load_config(experiment)
+    prog = program(cfg, cfg.runs_per_step or jax.device_count())
+    keys = prog.keys(list(range(prog.group)), seed=0)
+    stages = {}
+    data, first = timed(lambda: prog.data(keys))
+    _, stages["data"] = timed(lambda: prog.data(keys))
+    compile_s = first - stages["data"]
+    log(f"data of one group: {stages['data']:.1f} s")
+    state = prog.init(keys)
+    chunk = prog.chunk(1)
+    (state, _), first = timed(lambda: chunk((state, data)))
+    (state, _), stages["epoch"] = timed(lambda: chunk((state, data)))
+    compile_s += first - stages["epoch"]
+    log(f"one epoch of one group: {stages['epoch']:.1f} s")
+    _, first = timed(lambda: prog.evaluate(state.params))
+    _, stages["metric"] = timed(lambda: prog.evaluate(state.params))
+    compile_s += first - stages["metric"]
+    n_groups = len(groups(cfg, prog.group))
+    samples = prog.group * len(cfg.modes) * prog.train.steps_per_epoch * cfg.batch_size
+    per_group = stages["data"] + cfg.n_epochs * stages["epoch"] + stages["metric"]
+    return {
+        "experiment": experiment,
+        "runs_per_group": prog.group,
+        "groups": n_groups,
+        "seconds": {"compile": round(compile_s, 2), **{k: round(v, 3) for k, v in stages.items()}},
+        "train_samples_per_s": round(samples / stages["epoch"]),
+        "projected_s": {
+            "compile": round(compile_s, 1),
+            "data": round(n_groups * stages["data"], 1),
+            "train": round(n_groups * cfg.n_epochs * stages["epoch"], 1),
+            "metric": round(n_groups * stages["metric"], 1),
+            "total": round(compile_s + n_groups * per_group, 1),
+        },
+        "devices": jax.device_count(),
+        "platform": jax.default_backend(),
+    }
+
+
+def format_projection(p: dict) -> str:
+    """The projection as a small table of stages."""
+    total = p["projected_s"]["total"]
+    lines = [f"projection of `{p['experiment']}`: {p['groups']} groups of {p['runs_per_group']} run(s) on "
+             f"{p['devices']} {p['platform']} device(s); training at {p['train_samples_per_s']:,} samples/s",
+             f"{'stage':10s} {'measured once':>14s} {'whole sweep':>12s} {'share':>6s}"]
+    once = {"compile": p["seconds"]["compile"], "data": p["seconds"]["data"], "train": p["seconds"]["epoch"],
+            "metric": p["seconds"]["metric"]}
+    for k, v in p["projected_s"].items():
+        if k != "total":
+            unit = " /epoch" if k == "train" else (" /group" if k in ("data", "metric") else "")
+            lines.append(f"{k:10s} {once[k]:>7.1f} s{unit:7s} {v / 60:>8.1f} min {100 * v / total:>5.0f}%")
+    lines.append(f"{'total':10s} {'':>14s} {total / 60:>8.1f} min")
+    return "\n".join(lines)
+
+
 def run(repeats: int = 5) -> dict:
     """Every stage's figure, with the machine it was measured on."""
     return {
@@ -86,9 +157,21 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m mjx_space.bench", description=__doc__)
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--repeats", type=int, default=5, help="timed runs per stage (median)")
+    parser.add_argument("--project", metavar="EXPERIMENT",
+                        help="instead: time one group of EXPERIMENT at full size and project the whole sweep")
     args = parser.parse_args(argv)
     if args.repeats < 1:
         parser.error("--repeats: expected a positive integer")
+    if args.project:
+        from mjx_space.config import ConfigError
+
+        try:
+            result = project(args.project, log=(lambda *_: None) if args.json else print)
+        except ConfigError as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 2
+        print(json.dumps(result) if args.json else format_projection(result))
+        return 0
     result = run(args.repeats)
     if args.json:
         print(json.dumps(result))
