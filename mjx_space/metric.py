@@ -8,6 +8,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from jax.sharding import Mesh, PartitionSpec
+
 from mjx_space.checks import is_concrete
 
 BLOCK = 256
@@ -67,7 +69,7 @@ def dissimilarity(h: jax.Array, p: jax.Array, alpha=0.0, block: int = BLOCK) -> 
     """
     h, p = jnp.asarray(h, jnp.float32), jnp.asarray(p, jnp.float32)
     _check(h, p)
-    return _dissimilarity(h, p, jnp.asarray(alpha, jnp.float32), block, reference=False)
+    return _dispatch(h, p, jnp.asarray(alpha, jnp.float32), block, reference=False)
 
 
 def dissimilarity_reference_variant(h: jax.Array, p: jax.Array, alpha=0.0, block: int = BLOCK) -> jax.Array:
@@ -78,7 +80,55 @@ def dissimilarity_reference_variant(h: jax.Array, p: jax.Array, alpha=0.0, block
     """
     h, p = jnp.asarray(h, jnp.float32), jnp.asarray(p, jnp.float32)
     _check(h, p)
-    return _dissimilarity(h, p, jnp.asarray(alpha, jnp.float32), block, reference=True)
+    return _dispatch(h, p, jnp.asarray(alpha, jnp.float32), block, reference=True)
+
+
+def _dispatch(h, p, alpha, block: int, reference: bool) -> jax.Array:
+    """Concrete inputs of up to WHOLE_MAX points: rows split over this process's devices; else one program."""
+    n_dev = jax.local_device_count()
+    if n_dev > 1 and h.shape[0] <= WHOLE_MAX and alpha.ndim <= 1 and is_concrete(h) and is_concrete(p) \
+            and is_concrete(alpha):
+        return _split_rows(h, p, alpha, reference, n_dev)
+    return _dissimilarity(h, p, alpha, block, reference)
+
+
+@functools.cache
+def _rows_program(reference: bool, n_alphas: int):
+    """The pair sums with the rows of the distance matrices shared out over the local devices."""
+
+    def local(h_rows, q_rows, valid, h, q, alphas):
+        mask = valid[:, None]
+        m2 = jnp.stack([jnp.max(jnp.where(mask, _sq_dist(h_rows, h), 0.0)),
+                        jnp.max(jnp.where(mask, _sq_dist(q_rows, q), 0.0))])
+        inv_h, inv_q = jax.lax.rsqrt(jnp.maximum(jax.lax.pmax(m2, "d"), 1e-30))
+        # Recompute the distances in the second pass (fused into its sum) instead of storing them.
+        h_rows, q_rows, h, q = jax.lax.optimization_barrier((h_rows, q_rows, h, q))
+        if n_alphas == 1:
+            terms = _terms(jnp.sqrt(_sq_dist(h_rows, h)), jnp.sqrt(_sq_dist(q_rows, q)), inv_h, inv_q, alphas, reference)
+            s = jnp.sum(jnp.where(mask[None], terms, 0.0), axis=(1, 2))
+        else:
+            dh, dq = jnp.sqrt(_sq_dist(h_rows, h)), jnp.sqrt(_sq_dist(q_rows, q))
+            s = jax.lax.map(lambda a: jnp.sum(jnp.where(mask, _terms(dh, dq, inv_h, inv_q, a, reference)[0], 0.0)), alphas)
+        return jax.lax.psum(s, "d")
+
+    row, whole = PartitionSpec("d"), PartitionSpec()
+    mesh = Mesh(jax.local_devices(), ("d",))
+    return jax.jit(jax.shard_map(local, mesh=mesh, in_specs=(row, row, row, whole, whole, whole), out_specs=whole,
+                                 check_vma=False))
+
+
+_project = jax.jit(project_positions)
+
+
+def _split_rows(h, p, alpha, reference: bool, n_dev: int) -> jax.Array:
+    q = _project(h, p)
+    n = h.shape[0]
+    pad = (-n) % n_dev
+    rows = lambda x: jnp.concatenate([x, jnp.zeros((pad, x.shape[1]), x.dtype)])
+    valid = jnp.arange(n + pad) < n
+    alphas = jnp.atleast_1d(alpha)
+    s = _rows_program(reference, alphas.shape[0])(rows(h), rows(q), valid, h, q, alphas)
+    return (s / 2 / (n * (n - 1) / 2)).reshape(alpha.shape)
 
 
 def _terms(dh, dq, inv_h, inv_q, alphas, reference: bool):

@@ -1,5 +1,6 @@
 """D_alpha against a direct numpy computation of the paper's formula."""
 
+import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
@@ -26,12 +27,16 @@ def reference_D(h, p, alpha):
 
 @pytest.mark.parametrize("n, k", [(50, 3), (301, 2), (700, 5)])
 @pytest.mark.parametrize("alpha", [0.0, 1.0, 10.0])
-def test_matches_numpy(n, k, alpha):
+@pytest.mark.parametrize("traced", [False, True], ids=["rows-over-devices", "in-jit"])
+def test_matches_numpy(n, k, alpha, traced):
+    """Called on arrays (rows shared out over the devices) and inside jit (one program): both are the formula."""
     rng = np.random.default_rng(n + k)
     p = rng.uniform(-1.5, 1.5, (n, 2))
     h = np.c_[p @ rng.normal(size=(2, k)), np.zeros((n, 0))] + 0.3 * rng.normal(size=(n, k))
-    np.testing.assert_allclose(float(dissimilarity(h, p, alpha)), paper_D(h, p, alpha), rtol=2e-4)
-    np.testing.assert_allclose(float(dissimilarity_reference_variant(h, p, alpha)), reference_D(h, p, alpha), rtol=2e-4)
+    wrap = jax.jit if traced else (lambda f: f)
+    np.testing.assert_allclose(float(wrap(dissimilarity)(h, p, alpha)), paper_D(h, p, alpha), rtol=2e-4)
+    np.testing.assert_allclose(float(wrap(dissimilarity_reference_variant)(h, p, alpha)), reference_D(h, p, alpha),
+                               rtol=2e-4)
 
 
 def test_blocked_path_for_large_n_matches_numpy():
@@ -58,6 +63,7 @@ def test_profile_is_the_vector_of_scalars():
     alphas = jnp.linspace(0, 10, 5)
     prof = np.asarray(dissimilarity(h, p, alphas))
     np.testing.assert_allclose(prof, [paper_D(h, p, float(a)) for a in alphas], rtol=2e-4)
+    np.testing.assert_allclose(jax.jit(dissimilarity)(h, p, alphas), prof, rtol=2e-4)
     assert np.all(np.diff(prof) < 0)
 
 
