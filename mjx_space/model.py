@@ -11,7 +11,46 @@ import jax.numpy as jnp
 ACTIVATIONS: dict[str, Callable] = {"selu": nn.selu, "relu": nn.relu}
 ENCODER_HIDDEN = (150, 100, 50)
 PREDICTOR_HIDDEN = (200, 150, 100)
-PRECISIONS = {"float32": jnp.float32, "bfloat16": jnp.bfloat16}
+PRECISIONS = ("float32", "bfloat16")
+
+
+@jax.custom_vjp
+def bf16_matmul(x: jax.Array, w: jax.Array) -> jax.Array:
+    """x @ w for float32 x (..., k) and w (k, n) with bfloat16 operands and float32 accumulation.
+
+    The backward pass multiplies in bfloat16 too (AMX on this CPU; autodiff of a bfloat16 product
+    would give bfloat16 gradients). Weights, activations and gradients stay float32 outside the
+    products, and so does the optimiser.
+    """
+    return jnp.matmul(x.astype(jnp.bfloat16), w.astype(jnp.bfloat16), preferred_element_type=jnp.float32)
+
+
+def _bf16_matmul_fwd(x, w):
+    xb, wb = x.astype(jnp.bfloat16), w.astype(jnp.bfloat16)
+    return jnp.matmul(xb, wb, preferred_element_type=jnp.float32), (xb, wb)
+
+
+def _bf16_matmul_bwd(res, dy):
+    xb, wb = res
+    dyb = dy.astype(jnp.bfloat16)
+    dx = jnp.matmul(dyb, wb.T, preferred_element_type=jnp.float32)
+    dw = jnp.matmul(xb.reshape(-1, xb.shape[-1]).T, dyb.reshape(-1, dyb.shape[-1]), preferred_element_type=jnp.float32)
+    return dx, dw
+
+
+bf16_matmul.defvjp(_bf16_matmul_fwd, _bf16_matmul_bwd)
+
+
+def matmul(precision: str) -> Callable[[jax.Array, jax.Array], jax.Array]:
+    """The product of a dense layer at `precision` (one of PRECISIONS)."""
+    return bf16_matmul if precision == "bfloat16" else jnp.matmul
+
+
+def _dense_dot_general(mode: str):
+    """nn.Dense's dot_general (always x @ kernel there) through `matmul(mode)`."""
+    def dot_general(lhs, rhs, dimension_numbers, precision=None, preferred_element_type=None):
+        return matmul(mode)(lhs, rhs)
+    return dot_general
 
 
 class MLP(nn.Module):
@@ -19,16 +58,18 @@ class MLP(nn.Module):
 
     features: Sequence[int]
     activation: str = "selu"
-    dtype: jnp.dtype = jnp.float32
+    precision: str = "float32"
 
     @nn.compact
     def __call__(self, x: jax.Array, data: jax.Array | None = None) -> jax.Array:
         """The MLP on x, or on x and data side by side (no gradient flows into data)."""
         for i, f in enumerate(self.features):
             if i == 0 and data is not None:
-                x = InputDense(f, self.dtype, name="dense0")(x, data)
+                x = InputDense(f, self.precision, name="dense0")(x, data)
+            elif self.precision == "float32":
+                x = nn.Dense(f, name=f"dense{i}")(x)
             else:
-                x = nn.Dense(f, dtype=self.dtype, param_dtype=jnp.float32, name=f"dense{i}")(x)
+                x = nn.Dense(f, dot_general=_dense_dot_general(self.precision), name=f"dense{i}")(x)
             if i < len(self.features) - 1:
                 x = ACTIVATIONS[self.activation](x)
         return x
@@ -42,38 +83,42 @@ class InputDense(nn.Module):
     """
 
     features: int
-    dtype: jnp.dtype = jnp.float32
+    precision: str = "float32"
 
     @nn.compact
     def __call__(self, x: jax.Array, data: jax.Array) -> jax.Array:
         n = x.shape[-1]
         kernel = self.param("kernel", nn.initializers.lecun_normal(), (n + data.shape[-1], self.features), jnp.float32)
         bias = self.param("bias", nn.initializers.zeros_init(), (self.features,), jnp.float32)
-        kernel, x, data = kernel.astype(self.dtype), x.astype(self.dtype), jax.lax.stop_gradient(data).astype(self.dtype)
-        return x @ kernel[:n] + data @ kernel[n:] + bias.astype(self.dtype)
+        dot = matmul(self.precision)
+        return dot(x, kernel[:n]) + dot(jax.lax.stop_gradient(data), kernel[n:]) + bias
 
 
 class Predictor(nn.Module):
-    """Encoder [4] -> 150 -> 100 -> 50 -> [dim_h]; predictor [2 dim_h + 768] -> 200 -> 150 -> 100 -> [768]."""
+    """Encoder [4] -> 150 -> 100 -> 50 -> [dim_h]; predictor [2 dim_h + 768] -> 200 -> 150 -> 100 -> [768].
+
+    precision "bfloat16" runs the predictor's products through `bf16_matmul`; the encoder stays float32.
+    """
 
     dim_h: int = 3
     dim_s: int = 768
     activation: str = "selu"
-    dtype: jnp.dtype = jnp.float32
+    precision: str = "float32"
 
     def setup(self):
-        self.encoder = MLP((*ENCODER_HIDDEN, self.dim_h), self.activation, self.dtype)
-        self.predictor = MLP((*PREDICTOR_HIDDEN, self.dim_s), self.activation, self.dtype)
+        # h stays exact float32: the encoder is 7% of the products, and h is what is measured.
+        self.encoder = MLP((*ENCODER_HIDDEN, self.dim_h), self.activation, "float32")
+        self.predictor = MLP((*PREDICTOR_HIDDEN, self.dim_s), self.activation, self.precision)
 
     def encode(self, m: jax.Array) -> jax.Array:
         """The motor representation h of motor states m."""
-        return self.encoder(m).astype(jnp.float32)
+        return self.encoder(m)
 
     def __call__(self, m_t: jax.Array, s_t: jax.Array, m_tp1: jax.Array) -> jax.Array:
         """The predicted s_t+1 (scaled to [-1, 1]) from m_t, s_t (scaled) and m_t+1."""
         h = self.encoder(jnp.concatenate([m_t, m_tp1], 0))
         h_t, h_tp1 = jnp.split(h, 2, axis=0)
-        return self.predictor(jnp.concatenate([h_t, h_tp1], -1), s_t).astype(jnp.float32)
+        return self.predictor(jnp.concatenate([h_t, h_tp1], -1), s_t)
 
 
 def scale_sensation(s: jax.Array) -> jax.Array:

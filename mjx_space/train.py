@@ -18,7 +18,7 @@ from flax import struct
 from mjx_space.config import Config
 from mjx_space.explore import Transitions, _explore, grid_positions
 from mjx_space.metric import dissimilarity, singular_values
-from mjx_space.model import PRECISIONS, Predictor, first_layer_on_h, scale_sensation
+from mjx_space.model import Predictor, first_layer_on_h, scale_sensation
 
 
 @struct.dataclass
@@ -57,7 +57,7 @@ def alphas_profile(cfg: Config) -> jax.Array:
 def make_train(cfg: Config) -> Train:
     """Build the model, optimiser and the pure training functions for cfg."""
     model = Predictor(dim_h=cfg.dim_h, dim_s=3 * cfg.resolution**2, activation=cfg.activation,
-                      dtype=PRECISIONS[cfg.precision])
+                      precision=cfg.precision)
     n_samples = cfg.n_rooms * cfg.n_transitions
     steps = n_samples // cfg.batch_size
     if steps < 1:

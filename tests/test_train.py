@@ -8,7 +8,7 @@ import pytest
 
 from mjx_space.config import make_config
 from mjx_space.explore import Transitions
-from mjx_space.model import InputDense, Predictor, first_layer_on_h
+from mjx_space.model import InputDense, Predictor, bf16_matmul, first_layer_on_h
 from mjx_space.train import make_train
 
 CFG = make_config(dict(n_runs=1, n_rooms=1, n_transitions=300, n_epochs=4, batch_size=64, grid_n=3, n_alphas=3))
@@ -56,6 +56,31 @@ def test_input_dense_is_a_dense_layer_on_the_concatenation():
     np.testing.assert_allclose(g_params["params"]["kernel"], xd.T @ dy, rtol=1e-4, atol=1e-3)
     np.testing.assert_allclose(g_params["params"]["bias"], dy.sum(0), rtol=1e-4, atol=1e-4)
     assert not np.any(np.asarray(g_data))
+
+
+def test_bf16_matmul_is_the_product_of_rounded_operands_forward_and_backward():
+    """Forward, dx and dw equal float64 numpy products of the bfloat16-rounded operands, returned as float32."""
+    rng = np.random.default_rng(3)
+    x, w, dy = (rng.normal(size=s).astype(np.float32) for s in ((3, 64, 200), (200, 150), (3, 64, 150)))
+    r = lambda a: np.asarray(jnp.asarray(a).astype(jnp.bfloat16).astype(jnp.float32), np.float64)
+    y, vjp = jax.vjp(bf16_matmul, x, w)
+    dx, dw = vjp(dy)
+    assert y.dtype == dx.dtype == dw.dtype == jnp.float32
+    np.testing.assert_allclose(y, r(x) @ r(w), rtol=1e-5, atol=1e-4)
+    np.testing.assert_allclose(dx, r(dy) @ r(w).T, rtol=1e-5, atol=1e-4)
+    np.testing.assert_allclose(dw, r(x).reshape(-1, 200).T @ r(dy).reshape(-1, 150), rtol=1e-5, atol=1e-3)
+
+
+def test_bfloat16_predictor_is_close_to_float32_with_the_same_parameters():
+    rng = np.random.default_rng(4)
+    m1, m2, s = rng.uniform(-1, 1, (32, 4)), rng.uniform(-1, 1, (32, 4)), rng.uniform(-1, 1, (32, 768))
+    f32, bf16 = Predictor(), Predictor(precision="bfloat16")
+    params = f32.init(jax.random.PRNGKey(0), m1, s, m2)
+    assert jax.tree.structure(params) == jax.tree.structure(bf16.init(jax.random.PRNGKey(0), m1, s, m2))
+    a, b = np.asarray(f32.apply(params, m1, s, m2)), np.asarray(bf16.apply(params, m1, s, m2))
+    assert b.dtype == np.float32
+    assert 0 < np.linalg.norm(a - b) / np.linalg.norm(a) < 2e-2
+    np.testing.assert_array_equal(f32.apply(params, m1, method=Predictor.encode), bf16.apply(params, m1, method=Predictor.encode))
 
 
 def test_schedule_falls_to_ratio_after_n_epochs():
