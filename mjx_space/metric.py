@@ -117,18 +117,21 @@ def _rows_program(reference: bool, n_alphas: int):
                                  check_vma=False))
 
 
-_project = jax.jit(project_positions)
-
-
-def _split_rows(h, p, alpha, reference: bool, n_dev: int) -> jax.Array:
-    q = _project(h, p)
+@functools.partial(jax.jit, static_argnames=("n_dev",))
+def _rows_inputs(h, p, alpha, n_dev: int):
+    """q, the rows of h and q padded to a multiple of n_dev, which rows are real, and the alphas."""
+    q = project_positions(h, p)
     n = h.shape[0]
     pad = (-n) % n_dev
     rows = lambda x: jnp.concatenate([x, jnp.zeros((pad, x.shape[1]), x.dtype)])
-    valid = jnp.arange(n + pad) < n
-    alphas = jnp.atleast_1d(alpha)
-    s = _rows_program(reference, alphas.shape[0])(rows(h), rows(q), valid, h, q, alphas)
-    return (s / 2 / (n * (n - 1) / 2)).reshape(alpha.shape)
+    return rows(h), rows(q), jnp.arange(n + pad) < n, q, jnp.atleast_1d(alpha)
+
+
+def _split_rows(h, p, alpha, reference: bool, n_dev: int) -> jax.Array:
+    h_rows, q_rows, valid, q, alphas = _rows_inputs(h, p, alpha, n_dev)
+    s = _rows_program(reference, alphas.shape[0])(h_rows, q_rows, valid, h, q, alphas)
+    n = h.shape[0]
+    return (s / (n * (n - 1))).reshape(alpha.shape)
 
 
 def _terms(dh, dq, inv_h, inv_q, alphas, reference: bool):
