@@ -17,7 +17,7 @@ if ! "$PY" -c "import mjx_space" 2>/dev/null; then
   echo "error: mjx_space is not importable with $PY; install it first (pip install -e \".[gpu]\")" >&2
   exit 2
 fi
-"$PY" -c "import jax; print('jax', jax.__version__, '| backend:', jax.default_backend(), '|', jax.devices())"
+"$PY" -c "import mjx_space, jax; print('jax', jax.__version__, '| backend:', jax.default_backend(), '|', jax.devices())"
 if command -v nvidia-smi >/dev/null; then nvidia-smi --query-gpu=name,memory.total --format=csv,noheader; fi
 
 start=$(date +%s)
