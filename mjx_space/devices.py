@@ -39,7 +39,7 @@ _expose_cpu_cores()
 
 import jax  # noqa: E402
 import jax.numpy as jnp  # noqa: E402
-from jax.sharding import Mesh, NamedSharding, PartitionSpec  # noqa: E402
+from jax.sharding import Mesh, PartitionSpec  # noqa: E402
 
 
 def initialize_distributed(coordinator: str | None = None, num_processes: int | None = None,
@@ -50,8 +50,7 @@ def initialize_distributed(coordinator: str | None = None, num_processes: int | 
     coordinator "auto", JAX detects the cluster itself (Slurm, Open MPI, Cloud TPU). With none of
     them, this is a single-process run and nothing happens. Call it before any JAX computation.
     """
-    env = os.environ
-    coordinator = coordinator or env.get("JAX_COORDINATOR_ADDRESS")
+    coordinator = coordinator or os.environ.get("JAX_COORDINATOR_ADDRESS")
     num_processes = num_processes if num_processes is not None else _int_env("JAX_NUM_PROCESSES")
     process_id = process_id if process_id is not None else _int_env("JAX_PROCESS_ID")
     if coordinator is None and num_processes is None and process_id is None:

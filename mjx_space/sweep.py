@@ -1,10 +1,10 @@
 """`python -m mjx_space.sweep`: the host loop over compiled chunks of training, with checkpoints.
 
 Runs are trained in groups (one run per device by default, sharded over `jax.devices()` of every
-process, several hosts joining through `--coordinator`; the modes of a run are vmapped). Between chunks of epochs the host draws progress and saves an Orbax
-checkpoint; a finished group's results go to checkpoints/runs.json. Everything is a pure function
-of the seed, so `--resume` regenerates the group's data and continues from the checkpoint to the
-same numbers as an uninterrupted sweep.
+process, several hosts joining through `--coordinator`; the modes of a run are vmapped). Between
+chunks of epochs the host draws progress and saves an Orbax checkpoint; a finished group's results
+go to checkpoints/runs.json. Everything is a pure function of the seed, so `--resume` regenerates
+the group's data and continues from the checkpoint to the same numbers as an uninterrupted sweep.
 """
 
 from __future__ import annotations
@@ -26,7 +26,6 @@ from typing import Any
 from mjx_space import devices  # noqa: F401  (first: exposes the CPU cores before JAX starts)
 
 import jax
-import jax.numpy as jnp
 import numpy as np
 from jax.experimental import multihost_utils
 from jax.sharding import NamedSharding, PartitionSpec

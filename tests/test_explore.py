@@ -54,7 +54,7 @@ def test_sensations_are_renders_of_the_true_positions(run):
 
 def test_modes_share_rooms_and_motor_draws():
     rooms, data = explore(jax.random.key(0), n_rooms=2, n_transitions=50, modes=("dynamic",))
-    rooms3, data3 = run_all = explore(jax.random.key(0), n_rooms=2, n_transitions=50)
+    rooms3, data3 = explore(jax.random.key(0), n_rooms=2, n_transitions=50)
     np.testing.assert_array_equal(rooms.centre, rooms3.centre)
     np.testing.assert_array_equal(data.m_t[0], data3.m_t[2])
     np.testing.assert_array_equal(data3.m_t[0], data3.m_t[1])

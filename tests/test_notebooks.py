@@ -1,6 +1,5 @@
 """Every notebook runs top to bottom on small settings (MJX_SPACE_SMALL=1)."""
 
-import os
 from pathlib import Path
 
 import nbformat
