@@ -49,14 +49,17 @@ def bench_train(precision: str = "float32", n_transitions: int = 12_800, repeats
     from mjx_space.config import make_config
     from mjx_space.sweep import program
 
-    cfg = make_config({"n_rooms": 1, "n_transitions": n_transitions, "precision": precision})
-    prog = program(cfg, jax.device_count())
+    prog = program(make_config({"n_rooms": 1, "n_transitions": n_transitions, "precision": precision}),
+                   jax.device_count())
     keys = prog.keys(list(range(prog.group)), seed=0)
     data = jax.block_until_ready(prog.data(keys))
-    state = prog.init(keys)
-    chunk = prog.chunk(1)
-    samples = prog.group * len(cfg.modes) * prog.train.steps_per_epoch * cfg.batch_size
-    return samples / median_seconds(lambda: chunk((state, data)), repeats)
+    state, chunk = prog.init(keys), prog.chunk(1)
+    return _epoch_samples(prog) / median_seconds(lambda: chunk((state, data)), repeats)
+
+
+def _epoch_samples(prog) -> int:
+    """Training samples in one epoch of a group: runs x modes x steps x batch."""
+    return prog.group * len(prog.cfg.modes) * prog.train.steps_per_epoch * prog.cfg.batch_size
 
 
 def bench_metric(repeats: int = 7) -> float:
@@ -103,7 +106,7 @@ def project(experiment: str = "paper", log=print) -> dict:
     _, stages["metric"] = timed(lambda: prog.evaluate(state.params))
     compile_s += first - stages["metric"]
     n_groups = len(groups(cfg, prog.group))
-    samples = prog.group * len(cfg.modes) * prog.train.steps_per_epoch * cfg.batch_size
+    samples = _epoch_samples(prog)
     per_group = stages["data"] + cfg.n_epochs * stages["epoch"] + stages["metric"]
     return {
         "experiment": experiment,

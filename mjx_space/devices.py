@@ -82,11 +82,15 @@ def mesh() -> Mesh:
     return Mesh(jax.devices(), ("d",))
 
 
+def local_mesh() -> Mesh:
+    """A one-axis mesh ("d") over this process's devices, for work on arrays held by this process."""
+    return Mesh(jax.local_devices(), ("d",))
+
+
 @functools.cache
 def _sharded(fn, n_args: int, batch_argnums: tuple[int, ...]):
     specs = tuple(PartitionSpec("d") if i in batch_argnums else PartitionSpec() for i in range(n_args))
-    local = Mesh(jax.local_devices(), ("d",))
-    return jax.jit(jax.shard_map(fn, mesh=local, in_specs=specs, out_specs=PartitionSpec("d"), check_vma=False))
+    return jax.jit(jax.shard_map(fn, mesh=local_mesh(), in_specs=specs, out_specs=PartitionSpec("d"), check_vma=False))
 
 
 def shard_batch(fn, *args, batch_argnums: tuple[int, ...] = (1,)):

@@ -8,9 +8,10 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from jax.sharding import Mesh, PartitionSpec
+from jax.sharding import PartitionSpec
 
 from mjx_space.checks import is_concrete
+from mjx_space.devices import local_mesh
 
 BLOCK = 256
 WHOLE_MAX = 4096  # up to this many points, one block: a scan of smaller blocks is slower on CPU
@@ -112,8 +113,7 @@ def _rows_program(reference: bool, n_alphas: int):
         return jax.lax.psum(s, "d")
 
     row, whole = PartitionSpec("d"), PartitionSpec()
-    mesh = Mesh(jax.local_devices(), ("d",))
-    return jax.jit(jax.shard_map(local, mesh=mesh, in_specs=(row, row, row, whole, whole, whole), out_specs=whole,
+    return jax.jit(jax.shard_map(local, mesh=local_mesh(), in_specs=(row, row, row, whole, whole, whole), out_specs=whole,
                                  check_vma=False))
 
 
