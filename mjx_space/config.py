@@ -31,7 +31,7 @@ class Config:
     lr_final_ratio: float = 1e-2
     dim_h: int = 3
     activation: str = "selu"
-    precision: str = "float32"
+    precision: str = "bfloat16"
     modes: tuple[str, ...] = MODES
     resolution: int = 16
     grid_n: int = 7

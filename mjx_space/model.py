@@ -33,9 +33,21 @@ def _bf16_matmul_fwd(x, w):
 def _bf16_matmul_bwd(res, dy):
     xb, wb = res
     dyb = dy.astype(jnp.bfloat16)
-    dx = jnp.matmul(dyb, wb.T, preferred_element_type=jnp.float32)
-    dw = jnp.matmul(xb.reshape(-1, xb.shape[-1]).T, dyb.reshape(-1, dyb.shape[-1]), preferred_element_type=jnp.float32)
+    dx = jnp.matmul(dyb, transposed(wb), preferred_element_type=jnp.float32)
+    dw = jnp.matmul(transposed(xb.reshape(-1, xb.shape[-1])), dyb.reshape(-1, dyb.shape[-1]),
+                    preferred_element_type=jnp.float32)
     return dx, dw
+
+
+def transposed(a: jax.Array) -> jax.Array:
+    """a with its last two axes swapped, as a row-major copy.
+
+    XLA's CPU backend multiplies bfloat16 on AMX only when both operands are row-major; given a
+    transpose (a layout change) it converts the operands to float32 instead, 4 to 5x slower here.
+    The barrier on the flattened copy keeps XLA from folding the transpose back into the product.
+    """
+    t = jnp.swapaxes(a, -1, -2)
+    return jax.lax.optimization_barrier(t.reshape(-1)).reshape(t.shape)
 
 
 bf16_matmul.defvjp(_bf16_matmul_fwd, _bf16_matmul_bwd)
@@ -76,10 +88,12 @@ class MLP(nn.Module):
 
 
 class InputDense(nn.Module):
-    """A dense layer on (x, data) laid side by side, as nn.Dense on their concatenation (same parameters).
+    """A dense layer on (x, data) laid side by side: nn.Dense on their concatenation, its kernel in two parts.
 
-    Written as x @ kernel[:n] + data @ kernel[n:] so that backpropagation skips the gradient
-    with respect to the data (the 768 pixels of s_t), a third of the first layer's work.
+    x @ kernel_x + data @ kernel_data: backpropagation skips the gradient with respect to the data
+    (the 768 pixels of s_t), a third of the first layer's work, and neither the forward pass
+    (slice) nor the gradient (pad) copies the kernel. Both parts are drawn as nn.Dense's
+    lecun_normal kernel on the concatenation (fan-in n_x + n_data).
     """
 
     features: int
@@ -87,17 +101,23 @@ class InputDense(nn.Module):
 
     @nn.compact
     def __call__(self, x: jax.Array, data: jax.Array) -> jax.Array:
-        n = x.shape[-1]
-        kernel = self.param("kernel", nn.initializers.lecun_normal(), (n + data.shape[-1], self.features), jnp.float32)
+        n_x, n = x.shape[-1], x.shape[-1] + data.shape[-1]
+
+        def part(lo: int, hi: int) -> Callable:
+            return lambda key, shape, dtype: nn.initializers.lecun_normal()(key, (n, self.features), dtype)[lo:hi]
+
+        kernel_x = self.param("kernel_x", part(0, n_x), (n_x, self.features), jnp.float32)
+        kernel_data = self.param("kernel_data", part(n_x, n), (n - n_x, self.features), jnp.float32)
         bias = self.param("bias", nn.initializers.zeros_init(), (self.features,), jnp.float32)
         dot = matmul(self.precision)
-        return dot(x, kernel[:n]) + dot(jax.lax.stop_gradient(data), kernel[n:]) + bias
+        return dot(x, kernel_x) + dot(jax.lax.stop_gradient(data), kernel_data) + bias
 
 
 class Predictor(nn.Module):
     """Encoder [4] -> 150 -> 100 -> 50 -> [dim_h]; predictor [2 dim_h + 768] -> 200 -> 150 -> 100 -> [768].
 
-    precision "bfloat16" runs the predictor's products through `bf16_matmul`; the encoder stays float32.
+    precision "bfloat16" runs every product through `bf16_matmul`. The parameters are the same
+    pytree at every precision, so a model trained at one can be evaluated at another.
     """
 
     dim_h: int = 3
@@ -106,8 +126,7 @@ class Predictor(nn.Module):
     precision: str = "float32"
 
     def setup(self):
-        # h stays exact float32: the encoder is 7% of the products, and h is what is measured.
-        self.encoder = MLP((*ENCODER_HIDDEN, self.dim_h), self.activation, "float32")
+        self.encoder = MLP((*ENCODER_HIDDEN, self.dim_h), self.activation, self.precision)
         self.predictor = MLP((*PREDICTOR_HIDDEN, self.dim_s), self.activation, self.precision)
 
     def encode(self, m: jax.Array) -> jax.Array:
@@ -128,5 +147,5 @@ def scale_sensation(s: jax.Array) -> jax.Array:
 
 def first_layer_on_h(params, dim_h: int) -> tuple[jax.Array, jax.Array]:
     """The predictor's first-layer weights on h_t and on h_t+1, each (dim_h, 200)."""
-    w = params["params"]["predictor"]["dense0"]["kernel"]
+    w = params["params"]["predictor"]["dense0"]["kernel_x"]
     return w[:dim_h], w[dim_h : 2 * dim_h]

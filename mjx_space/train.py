@@ -58,6 +58,7 @@ def make_train(cfg: Config) -> Train:
     """Build the model, optimiser and the pure training functions for cfg."""
     model = Predictor(dim_h=cfg.dim_h, dim_s=3 * cfg.resolution**2, activation=cfg.activation,
                       precision=cfg.precision)
+    exact = model.clone(precision="float32")  # the metric sees h from float32 products, whatever trained it
     n_samples = cfg.n_rooms * cfg.n_transitions
     steps = n_samples // cfg.batch_size
     if steps < 1:
@@ -101,7 +102,7 @@ def make_train(cfg: Config) -> Train:
 
     def evaluate(params) -> dict[str, jax.Array]:
         """h on the motor grid against the true positions: D0, D10, the profile, singular values."""
-        h = model.apply(params, grid_m, method=Predictor.encode)
+        h = exact.apply(params, grid_m, method=Predictor.encode)
         profile = dissimilarity(h, grid_p, alphas)  # alphas run from 0 to 10: D0 and D10 are its ends
         w_t, w_tp1 = first_layer_on_h(params, cfg.dim_h)
         return {

@@ -1,5 +1,7 @@
 """The model's shape and sharing, the optimiser's schedule, and that training learns."""
 
+import re
+
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -20,7 +22,8 @@ def test_model_shapes_and_shared_encoder():
     sizes = jax.tree.map(jnp.shape, params["params"])
     assert sizes["encoder"]["dense0"]["kernel"] == (4, 150)
     assert sizes["encoder"]["dense3"]["kernel"] == (50, 5)
-    assert sizes["predictor"]["dense0"]["kernel"] == (2 * 5 + 768, 200)
+    assert sizes["predictor"]["dense0"]["kernel_x"] == (2 * 5, 200)
+    assert sizes["predictor"]["dense0"]["kernel_data"] == (768, 200)
     assert sizes["predictor"]["dense3"]["kernel"] == (100, 768)
     assert set(params["params"]) == {"encoder", "predictor"}  # one encoder for m_t and m_t+1
     w_t, w_tp1 = first_layer_on_h(params, 5)
@@ -36,9 +39,9 @@ def test_swapping_motor_states_swaps_h_inputs():
     params = model.init(jax.random.PRNGKey(1), jnp.zeros((1, 4)), jnp.zeros((1, 768)), jnp.zeros((1, 4)))
     rng = np.random.default_rng(0)
     m1, m2, s = rng.uniform(-1, 1, (8, 4)), rng.uniform(-1, 1, (8, 4)), rng.uniform(-1, 1, (8, 768))
-    w = params["params"]["predictor"]["dense0"]["kernel"]
+    w = params["params"]["predictor"]["dense0"]["kernel_x"]
     swapped = jax.tree.map(lambda x: x, params)
-    swapped["params"]["predictor"]["dense0"]["kernel"] = jnp.concatenate([w[3:6], w[0:3], w[6:]])
+    swapped["params"]["predictor"]["dense0"]["kernel_x"] = jnp.concatenate([w[3:6], w[0:3]])
     np.testing.assert_allclose(model.apply(params, m1, s, m2), model.apply(swapped, m2, s, m1), atol=1e-5)
 
 
@@ -48,39 +51,93 @@ def test_input_dense_is_a_dense_layer_on_the_concatenation():
     x, data = rng.normal(size=(16, 6)).astype(np.float32), rng.normal(size=(16, 768)).astype(np.float32)
     layer = InputDense(200)
     params = layer.init(jax.random.PRNGKey(0), x, data)
-    kernel = np.asarray(params["params"]["kernel"])
+    p = params["params"]
+    kernel = np.concatenate([p["kernel_x"], p["kernel_data"]])
     xd = np.concatenate([x, data], 1)
     np.testing.assert_allclose(layer.apply(params, x, data), xd @ kernel, rtol=1e-4, atol=1e-4)
     dy = rng.normal(size=(16, 200)).astype(np.float32)
     g_params, g_data = jax.grad(lambda p, d: jnp.sum(layer.apply(p, x, d) * dy), argnums=(0, 1))(params, data)
-    np.testing.assert_allclose(g_params["params"]["kernel"], xd.T @ dy, rtol=1e-4, atol=1e-3)
-    np.testing.assert_allclose(g_params["params"]["bias"], dy.sum(0), rtol=1e-4, atol=1e-4)
+    g = g_params["params"]
+    np.testing.assert_allclose(np.concatenate([g["kernel_x"], g["kernel_data"]]), xd.T @ dy, rtol=1e-4, atol=1e-3)
+    np.testing.assert_allclose(g["bias"], dy.sum(0), rtol=1e-4, atol=1e-4)
     assert not np.any(np.asarray(g_data))
 
 
+def test_input_dense_draws_both_parts_as_lecun_normal_on_the_whole_fan_in():
+    """Each part has nn.Dense's initial spread for fan-in 6 + 768 (variance 1/774), mean 0."""
+    layer = InputDense(200)
+    p = layer.init(jax.random.PRNGKey(5), jnp.zeros((1, 6)), jnp.zeros((1, 768)))["params"]
+    for part in (p["kernel_x"], p["kernel_data"]):
+        a = np.asarray(part)
+        assert abs(a.mean()) < 4 * a.std() / np.sqrt(a.size)
+        np.testing.assert_allclose(a.std(), 1 / np.sqrt(774), rtol=0.1 if a.size < 2000 else 0.01)
+    assert not np.allclose(p["kernel_x"], p["kernel_data"][:6])  # independent draws
+
+
 def test_bf16_matmul_is_the_product_of_rounded_operands_forward_and_backward():
-    """Forward, dx and dw equal float64 numpy products of the bfloat16-rounded operands, returned as float32."""
+    """Forward, dx and dw equal float64 numpy products of the bfloat16-rounded operands, returned as float32.
+
+    Checked as one pair and vmapped over 3 (as the sweep vmaps modes), under jit.
+    """
     rng = np.random.default_rng(3)
-    x, w, dy = (rng.normal(size=s).astype(np.float32) for s in ((3, 64, 200), (200, 150), (3, 64, 150)))
+    x, w, dy = (rng.normal(size=s).astype(np.float32) for s in ((3, 64, 200), (3, 200, 150), (3, 64, 150)))
     r = lambda a: np.asarray(jnp.asarray(a).astype(jnp.bfloat16).astype(jnp.float32), np.float64)
-    y, vjp = jax.vjp(bf16_matmul, x, w)
-    dx, dw = vjp(dy)
-    assert y.dtype == dx.dtype == dw.dtype == jnp.float32
-    np.testing.assert_allclose(y, r(x) @ r(w), rtol=1e-5, atol=1e-4)
-    np.testing.assert_allclose(dx, r(dy) @ r(w).T, rtol=1e-5, atol=1e-4)
-    np.testing.assert_allclose(dw, r(x).reshape(-1, 200).T @ r(dy).reshape(-1, 150), rtol=1e-5, atol=1e-3)
+
+    def forward_backward(x, w, dy):
+        y, vjp = jax.vjp(bf16_matmul, x, w)
+        return (y, *vjp(dy))
+
+    for y, dx, dw in (forward_backward(x[0], w[0], dy[0]), jax.jit(jax.vmap(forward_backward))(x, w, dy)):
+        assert y.dtype == dx.dtype == dw.dtype == jnp.float32
+        i = slice(None) if y.ndim == 3 else 0
+        np.testing.assert_allclose(y, r(x[i]) @ r(w[i]), rtol=1e-5, atol=1e-4)
+        np.testing.assert_allclose(dx, r(dy[i]) @ np.swapaxes(r(w[i]), -1, -2), rtol=1e-5, atol=1e-4)
+        np.testing.assert_allclose(dw, np.swapaxes(r(x[i]), -1, -2) @ r(dy[i]), rtol=1e-5, atol=1e-3)
 
 
-def test_bfloat16_predictor_is_close_to_float32_with_the_same_parameters():
+def _dot_operand_types(hlo: str) -> list[set[str]]:
+    """Element types of the operands of each product in compiled HLO text, but those on h (dim_h = 3 wide)."""
+    out = []
+    for comp in hlo.split("\n\n"):
+        params = re.findall(r"= (\w+)\[([\d,]*)\]\{[^}]*\} parameter\(", comp)
+        if " dot(" in comp and not any(3 in map(int, shape.split(",")) for _, shape in params):
+            out.append({dtype for dtype, _ in params})
+    return out
+
+
+@pytest.mark.skipif(jax.default_backend() != "cpu", reason="XLA's CPU backend")
+def test_bf16_step_multiplies_in_bfloat16_forward_and_backward():
+    """No product of a bfloat16 training step falls back to float32 (XLA does that for transposed operands)."""
+    model = Predictor(precision="bfloat16")
+    m, s = jnp.zeros((2, 128, 4)), jnp.zeros((2, 128, 768))  # vmapped over 2, as over modes
+    params = jax.vmap(lambda k: model.init(k, m[0], s[0], m[0]))(jax.random.split(jax.random.PRNGKey(0), 2))
+    grad = jax.jit(jax.vmap(jax.grad(lambda p, m, s: jnp.mean(model.apply(p, m, s, m) ** 2))))
+    types = _dot_operand_types(grad.lower(params, m, s).compile().as_text())
+    assert len(types) >= 16  # 7 layers x (forward, dx, dw), less the dx of m and s and the 3 products on h
+    assert all(t == {"bf16"} for t in types), types
+
+
+def test_bfloat16_model_is_close_to_float32_with_the_same_parameters():
     rng = np.random.default_rng(4)
     m1, m2, s = rng.uniform(-1, 1, (32, 4)), rng.uniform(-1, 1, (32, 4)), rng.uniform(-1, 1, (32, 768))
     f32, bf16 = Predictor(), Predictor(precision="bfloat16")
     params = f32.init(jax.random.PRNGKey(0), m1, s, m2)
     assert jax.tree.structure(params) == jax.tree.structure(bf16.init(jax.random.PRNGKey(0), m1, s, m2))
-    a, b = np.asarray(f32.apply(params, m1, s, m2)), np.asarray(bf16.apply(params, m1, s, m2))
-    assert b.dtype == np.float32
-    assert 0 < np.linalg.norm(a - b) / np.linalg.norm(a) < 2e-2
-    np.testing.assert_array_equal(f32.apply(params, m1, method=Predictor.encode), bf16.apply(params, m1, method=Predictor.encode))
+    for method in (None, Predictor.encode):
+        args = (m1, s, m2) if method is None else (m1,)
+        a, b = (np.asarray(model.apply(params, *args, method=method)) for model in (f32, bf16))
+        assert b.dtype == np.float32
+        assert 0 < np.linalg.norm(a - b) / np.linalg.norm(a) < 2e-2
+
+
+def test_the_metric_sees_h_from_float32_products_at_any_training_precision():
+    cfg = make_config({**CFG.to_dict(), "precision": "bfloat16"})
+    params = Predictor().init(jax.random.PRNGKey(0), jnp.zeros((1, 4)), jnp.zeros((1, 768)), jnp.zeros((1, 4)))
+    from mjx_space.explore import grid_positions
+
+    grid_m, _ = grid_positions(cfg.grid_n)
+    np.testing.assert_array_equal(make_train(cfg).evaluate(params)["h"],
+                                  Predictor().apply(params, grid_m, method=Predictor.encode))
 
 
 def test_schedule_falls_to_ratio_after_n_epochs():
