@@ -85,61 +85,86 @@ def dissimilarity_reference_variant(h: jax.Array, p: jax.Array, alpha=0.0, block
 
 
 def _dispatch(h, p, alpha, block: int, reference: bool) -> jax.Array:
-    """Concrete inputs of up to WHOLE_MAX points: rows split over this process's devices; else one program."""
+    """Concrete inputs of up to WHOLE_MAX points: block pairs split over this process's devices; else one program."""
     n_dev = jax.local_device_count()
     if n_dev > 1 and h.shape[0] <= WHOLE_MAX and alpha.ndim <= 1 and is_concrete(h) and is_concrete(p) \
             and is_concrete(alpha):
-        return _split_rows(h, p, alpha, reference, n_dev)
+        return _split_pairs(h, p, alpha, reference, n_dev)
     return _dissimilarity(h, p, alpha, block, reference)
 
 
-@functools.cache
-def _rows_program(reference: bool, n_alphas: int):
-    """The pair sums with the rows of the distance matrices shared out over the local devices."""
+ROW_BLOCK = 384  # the devices' path: blocks of about this many points, so that I <= J wastes little
 
-    def local(h_rows, q_rows, valid, h, q, alphas):
-        mask = valid[:, None]
-        m2 = jnp.stack([jnp.max(jnp.where(mask, _sq_dist(h_rows, h), 0.0)),
-                        jnp.max(jnp.where(mask, _sq_dist(q_rows, q), 0.0))])
+
+@functools.cache
+def _pairs_program(reference: bool, n_alphas: int, zero_alpha: bool):
+    """The pair sums over block pairs (I, J), I <= J, shared out over the local devices.
+
+    Each device takes its share of the block pairs at once (one fused loop per pass): the maxima
+    of the squared distances, pmax, then the terms recomputed and summed, psum. zero_alpha: the
+    weight exp(-0 d) = 1 is left out.
+    """
+
+    def local(bi, bj, real, hb, qb, vb, alphas):
+        b = hb.shape[1]
+        upper = jnp.arange(b)[:, None] < jnp.arange(b)[None, :]
+        mask = (real[:, None, None] & vb[bi][:, :, None] & vb[bj][:, None, :]
+                & ((bi < bj)[:, None, None] | upper[None]))
+        sq = jax.vmap(_sq_dist)
+        m2 = jnp.stack([jnp.max(jnp.where(mask, sq(hb[bi], hb[bj]), 0.0)),
+                        jnp.max(jnp.where(mask, sq(qb[bi], qb[bj]), 0.0))])
         inv_h, inv_q = jax.lax.rsqrt(jnp.maximum(jax.lax.pmax(m2, "d"), 1e-30))
         # Recompute the distances in the second pass (fused into its sum) instead of storing them.
-        h_rows, q_rows, h, q = jax.lax.optimization_barrier((h_rows, q_rows, h, q))
-        if n_alphas == 1:
-            terms = _terms(jnp.sqrt(_sq_dist(h_rows, h)), jnp.sqrt(_sq_dist(q_rows, q)), inv_h, inv_q, alphas, reference)
-            s = jnp.sum(jnp.where(mask[None], terms, 0.0), axis=(1, 2))
+        hb, qb = jax.lax.optimization_barrier((hb, qb))
+        dh, dq = jnp.sqrt(sq(hb[bi], hb[bj])), jnp.sqrt(sq(qb[bi], qb[bj]))
+        if zero_alpha:
+            s = jnp.sum(jnp.where(mask, _terms(dh, dq, inv_h, inv_q, None, reference), 0.0))[None]
+        elif n_alphas == 1:
+            s = jnp.sum(jnp.where(mask[None], _terms(dh, dq, inv_h, inv_q, alphas, reference), 0.0), axis=(1, 2, 3))
         else:
-            dh, dq = jnp.sqrt(_sq_dist(h_rows, h)), jnp.sqrt(_sq_dist(q_rows, q))
             s = jax.lax.map(lambda a: jnp.sum(jnp.where(mask, _terms(dh, dq, inv_h, inv_q, a, reference)[0], 0.0)), alphas)
         return jax.lax.psum(s, "d")
 
-    row, whole = PartitionSpec("d"), PartitionSpec()
-    return jax.jit(jax.shard_map(local, mesh=local_mesh(), in_specs=(row, row, row, whole, whole, whole), out_specs=whole,
-                                 check_vma=False))
+    pair, whole = PartitionSpec("d"), PartitionSpec()
+    return jax.jit(jax.shard_map(local, mesh=local_mesh(), in_specs=(pair, pair, pair, whole, whole, whole, whole),
+                                 out_specs=whole, check_vma=False))
 
 
-@functools.partial(jax.jit, static_argnames=("n_dev",))
-def _rows_inputs(h, p, alpha, n_dev: int):
-    """q, the rows of h and q padded to a multiple of n_dev, which rows are real, and the alphas."""
-    q = project_positions(h, p)
+@functools.cache
+def _block_pairs(n: int, n_dev: int) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
+    """Block size, and the block pairs I <= J padded to a multiple of n_dev (which of them are real)."""
+    k = -(-n // ROW_BLOCK)
+    bi, bj = np.triu_indices(k)
+    pad = (-bi.size) % n_dev
+    real = np.arange(bi.size + pad) < bi.size
+    return -(-n // k), np.pad(bi, (0, pad)), np.pad(bj, (0, pad)), real
+
+
+@functools.partial(jax.jit, static_argnames=("block",))
+def _pairs_inputs(h, p, alpha, block: int):
+    """The points of h and q in blocks (padded), which of them are real, and the alphas."""
+    hb, vb = _blocks(h, block)
+    qb, _ = _blocks(project_positions(h, p), block)
+    return hb, qb, vb, jnp.atleast_1d(alpha)
+
+
+def _split_pairs(h, p, alpha, reference: bool, n_dev: int) -> jax.Array:
     n = h.shape[0]
-    pad = (-n) % n_dev
-    rows = lambda x: jnp.concatenate([x, jnp.zeros((pad, x.shape[1]), x.dtype)])
-    return rows(h), rows(q), jnp.arange(n + pad) < n, q, jnp.atleast_1d(alpha)
-
-
-def _split_rows(h, p, alpha, reference: bool, n_dev: int) -> jax.Array:
-    h_rows, q_rows, valid, q, alphas = _rows_inputs(h, p, alpha, n_dev)
-    s = _rows_program(reference, alphas.shape[0])(h_rows, q_rows, valid, h, q, alphas)
-    n = h.shape[0]
-    return (s / (n * (n - 1))).reshape(alpha.shape)
+    block, bi, bj, real = _block_pairs(n, n_dev)
+    hb, qb, vb, alphas = _pairs_inputs(h, p, alpha, block)
+    zero = alpha.ndim == 0 and float(alpha) == 0.0
+    s = _pairs_program(reference, alphas.shape[0], zero)(bi, bj, real, hb, qb, vb, alphas)
+    return (s / (n * (n - 1) / 2)).reshape(alpha.shape)
 
 
 def _terms(dh, dq, inv_h, inv_q, alphas, reference: bool):
-    """|d_h - d_p| exp(-alpha d_p) per alpha (leading axis) for raw pair distances dh, dq."""
+    """|d_h - d_p| exp(-alpha d_p) per alpha (leading axis) for raw pair distances dh, dq; alphas None: alpha 0."""
     if reference:
         diff, weight_d = jnp.abs(dh - dq) * inv_h, dq
     else:
         diff, weight_d = jnp.abs(dh * inv_h - dq * inv_q), dq * inv_q
+    if alphas is None:
+        return diff
     return diff[None] * jnp.exp(-alphas.reshape((-1,) + (1,) * dh.ndim) * weight_d[None])
 
 

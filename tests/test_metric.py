@@ -25,11 +25,11 @@ def reference_D(h, p, alpha):
     return np.mean(np.abs(dh - dq) / dh.max() * np.exp(-alpha * dq))
 
 
-@pytest.mark.parametrize("n, k", [(50, 3), (301, 2), (700, 5)])
+@pytest.mark.parametrize("n, k", [(50, 3), (301, 2), (700, 5), (2401, 3)])
 @pytest.mark.parametrize("alpha", [0.0, 1.0, 10.0])
-@pytest.mark.parametrize("traced", [False, True], ids=["rows-over-devices", "in-jit"])
+@pytest.mark.parametrize("traced", [False, True], ids=["pairs-over-devices", "in-jit"])
 def test_matches_numpy(n, k, alpha, traced):
-    """Called on arrays (rows shared out over the devices) and inside jit (one program): both are the formula."""
+    """Called on arrays (block pairs shared out over the devices) and inside jit (one program): both are the formula."""
     rng = np.random.default_rng(n + k)
     p = rng.uniform(-1.5, 1.5, (n, 2))
     h = np.c_[p @ rng.normal(size=(2, k)), np.zeros((n, 0))] + 0.3 * rng.normal(size=(n, k))
