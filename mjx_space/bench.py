@@ -41,16 +41,17 @@ def bench_kinematics(n: int = 262144, repeats: int = 5) -> float:
     return n / median_seconds(lambda: ms.sensor_position(m, base), repeats)
 
 
-def bench_train(precision: str = "float32", n_transitions: int = 12_800, repeats: int = 3) -> float:
+def bench_train(precision: str | None = None, n_transitions: int = 12_800, repeats: int = 3) -> float:
     """Training samples/s, aggregated over the runs (one per device) and modes trained together.
 
     Uses the sweep's own compiled program on real exploration data; one epoch per timed call.
+    precision None: the default precision (Config).
     """
-    from mjx_space.config import make_config
+    from mjx_space.config import Config, make_config
     from mjx_space.sweep import program
 
-    prog = program(make_config({"n_rooms": 1, "n_transitions": n_transitions, "precision": precision}),
-                   jax.device_count())
+    prog = program(make_config({"n_rooms": 1, "n_transitions": n_transitions,
+                                "precision": precision or Config().precision}), jax.device_count())
     keys = prog.keys(list(range(prog.group)), seed=0)
     data = jax.block_until_ready(prog.data(keys))
     state, chunk = prog.init(keys), prog.chunk(1)
@@ -121,6 +122,7 @@ def project(experiment: str = "paper", log=print) -> dict:
             "metric": round(n_groups * stages["metric"], 1),
             "total": round(compile_s + n_groups * per_group, 1),
         },
+        "precision": cfg.precision,
         "devices": jax.device_count(),
         "platform": jax.default_backend(),
     }
@@ -130,7 +132,7 @@ def format_projection(p: dict) -> str:
     """The projection as a small table of stages."""
     total = p["projected_s"]["total"]
     lines = [f"projection of `{p['experiment']}`: {p['groups']} groups of {p['runs_per_group']} run(s) on "
-             f"{p['devices']} {p['platform']} device(s); training at {p['train_samples_per_s']:,} samples/s",
+             f"{p['devices']} {p['platform']} device(s); training in {p['precision']} at {p['train_samples_per_s']:,} samples/s",
              f"{'stage':10s} {'measured once':>14s} {'whole sweep':>12s} {'share':>6s}"]
     once = {"compile": p["seconds"]["compile"], "data": p["seconds"]["data"], "train": p["seconds"]["epoch"],
             "metric": p["seconds"]["metric"]}
@@ -143,11 +145,15 @@ def format_projection(p: dict) -> str:
 
 
 def run(repeats: int = 5) -> dict:
-    """Every stage's figure, with the machine it was measured on."""
+    """Every stage's figure, with the machine it was measured on (training at the default precision and in float32)."""
+    from mjx_space.config import Config
+
     return {
         "render_images_per_s": round(bench_render(repeats=repeats)),
         "kinematics_states_per_s": round(bench_kinematics(repeats=repeats)),
         "train_samples_per_s": round(bench_train(repeats=max(3, repeats // 2))),
+        "train_samples_per_s_float32": round(bench_train("float32", repeats=max(3, repeats // 2))),
+        "precision": Config().precision,
         "metric_ms_2401": round(bench_metric(repeats=repeats + 2), 2),
         "devices": jax.device_count(),
         "platform": jax.default_backend(),

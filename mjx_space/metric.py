@@ -97,12 +97,11 @@ ROW_BLOCK = 384  # the devices' path: blocks of about this many points, so that 
 
 
 @functools.cache
-def _pairs_program(reference: bool, n_alphas: int, zero_alpha: bool):
+def _pairs_program(reference: bool, n_alphas: int):
     """The pair sums over block pairs (I, J), I <= J, shared out over the local devices.
 
     Each device takes its share of the block pairs at once (one fused loop per pass): the maxima
-    of the squared distances, pmax, then the terms recomputed and summed, psum. zero_alpha: the
-    weight exp(-0 d) = 1 is left out.
+    of the squared distances, pmax, then the terms recomputed and summed, psum.
     """
 
     def local(bi, bj, real, hb, qb, vb, alphas):
@@ -117,9 +116,7 @@ def _pairs_program(reference: bool, n_alphas: int, zero_alpha: bool):
         # Recompute the distances in the second pass (fused into its sum) instead of storing them.
         hb, qb = jax.lax.optimization_barrier((hb, qb))
         dh, dq = jnp.sqrt(sq(hb[bi], hb[bj])), jnp.sqrt(sq(qb[bi], qb[bj]))
-        if zero_alpha:
-            s = jnp.sum(jnp.where(mask, _terms(dh, dq, inv_h, inv_q, None, reference), 0.0))[None]
-        elif n_alphas == 1:
+        if n_alphas == 1:
             s = jnp.sum(jnp.where(mask[None], _terms(dh, dq, inv_h, inv_q, alphas, reference), 0.0), axis=(1, 2, 3))
         else:
             s = jax.lax.map(lambda a: jnp.sum(jnp.where(mask, _terms(dh, dq, inv_h, inv_q, a, reference)[0], 0.0)), alphas)
@@ -152,19 +149,16 @@ def _split_pairs(h, p, alpha, reference: bool, n_dev: int) -> jax.Array:
     n = h.shape[0]
     block, bi, bj, real = _block_pairs(n, n_dev)
     hb, qb, vb, alphas = _pairs_inputs(h, p, alpha, block)
-    zero = alpha.ndim == 0 and float(alpha) == 0.0
-    s = _pairs_program(reference, alphas.shape[0], zero)(bi, bj, real, hb, qb, vb, alphas)
+    s = _pairs_program(reference, alphas.shape[0])(bi, bj, real, hb, qb, vb, alphas)
     return (s / (n * (n - 1) / 2)).reshape(alpha.shape)
 
 
 def _terms(dh, dq, inv_h, inv_q, alphas, reference: bool):
-    """|d_h - d_p| exp(-alpha d_p) per alpha (leading axis) for raw pair distances dh, dq; alphas None: alpha 0."""
+    """|d_h - d_p| exp(-alpha d_p) per alpha (leading axis) for raw pair distances dh, dq."""
     if reference:
         diff, weight_d = jnp.abs(dh - dq) * inv_h, dq
     else:
         diff, weight_d = jnp.abs(dh * inv_h - dq * inv_q), dq * inv_q
-    if alphas is None:
-        return diff
     return diff[None] * jnp.exp(-alphas.reshape((-1,) + (1,) * dh.ndim) * weight_d[None])
 
 
