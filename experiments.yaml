@@ -1,6 +1,7 @@
 # Named experiments for `python -m mjx_space.sweep --experiment NAME`.
 # Every key of mjx_space.config.Config may be set; `defaults` apply to all experiments.
-# The Config defaults are the paper's (REFERENCE.md).
+# The Config defaults are the paper's (REFERENCE.md), but for `precision: bfloat16` (products in
+# bfloat16 with float32 accumulation; set `precision: float32` for the reference's precision).
 defaults:
   n_alphas: 21
 
@@ -14,10 +15,11 @@ experiments:
     batch_size: 128
 
   # The smallest tried that shows the paper's three orderings (D0 nominal < static < dynamic, D10
-  # dynamic above both): 10 runs on a tenth of the paper's data, 10 epochs; about 1.5 minutes.
-  # With more data the D0 order of static and dynamic flips (see `medium` and the README).
+  # dynamic above both): 20 runs on a tenth of the paper's data, 10 epochs; about 1.5 minutes.
+  # At 10 runs the D0 order of static and dynamic, close at this size, can go either way; with
+  # more data it flips (see `medium` and the README).
   quick:
-    n_runs: 10
+    n_runs: 20
     n_rooms: 10
     n_transitions: 1000
     n_epochs: 10

@@ -20,7 +20,7 @@ class ConfigError(ValueError):
 
 @dataclass(frozen=True)
 class Config:
-    """One experiment. Defaults are the paper's (REFERENCE.md)."""
+    """One experiment. Defaults are the paper's (REFERENCE.md), but for bfloat16 products (README: Precision)."""
 
     n_runs: int = 30
     n_rooms: int = 10
