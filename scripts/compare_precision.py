@@ -1,6 +1,6 @@
 """Paired comparison of training precisions: do D0 and D10 change when the products run in bfloat16?
 
-    python scripts/compare_precision.py [--experiment quick] [--runs 10] [--out runs/precision]
+    python scripts/compare_precision.py [--experiment quick] [--runs N] [--out runs/precision]
     python scripts/compare_precision.py --from results/paper_float32 results/paper
 
 The first form runs the same experiment (same seed, so the same rooms, motor draws and initial
@@ -29,7 +29,7 @@ def paired(a: dict, b: dict) -> list[dict]:
     same = lambda res: (res["seed"], {k: v for k, v in res["config"].items() if k != "precision"})
     if same(a) != same(b):
         raise ValueError("the two sweeps differ in more than their precision: their runs are not pairs")
-    names = a["config"]["precision"], b["config"]["precision"]
+    names = _names(a, b)
     rows = []
     for mode in a["config"]["modes"]:
         for key in ("D0", "D10"):
@@ -41,22 +41,28 @@ def paired(a: dict, b: dict) -> list[dict]:
     return rows
 
 
+def _names(a: dict, b: dict) -> tuple[str, str]:
+    """The two sweeps' columns: their precisions, told apart when they are the same."""
+    na, nb = a["config"]["precision"], b["config"]["precision"]
+    return (na, nb) if na != nb else (f"{na} (a)", f"{nb} (b)")
+
+
 def report(a: dict, b: dict, out: Path) -> None:
     """Print the paired table and the training times; write out/comparison.json."""
     rows = paired(a, b)
-    na, nb = a["config"]["precision"], b["config"]["precision"]
+    na, nb = _names(a, b)
     print(f"{'mode':8s} {'':4s} {na:>9s} {nb:>9s} {'diff':>9s} {'p':>7s}")
     for r in rows:
         print(f"{r['mode']:8s} {r['measure']:4s} {r[na]:9.4f} {r[nb]:9.4f} {r['median_diff']:+9.4f} {r['wilcoxon_p']:7.3f}")
-    for res in (a, b):
-        print(f"{res['config']['precision']}: train {res['timings_s']['train']:.1f} s, total {res['timings_s']['total']:.1f} s")
+    for name, res in zip((na, nb), (a, b)):
+        print(f"{name}: train {res['timings_s']['train']:.1f} s, total {res['timings_s']['total']:.1f} s")
     (out / "comparison.json").write_text(json.dumps(rows, indent=1))
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--experiment", default="quick")
-    parser.add_argument("--runs", type=int, default=10)
+    parser.add_argument("--runs", type=int, help="runs per precision (default: the experiment's)")
     parser.add_argument("--out", type=Path, default=Path("runs/precision"))
     parser.add_argument("--from", dest="sweeps", nargs=2, type=Path, metavar=("SWEEP_A", "SWEEP_B"),
                         help="pair two finished sweeps instead of running any")
@@ -72,7 +78,7 @@ def main() -> int:
     base = load_config(args.experiment).to_dict()
     res = {}
     for precision in ("float32", "bfloat16"):
-        cfg = make_config({**base, "n_runs": args.runs, "precision": precision})
+        cfg = make_config({**base, "n_runs": args.runs or base["n_runs"], "precision": precision})
         res[precision] = run_sweep(cfg, args.out / precision, f"{args.experiment}-{precision}", seed=0, progress=False)
     report(res["float32"], res["bfloat16"], args.out)
     return 0

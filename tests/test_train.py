@@ -9,7 +9,7 @@ import optax
 import pytest
 
 from mjx_space.config import make_config
-from mjx_space.explore import Transitions
+from mjx_space.explore import Transitions, grid_positions
 from mjx_space.model import InputDense, Predictor, bf16_matmul, first_layer_on_h
 from mjx_space.train import make_train
 
@@ -133,8 +133,6 @@ def test_bfloat16_model_is_close_to_float32_with_the_same_parameters():
 def test_the_metric_sees_h_from_float32_products_at_any_training_precision():
     cfg = make_config({**CFG.to_dict(), "precision": "bfloat16"})
     params = Predictor().init(jax.random.PRNGKey(0), jnp.zeros((1, 4)), jnp.zeros((1, 768)), jnp.zeros((1, 4)))
-    from mjx_space.explore import grid_positions
-
     grid_m, _ = grid_positions(cfg.grid_n)
     np.testing.assert_array_equal(make_train(cfg).evaluate(params)["h"],
                                   Predictor().apply(params, grid_m, method=Predictor.encode))
