@@ -1,7 +1,8 @@
 # Named experiments for `python -m mjx_space.sweep --experiment NAME`.
 # Every key of mjx_space.config.Config may be set; `defaults` apply to all experiments.
-# The Config defaults are the paper's (REFERENCE.md), but for `precision: bfloat16` (products in
-# bfloat16 with float32 accumulation; set `precision: float32` for the reference's precision).
+# The Config defaults are the experiment the paper ran (its reference code: docs/reference.md):
+# the 5-D motor input, PyTorch's initialisation, one static base per room, the low-contrast look;
+# products in bfloat16 with float32 accumulation (`precision: float32` for the reference's).
 defaults:
   n_alphas: 21
 
@@ -13,6 +14,15 @@ experiments:
     n_transitions: 10000
     n_epochs: 50
     batch_size: 128
+
+  # The paper's sweep with the 4-D motor state its text describes instead of the reference's 5-D vector.
+  paper_4d:
+    n_runs: 30
+    n_rooms: 10
+    n_transitions: 10000
+    n_epochs: 50
+    batch_size: 128
+    motor_input: paper
 
   # The smallest tried that shows the paper's three orderings (D0 nominal < static < dynamic, D10
   # dynamic above both): 20 runs on a tenth of the paper's data, 10 epochs; about 1.5 minutes.

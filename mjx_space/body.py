@@ -22,6 +22,7 @@ EYE_HEIGHT = 1.6
 PITCH = 0.62
 FOVY_DEG = 70.0
 N_MOTORS = 4
+MOTOR_INPUTS = ("reference", "paper")
 
 BODY_XML = f"""
 <mujoco model="agent">
@@ -91,6 +92,32 @@ def motor_to_qpos(m: jax.Array, base_xy: jax.Array) -> jax.Array:
     wrist = -jnp.sum(theta, axis=-1, keepdims=True)
     base_xy = jnp.broadcast_to(base_xy, m.shape[:-1] + (2,))
     return jnp.concatenate([base_xy, theta, wrist], axis=-1)
+
+
+def wrist_reading(m: jax.Array) -> jax.Array:
+    """The compensating wrist's angle over pi, wrapped to [-1, 1): wrap(-(theta_1 + theta_2 + theta_3)) / pi.
+
+    A periodic function of m_1..m_3 with jumps where their sum crosses an odd integer.
+    """
+    return jnp.mod(1.0 - jnp.sum(m[..., :3], axis=-1, keepdims=True), 2.0) - 1.0
+
+
+def motor_features(m: jax.Array, motor_input: str = "reference") -> jax.Array:
+    """What the encoder reads of motor states m (..., 4).
+
+    "paper": m itself (the paper's 4-D motor state); "reference": the reference code's 5-D vector
+    (m_1, m_2, m_3, wrist reading, m_4), see `wrist_reading`.
+    """
+    if motor_input == "paper":
+        return m
+    if motor_input == "reference":
+        return jnp.concatenate([m[..., :3], wrist_reading(m), m[..., 3:]], axis=-1)
+    raise ValueError(f"motor_input: expected one of {MOTOR_INPUTS}, got {motor_input!r}")
+
+
+def motor_input_size(motor_input: str) -> int:
+    """The width of `motor_features` for motor_input."""
+    return N_MOTORS + (motor_input == "reference")
 
 
 def _sensor_xy(qpos: jax.Array) -> jax.Array:

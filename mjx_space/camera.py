@@ -282,11 +282,16 @@ def _albedo(room: Room, hit: Hit) -> tuple:
     x, y, z = hit.point
     fi, fj = jnp.floor(x / room.floor_tile), jnp.floor(y / room.floor_tile)
     odd = jnp.mod(fi + fj, 2.0) > 0.5
-    floor_gain = 0.92 + 0.16 * _hash01(fi, fj)
+    floor_gain = room.tile_gain[0, 0] + room.tile_gain[0, 1] * _hash01(fi, fj)
     on_x_wall = (hit.id == WALL_IDS[0]) | (hit.id == WALL_IDS[1])
-    wi, wj = jnp.floor(jnp.where(on_x_wall, y, x) / room.wall_panel), jnp.floor(z * (3 / WALL_HEIGHT))
-    panel = jnp.mod(wi + wj, 2.0) > 0.5
-    wall_gain = 0.9 + 0.2 * _hash01(wi + 31.0, wj)
+    along = jnp.where(on_x_wall, y, x)
+    rows = 3 / WALL_HEIGHT
+    wi, wj = jnp.floor(along / room.wall_panel), jnp.floor(z * rows)
+    du = (along / room.wall_panel - wi - 0.5) * room.wall_panel
+    dv = (z * rows - wj - 0.5) / rows
+    radius = 0.3 * jnp.minimum(room.wall_panel, 1 / rows)
+    panel = jnp.where(room.wall_circles, du * du + dv * dv < radius * radius, jnp.mod(wi + wj, 2.0) > 0.5)
+    wall_gain = room.tile_gain[1, 0] + room.tile_gain[1, 1] * _hash01(wi + 31.0, wj)
     out = []
     for k in range(3):
         floor = jnp.where(odd, room.floor_colours[1, k], room.floor_colours[0, k]) * floor_gain

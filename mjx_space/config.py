@@ -20,7 +20,7 @@ class ConfigError(ValueError):
 
 @dataclass(frozen=True)
 class Config:
-    """One experiment. Defaults are the paper's (REFERENCE.md), but for bfloat16 products (README: Precision)."""
+    """One experiment. Defaults are the experiment the paper ran (docs/reference.md), with bfloat16 products (README: Precision)."""
 
     n_runs: int = 30
     n_rooms: int = 10
@@ -32,6 +32,10 @@ class Config:
     dim_h: int = 3
     activation: str = "selu"
     precision: str = "bfloat16"
+    init: str = "torch"
+    motor_input: str = "reference"
+    static_base: str = "room"
+    textures: str = "reference"
     modes: tuple[str, ...] = MODES
     resolution: int = 16
     grid_n: int = 7
@@ -62,6 +66,10 @@ _HELP = {
     "dim_h": "an integer >= 1 (dimension of the motor representation h)",
     "activation": "one of selu, relu",
     "precision": "one of float32, bfloat16",
+    "init": "one of torch, lecun (torch: uniform weights and biases as PyTorch's nn.Linear; lecun: Flax's default)",
+    "motor_input": "one of reference, paper (reference: the 5-D vector with the wrist's reading; paper: m, 4-D)",
+    "static_base": "one of room, origin (static mode's base: one hop per room, or the origin for every room)",
+    "textures": "one of reference, checker (floor and walls: low-contrast as the reference's, or jittered checkers)",
     "modes": f"a non-empty list of distinct modes from {list(MODES)}",
     "resolution": "an integer in 1..64 (image side in pixels)",
     "grid_n": "an integer >= 2 (values per motor component on the evaluation grid)",
@@ -71,13 +79,22 @@ _HELP = {
 }
 
 
+CHOICES = {
+    "activation": ("selu", "relu"),
+    "precision": ("float32", "bfloat16"),
+    "init": ("torch", "lecun"),
+    "motor_input": ("reference", "paper"),
+    "static_base": ("room", "origin"),
+    "textures": ("reference", "checker"),
+}
+
+
 def _check(name: str, value: Any, where: str) -> Any:
     def fail() -> ConfigError:
         return ConfigError(f"{where}: key '{name}' must be {_HELP[name]}, got {value!r}")
 
-    if name in ("activation", "precision"):
-        choices = ("selu", "relu") if name == "activation" else ("float32", "bfloat16")
-        if value not in choices:
+    if name in CHOICES:
+        if value not in CHOICES[name]:
             raise fail()
         return value
     if name == "modes":

@@ -11,9 +11,10 @@ from flax import struct
 from mjx_space.body import N_MOTORS, sensor_position
 from mjx_space.camera import render
 from mjx_space.checks import check_positive_int
-from mjx_space.room import Room, sample_room
+from mjx_space.room import TEXTURES, Room, sample_room
 
 MODES = ("nominal", "static", "dynamic")
+STATIC_BASES = ("room", "origin")
 HOP = 1.5  # base hops uniform in [-HOP, HOP]^2: the arm's reach
 
 
@@ -44,51 +45,65 @@ class Transitions:
     base_tp1: jax.Array  # (N, 2) world
 
 
-def bases(key: jax.Array, mode: jax.Array | int, n: int) -> tuple[jax.Array, jax.Array]:
-    """Base positions at t and t+1 for n transitions: the defining rule of each mode.
+def bases(key: jax.Array, mode: jax.Array | int, n: int, static_base: str = "room") -> tuple[jax.Array, jax.Array]:
+    """Base positions at t and t+1 for n transitions in one room: the defining rule of each mode.
 
-    nominal: one hop, then both motor states from there; static: the base stays at the origin;
-    dynamic: an independent hop between m_t and m_t+1. `mode` may be traced (modes vmap).
+    nominal: one hop, then both motor states from there; static: the base never moves in the
+    room, at one hop drawn for the room ("room", as the paper and its reference code) or at the
+    origin ("origin"); dynamic: an independent hop between m_t and m_t+1. `mode` may be traced.
     """
+    if static_base not in STATIC_BASES:
+        raise ValueError(f"static_base: expected one of {STATIC_BASES}, got {static_base!r}")
     k1, k2 = jax.random.split(key)
     hop_t = jax.random.uniform(k1, (n, 2), minval=-HOP, maxval=HOP)
     hop_tp1 = jax.random.uniform(k2, (n, 2), minval=-HOP, maxval=HOP)
+    if static_base == "room":
+        still = jax.random.uniform(jax.random.fold_in(key, 1), (2,), minval=-HOP, maxval=HOP)
+    else:
+        still = jnp.zeros(2)
     mode = jnp.asarray(mode)
-    base_t = jnp.where(mode == MODES.index("static"), 0.0, hop_t)
+    base_t = jnp.where(mode == MODES.index("static"), still, hop_t)
     base_tp1 = jnp.where(mode == MODES.index("dynamic"), hop_tp1, base_t)
     return base_t, base_tp1
 
 
-def explore_room(key: jax.Array, room: Room, mode: jax.Array | int, n_transitions: int, resolution: int = 16) -> Transitions:
+def explore_room(key: jax.Array, room: Room, mode: jax.Array | int, n_transitions: int, resolution: int = 16,
+                 static_base: str = "room") -> Transitions:
     """n_transitions random transitions in one room under one mode (same key: same m and hops)."""
     k_m, k_base = jax.random.split(key)
     m = jax.random.uniform(k_m, (2, n_transitions, N_MOTORS), minval=-1.0, maxval=1.0)
-    base_t, base_tp1 = bases(k_base, mode, n_transitions)
+    base_t, base_tp1 = bases(k_base, mode, n_transitions, static_base)
     base = jnp.stack([base_t, base_tp1])
     p = sensor_position(m, jnp.zeros(2))
     s = render(room, p + base, resolution=resolution).reshape(2, n_transitions, -1)
     return Transitions(m[0], s[0], m[1], s[1], p[0], p[1], base_t, base_tp1)
 
 
-def explore(key: jax.Array, n_rooms: int = 10, n_transitions: int = 10_000, modes=MODES, resolution: int = 16):
+def explore(key: jax.Array, n_rooms: int = 10, n_transitions: int = 10_000, modes=MODES, resolution: int = 16,
+            static_base: str = "room", textures: str = "reference"):
     """One run's data: the same n_rooms rooms and motor draws for every mode (names or indices).
 
     Returns (rooms, transitions) with transitions of shape (n_modes, n_rooms * n_transitions, ...).
-    Pure in key; jit-compiled (sizes and modes are static).
+    Pure in key; jit-compiled (sizes, modes and the two styles are static).
     """
     modes = check_explore_args(n_rooms, n_transitions, modes)
     check_positive_int("resolution", resolution)
-    return _explore(key, n_rooms, n_transitions, modes, resolution)
+    if static_base not in STATIC_BASES:
+        raise ValueError(f"static_base: expected one of {STATIC_BASES}, got {static_base!r}")
+    if textures not in TEXTURES:
+        raise ValueError(f"textures: expected one of {TEXTURES}, got {textures!r}")
+    return explore_program(key, n_rooms, n_transitions, modes, resolution, static_base, textures)
 
 
-@functools.partial(jax.jit, static_argnames=("n_rooms", "n_transitions", "modes", "resolution"))
-def _explore(key, n_rooms, n_transitions, modes, resolution):
+@functools.partial(jax.jit, static_argnames=("n_rooms", "n_transitions", "modes", "resolution", "static_base", "textures"))
+def explore_program(key, n_rooms, n_transitions, modes, resolution=16, static_base="room", textures="reference"):
+    """`explore` without the argument checks, for callers that validated them (the training program)."""
     k_rooms, k_explore = jax.random.split(key)
-    rooms = jax.vmap(sample_room)(jax.random.split(k_rooms, n_rooms))
+    rooms = jax.vmap(functools.partial(sample_room, textures=textures))(jax.random.split(k_rooms, n_rooms))
     room_keys = jax.random.split(k_explore, n_rooms)
-    per_room = jax.vmap(explore_room, in_axes=(0, 0, None, None, None))
-    per_mode = jax.vmap(per_room, in_axes=(None, None, 0, None, None))
-    data = per_mode(room_keys, rooms, jnp.asarray(modes), n_transitions, resolution)
+    per_room = jax.vmap(explore_room, in_axes=(0, 0, None, None, None, None))
+    per_mode = jax.vmap(per_room, in_axes=(None, None, 0, None, None, None))
+    data = per_mode(room_keys, rooms, jnp.asarray(modes), n_transitions, resolution, static_base)
     return rooms, jax.tree.map(lambda x: x.reshape((x.shape[0], -1) + x.shape[3:]), data)
 
 

@@ -7,6 +7,9 @@ from typing import Callable, Sequence
 import flax.linen as nn
 import jax
 import jax.numpy as jnp
+import numpy as np
+
+from mjx_space.body import motor_features
 
 ACTIVATIONS: dict[str, Callable] = {"selu": nn.selu, "relu": nn.relu}
 ENCODER_HIDDEN = (150, 100, 50)
@@ -58,11 +61,44 @@ def matmul(precision: str) -> Callable[[jax.Array, jax.Array], jax.Array]:
     return bf16_matmul if precision == "bfloat16" else jnp.matmul
 
 
-def _dense_dot_general(mode: str):
-    """nn.Dense's dot_general (always x @ kernel there) through `matmul(mode)`."""
-    def dot_general(lhs, rhs, dimension_numbers, precision=None, preferred_element_type=None):
-        return matmul(mode)(lhs, rhs)
-    return dot_general
+INITS = ("torch", "lecun")
+
+
+def kernel_init(init: str, fan_in: int) -> Callable:
+    """A dense kernel's initialiser for a layer of fan_in inputs.
+
+    "torch": PyTorch's nn.Linear default, uniform in [-1/sqrt(fan_in), 1/sqrt(fan_in)] (the
+    reference's); "lecun": Flax's default, lecun_normal (truncated normal, variance 1/fan_in).
+    The fan-in is given, not read from the shape, so a kernel drawn in parts keeps the whole's.
+    """
+    if init == "torch":
+        bound = 1.0 / np.sqrt(fan_in)
+        return lambda key, shape, dtype=jnp.float32: jax.random.uniform(key, shape, dtype, -bound, bound)
+    if init == "lecun":
+        return lambda key, shape, dtype=jnp.float32: nn.initializers.lecun_normal()(key, (fan_in, shape[-1]), dtype)[: shape[0]]
+    raise ValueError(f"init: expected one of {INITS}, got {init!r}")
+
+
+def bias_init(init: str, fan_in: int) -> Callable:
+    """A dense bias's initialiser: uniform like the kernel for "torch", zeros for "lecun"."""
+    if init == "torch":
+        return kernel_init(init, fan_in)
+    return nn.initializers.zeros_init()
+
+
+class Dense(nn.Module):
+    """x @ kernel + bias, the product at `precision` and the parameters drawn by `param_init` (see `kernel_init`)."""
+
+    features: int
+    precision: str = "float32"
+    param_init: str = "lecun"
+
+    @nn.compact
+    def __call__(self, x: jax.Array) -> jax.Array:
+        n = x.shape[-1]
+        kernel = self.param("kernel", kernel_init(self.param_init, n), (n, self.features), jnp.float32)
+        bias = self.param("bias", bias_init(self.param_init, n), (self.features,), jnp.float32)
+        return matmul(self.precision)(x, kernel) + bias
 
 
 class MLP(nn.Module):
@@ -71,50 +107,55 @@ class MLP(nn.Module):
     features: Sequence[int]
     activation: str = "selu"
     precision: str = "float32"
+    param_init: str = "lecun"
 
     @nn.compact
     def __call__(self, x: jax.Array, data: jax.Array | None = None) -> jax.Array:
         """The MLP on x, or on x and data side by side (no gradient flows into data)."""
         for i, f in enumerate(self.features):
             if i == 0 and data is not None:
-                x = InputDense(f, self.precision, name="dense0")(x, data)
-            elif self.precision == "float32":
-                x = nn.Dense(f, name=f"dense{i}")(x)
+                x = InputDense(f, self.precision, self.param_init, name="dense0")(x, data)
             else:
-                x = nn.Dense(f, dot_general=_dense_dot_general(self.precision), name=f"dense{i}")(x)
+                x = Dense(f, self.precision, self.param_init, name=f"dense{i}")(x)
             if i < len(self.features) - 1:
                 x = ACTIVATIONS[self.activation](x)
         return x
 
 
 class InputDense(nn.Module):
-    """A dense layer on (x, data) laid side by side: nn.Dense on their concatenation, its kernel in two parts.
+    """A dense layer on (x, data) laid side by side: `Dense` on their concatenation, its kernel in two parts.
 
     x @ kernel_x + data @ kernel_data: backpropagation skips the gradient with respect to the data
     (the 768 pixels of s_t), a third of the first layer's work, and neither the forward pass
-    (slice) nor the gradient (pad) copies the kernel. Both parts are drawn as nn.Dense's
-    lecun_normal kernel on the concatenation (fan-in n_x + n_data).
+    (slice) nor the gradient (pad) copies the kernel. Both parts and the bias are drawn as for
+    one layer on the concatenation (fan-in n_x + n_data).
     """
 
     features: int
     precision: str = "float32"
+    param_init: str = "lecun"
 
     @nn.compact
     def __call__(self, x: jax.Array, data: jax.Array) -> jax.Array:
         n_x, n = x.shape[-1], x.shape[-1] + data.shape[-1]
-
-        def part(lo: int, hi: int) -> Callable:
-            return lambda key, shape, dtype: nn.initializers.lecun_normal()(key, (n, self.features), dtype)[lo:hi]
-
-        kernel_x = self.param("kernel_x", part(0, n_x), (n_x, self.features), jnp.float32)
-        kernel_data = self.param("kernel_data", part(n_x, n), (n - n_x, self.features), jnp.float32)
-        bias = self.param("bias", nn.initializers.zeros_init(), (self.features,), jnp.float32)
+        draw = kernel_init(self.param_init, n)
+        if self.param_init == "lecun":
+            full = lambda lo, hi: lambda key, shape, dtype: draw(key, (n, self.features), dtype)[lo:hi]
+            kx, kd = full(0, n_x), full(n_x, n)
+        else:
+            kx = kd = draw
+        kernel_x = self.param("kernel_x", kx, (n_x, self.features), jnp.float32)
+        kernel_data = self.param("kernel_data", kd, (n - n_x, self.features), jnp.float32)
+        bias = self.param("bias", bias_init(self.param_init, n), (self.features,), jnp.float32)
         dot = matmul(self.precision)
         return dot(x, kernel_x) + dot(jax.lax.stop_gradient(data), kernel_data) + bias
 
 
 class Predictor(nn.Module):
-    """Encoder [4] -> 150 -> 100 -> 50 -> [dim_h]; predictor [2 dim_h + 768] -> 200 -> 150 -> 100 -> [768].
+    """Encoder [4 or 5] -> 150 -> 100 -> 50 -> [dim_h]; predictor [2 dim_h + 768] -> 200 -> 150 -> 100 -> [768].
+
+    The encoder reads m through `motor_features(m, motor_input)` (5-D for "reference");
+    `param_init` (the config's `init`) draws every layer (see `kernel_init`).
 
     precision "bfloat16" runs every product through `bf16_matmul`. The parameters are the same
     pytree at every precision, so a model trained at one can be evaluated at another.
@@ -124,18 +165,20 @@ class Predictor(nn.Module):
     dim_s: int = 768
     activation: str = "selu"
     precision: str = "float32"
+    param_init: str = "torch"
+    motor_input: str = "reference"
 
     def setup(self):
-        self.encoder = MLP((*ENCODER_HIDDEN, self.dim_h), self.activation, self.precision)
-        self.predictor = MLP((*PREDICTOR_HIDDEN, self.dim_s), self.activation, self.precision)
+        self.encoder = MLP((*ENCODER_HIDDEN, self.dim_h), self.activation, self.precision, self.param_init)
+        self.predictor = MLP((*PREDICTOR_HIDDEN, self.dim_s), self.activation, self.precision, self.param_init)
 
     def encode(self, m: jax.Array) -> jax.Array:
-        """The motor representation h of motor states m."""
-        return self.encoder(m)
+        """The motor representation h of motor states m (..., 4), read through `motor_features`."""
+        return self.encoder(motor_features(m, self.motor_input))
 
     def __call__(self, m_t: jax.Array, s_t: jax.Array, m_tp1: jax.Array) -> jax.Array:
         """The predicted s_t+1 (scaled to [-1, 1]) from m_t, s_t (scaled) and m_t+1."""
-        h = self.encoder(jnp.concatenate([m_t, m_tp1], 0))
+        h = self.encode(jnp.concatenate([m_t, m_tp1], 0))
         h_t, h_tp1 = jnp.split(h, 2, axis=0)
         return self.predictor(jnp.concatenate([h_t, h_tp1], -1), s_t)
 

@@ -33,6 +33,7 @@ KIND_SIZE = np.array(
 )
 KIND_CENTRE_Z = np.array([0.425, 0.45, 0.425, 0.22, 0.34], np.float32)
 N_HUES = 12
+TEXTURES = ("reference", "checker")
 
 
 def hsv(h: jax.Array, s: float, v: float) -> jax.Array:
@@ -62,12 +63,21 @@ class Room:
     colour: jax.Array  # (20, 3) RGB in [0, 1]
     floor_colours: jax.Array  # (2, 3) the two tile colours
     floor_tile: jax.Array  # () tile side in metres
-    wall_colours: jax.Array  # (2, 3) the two panel colours
+    wall_colours: jax.Array  # (2, 3) the two panel colours (checker) or wall and circle colours (reference)
     wall_panel: jax.Array  # () panel width in metres
+    tile_gain: jax.Array  # (2, 2) per-tile brightness jitter, floor and walls: gain = a + b * hash(tile)
+    wall_circles: jax.Array  # () bool: a circle in each wall panel instead of a checker of panels
 
 
-def sample_room(key: jax.Array) -> Room:
-    """Draw one room from a PRNG key: 16 objects on the jittered 4 x 4 grid, textures, colours."""
+def sample_room(key: jax.Array, textures: str = "reference") -> Room:
+    """Draw one room from a PRNG key: 16 objects on the jittered 4 x 4 grid, textures, colours.
+
+    textures "reference": low-contrast floor tiles and dark walls with a darker circle in each
+    panel, no per-tile jitter (the look of the paper's rooms); "checker": saturated checkers with
+    a brightness jitter per tile. The objects are the same for both (same key, same draws).
+    """
+    if textures not in TEXTURES:
+        raise ValueError(f"textures: expected one of {TEXTURES}, got {textures!r}")
     k_extra, k_cells, k_jit, k_yaw, k_hue, k_floor, k_wall, k_tile = jax.random.split(key, 8)
     extra_kind = jax.random.randint(k_extra, (), 0, len(KINDS))
     in_kind = np.tile(np.arange(SLOTS_PER_KIND), len(KINDS))
@@ -82,8 +92,14 @@ def sample_room(key: jax.Array) -> Room:
     hue = jax.random.randint(k_hue, (N_SLOTS,), 0, N_HUES) / N_HUES
     colour = hsv(hue, 0.9, 0.9)
     h_floor, h_wall = jax.random.uniform(k_floor, ()), jax.random.uniform(k_wall, ())
-    floor_colours = jnp.stack([hsv(h_floor, 0.45, 0.85), hsv(h_floor, 0.45, 0.62)])
-    wall_colours = jnp.stack([hsv(h_wall, 0.2, 0.42), hsv(h_wall, 0.2, 0.26)])
+    if textures == "checker":
+        floor_colours = jnp.stack([hsv(h_floor, 0.45, 0.85), hsv(h_floor, 0.45, 0.62)])
+        wall_colours = jnp.stack([hsv(h_wall, 0.2, 0.42), hsv(h_wall, 0.2, 0.26)])
+        tile_gain = jnp.array([[0.92, 0.16], [0.9, 0.2]], jnp.float32)
+    else:
+        floor_colours = jnp.stack([hsv(h_floor, 0.4, 0.86), hsv(h_floor, 0.4, 0.81)])
+        wall_colours = jnp.stack([hsv(h_wall, 0.06, 0.32), hsv(h_wall, 0.06, 0.2)])
+        tile_gain = jnp.array([[1.0, 0.0], [1.0, 0.0]], jnp.float32)
     tile = jax.random.uniform(k_tile, (2,), minval=jnp.array([0.35, 0.4]), maxval=jnp.array([0.6, 0.9]))
     return Room(
         active=active,
@@ -95,6 +111,8 @@ def sample_room(key: jax.Array) -> Room:
         floor_tile=tile[0],
         wall_colours=wall_colours,
         wall_panel=tile[1],
+        tile_gain=tile_gain,
+        wall_circles=jnp.asarray(textures == "reference"),
     )
 
 
@@ -129,7 +147,7 @@ def room_to_mjcf(room: Room, camera_xy: tuple[float, float] = (0.0, 0.0)) -> str
     """MJCF text of the same room (floor, walls, objects, light) plus the agent's camera `eye`.
 
     Geometry matches the ray caster exactly; textures are MuJoCo's checker builtins in the room's
-    colours. The camera `eye` is the agent's (1.6 m, yaw 0, pitched down 0.62 rad, 70 deg fovy).
+    colours (the reference look's wall circles are drawn as checkers of the same two colours). The camera `eye` is the agent's (1.6 m, yaw 0, pitched down 0.62 rad, 70 deg fovy).
     """
     from mjx_space.body import EYE_HEIGHT, FOVY_DEG, PITCH
     from mjx_space.camera import AMBIENT, DIFFUSE, LIGHT_DIR, SPECULAR

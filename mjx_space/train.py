@@ -16,7 +16,7 @@ import optax
 from flax import struct
 
 from mjx_space.config import Config
-from mjx_space.explore import Transitions, _explore, grid_positions
+from mjx_space.explore import Transitions, explore_program, grid_positions
 from mjx_space.metric import dissimilarity, singular_values
 from mjx_space.model import Predictor, first_layer_on_h, scale_sensation
 
@@ -57,7 +57,7 @@ def alphas_profile(cfg: Config) -> jax.Array:
 def make_train(cfg: Config) -> Train:
     """Build the model, optimiser and the pure training functions for cfg."""
     model = Predictor(dim_h=cfg.dim_h, dim_s=3 * cfg.resolution**2, activation=cfg.activation,
-                      precision=cfg.precision)
+                      precision=cfg.precision, param_init=cfg.init, motor_input=cfg.motor_input)
     exact = model.clone(precision="float32")  # the metric sees h from float32 products, whatever trained it
     n_samples = cfg.n_rooms * cfg.n_transitions
     steps = n_samples // cfg.batch_size
@@ -117,7 +117,8 @@ def make_train(cfg: Config) -> Train:
 
     def data(key: jax.Array) -> Transitions:
         """One run's transitions for every mode of cfg: (n_modes, N, ...)."""
-        return _explore(key, cfg.n_rooms, cfg.n_transitions, cfg.mode_indices, cfg.resolution)[1]
+        return explore_program(key, cfg.n_rooms, cfg.n_transitions, cfg.mode_indices, cfg.resolution,
+                               cfg.static_base, cfg.textures)[1]
 
     def experiment(key: jax.Array) -> tuple[jax.Array, dict[str, jax.Array]]:
         """One whole run, pure in its key: data, training of every mode, metrics. Returns (losses, metrics)."""

@@ -21,10 +21,45 @@ def test_shapes_and_types(run):
     assert np.all(np.abs(np.asarray(data.m_t)) <= 1)
 
 
-def test_static_base_never_moves(run):
+def test_static_base_one_hop_per_room(run):
+    """Static: one base per room, within the hop's square, held for all the room's transitions, new in each room."""
     _, data = run
     i = MODES.index("static")
-    assert np.all(np.asarray(data.base_t[i]) == 0) and np.all(np.asarray(data.base_tp1[i]) == 0)
+    b0, b1 = np.asarray(data.base_t[i]).reshape(2, 50, 2), np.asarray(data.base_tp1[i]).reshape(2, 50, 2)
+    np.testing.assert_array_equal(b0, b1)
+    np.testing.assert_array_equal(b0, np.broadcast_to(b0[:, :1], b0.shape))
+    assert np.all(np.abs(b0) <= 1.5) and not np.allclose(b0[0, 0], b0[1, 0])
+
+
+def test_static_bases_spread_like_hops():
+    """Over many rooms the static bases cover [-1.5, 1.5]^2 evenly (mean 0, variance 3^2 / 12)."""
+    _, data = explore(jax.random.key(1), n_rooms=400, n_transitions=1, modes=("static",), resolution=1)
+    b = np.asarray(data.base_t[0])
+    assert np.all(np.abs(b) <= 1.5)
+    np.testing.assert_allclose(b.mean(0), 0, atol=0.2)
+    np.testing.assert_allclose(b.var(0), 0.75, rtol=0.2)
+
+
+def test_static_base_origin_and_the_other_modes_unchanged(run):
+    """static_base "origin" keeps the base at 0; nominal, dynamic, m and s of those modes don't depend on it."""
+    _, data = run
+    _, origin = explore(jax.random.key(0), n_rooms=2, n_transitions=50, static_base="origin")
+    i = MODES.index("static")
+    assert np.all(np.asarray(origin.base_t[i]) == 0) and np.all(np.asarray(origin.base_tp1[i]) == 0)
+    for mode in ("nominal", "dynamic"):
+        j = MODES.index(mode)
+        for field in ("m_t", "m_tp1", "base_t", "base_tp1", "s_t", "s_tp1"):
+            np.testing.assert_array_equal(getattr(data, field)[j], getattr(origin, field)[j])
+    np.testing.assert_array_equal(data.m_t[i], origin.m_t[i])
+
+
+def test_static_images_seen_from_the_room_base(run):
+    """Static sensations are rendered from the room's base plus the egocentric sensor position."""
+    rooms, data = run
+    i = MODES.index("static")
+    room = jax.tree.map(lambda x: x[1], rooms)
+    eye = np.asarray(data.base_t[i][50:53]) + np.asarray(ms.sensor_position(data.m_t[i][50:53]))
+    np.testing.assert_array_equal(np.asarray(ms.render(room, eye)).reshape(3, -1), np.asarray(data.s_t[i][50:53]))
 
 
 def test_nominal_same_base_at_t_and_t1(run):

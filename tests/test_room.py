@@ -1,10 +1,13 @@
 """Procedural rooms: fixed shapes, the objects' layout, textures, and the MJCF export."""
 
 import jax
+import jax.numpy as jnp
 import mujoco
 import numpy as np
+import pytest
 
 import mjx_space as ms
+from mjx_space.camera import FLOOR_ID, WALL_IDS, Hit, _albedo
 from mjx_space.room import GRID, KINDS, N_SLOTS, SLOT_KIND, object_geom_name
 
 
@@ -47,12 +50,61 @@ def test_colours_are_twelve_hues_and_shapes_are_even():
     np.testing.assert_allclose(frac, 0.2, atol=0.02)
 
 
-def test_floor_is_not_uniform():
-    room = ms.sample_room(jax.random.key(3))
+def test_checker_floor_is_not_uniform():
+    room = ms.sample_room(jax.random.key(3), textures="checker")
     room = room.replace(active=room.active & False)
     img = np.asarray(ms.render(room, np.zeros(2), resolution=32))
     floor = img[-8:].reshape(-1, 3)
     assert len({tuple(p) for p in floor}) > 4
+
+
+def albedo_at(room, surface_id: int, points: np.ndarray) -> np.ndarray:
+    """The surface colour (before lighting) of a floor or wall at world points (n, 3)."""
+    n = len(points)
+    zero = jnp.zeros(n)
+    hit = Hit(zero, jnp.full(n, surface_id), tuple(jnp.asarray(points[:, i], jnp.float32) for i in range(3)),
+              (zero, zero, zero + 1), (zero, zero, zero))
+    return np.stack([np.asarray(c) for c in _albedo(room, hit)], -1)
+
+
+def test_reference_floor_two_close_colours_and_checker_floor_jittered():
+    rng = np.random.default_rng(0)
+    pts = np.c_[rng.uniform(-3.5, 3.5, (4000, 2)), np.zeros(4000)]
+    for seed in range(3):
+        ref = albedo_at(ms.sample_room(jax.random.key(seed)), FLOOR_ID, pts)
+        colours = np.unique(ref.round(6), axis=0)
+        assert len(colours) == 2  # two tiles, no per-tile jitter
+        brightness = colours.mean(1)
+        assert abs(brightness[0] - brightness[1]) / brightness.max() < 0.1  # low contrast
+        checker = albedo_at(ms.sample_room(jax.random.key(seed), textures="checker"), FLOOR_ID, pts)
+        assert len(np.unique(checker.round(6), axis=0)) > 20
+        b = np.unique(checker.mean(1).round(6))
+        assert (b.max() - b.min()) / b.max() > 0.25
+
+
+def test_reference_walls_have_a_circle_in_each_panel():
+    """On a wall, the darker colour covers pi r^2 / (panel width x panel height), r = 0.3 x the smaller side."""
+    rng = np.random.default_rng(1)
+    for seed in range(3):
+        room = ms.sample_room(jax.random.key(seed))
+        whole = np.floor(3.5 / float(room.wall_panel)) * float(room.wall_panel)  # whole panels only
+        pts = np.c_[np.full(20000, 3.5), rng.uniform(0, whole, 20000), rng.uniform(0, 2.0, 20000)]
+        a = albedo_at(room, WALL_IDS[0], pts)
+        dark = np.isclose(a, np.asarray(room.wall_colours[1]), atol=1e-6).all(1)
+        assert np.all(dark | np.isclose(a, np.asarray(room.wall_colours[0]), atol=1e-6).all(1))
+        w, h = float(room.wall_panel), 2.0 / 3
+        expected = np.pi * (0.3 * min(w, h)) ** 2 / (w * h)
+        np.testing.assert_allclose(dark.mean(), expected, atol=0.01)
+        assert np.asarray(room.wall_colours).mean(1).max() < 0.35  # dark walls, as the reference's
+
+
+def test_textures_change_only_the_look():
+    """The same key gives the same objects whatever the textures."""
+    a, b = ms.sample_room(jax.random.key(4)), ms.sample_room(jax.random.key(4), textures="checker")
+    for field in ("active", "centre", "yaw", "size", "colour", "floor_tile", "wall_panel"):
+        np.testing.assert_array_equal(getattr(a, field), getattr(b, field))
+    with pytest.raises(ValueError, match="textures"):
+        ms.sample_room(jax.random.key(4), textures="marble")
 
 
 def test_mjcf_loads_with_every_object():

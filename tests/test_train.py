@@ -10,17 +10,25 @@ import pytest
 
 from mjx_space.config import make_config
 from mjx_space.explore import Transitions, grid_positions
-from mjx_space.model import InputDense, Predictor, bf16_matmul, first_layer_on_h
+import flax.linen as nn
+
+from mjx_space.body import motor_features, wrist_reading
+from mjx_space.model import Dense, InputDense, Predictor, bf16_matmul, first_layer_on_h
 from mjx_space.train import make_train
 
 CFG = make_config(dict(n_runs=1, n_rooms=1, n_transitions=300, n_epochs=4, batch_size=64, grid_n=3, n_alphas=3))
+
+
+def n_weights(**kw) -> int:
+    params = Predictor(**kw).init(jax.random.PRNGKey(0), jnp.zeros((1, 4)), jnp.zeros((1, 768)), jnp.zeros((1, 4)))
+    return sum(x.size for x in jax.tree.leaves(params))
 
 
 def test_model_shapes_and_shared_encoder():
     model = Predictor(dim_h=5)
     params = model.init(jax.random.PRNGKey(0), jnp.zeros((1, 4)), jnp.zeros((1, 768)), jnp.zeros((1, 4)))
     sizes = jax.tree.map(jnp.shape, params["params"])
-    assert sizes["encoder"]["dense0"]["kernel"] == (4, 150)
+    assert sizes["encoder"]["dense0"]["kernel"] == (5, 150)  # the reference's 5-D motor vector
     assert sizes["encoder"]["dense3"]["kernel"] == (50, 5)
     assert sizes["predictor"]["dense0"]["kernel_x"] == (2 * 5, 200)
     assert sizes["predictor"]["dense0"]["kernel_data"] == (768, 200)
@@ -28,9 +36,64 @@ def test_model_shapes_and_shared_encoder():
     assert set(params["params"]) == {"encoder", "predictor"}  # one encoder for m_t and m_t+1
     w_t, w_tp1 = first_layer_on_h(params, 5)
     assert w_t.shape == w_tp1.shape == (5, 200)
-    n_weights = sum(x.size for x in jax.tree.leaves(Predictor(dim_h=3).init(
-        jax.random.PRNGKey(0), jnp.zeros((1, 4)), jnp.zeros((1, 768)), jnp.zeros((1, 4)))))
-    assert n_weights == 298_871  # REFERENCE.md
+    assert n_weights(motor_input="paper") == 298_871  # the paper's network, counted by hand in docs/reference.md
+    assert n_weights() == 298_871 + 150  # one more input to the encoder's first layer
+
+
+def test_torch_init_is_uniform_within_one_over_sqrt_fan_in_biases_included():
+    """PyTorch's nn.Linear default: weights and biases U(-1/sqrt(fan_in), 1/sqrt(fan_in)), variance 1/(3 fan_in)."""
+    p = Dense(400, param_init="torch").init(jax.random.PRNGKey(2), jnp.zeros((1, 300)))["params"]
+    bound = 1 / np.sqrt(300)
+    for name, rtol in (("kernel", 0.02), ("bias", 0.2)):
+        a = np.asarray(p[name])
+        assert np.abs(a).max() <= bound and np.abs(a).max() > 0.95 * bound
+        np.testing.assert_allclose(a.var(), bound**2 / 3, rtol=rtol)
+        assert abs(a.mean()) < 4 * a.std() / np.sqrt(a.size)
+
+
+def test_torch_init_of_the_split_input_layer_uses_the_whole_fan_in():
+    p = InputDense(200, param_init="torch").init(jax.random.PRNGKey(5), jnp.zeros((1, 6)), jnp.zeros((1, 768)))["params"]
+    bound = 1 / np.sqrt(774)
+    for name in ("kernel_x", "kernel_data", "bias"):
+        a = np.asarray(p[name])
+        assert np.abs(a).max() <= bound and np.abs(a).max() > 0.9 * bound
+        np.testing.assert_allclose(a.var(), bound**2 / 3, rtol=0.02 if a.size > 10_000 else 0.25)
+
+
+def test_lecun_init_has_zero_biases_and_variance_one_over_fan_in():
+    p = Dense(400, param_init="lecun").init(jax.random.PRNGKey(2), jnp.zeros((1, 300)))["params"]
+    assert not np.any(np.asarray(p["bias"]))
+    np.testing.assert_allclose(np.asarray(p["kernel"]).std(), 1 / np.sqrt(300), rtol=0.02)
+
+
+def test_predictor_init_reaches_every_layer():
+    """The model's `param_init` is used by all seven layers: every bias is non-zero under torch, zero under lecun."""
+    for init, nonzero in (("torch", True), ("lecun", False)):
+        params = Predictor(param_init=init).init(jax.random.PRNGKey(0), jnp.zeros((1, 4)), jnp.zeros((1, 768)), jnp.zeros((1, 4)))
+        biases = [v["bias"] for part in params["params"].values() for v in part.values()]
+        assert len(biases) == 8 and all(bool(np.any(np.asarray(b))) == nonzero for b in biases)
+
+
+def test_wrist_reading_is_the_wrapped_compensating_angle():
+    """wrap(-(theta_1 + theta_2 + theta_3)) / pi in [-1, 1), theta_i = pi m_i, against numpy's complex angle."""
+    m = np.random.default_rng(0).uniform(-1, 1, (1000, 4))
+    expected = np.angle(np.exp(-1j * np.pi * m[:, :3].sum(1))) / np.pi
+    w = np.asarray(wrist_reading(jnp.asarray(m, jnp.float32)))[:, 0]
+    np.testing.assert_allclose(w, expected, atol=1e-5)
+    assert w.min() >= -1 and w.max() < 1
+    np.testing.assert_allclose(np.asarray(wrist_reading(jnp.array([[1.0, 0.0, 0.0, 0.0]]))), [[-1.0]])
+
+
+def test_encoder_reads_the_reference_5d_vector_and_the_paper_4d_state():
+    """encode(m) is the encoder MLP on (m_1, m_2, m_3, w, m_4) for "reference" and on m for "paper"."""
+    m = np.random.default_rng(1).uniform(-1, 1, (16, 4)).astype(np.float32)
+    w = np.angle(np.exp(-1j * np.pi * m[:, :3].sum(1)))[:, None] / np.pi
+    for motor_input, x in (("reference", np.concatenate([m[:, :3], w, m[:, 3:]], 1)), ("paper", m)):
+        model = Predictor(motor_input=motor_input)
+        params = model.init(jax.random.PRNGKey(0), m, jnp.zeros((16, 768)), m)
+        direct = nn.apply(lambda mdl, x: mdl.encoder(x), model)(params, jnp.asarray(x, jnp.float32))
+        np.testing.assert_allclose(model.apply(params, m, method=Predictor.encode), direct, rtol=1e-5, atol=1e-5)
+    assert motor_features(jnp.asarray(m), "paper").shape == (16, 4)
 
 
 def test_swapping_motor_states_swaps_h_inputs():
@@ -65,7 +128,7 @@ def test_input_dense_is_a_dense_layer_on_the_concatenation():
 
 def test_input_dense_draws_both_parts_as_lecun_normal_on_the_whole_fan_in():
     """Each part has nn.Dense's initial spread for fan-in 6 + 768 (variance 1/774), mean 0."""
-    layer = InputDense(200)
+    layer = InputDense(200, param_init="lecun")
     p = layer.init(jax.random.PRNGKey(5), jnp.zeros((1, 6)), jnp.zeros((1, 768)))["params"]
     for part in (p["kernel_x"], p["kernel_data"]):
         a = np.asarray(part)
@@ -163,7 +226,7 @@ def test_training_lowers_the_loss_and_is_pure():
     chunk = jax.jit(t.chunk, static_argnums=2)
     s1, losses = chunk(state, data, 4)
     assert int(s1.epoch) == 4
-    assert losses[-1] < 0.6 * losses[0]
+    assert np.all(np.diff(np.asarray(losses)) < 0) and losses[-1] < 0.85 * losses[0]
     s2, losses2 = chunk(state, data, 4)
     np.testing.assert_array_equal(losses, losses2)
     # two chunks of two epochs are the same as one of four (the host loop's chunking changes nothing)
