@@ -12,7 +12,7 @@ import numpy as np
 
 from mjx_space.camera import render_view
 from mjx_space.explore import MODES, explore
-from mjx_space.room import HALF_SIZE, room_to_mjcf
+from mjx_space.room import HALF_SIZE, TEXTURES, room_to_mjcf
 
 
 def overview(room, resolution: int = 256) -> np.ndarray:
@@ -21,7 +21,7 @@ def overview(room, resolution: int = 256) -> np.ndarray:
     return np.asarray(render_view(room, eye, (0.6, 0.6, 0.0), resolution=resolution, fovy_deg=68.0))
 
 
-def save_pictures(out: Path, seed: int = 0, n_pairs: int = 4) -> list[Path]:
+def save_pictures(out: Path, seed: int = 0, n_pairs: int = 4, textures: str = "reference") -> list[Path]:
     """Write overview.png, sensations.png and room.xml (the room for MuJoCo) into out."""
     import matplotlib
 
@@ -29,7 +29,7 @@ def save_pictures(out: Path, seed: int = 0, n_pairs: int = 4) -> list[Path]:
     import matplotlib.pyplot as plt
 
     out.mkdir(parents=True, exist_ok=True)
-    rooms, data = explore(jax.random.key(seed), n_rooms=1, n_transitions=n_pairs)
+    rooms, data = explore(jax.random.key(seed), n_rooms=1, n_transitions=n_pairs, textures=textures)
     room = jax.tree.map(lambda x: x[0], rooms)
     written = []
 
@@ -70,8 +70,9 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m mjx_space.world", description=__doc__)
     parser.add_argument("--out", type=Path, default=Path("out/world"), help="output folder")
     parser.add_argument("--seed", type=int, default=0, help="PRNG seed of the room and the moves")
+    parser.add_argument("--textures", choices=TEXTURES, default="reference", help="the look of floor and walls")
     args = parser.parse_args(argv)
-    for path in save_pictures(args.out, args.seed):
+    for path in save_pictures(args.out, args.seed, textures=args.textures):
         print(path)
     return 0
 

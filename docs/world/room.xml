@@ -6,10 +6,10 @@
   </visual>
   <asset>
     <texture name="floor" type="2d" builtin="checker" width="64" height="64"
-             rgb1="0.4675 0.8500 0.7521" rgb2="0.3410 0.6200 0.5486"/>
+             rgb1="0.5160 0.8600 0.7720" rgb2="0.4860 0.8100 0.7271"/>
     <material name="floor" texture="floor" texrepeat="6.8585 6.8585"/>
     <texture name="wall" type="2d" builtin="checker" width="64" height="64"
-             rgb1="0.4200 0.3360 0.3487" rgb2="0.2600 0.2080 0.2159"/>
+             rgb1="0.3200 0.3008 0.3037" rgb2="0.2000 0.1880 0.1898"/>
     <material name="wall" texture="wall" texrepeat="4 2" texuniform="false"/>
   </asset>
   <worldbody>

@@ -1,0 +1,211 @@
+"""The ablation of the four differences from the reference: every setting at the paper's size, the same seeds.
+
+Settings: `before` (the four as they were: origin static base, lecun init, 4-D motor input,
+checker textures), `all four` (today's defaults) and `all four but X` for each X. Each setting is a
+sweep of --runs runs into OUT/<setting>/ (resumable: a finished setting is skipped, an unfinished
+one continues from its checkpoints). A setting whose configuration another finished sweep already
+ran (--reuse DIR ...; same seed, same config but for more runs) takes that sweep's first runs
+instead: a run's numbers depend only on the seed, its index and the config.
+
+    python scripts/ablation.py [--runs 8] [--out docs/ablation] [--reuse results/paper results/paper_4d]
+                               [--experiment paper] [--settings NAME ...]
+    python scripts/ablation.py --report-only      # table and figure from what has finished
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+from scipy.stats import wilcoxon
+
+from mjx_space.config import load_config, make_config
+from mjx_space.explore import MODES
+from mjx_space.stats import claim_tests
+
+BEFORE = {"static_base": "origin", "init": "lecun", "motor_input": "paper", "textures": "checker"}
+DIFFERENCES = {"static_base": "static base", "init": "init", "motor_input": "motor input", "textures": "textures"}
+SETTINGS: dict[str, dict] = {
+    "before": BEFORE,
+    "all_four": {},
+    **{f"all_but_{key}": {key: BEFORE[key]} for key in DIFFERENCES},
+}
+LABELS = {"before": "before (none of the four)", "all_four": "all four (defaults)",
+          **{f"all_but_{k}": f"all four but {v}" for k, v in DIFFERENCES.items()}}
+TICKS = {"before": "before\n(none)", "all_four": "all four\n(defaults)",
+         **{f"all_but_{k}": f"all but\n{v}" for k, v in DIFFERENCES.items()}}
+
+
+def setting_config(name: str, n_runs: int, experiment: str = "paper"):
+    """The config of one setting: the experiment (the paper's by default) with the setting's overrides."""
+    base = load_config(experiment).to_dict()
+    return make_config({**base, **SETTINGS[name], "n_runs": n_runs}, where=f"ablation setting '{name}'")
+
+
+def reusable(cfg, seed: int, dirs: list[Path]) -> dict | None:
+    """The first cfg.n_runs runs of another sweep of cfg (but for its number of runs) at seed, if it has them.
+
+    A finished sweep's results.json, or an unfinished one's checkpoints (its finished runs) will do.
+    """
+    want = {**cfg.to_dict(), "n_runs": None}
+    for d in dirs:
+        for meta, runs_file in ((d / "results.json", d / "results.json"),
+                                (d / "checkpoints" / "meta.json", d / "checkpoints" / "runs.json")):
+            if not (meta.exists() and runs_file.exists()):
+                continue
+            ident = json.loads(meta.read_text())
+            if {**ident["config"], "n_runs": None} != want or ident["seed"] != seed:
+                continue
+            done = json.loads(runs_file.read_text())
+            runs = [r for r in (done["runs"] if isinstance(done, dict) else done) if r["run"] < cfg.n_runs]
+            if len({r["run"] for r in runs}) < cfg.n_runs:
+                continue
+            runs.sort(key=lambda r: (r["run"], MODES.index(r["mode"])))
+            return {"experiment": ident["experiment"], "config": cfg.to_dict(), "seed": seed, "from": str(d),
+                    "runs": runs, "tests": claim_tests(runs)}
+    return None
+
+
+def run_setting(name: str, n_runs: int, seed: int, out: Path, reuse: list[Path], experiment: str = "paper") -> dict:
+    """The results of one setting: from its folder, from a reusable sweep, or by running (resuming) it."""
+    from mjx_space.sweep import run_sweep
+
+    cfg = setting_config(name, n_runs, experiment)
+    folder = out / name
+    path = folder / "results.json"
+    if path.exists():
+        res = json.loads(path.read_text())
+        if res["config"] == cfg.to_dict() and res["seed"] == seed:
+            print(f"{name}: finished, kept", flush=True)
+            return res
+    found = reusable(cfg, seed, reuse)
+    if found is not None:
+        print(f"{name}: the first {n_runs} runs of {found['from']}", flush=True)
+        folder.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(found, indent=1))
+        return found
+    print(f"{name}: running {n_runs} runs", flush=True)
+    resume = (folder / "checkpoints" / "meta.json").exists()
+    return run_sweep(cfg, folder, experiment=f"ablation:{name}", seed=seed, resume=resume, progress=False)
+
+
+def by_run(res: dict, mode: str, measure: str) -> dict[int, float]:
+    return {r["run"]: r[measure] for r in res["runs"] if r["mode"] == mode}
+
+
+def table(results: dict[str, dict]) -> tuple[list[dict], str]:
+    """Rows per setting and mode: D0 and D10 median [q25, q75], p against all four, static's singular values."""
+    ref = results.get("all_four")
+    rows = []
+    for name, res in results.items():
+        for mode in MODES:
+            row = {"setting": name, "mode": mode}
+            for measure in ("D0", "D10"):
+                v = by_run(res, mode, measure)
+                x = np.array(list(v.values()))
+                row[measure] = {"median": float(np.median(x)), "q25": float(np.quantile(x, 0.25)),
+                                "q75": float(np.quantile(x, 0.75)), "n": int(x.size)}
+                if ref is not None and name != "all_four":
+                    r = by_run(ref, mode, measure)
+                    ids = sorted(set(v) & set(r))
+                    a, b = np.array([v[i] for i in ids]), np.array([r[i] for i in ids])
+                    row[measure]["p_vs_all_four"] = float(wilcoxon(a, b).pvalue) if len(ids) >= 2 and np.any(a != b) else None
+                    row[measure]["median_diff_vs_all_four"] = float(np.median(a - b))
+            if mode == "static":
+                sv = np.array([r["sv_h"] for r in res["runs"] if r["mode"] == mode])
+                row["sv_h_static"] = [float(s) for s in np.median(sv, 0)]
+            rows.append(row)
+    cell = lambda d: f"{d['median']:.4f} [{d['q25']:.4f}, {d['q75']:.4f}]"
+    pcell = lambda d: "" if d.get("p_vs_all_four") is None else f"{d['p_vs_all_four']:.2g}"
+    lines = ["| setting | mode | D0 median [q25, q75] | p (D0) | D10 median [q25, q75] | p (D10) | static h: centred singular values |",
+             "|---|---|---|---|---|---|---|"]
+    for row in rows:
+        sv = ", ".join(f"{s:.0f}" for s in row.get("sv_h_static", []))
+        lines.append(f"| {LABELS[row['setting']]} | {row['mode']} | {cell(row['D0'])} | {pcell(row['D0'])} | "
+                     f"{cell(row['D10'])} | {pcell(row['D10'])} | {sv} |")
+    lines += ["", "p: two-sided paired Wilcoxon signed-rank test against `all four`, pairing runs by index (same seeds).", "",
+              "The paper's claims within each setting (one-sided paired Wilcoxon; `~`: two-sided):", "",
+              "| setting | " + " | ".join(claim_name(t) for t in next(iter(results.values()))["tests"]) + " |",
+              "|---|" + "---|" * len(next(iter(results.values()))["tests"])]
+    for name, res in results.items():
+        lines.append(f"| {LABELS[name]} | " + " | ".join(f"{t['p']:.2g}" for t in res["tests"]) + " |")
+    return rows, "\n".join(lines) + "\n"
+
+
+def claim_name(t: dict) -> str:
+    return f"{t['measure']} {t['a']} {'<' if t['alternative'] == 'less' else '~'} {t['b']}"
+
+
+def figure(results: dict[str, dict], path: Path) -> None:
+    """D0 and D10 of every run per mode and setting, runs joined across settings, medians as bars."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = list(results)
+    fig, axes = plt.subplots(2, 3, figsize=(13, 7), sharey="row")
+    for i, measure in enumerate(("D0", "D10")):
+        for j, mode in enumerate(MODES):
+            ax = axes[i, j]
+            runs = sorted(set.intersection(*(set(by_run(results[n], mode, measure)) for n in names)))
+            grid = np.array([[by_run(results[n], mode, measure)[r] for n in names] for r in runs])
+            for row in grid:
+                ax.plot(range(len(names)), row, color="0.8", lw=0.7, zorder=1)
+            for k, n in enumerate(names):
+                v = list(by_run(results[n], mode, measure).values())
+                ax.scatter(np.full(len(v), k), v, s=12, color="C0" if n != "all_four" else "C3", zorder=2)
+                ax.hlines(np.median(v), k - 0.3, k + 0.3, color="k", lw=2, zorder=3)
+            ax.set_xticks(range(len(names)), [TICKS[n] for n in names], fontsize=8)
+            ax.set_title(f"{mode}: {measure}")
+            ax.set_yscale("log")
+            ax.grid(axis="y", alpha=0.3)
+    fig.suptitle("Ablation of the four differences from the reference (paper size, runs joined by seed)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--runs", type=int, default=8)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--experiment", default="paper", help="the sizes to run at (default: the paper's)")
+    parser.add_argument("--out", type=Path, default=Path("docs/ablation"))
+    parser.add_argument("--reuse", type=Path, nargs="*", default=[Path("results/paper"), Path("results/paper_4d"),
+                                                                   Path("runs/paper"), Path("runs/paper_4d")],
+                        help="sweeps whose first runs may stand for a setting (default: the paper sweeps)")
+    parser.add_argument("--settings", nargs="*", default=list(SETTINGS), choices=list(SETTINGS))
+    parser.add_argument("--report-only", action="store_true", help="only tabulate the settings that have finished")
+    args = parser.parse_args(argv)
+    if args.runs < 2:
+        print("error: --runs must be at least 2 (paired tests)", file=sys.stderr)
+        return 2
+    args.out.mkdir(parents=True, exist_ok=True)
+    results = {}
+    for name in args.settings:
+        if args.report_only:
+            path = args.out / name / "results.json"
+            found = reusable(setting_config(name, args.runs, args.experiment), args.seed, args.reuse)
+            if path.exists():
+                results[name] = json.loads(path.read_text())
+            elif found is not None:
+                results[name] = found
+            continue
+        results[name] = run_setting(name, args.runs, args.seed, args.out, args.reuse, args.experiment)
+    if not results:
+        print("error: no setting has finished yet", file=sys.stderr)
+        return 2
+    rows, md = table(results)
+    (args.out / "ablation.json").write_text(json.dumps({"runs": args.runs, "seed": args.seed, "rows": rows}, indent=1))
+    (args.out / "table.md").write_text(md)
+    figure(results, args.out / "ablation.png")
+    print(md)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
