@@ -20,7 +20,7 @@ N_SLOTS = len(KINDS) * SLOTS_PER_KIND
 SLOT_KIND = np.repeat(np.arange(len(KINDS)), SLOTS_PER_KIND)
 # Per kind, the MuJoCo geom size (half extents for box, radii for ellipsoid, radius + half length
 # for cylinder and capsule) and the height of the centre above the floor. Capsules lie along their
-# local x axis; everything else stands on its local z axis. Sizes follow REFERENCE.md (0.85 m).
+# local x axis; everything else stands on its local z axis. Sizes follow the reference (docs/reference.md: 0.85 m).
 KIND_SIZE = np.array(
     [
         [0.425, 0.425, 0.425],
