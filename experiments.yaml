@@ -24,14 +24,14 @@ experiments:
     batch_size: 128
     motor_input: paper
 
-  # The smallest tried that shows the paper's three orderings (D0 nominal < static < dynamic, D10
-  # dynamic above both): 20 runs on a tenth of the paper's data, 10 epochs; about 1.5 minutes.
-  # At 10 runs the D0 order of static and dynamic, close at this size, can go either way; with
-  # more data it flips (see `medium` and the README).
+  # The smallest tried that shows the paper's orderings at the defaults, each by a paired test over
+  # its runs (D0 nominal < static < dynamic, D10 dynamic above both, D10 nominal ~ static): 12 runs
+  # on half of the paper's data, 10 epochs; under 5 minutes on two cores. With less data static is
+  # as metric as nominal, or more (docs/quick.md).
   quick:
-    n_runs: 20
+    n_runs: 12
     n_rooms: 10
-    n_transitions: 1000
+    n_transitions: 5000
     n_epochs: 10
     chunk_epochs: 5
 
