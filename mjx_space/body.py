@@ -22,7 +22,7 @@ EYE_HEIGHT = 1.6
 PITCH = 0.62
 FOVY_DEG = 70.0
 N_MOTORS = 4
-MOTOR_INPUTS = ("reference", "paper")
+MOTOR_INPUTS = ("reference", "paper", "unwrapped", "cos_sin")
 
 BODY_XML = f"""
 <mujoco model="agent">
@@ -106,18 +106,22 @@ def motor_features(m: jax.Array, motor_input: str = "reference") -> jax.Array:
     """What the encoder reads of motor states m (..., 4).
 
     "paper": m itself (the paper's 4-D motor state); "reference": the reference code's 5-D vector
-    (m_1, m_2, m_3, wrist reading, m_4), see `wrist_reading`.
+    (m_1, m_2, m_3, wrist reading, m_4), see `wrist_reading`. Two variants of the wrist's reading,
+    for studying it: "unwrapped", the same angle over pi without wrapping, -(m_1 + m_2 + m_3)
+    (linear in m); "cos_sin", its cosine and sine (periodic and smooth; 6-D).
     """
     if motor_input == "paper":
         return m
     if motor_input == "reference":
-        return jnp.concatenate([m[..., :3], wrist_reading(m), m[..., 3:]], axis=-1)
-    raise ValueError(f"motor_input: expected one of {MOTOR_INPUTS}, got {motor_input!r}")
-
-
-def motor_input_size(motor_input: str) -> int:
-    """The width of `motor_features` for motor_input."""
-    return N_MOTORS + (motor_input == "reference")
+        extra = wrist_reading(m)
+    elif motor_input == "unwrapped":
+        extra = -jnp.sum(m[..., :3], axis=-1, keepdims=True)
+    elif motor_input == "cos_sin":
+        angle = -jnp.pi * jnp.sum(m[..., :3], axis=-1, keepdims=True)
+        extra = jnp.concatenate([jnp.cos(angle), jnp.sin(angle)], axis=-1)
+    else:
+        raise ValueError(f"motor_input: expected one of {MOTOR_INPUTS}, got {motor_input!r}")
+    return jnp.concatenate([m[..., :3], extra, m[..., 3:]], axis=-1)
 
 
 def _sensor_xy(qpos: jax.Array) -> jax.Array:

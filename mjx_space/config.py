@@ -67,7 +67,7 @@ _HELP = {
     "activation": "one of selu, relu",
     "precision": "one of float32, bfloat16",
     "init": "one of torch, lecun (torch: uniform weights and biases as PyTorch's nn.Linear; lecun: Flax's default)",
-    "motor_input": "one of reference, paper (reference: the 5-D vector with the wrist's reading; paper: m, 4-D)",
+    "motor_input": "one of reference, paper, unwrapped, cos_sin (reference: the 5-D vector with the wrist's reading; paper: m, 4-D)",
     "static_base": "one of room, origin (static mode's base: one hop per room, or the origin for every room)",
     "textures": "one of reference, checker (floor and walls: low-contrast as the reference's, or jittered checkers)",
     "modes": f"a non-empty list of distinct modes from {list(MODES)}",
@@ -83,7 +83,7 @@ CHOICES = {
     "activation": ("selu", "relu"),
     "precision": ("float32", "bfloat16"),
     "init": ("torch", "lecun"),
-    "motor_input": ("reference", "paper"),
+    "motor_input": ("reference", "paper", "unwrapped", "cos_sin"),
     "static_base": ("room", "origin"),
     "textures": ("reference", "checker"),
 }

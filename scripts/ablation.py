@@ -33,16 +33,20 @@ SETTINGS: dict[str, dict] = {
     "all_four": {},
     **{f"all_but_{key}": {key: BEFORE[key]} for key in DIFFERENCES},
 }
+# Beyond the ablation proper, for what the wrist's reading does (run with --settings):
+VARIANTS: dict[str, dict] = {"wrist_unwrapped": {"motor_input": "unwrapped"}, "wrist_cos_sin": {"motor_input": "cos_sin"}}
 LABELS = {"before": "before (none of the four)", "all_four": "all four (defaults)",
           **{f"all_but_{k}": f"all four but {v}" for k, v in DIFFERENCES.items()}}
+LABELS.update(wrist_unwrapped="all four, wrist reading unwrapped", wrist_cos_sin="all four, wrist reading as cos, sin")
 TICKS = {"before": "before\n(none)", "all_four": "all four\n(defaults)",
-         **{f"all_but_{k}": f"all but\n{v}" for k, v in DIFFERENCES.items()}}
+         **{f"all_but_{k}": f"all but\n{v}" for k, v in DIFFERENCES.items()},
+         "wrist_unwrapped": "wrist\nunwrapped", "wrist_cos_sin": "wrist\ncos, sin"}
 
 
 def setting_config(name: str, n_runs: int, experiment: str = "paper"):
     """The config of one setting: the experiment (the paper's by default) with the setting's overrides."""
     base = load_config(experiment).to_dict()
-    return make_config({**base, **SETTINGS[name], "n_runs": n_runs}, where=f"ablation setting '{name}'")
+    return make_config({**base, **{**SETTINGS, **VARIANTS}[name], "n_runs": n_runs}, where=f"ablation setting '{name}'")
 
 
 def reusable(cfg, seed: int, dirs: list[Path]) -> dict | None:
@@ -178,7 +182,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--reuse", type=Path, nargs="*", default=[Path("results/paper"), Path("results/paper_4d"),
                                                                    Path("runs/paper"), Path("runs/paper_4d")],
                         help="sweeps whose first runs may stand for a setting (default: the paper sweeps)")
-    parser.add_argument("--settings", nargs="*", default=list(SETTINGS), choices=list(SETTINGS))
+    parser.add_argument("--settings", nargs="*", default=list(SETTINGS), choices=list(SETTINGS) + list(VARIANTS))
     parser.add_argument("--report-only", action="store_true", help="only tabulate the settings that have finished")
     args = parser.parse_args(argv)
     if args.runs < 2:

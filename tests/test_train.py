@@ -96,6 +96,20 @@ def test_encoder_reads_the_reference_5d_vector_and_the_paper_4d_state():
     assert motor_features(jnp.asarray(m), "paper").shape == (16, 4)
 
 
+def test_variants_of_the_wrist_reading():
+    """unwrapped: -(m_1 + m_2 + m_3); cos_sin: cos and sin of -pi (m_1 + m_2 + m_3); m passes through."""
+    m = np.random.default_rng(2).uniform(-1, 1, (64, 4)).astype(np.float32)
+    a = -np.pi * m[:, :3].sum(1)
+    for kind, extra in (("unwrapped", a[:, None] / np.pi), ("cos_sin", np.c_[np.cos(a), np.sin(a)])):
+        f = np.asarray(motor_features(jnp.asarray(m), kind))
+        np.testing.assert_allclose(f, np.concatenate([m[:, :3], extra, m[:, 3:]], 1), atol=2e-6)
+    # the reference's reading is cos_sin's angle, wrapped
+    cs = np.asarray(motor_features(jnp.asarray(m), "cos_sin"))[:, 3:5]
+    np.testing.assert_allclose(np.arctan2(cs[:, 1], cs[:, 0]) / np.pi, np.asarray(wrist_reading(jnp.asarray(m)))[:, 0], atol=1e-5)
+    with pytest.raises(ValueError, match="motor_input"):
+        motor_features(jnp.asarray(m), "polar")
+
+
 def test_swapping_motor_states_swaps_h_inputs():
     """The same encoder serves m_t and m_t+1: swapping them equals swapping the weight rows."""
     model = Predictor()
