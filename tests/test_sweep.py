@@ -40,6 +40,18 @@ def test_outputs(smoke):
     assert not list(out.glob(".*tmp*"))
 
 
+def test_smoke_gives_the_numbers_recorded_before(smoke):
+    """A smoke sweep gives the numbers recorded in tests/data (catches a change of behaviour in a refactoring)."""
+    _, res = smoke
+    recorded = json.loads((Path(__file__).parent / "data" / "smoke_seed0.json").read_text())
+    assert {k: SMOKE.to_dict().get(k) for k in recorded["config"]} == recorded["config"]
+    got = {(r["run"], r["mode"]): r for r in res["runs"]}
+    for want in recorded["runs"]:
+        r = got[(want["run"], want["mode"])]
+        for key in ("D0", "D10", "final_loss"):
+            assert r[key] == pytest.approx(want[key], rel=1e-4), (want["run"], want["mode"], key)
+
+
 def test_same_seed_same_numbers_other_seed_other(smoke, tmp_path):
     _, res = smoke
     again = run_sweep(SMOKE, tmp_path / "a", "smoke", seed=0, progress=False, log=lambda *_: None)
