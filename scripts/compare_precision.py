@@ -1,7 +1,7 @@
 """Paired comparison of training precisions: do D0 and D10 change when the products run in bfloat16?
 
     python scripts/compare_precision.py [--experiment quick] [--runs N] [--out runs/precision]
-    python scripts/compare_precision.py --from results/paper_float32 results/paper
+    python scripts/compare_precision.py --from docs/paper_before_float32 docs/paper_before
 
 The first form runs the same experiment (same seed, so the same rooms, motor draws and initial
 weights per run) in float32 and in bfloat16; the second pairs two finished sweeps of one
