@@ -9,18 +9,15 @@ import io
 import jax
 import jax.numpy as jnp
 import mujoco
-import numpy as np
 
 with contextlib.redirect_stdout(io.StringIO()):  # MJX prints its optional warp backend's absence to stdout
     from mujoco import mjx
 
 from mjx_space.checks import check_last_dim, check_range, is_concrete
 from mjx_space.devices import shard_batch
+from mjx_space.scene import EYE_HEIGHT, FOVY_DEG, PITCH, camera_xyaxes  # noqa: F401  (PITCH: part of the body's API)
 
 SEGMENT = 0.5
-EYE_HEIGHT = 1.6
-PITCH = 0.62
-FOVY_DEG = 70.0
 N_MOTORS = 4
 MOTOR_INPUTS = ("reference", "paper", "unwrapped", "cos_sin")
 
@@ -51,8 +48,7 @@ BODY_XML = f"""
               <joint name="wrist" type="hinge" axis="0 0 1"/>
               <site name="sensor" size="0.04"/>
               <geom type="box" size="0.04 0.03 0.03" rgba="0.1 0.1 0.1 1" contype="0" conaffinity="0"/>
-              <camera name="eye" fovy="{FOVY_DEG}"
-                      xyaxes="0 -1 0 {np.sin(PITCH):.9f} 0 {np.cos(PITCH):.9f}"/>
+              <camera name="eye" fovy="{FOVY_DEG}" xyaxes="{camera_xyaxes()}"/>
             </body>
           </body>
         </body>

@@ -15,14 +15,10 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjx_space.body import EYE_HEIGHT, FOVY_DEG, PITCH
 from mjx_space.checks import check_last_dim, check_positive_int, check_range, is_concrete
 from mjx_space.devices import shard_batch
 from mjx_space.room import HALF_SIZE, KINDS, N_SLOTS, SLOT_KIND, SLOTS_PER_KIND, WALL_HEIGHT, Room
-
-LIGHT_DIR = (-0.5, -0.4, 1.0)  # towards the light
-AMBIENT, DIFFUSE, SPECULAR, SHININESS = 0.6, 0.35, 0.05, 32
-SKY = (0.78, 0.84, 0.92)
+from mjx_space.scene import AMBIENT, DIFFUSE, EYE_HEIGHT, FOVY_DEG, LIGHT_DIR, PITCH, SHININESS, SKY, SPECULAR  # noqa: F401
 FAR = 100.0
 EPS = 1e-4
 FLOOR_ID = N_SLOTS

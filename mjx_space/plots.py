@@ -6,11 +6,8 @@ import io
 import os
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
 COLOURS = {"nominal": "#1b9e77", "static": "#7570b3", "dynamic": "#d95f02"}
 
@@ -71,6 +68,40 @@ def embedding_figure(results: dict, embedding: dict):
         ax.set_title(f"{mode}: D0 {rec['D0']:.3f}, D10 {rec['D10']:.3f}", fontsize=8)
         ax.tick_params(labelsize=6)
     fig.suptitle("h on the 2401-state grid (dots, coloured by true x) vs projected positions (red x), run 0", fontsize=8)
+    return fig
+
+
+def principal_axes(h: np.ndarray, k: int = 2) -> tuple[np.ndarray, np.ndarray]:
+    """The centre of h and its k main axes (rows), from the SVD of the centred points."""
+    centre = h.mean(0)
+    _, _, vt = np.linalg.svd(h - centre, full_matrices=False)
+    return centre, vt[:k]
+
+
+def embedding_2d_figure(results: dict, embedding: dict):
+    """Figure 2b flat: run 0's h on its two main axes (dots) with the projected positions A p + b in the same frame."""
+    from mjx_space.explore import grid_positions
+    from mjx_space.metric import project_positions
+
+    _, p = grid_positions(results["config"]["grid_n"])
+    modes = [m for m in results["config"]["modes"] if m in embedding]
+    fig, axes = plt.subplots(1, len(modes), figsize=(3.4 * len(modes), 3.4), squeeze=False)
+    for ax, mode in zip(axes[0], modes):
+        h = np.asarray(embedding[mode], float)
+        q = np.asarray(project_positions(h, p), float)
+        centre, axes2 = principal_axes(h)
+        hh, qq = (h - centre) @ axes2.T, (q - centre) @ axes2.T
+        ax.scatter(hh[:, 0], hh[:, 1], s=3, c=np.asarray(p[:, 0]), cmap="viridis", alpha=0.5)
+        ax.scatter(qq[:, 0], qq[:, 1], s=25, marker="x", color="red", linewidths=0.8)
+        rec = next(r for r in results["runs"] if r["run"] == 0 and r["mode"] == mode)
+        ax.set_title(f"{mode}: D0 {rec['D0']:.3f}, D10 {rec['D10']:.3f}", fontsize=8)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.tick_params(labelsize=6)
+        ax.set_xlabel("h, first main axis", fontsize=7)
+        ax.set_ylabel("h, second main axis", fontsize=7)
+    fig.suptitle("h on its two main axes (dots, coloured by true x) and the projected positions (red x), run 0",
+                 fontsize=8)
+    fig.tight_layout()
     return fig
 
 
@@ -146,5 +177,6 @@ def save_all(out: Path, results: dict, embedding: dict) -> list[Path]:
                _save(spectra_figure(results), out / "spectra.png")]
     if embedding:
         written.append(_save(embedding_figure(results, embedding), out / "embedding.png"))
+        written.append(_save(embedding_2d_figure(results, embedding), out / "embedding_2d.png"))
         written.append(_save(distances_figure(results, embedding), out / "distances.png"))
     return written

@@ -8,6 +8,8 @@ import jax.numpy as jnp
 import numpy as np
 from flax import struct
 
+from mjx_space.scene import AMBIENT, DIFFUSE, EYE_HEIGHT, FOVY_DEG, LIGHT_DIR, SPECULAR, camera_xyaxes
+
 HALF_SIZE = 3.5
 WALL_HEIGHT = 2.0
 GRID = (-2.49, -0.83, 0.83, 2.49)
@@ -149,9 +151,6 @@ def room_to_mjcf(room: Room, camera_xy: tuple[float, float] = (0.0, 0.0)) -> str
     Geometry matches the ray caster exactly; textures are MuJoCo's checker builtins in the room's
     colours (the reference look's wall circles are drawn as checkers of the same two colours). The camera `eye` is the agent's (1.6 m, yaw 0, pitched down 0.62 rad, 70 deg fovy).
     """
-    from mjx_space.body import EYE_HEIGHT, FOVY_DEG, PITCH
-    from mjx_space.camera import AMBIENT, DIFFUSE, LIGHT_DIR, SPECULAR
-
     r = jax.tree.map(np.asarray, room)
     if r.active.ndim != 1:
         raise ValueError(f"room: expected one room (not a batch), got active of shape {r.active.shape}")
@@ -181,7 +180,6 @@ def room_to_mjcf(room: Room, camera_xy: tuple[float, float] = (0.0, 0.0)) -> str
             f'    <geom name="{name}" type="box" pos="{" ".join(map(str, pos))}" '
             f'size="{" ".join(map(str, size))}" material="wall"/>'
         )
-    sp, cp = np.sin(PITCH), np.cos(PITCH)
     return f"""<mujoco model="room">
   <visual>
     <quality numslices="96" numstacks="48" shadowsize="4096"/>
@@ -204,7 +202,7 @@ def room_to_mjcf(room: Room, camera_xy: tuple[float, float] = (0.0, 0.0)) -> str
 {chr(10).join(walls)}
 {chr(10).join(geoms)}
     <camera name="eye" pos="{camera_xy[0]} {camera_xy[1]} {EYE_HEIGHT}" fovy="{FOVY_DEG}"
-            xyaxes="0 -1 0 {sp:.9f} 0 {cp:.9f}"/>
+            xyaxes="{camera_xyaxes()}"/>
   </worldbody>
 </mujoco>
 """

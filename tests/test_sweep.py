@@ -28,7 +28,7 @@ def numbers(results):
 
 def test_outputs(smoke):
     out, res = smoke
-    for name in ("results.json", "results.csv", "dissimilarity.png", "embedding.png", "profiles.png", "spectra.png",
+    for name in ("results.json", "results.csv", "dissimilarity.png", "embedding.png", "embedding_2d.png", "profiles.png", "spectra.png",
                  "distances.png"):
         assert (out / name).stat().st_size > 0
     on_disk = json.loads((out / "results.json").read_text())
