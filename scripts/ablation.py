@@ -7,7 +7,7 @@ one continues from its checkpoints). A setting whose configuration another finis
 ran (--reuse DIR ...; same seed, same config but for more runs) takes that sweep's first runs
 instead: a run's numbers depend only on the seed, its index and the config.
 
-    python scripts/ablation.py [--runs 8] [--out docs/ablation] [--reuse results/paper results/paper_4d]
+    python scripts/ablation.py [--runs 8] [--out docs/ablation] [--reuse results/paper results/paper_4d ...]
                                [--experiment paper] [--settings NAME ...]
     python scripts/ablation.py --report-only      # table and figure from what has finished
 """
@@ -53,6 +53,7 @@ def reusable(cfg, seed: int, dirs: list[Path]) -> dict | None:
     """The first cfg.n_runs runs of another sweep of cfg (but for its number of runs) at seed, if it has them.
 
     A finished sweep's results.json, or an unfinished one's checkpoints (its finished runs) will do.
+    A config recorded before a key of BEFORE existed ran at that key's earlier value (`before`).
     """
     want = {**cfg.to_dict(), "n_runs": None}
     for d in dirs:
@@ -61,7 +62,7 @@ def reusable(cfg, seed: int, dirs: list[Path]) -> dict | None:
             if not (meta.exists() and runs_file.exists()):
                 continue
             ident = json.loads(meta.read_text())
-            if {**ident["config"], "n_runs": None} != want or ident["seed"] != seed:
+            if {**BEFORE, **ident["config"], "n_runs": None} != want or ident["seed"] != seed:
                 continue
             done = json.loads(runs_file.read_text())
             runs = [r for r in (done["runs"] if isinstance(done, dict) else done) if r["run"] < cfg.n_runs]
@@ -180,7 +181,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--experiment", default="paper", help="the sizes to run at (default: the paper's)")
     parser.add_argument("--out", type=Path, default=Path("docs/ablation"))
     parser.add_argument("--reuse", type=Path, nargs="*", default=[Path("results/paper"), Path("results/paper_4d"),
-                                                                   Path("runs/paper"), Path("runs/paper_4d")],
+                                                                   Path("docs/paper_before"), Path("runs/paper_4d")],
                         help="sweeps whose first runs may stand for a setting (default: the paper sweeps)")
     parser.add_argument("--settings", nargs="*", default=list(SETTINGS), choices=list(SETTINGS) + list(VARIANTS))
     parser.add_argument("--report-only", action="store_true", help="only tabulate the settings that have finished")
