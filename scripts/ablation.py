@@ -117,21 +117,23 @@ def table(results: dict[str, dict]) -> tuple[list[dict], str]:
                     r = by_run(ref, mode, measure)
                     ids = sorted(set(v) & set(r))
                     a, b = np.array([v[i] for i in ids]), np.array([r[i] for i in ids])
-                    row[measure]["p_vs_all_four"] = float(wilcoxon(a, b).pvalue) if len(ids) >= 2 and np.any(a != b) else None
+                    row[measure]["identical"] = bool(np.array_equal(a, b))
+                    row[measure]["p_vs_all_four"] = None if row[measure]["identical"] else float(wilcoxon(a, b).pvalue)
                     row[measure]["median_diff_vs_all_four"] = float(np.median(a - b))
             if mode == "static":
                 sv = np.array([r["sv_h"] for r in res["runs"] if r["mode"] == mode])
                 row["sv_h_static"] = [float(s) for s in np.median(sv, 0)]
             rows.append(row)
     cell = lambda d: f"{d['median']:.4f} [{d['q25']:.4f}, {d['q75']:.4f}]"
-    pcell = lambda d: "" if d.get("p_vs_all_four") is None else f"{d['p_vs_all_four']:.2g}"
+    pcell = lambda d: "same runs" if d.get("identical") else ("" if d.get("p_vs_all_four") is None else f"{d['p_vs_all_four']:.2g}")
     lines = ["| setting | mode | D0 median [q25, q75] | p (D0) | D10 median [q25, q75] | p (D10) | static h: centred singular values |",
              "|---|---|---|---|---|---|---|"]
     for row in rows:
         sv = ", ".join(f"{s:.0f}" for s in row.get("sv_h_static", []))
         lines.append(f"| {LABELS[row['setting']]} | {row['mode']} | {cell(row['D0'])} | {pcell(row['D0'])} | "
                      f"{cell(row['D10'])} | {pcell(row['D10'])} | {sv} |")
-    lines += ["", "p: two-sided paired Wilcoxon signed-rank test against `all four`, pairing runs by index (same seeds).", "",
+    lines += ["", "p: two-sided paired Wilcoxon signed-rank test against `all four`, pairing runs by index (same seeds);",
+              "`same runs`: the setting does not touch this mode, and its numbers equal all four's.", "",
               "The paper's claims within each setting (one-sided paired Wilcoxon; `~`: two-sided):", "",
               "| setting | " + " | ".join(claim_name(t) for t in next(iter(results.values()))["tests"]) + " |",
               "|---|" + "---|" * len(next(iter(results.values()))["tests"])]
