@@ -20,7 +20,7 @@ class ConfigError(ValueError):
 
 @dataclass(frozen=True)
 class Config:
-    """One experiment. Defaults are the experiment the paper ran (docs/reference.md), with bfloat16 products (README: Precision)."""
+    """One experiment. Defaults are the experiment the paper ran (docs/reference.md), with bfloat16 products (docs/precision.md)."""
 
     n_runs: int = 30
     n_rooms: int = 10
