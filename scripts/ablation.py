@@ -139,7 +139,35 @@ def table(results: dict[str, dict]) -> tuple[list[dict], str]:
               "|---|" + "---|" * len(next(iter(results.values()))["tests"])]
     for name, res in results.items():
         lines.append(f"| {LABELS[name]} | " + " | ".join(f"{t['p']:.2g}" for t in res["tests"]) + " |")
+    lines += effects(results)
     return rows, "\n".join(lines) + "\n"
+
+
+def paired_change(a: dict, b: dict, mode: str, measure: str) -> float:
+    """The median over runs of a's measure minus b's, runs paired by index."""
+    x, y = by_run(a, mode, measure), by_run(b, mode, measure)
+    ids = sorted(set(x) & set(y))
+    return float(np.median([x[i] - y[i] for i in ids]))
+
+
+def effects(results: dict[str, dict]) -> list[str]:
+    """What each difference is worth: D's median paired rise when it is taken out of all four, beside the whole change."""
+    if "all_four" not in results or "before" not in results:
+        return []
+    ref = results["all_four"]
+    outs = [n for n in results if n.startswith("all_but_")]
+    cols = [(mode, m) for mode in MODES for m in ("D0", "D10")]
+    lines = ["", "What each difference is worth: the median paired change of D when it alone is taken out of all four",
+             "(all four but X minus all four), the sum of those, and the whole change (before minus all four):", "",
+             "| taken out | " + " | ".join(f"{mode} {m}" for mode, m in cols) + " |", "|---|" + "---|" * len(cols)]
+    for n in outs:
+        lines.append(f"| {DIFFERENCES[n[len('all_but_'):]]} | "
+                     + " | ".join(f"{paired_change(results[n], ref, mode, m):+.4f}" for mode, m in cols) + " |")
+    lines.append("| sum of the above | " + " | ".join(
+        f"{sum(paired_change(results[n], ref, mode, m) for n in outs):+.4f}" for mode, m in cols) + " |")
+    lines.append("| all four at once (before) | " + " | ".join(
+        f"{paired_change(results['before'], ref, mode, m):+.4f}" for mode, m in cols) + " |")
+    return lines
 
 
 def claim_name(t: dict) -> str:
