@@ -1,21 +1,35 @@
-"""mjx_space: emergence of spatial coordinates via exploration (Laflaquiere, 2020) in JAX + MuJoCo MJX."""
+"""mjx_space: emergence of spatial coordinates via exploration (Laflaquiere, 2020) in JAX + MuJoCo MJX.
 
-from mjx_space import devices  # noqa: F401  (first: exposes the CPU cores before JAX starts)
+The public API is loaded on first use, so that `import mjx_space.config` needs no JAX and importing
+the package sets nothing up: entry points choose the devices (`mjx_space.devices.use_cpu_cores`).
+"""
 
-from mjx_space.body import sensor_position
-from mjx_space.camera import render, render_depth, render_ids, render_view
-from mjx_space.metric import dissimilarity, dissimilarity_reference_variant
-from mjx_space.room import Room, room_to_mjcf, sample_room
+from __future__ import annotations
 
-__all__ = [
-    "Room",
-    "dissimilarity",
-    "dissimilarity_reference_variant",
-    "render",
-    "render_depth",
-    "render_ids",
-    "render_view",
-    "room_to_mjcf",
-    "sample_room",
-    "sensor_position",
-]
+import importlib
+from typing import Any
+
+_API = {
+    "Room": "room",
+    "dissimilarity": "metric",
+    "dissimilarity_reference_variant": "metric",
+    "render": "camera",
+    "render_depth": "camera",
+    "render_ids": "camera",
+    "render_view": "camera",
+    "room_to_mjcf": "room",
+    "sample_room": "room",
+    "sensor_position": "body",
+}
+
+__all__ = sorted(_API)
+
+
+def __getattr__(name: str) -> Any:
+    if name in _API:
+        return getattr(importlib.import_module(f"mjx_space.{_API[name]}"), name)
+    raise AttributeError(f"module 'mjx_space' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_API))

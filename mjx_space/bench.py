@@ -13,6 +13,9 @@ import jax
 import numpy as np
 
 import mjx_space as ms
+from mjx_space.config import Config, ConfigError, load_config, make_config
+from mjx_space.devices import group_size, use_cpu_cores
+from mjx_space.run import groups, program
 
 
 def median_seconds(fn: Callable[[], object], repeats: int = 5) -> float:
@@ -47,14 +50,11 @@ def bench_train(precision: str | None = None, n_transitions: int = 12_800, repea
     Uses the sweep's own compiled program on real exploration data; one epoch per timed call.
     precision None: the default precision (Config).
     """
-    from mjx_space.config import Config, make_config
-    from mjx_space.sweep import program
-
     prog = program(make_config({"n_rooms": 1, "n_transitions": n_transitions,
                                 "precision": precision or Config().precision}), jax.device_count())
     keys = prog.keys(list(range(prog.group)), seed=0)
     data = jax.block_until_ready(prog.data(keys))
-    state, chunk = prog.init(keys), prog.chunk(1)
+    state, chunk = prog.start(keys), prog.chunk(1)
     return _epoch_samples(prog) / median_seconds(lambda: chunk((state, data)), repeats)
 
 
@@ -86,18 +86,15 @@ def project(experiment: str = "paper", log=print) -> dict:
     only): the data of one group, one epoch of its training, and its metric. The projection is
     compile + n_groups x (data + n_epochs x epoch + metric).
     """
-    from mjx_space.config import load_config
-    from mjx_space.sweep import groups, program
-
     cfg = load_config(experiment)
-    prog = program(cfg, cfg.runs_per_step or jax.device_count())
+    prog = program(cfg, group_size(cfg.runs_per_step))
     keys = prog.keys(list(range(prog.group)), seed=0)
     stages = {}
     data, first = timed(lambda: prog.data(keys))
     _, stages["data"] = timed(lambda: prog.data(keys))
     compile_s = first - stages["data"]
     log(f"data of one group: {stages['data']:.1f} s")
-    state = prog.init(keys)
+    state = prog.start(keys)
     chunk = prog.chunk(1)
     (state, _), first = timed(lambda: chunk((state, data)))
     (state, _), stages["epoch"] = timed(lambda: chunk((state, data)))
@@ -106,7 +103,7 @@ def project(experiment: str = "paper", log=print) -> dict:
     _, first = timed(lambda: prog.evaluate(state.params))
     _, stages["metric"] = timed(lambda: prog.evaluate(state.params))
     compile_s += first - stages["metric"]
-    n_groups = len(groups(cfg, prog.group))
+    n_groups = len(groups(cfg.n_runs, prog.group))
     samples = _epoch_samples(prog)
     per_group = stages["data"] + cfg.n_epochs * stages["epoch"] + stages["metric"]
     return {
@@ -146,8 +143,6 @@ def format_projection(p: dict) -> str:
 
 def run(repeats: int = 5) -> dict:
     """Every stage's figure, with the machine it was measured on (training at the default precision and in float32)."""
-    from mjx_space.config import Config
-
     return {
         "render_images_per_s": round(bench_render(repeats=repeats)),
         "kinematics_states_per_s": round(bench_kinematics(repeats=repeats)),
@@ -171,12 +166,11 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.repeats < 1:
         parser.error("--repeats: expected a positive integer")
+    use_cpu_cores()
     if args.project:
-        from mjx_space.config import ConfigError
-
         try:
             result = project(args.project, log=(lambda *_: None) if args.json else print)
-        except ConfigError as e:
+        except (ConfigError, ValueError) as e:
             print(f"error: {e}", file=sys.stderr)
             return 2
         print(json.dumps(result) if args.json else format_projection(result))

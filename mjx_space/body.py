@@ -14,12 +14,12 @@ with contextlib.redirect_stdout(io.StringIO()):  # MJX prints its optional warp 
     from mujoco import mjx
 
 from mjx_space.checks import check_last_dim, check_range, is_concrete
+from mjx_space.config import MOTOR_INPUTS
 from mjx_space.devices import shard_batch
 from mjx_space.scene import EYE_HEIGHT, FOVY_DEG, PITCH, camera_xyaxes  # noqa: F401  (PITCH: part of the body's API)
 
 SEGMENT = 0.5
 N_MOTORS = 4
-MOTOR_INPUTS = ("reference", "paper", "unwrapped", "cos_sin")
 
 BODY_XML = f"""
 <mujoco model="agent">

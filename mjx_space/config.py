@@ -1,47 +1,95 @@
-"""Experiment configuration: a frozen dataclass, loaded from YAML and validated key by key."""
+"""Experiment configuration: a frozen pydantic model, loaded from YAML (and `--set KEY=VALUE`) and validated.
+
+This module imports neither JAX nor the rest of the package: it is the root of the layout, and the
+other modules take their choices (modes, textures, ...) from it.
+"""
 
 from __future__ import annotations
 
-import dataclasses
-from dataclasses import dataclass, fields
+import typing
+from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import yaml
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, ValidationInfo, field_validator
+from typing_extensions import Annotated
 
-from mjx_space.explore import MODES
+MODES = ("nominal", "static", "dynamic")
+ACTIVATIONS = ("selu", "relu")
+PRECISIONS = ("float32", "bfloat16")
+INITS = ("torch", "lecun")
+MOTOR_INPUTS = ("reference", "paper", "unwrapped", "cos_sin")
+STATIC_BASES = ("room", "origin")
+TEXTURES = ("reference", "checker")
 
-DEFAULT_FILE = Path(__file__).resolve().parent.parent / "experiments.yaml"
+PACKAGE_FILE = Path(str(resources.files("mjx_space") / "experiments.yaml"))
+
+
+def default_file() -> Path:
+    """The experiments file used without --config: ./experiments.yaml if there is one, else the package's."""
+    local = Path("experiments.yaml")
+    return local if local.is_file() else PACKAGE_FILE
 
 
 class ConfigError(ValueError):
     """A configuration that cannot be run; the message names the key and what it accepts."""
 
 
-@dataclass(frozen=True)
-class Config:
+def _tuple(value: Any) -> Any:
+    return tuple(value) if isinstance(value, list) else value
+
+
+def _int(low: int, help_: str, default: int, high: int | None = None):
+    return Field(default, ge=low, le=high, description=help_)
+
+
+class Config(BaseModel):
     """One experiment. Defaults are the experiment the paper ran (docs/reference.md), with bfloat16 products (docs/precision.md)."""
 
-    n_runs: int = 30
-    n_rooms: int = 10
-    n_transitions: int = 10_000
-    n_epochs: int = 50
-    batch_size: int = 128
-    lr: float = 3e-3
-    lr_final_ratio: float = 1e-2
-    dim_h: int = 3
-    activation: str = "selu"
-    precision: str = "bfloat16"
-    init: str = "torch"
-    motor_input: str = "reference"
-    static_base: str = "room"
-    textures: str = "reference"
-    modes: tuple[str, ...] = MODES
-    resolution: int = 16
-    grid_n: int = 7
-    n_alphas: int = 21
-    chunk_epochs: int = 5
-    runs_per_step: int = 0
+    model_config = ConfigDict(frozen=True, extra="forbid", strict=True)
+
+    n_runs: int = _int(1, "an integer >= 1 (independent runs)", 30)
+    n_rooms: int = _int(1, "an integer >= 1 (rooms per run)", 10)
+    n_transitions: int = _int(1, "an integer >= 1 (transitions per room)", 10_000)
+    n_epochs: int = _int(1, "an integer >= 1", 50)
+    batch_size: int = _int(1, "an integer >= 1, at most n_rooms * n_transitions", 128)
+    lr: float = Field(3e-3, gt=0, description="a number > 0 (Adam's initial learning rate)")
+    lr_final_ratio: float = Field(1e-2, gt=0, le=1, description="a number in (0, 1] (the rate after n_epochs, relative to lr)")
+    dim_h: int = _int(1, "an integer >= 1 (dimension of the motor representation h)", 3)
+    activation: Literal[ACTIVATIONS] = Field("selu", description="one of selu, relu")
+    precision: Literal[PRECISIONS] = Field("bfloat16", description="one of float32, bfloat16")
+    init: Literal[INITS] = Field(
+        "torch", description="one of torch, lecun (torch: uniform weights and biases as PyTorch's nn.Linear; lecun: Flax's default)")
+    motor_input: Literal[MOTOR_INPUTS] = Field(
+        "reference", description="one of reference, paper, unwrapped, cos_sin "
+                                 "(reference: the 5-D vector with the wrist's reading; paper: m, 4-D)")
+    static_base: Literal[STATIC_BASES] = Field(
+        "room", description="one of room, origin (static mode's base: one hop per room, or the origin for every room)")
+    textures: Literal[TEXTURES] = Field(
+        "reference", description="one of reference, checker (floor and walls: low-contrast as the reference's, or jittered checkers)")
+    modes: Annotated[tuple[Literal[MODES], ...], BeforeValidator(_tuple)] = Field(
+        MODES, min_length=1, description=f"a non-empty list of distinct modes from {list(MODES)}")
+    resolution: int = _int(1, "an integer in 1..64 (image side in pixels)", 16, high=64)
+    grid_n: int = _int(2, "an integer >= 2 (values per motor component on the evaluation grid)", 7)
+    n_alphas: int = _int(2, "an integer >= 2 (points of the D(alpha) profile over [0, 10])", 21)
+    chunk_epochs: int = _int(1, "an integer >= 1 (epochs between progress updates and checkpoints)", 5)
+    runs_per_step: int = _int(0, "an integer >= 0 (runs trained together, a multiple of the device count; 0: one per device)", 0)
+
+    @field_validator("modes")
+    @classmethod
+    def _distinct(cls, modes: tuple[str, ...]) -> tuple[str, ...]:
+        if len(set(modes)) != len(modes):
+            raise ValueError("modes repeat")
+        return modes
+
+    @field_validator("batch_size")
+    @classmethod
+    def _fits(cls, batch_size: int, info: ValidationInfo) -> int:
+        n = info.data.get("n_rooms", 1) * info.data.get("n_transitions", 1)
+        if batch_size > n:
+            raise ValueError("batch larger than the data")
+        return batch_size
 
     @property
     def mode_indices(self) -> tuple[int, ...]:
@@ -50,90 +98,55 @@ class Config:
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data (for results.json)."""
-        d = dataclasses.asdict(self)
+        d = self.model_dump()
         d["modes"] = list(self.modes)
         return d
 
-
-_HELP = {
-    "n_runs": "an integer >= 1 (independent runs)",
-    "n_rooms": "an integer >= 1 (rooms per run)",
-    "n_transitions": "an integer >= 1 (transitions per room)",
-    "n_epochs": "an integer >= 1",
-    "batch_size": "an integer >= 1, at most n_rooms * n_transitions",
-    "lr": "a number > 0 (Adam's initial learning rate)",
-    "lr_final_ratio": "a number in (0, 1] (the rate after n_epochs, relative to lr)",
-    "dim_h": "an integer >= 1 (dimension of the motor representation h)",
-    "activation": "one of selu, relu",
-    "precision": "one of float32, bfloat16",
-    "init": "one of torch, lecun (torch: uniform weights and biases as PyTorch's nn.Linear; lecun: Flax's default)",
-    "motor_input": "one of reference, paper, unwrapped, cos_sin (reference: the 5-D vector with the wrist's reading; paper: m, 4-D)",
-    "static_base": "one of room, origin (static mode's base: one hop per room, or the origin for every room)",
-    "textures": "one of reference, checker (floor and walls: low-contrast as the reference's, or jittered checkers)",
-    "modes": f"a non-empty list of distinct modes from {list(MODES)}",
-    "resolution": "an integer in 1..64 (image side in pixels)",
-    "grid_n": "an integer >= 2 (values per motor component on the evaluation grid)",
-    "n_alphas": "an integer >= 2 (points of the D(alpha) profile over [0, 10])",
-    "chunk_epochs": "an integer >= 1 (epochs between progress updates and checkpoints)",
-    "runs_per_step": "an integer >= 0 (runs trained together; 0: one per device)",
-}
+    def replace(self, **changes: Any) -> Config:
+        """A validated copy with some keys changed."""
+        return make_config({**self.to_dict(), **changes})
 
 
-CHOICES = {
-    "activation": ("selu", "relu"),
-    "precision": ("float32", "bfloat16"),
-    "init": ("torch", "lecun"),
-    "motor_input": ("reference", "paper", "unwrapped", "cos_sin"),
-    "static_base": ("room", "origin"),
-    "textures": ("reference", "checker"),
-}
+CHOICES = {name: typing.get_args(f.annotation) for name, f in Config.model_fields.items()
+           if typing.get_origin(f.annotation) is Literal}
 
 
-def _check(name: str, value: Any, where: str) -> Any:
-    def fail() -> ConfigError:
-        return ConfigError(f"{where}: key '{name}' must be {_HELP[name]}, got {value!r}")
+def make_config(overrides: dict[str, Any], where: str = "config", set_keys: frozenset[str] = frozenset()) -> Config:
+    """A validated Config from a mapping of overrides; ConfigError names the offending key.
 
-    if name in CHOICES:
-        if value not in CHOICES[name]:
-            raise fail()
-        return value
-    if name == "modes":
-        if not isinstance(value, (list, tuple)) or not value or len(set(value)) != len(value):
-            raise fail()
-        if any(not isinstance(m, str) or m not in MODES for m in value):
-            raise fail()
-        return tuple(value)
-    if name in ("lr", "lr_final_ratio"):
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise fail()
-        if value <= 0 or (name == "lr_final_ratio" and value > 1):
-            raise fail()
-        return float(value)
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise fail()
-    low = {"runs_per_step": 0, "grid_n": 2, "n_alphas": 2}.get(name, 1)
-    if value < low or (name == "resolution" and value > 64):
-        raise fail()
-    return value
-
-
-def make_config(overrides: dict[str, Any], where: str = "config") -> Config:
-    """A validated Config from a mapping of overrides; ConfigError names the offending key."""
+    Keys in set_keys came from the command line and are reported as `--set` instead of `where`.
+    """
     if not isinstance(overrides, dict):
         raise ConfigError(f"{where}: expected a mapping of keys to values, got {type(overrides).__name__}")
-    known = {f.name for f in fields(Config)}
-    for key in overrides:
-        if key not in known:
-            raise ConfigError(f"{where}: unknown key '{key}' (accepted: {', '.join(sorted(known))})")
-    cfg = Config(**{k: _check(k, v, where) for k, v in overrides.items()})
-    if cfg.batch_size > cfg.n_rooms * cfg.n_transitions:
-        raise ConfigError(f"{where}: key 'batch_size' must be {_HELP['batch_size']}, got {cfg.batch_size}")
-    return cfg
+    try:
+        return Config(**overrides)
+    except ValidationError as e:
+        err = e.errors()[0]
+        key = str(err["loc"][0]) if err["loc"] else "?"
+        at = "--set" if key in set_keys else where
+        if err["type"] == "extra_forbidden":
+            raise ConfigError(f"{at}: unknown key '{key}' (accepted: {', '.join(sorted(Config.model_fields))})") from None
+        help_ = Config.model_fields[key].description if key in Config.model_fields else err["msg"]
+        raise ConfigError(f"{at}: key '{key}' must be {help_}, got {overrides.get(key)!r}") from None
 
 
-def load_experiments(path: Path | str = DEFAULT_FILE) -> dict[str, dict[str, Any]]:
+def parse_set(items: list[str]) -> dict[str, Any]:
+    """`KEY=VALUE` strings from the command line -> {key: value}, each value read as YAML (4, 3e-3, [nominal, static])."""
+    out = {}
+    for item in items:
+        key, sep, text = item.partition("=")
+        if not sep or not key.strip():
+            raise ConfigError(f"--set: expected KEY=VALUE, got {item!r}")
+        try:
+            out[key.strip()] = yaml.safe_load(text) if text.strip() else text
+        except yaml.YAMLError:
+            raise ConfigError(f"--set: cannot read the value of {key.strip()!r}: {text!r}") from None
+    return out
+
+
+def load_experiments(path: Path | str | None = None) -> dict[str, dict[str, Any]]:
     """The experiments of a YAML file: {name: overrides}, `defaults` merged into each."""
-    path = Path(path)
+    path = Path(path) if path is not None else default_file()
     try:
         text = path.read_text()
     except FileNotFoundError:
@@ -162,9 +175,12 @@ def load_experiments(path: Path | str = DEFAULT_FILE) -> dict[str, dict[str, Any
     return out
 
 
-def load_config(name: str, path: Path | str = DEFAULT_FILE) -> Config:
-    """The validated Config of experiment `name` in the YAML file at path."""
+def load_config(name: str, path: Path | str | None = None, overrides: dict[str, Any] | None = None) -> Config:
+    """The validated Config of experiment `name` in the YAML file at path (default: `default_file()`), with overrides."""
+    path = Path(path) if path is not None else default_file()
     experiments = load_experiments(path)
     if name not in experiments:
         raise ConfigError(f"{path}: no experiment '{name}' (available: {', '.join(experiments)})")
-    return make_config(experiments[name], where=f"{path}: experiment '{name}'")
+    overrides = overrides or {}
+    return make_config({**experiments[name], **overrides}, where=f"{path}: experiment '{name}'",
+                       set_keys=frozenset(overrides))

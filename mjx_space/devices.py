@@ -1,45 +1,51 @@
-"""Devices: expose the CPU cores to XLA as separate devices, and shard batches over all of them.
+"""Devices: the one module that chooses them, lays runs out over them and brings results back.
 
-XLA:CPU runs one jitted loop on one core; with `--xla_force_host_platform_device_count` set to
-the core count, work sharded over `jax.devices()` uses every core (and every GPU on a GPU host).
-This module must be imported before JAX initialises its backends: `mjx_space/__init__.py` does it
-first. Set MJX_SPACE_CPU_DEVICES=N to choose N (1 turns it off).
+XLA:CPU runs one jitted loop on one core; `use_cpu_cores()` exposes the cores as separate devices
+(JAX's public `jax_num_cpu_devices` setting), so that work sharded over `jax.devices()` uses every
+core (and every GPU on a GPU host). Entry points call it before any JAX computation; importing the
+package changes nothing. Set MJX_SPACE_CPU_DEVICES=N to choose N (1: one device).
 """
 
 from __future__ import annotations
 
 import functools
 import os
-import sys
+import warnings
+from typing import Any
 
-_FLAG = "--xla_force_host_platform_device_count"
+import jax
+import jax.numpy as jnp
+import numpy as np
+from jax.experimental import multihost_utils
+from jax.sharding import Mesh, NamedSharding, PartitionSpec
+
+_ONE_THREAD = "--xla_cpu_multi_thread_eigen=false"
 
 
-def _expose_cpu_cores() -> None:
+def use_cpu_cores(n: int | None = None) -> int:
+    """Expose n CPU cores (default: MJX_SPACE_CPU_DEVICES, else all) as JAX devices; returns the device count.
+
+    Must run before JAX's first computation; later, it warns and leaves the devices as they are.
+    With several devices each gets one thread: intra-op threads of two devices sharing a pool were
+    seen to deadlock (in the metric), and spinning BLAS threads only slow each other down.
+    """
     flags = os.environ.get("XLA_FLAGS", "")
-    if _FLAG in flags or "jax" in sys.modules and _backends_ready():
-        return
-    n = int(os.environ.get("MJX_SPACE_CPU_DEVICES", os.cpu_count() or 1))
+    if n is None and "--xla_force_host_platform_device_count" in flags:
+        return jax.device_count()  # the user chose with XLA's own flag
+    if n is None:
+        n = int(os.environ.get("MJX_SPACE_CPU_DEVICES", os.cpu_count() or 1))
+    if n < 1:
+        raise ValueError(f"use_cpu_cores: expected n >= 1, got {n}")
     if n > 1:
-        # One thread per device: intra-op threads of two devices sharing one pool can deadlock
-        # (seen in the metric), and spinning BLAS threads only slow each other down.
-        os.environ["XLA_FLAGS"] = f"{flags} {_FLAG}={n} --xla_cpu_multi_thread_eigen=false".strip()
-
-
-def _backends_ready() -> bool:
+        if _ONE_THREAD not in flags:
+            os.environ["XLA_FLAGS"] = f"{flags} {_ONE_THREAD}".strip()
     try:
-        from jax._src import xla_bridge
-
-        return bool(xla_bridge._backends)
-    except Exception:
-        return True
-
-
-_expose_cpu_cores()
-
-import jax  # noqa: E402
-import jax.numpy as jnp  # noqa: E402
-from jax.sharding import Mesh, PartitionSpec  # noqa: E402
+        jax.config.update("jax_num_cpu_devices", n)
+    except RuntimeError:
+        if jax.default_backend() == "cpu" and jax.local_device_count() != n:
+            warnings.warn(f"use_cpu_cores({n}): JAX has started already with {jax.local_device_count()} "
+                          "device(s); call it before any JAX computation", stacklevel=2)
+    return jax.device_count()
 
 
 def initialize_distributed(coordinator: str | None = None, num_processes: int | None = None,
@@ -77,6 +83,11 @@ def _int_env(name: str) -> int | None:
         raise ValueError(f"{name}: expected an integer, got {value!r}") from None
 
 
+def is_main() -> bool:
+    """Whether this process writes files and draws progress (the first of a multi-process run)."""
+    return jax.process_index() == 0
+
+
 def mesh() -> Mesh:
     """A one-axis mesh ("d") over every device of every process."""
     return Mesh(jax.devices(), ("d",))
@@ -85,6 +96,48 @@ def mesh() -> Mesh:
 def local_mesh() -> Mesh:
     """A one-axis mesh ("d") over this process's devices, for work on arrays held by this process."""
     return Mesh(jax.local_devices(), ("d",))
+
+
+def group_size(runs_per_step: int) -> int:
+    """Runs trained together: runs_per_step, or one per device (0); it must divide over the devices."""
+    n_dev = jax.device_count()
+    group = runs_per_step or n_dev
+    if group % n_dev:
+        raise ValueError(f"runs_per_step: {group} runs do not divide over {n_dev} devices; use a multiple of "
+                         f"{n_dev}, 0 (one per device), or MJX_SPACE_CPU_DEVICES to set the device count")
+    return group
+
+
+def over_runs(fn):
+    """fn jit-compiled with its arguments' and results' leading (runs) axis split over every device."""
+    spec = PartitionSpec("d")
+    return jax.jit(jax.shard_map(fn, mesh=mesh(), in_specs=spec, out_specs=spec, check_vma=False))
+
+
+def put_runs(host: np.ndarray) -> jax.Array:
+    """A host array laid out along its leading (runs) axis over the devices of every process."""
+    sharding = NamedSharding(mesh(), PartitionSpec("d"))
+    return jax.make_array_from_callback(host.shape, sharding, lambda index: host[index])
+
+
+def to_host(tree: Any) -> Any:
+    """Numpy copies of arrays that may span several processes, the same on every process."""
+    def one(x):
+        if isinstance(x, jax.Array) and not x.is_fully_addressable:
+            return multihost_utils.process_allgather(x, tiled=True)
+        return np.asarray(x)
+    return jax.tree.map(one, tree)
+
+
+def on_first_device(tree: Any) -> Any:
+    """The tree gathered to host and put on this process's first device (work that must not be split)."""
+    return jax.device_put(to_host(tree), jax.local_devices()[0])
+
+
+def sync(name: str) -> None:
+    """Wait for every process (no-op in a single-process run)."""
+    if jax.process_count() > 1:
+        multihost_utils.sync_global_devices(name)
 
 
 @functools.cache

@@ -11,10 +11,9 @@ from flax import struct
 from mjx_space.body import N_MOTORS, sensor_position
 from mjx_space.camera import render
 from mjx_space.checks import check_positive_int
-from mjx_space.room import TEXTURES, Room, sample_room
+from mjx_space.config import MODES, STATIC_BASES, TEXTURES
+from mjx_space.room import Room, sample_room
 
-MODES = ("nominal", "static", "dynamic")
-STATIC_BASES = ("room", "origin")
 HOP = 1.5  # base hops uniform in [-HOP, HOP]^2: the arm's reach
 
 

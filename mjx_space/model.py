@@ -10,11 +10,11 @@ import jax.numpy as jnp
 import numpy as np
 
 from mjx_space.body import motor_features
+from mjx_space.config import INITS
 
 ACTIVATIONS: dict[str, Callable] = {"selu": nn.selu, "relu": nn.relu}
 ENCODER_HIDDEN = (150, 100, 50)
 PREDICTOR_HIDDEN = (200, 150, 100)
-PRECISIONS = ("float32", "bfloat16")
 
 
 @jax.custom_vjp
@@ -57,11 +57,10 @@ bf16_matmul.defvjp(_bf16_matmul_fwd, _bf16_matmul_bwd)
 
 
 def matmul(precision: str) -> Callable[[jax.Array, jax.Array], jax.Array]:
-    """The product of a dense layer at `precision` (one of PRECISIONS)."""
+    """The product of a dense layer at `precision` (one of config.PRECISIONS)."""
     return bf16_matmul if precision == "bfloat16" else jnp.matmul
 
 
-INITS = ("torch", "lecun")
 
 
 def kernel_init(init: str, fan_in: int) -> Callable:

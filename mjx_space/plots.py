@@ -1,13 +1,21 @@
-"""Figures from a sweep's results: the paper's Figure 2a and 2b, the D(alpha) profiles, spectra."""
+"""Figures from a sweep's files: the paper's Figure 2a and 2b, the D(alpha) profiles, spectra.
+
+Every figure is a function of results.json and the run-0 embedding file (h, the grid's positions p
+and the projected positions A p + b per mode), so `python -m mjx_space.plots FOLDER` redraws them
+without JAX.
+"""
 
 from __future__ import annotations
 
+import argparse
 import io
-import os
+import sys
 from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
+
+from mjx_space.results import atomic_write, load
 
 COLOURS = {"nominal": "#1b9e77", "static": "#7570b3", "dynamic": "#d95f02"}
 
@@ -16,10 +24,12 @@ def _save(fig, path: Path) -> Path:
     buf = io.BytesIO()
     fig.savefig(buf, dpi=150, bbox_inches="tight")
     plt.close(fig)
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    tmp.write_bytes(buf.getvalue())
-    os.replace(tmp, path)
-    return path
+    return atomic_write(path, buf.getvalue())
+
+
+def _modes(results: dict, embedding: dict) -> list[str]:
+    """The modes whose h, and projected positions, the embedding file holds."""
+    return [m for m in results["config"]["modes"] if m in embedding and f"q_{m}" in embedding]
 
 
 def _by_mode(results: dict, key: str) -> dict[str, np.ndarray]:
@@ -50,15 +60,12 @@ def dissimilarity_figure(results: dict):
 
 def embedding_figure(results: dict, embedding: dict):
     """Figure 2b: run 0's h on the motor grid (dots) against the projected positions A p + b (crosses)."""
-    from mjx_space.explore import grid_positions
-    from mjx_space.metric import project_positions
-
-    _, p = grid_positions(results["config"]["grid_n"])
-    modes = [m for m in results["config"]["modes"] if m in embedding]
+    p = embedding["p"]
+    modes = _modes(results, embedding)
     fig = plt.figure(figsize=(3.6 * len(modes), 3.6))
     for k, mode in enumerate(modes):
         h = np.asarray(embedding[mode])
-        q = np.asarray(project_positions(h, p))
+        q = np.asarray(embedding[f"q_{mode}"])
         ax = fig.add_subplot(1, len(modes), k + 1, projection="3d" if h.shape[1] >= 3 else None)
         cols = (h.shape[1] >= 3) and 3 or 2
         pts = [h[:, i] for i in range(cols)]
@@ -80,15 +87,12 @@ def principal_axes(h: np.ndarray, k: int = 2) -> tuple[np.ndarray, np.ndarray]:
 
 def embedding_2d_figure(results: dict, embedding: dict):
     """Figure 2b flat: run 0's h on its two main axes (dots) with the projected positions A p + b in the same frame."""
-    from mjx_space.explore import grid_positions
-    from mjx_space.metric import project_positions
-
-    _, p = grid_positions(results["config"]["grid_n"])
-    modes = [m for m in results["config"]["modes"] if m in embedding]
+    p = embedding["p"]
+    modes = _modes(results, embedding)
     fig, axes = plt.subplots(1, len(modes), figsize=(3.4 * len(modes), 3.4), squeeze=False)
     for ax, mode in zip(axes[0], modes):
         h = np.asarray(embedding[mode], float)
-        q = np.asarray(project_positions(h, p), float)
+        q = np.asarray(embedding[f"q_{mode}"], float)
         centre, axes2 = principal_axes(h)
         hh, qq = (h - centre) @ axes2.T, (q - centre) @ axes2.T
         ax.scatter(hh[:, 0], hh[:, 1], s=3, c=np.asarray(p[:, 0]), cmap="viridis", alpha=0.5)
@@ -142,11 +146,8 @@ def distances_figure(results: dict, embedding: dict, n_pairs: int = 20_000):
 
     D_0 is the mean distance of these points from the diagonal; D_10 weights the short p distances.
     """
-    from mjx_space.explore import grid_positions
-    from mjx_space.metric import project_positions
-
-    _, p = grid_positions(results["config"]["grid_n"])
-    modes = [m for m in results["config"]["modes"] if m in embedding]
+    p = embedding["p"]
+    modes = _modes(results, embedding)
     fig, axes = plt.subplots(1, len(modes), figsize=(3.2 * len(modes), 3.2), squeeze=False)
     rng = np.random.default_rng(0)
     n = p.shape[0]
@@ -155,7 +156,7 @@ def distances_figure(results: dict, embedding: dict, n_pairs: int = 20_000):
     i, j = i[keep], j[keep]
     for ax, mode in zip(axes[0], modes):
         h = np.asarray(embedding[mode])
-        q = np.asarray(project_positions(h, p))
+        q = np.asarray(embedding[f"q_{mode}"])
         dh = np.linalg.norm(h[i] - h[j], axis=1)
         dq = np.linalg.norm(q[i] - q[j], axis=1)
         ax.scatter(dq / dq.max(), dh / dh.max(), s=1, alpha=0.15, color=COLOURS.get(mode, "k"), rasterized=True)
@@ -175,8 +176,25 @@ def save_all(out: Path, results: dict, embedding: dict) -> list[Path]:
     written = [_save(dissimilarity_figure(results), out / "dissimilarity.png"),
                _save(profiles_figure(results), out / "profiles.png"),
                _save(spectra_figure(results), out / "spectra.png")]
-    if embedding:
+    if _modes(results, embedding) and "p" in embedding:
         written.append(_save(embedding_figure(results, embedding), out / "embedding.png"))
         written.append(_save(embedding_2d_figure(results, embedding), out / "embedding_2d.png"))
         written.append(_save(distances_figure(results, embedding), out / "distances.png"))
     return written
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command line entry point: redraw a sweep's figures from its files."""
+    parser = argparse.ArgumentParser(prog="python -m mjx_space.plots", description=main.__doc__)
+    parser.add_argument("folder", type=Path, help="a sweep's output folder (with results.json)")
+    args = parser.parse_args(argv)
+    if not (args.folder / "results.json").is_file():
+        print(f"error: {args.folder}: no results.json", file=sys.stderr)
+        return 2
+    for path in save_all(args.folder, *load(args.folder)):
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

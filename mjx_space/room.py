@@ -8,6 +8,7 @@ import jax.numpy as jnp
 import numpy as np
 from flax import struct
 
+from mjx_space.config import TEXTURES
 from mjx_space.scene import AMBIENT, DIFFUSE, EYE_HEIGHT, FOVY_DEG, LIGHT_DIR, SPECULAR, camera_xyaxes
 
 HALF_SIZE = 3.5
@@ -35,7 +36,6 @@ KIND_SIZE = np.array(
 )
 KIND_CENTRE_Z = np.array([0.425, 0.45, 0.425, 0.22, 0.34], np.float32)
 N_HUES = 12
-TEXTURES = ("reference", "checker")
 
 
 def hsv(h: jax.Array, s: float, v: float) -> jax.Array:

@@ -1,9 +1,11 @@
 """Training: MSE + Adam with per-epoch exponential decay; one epoch is a lax.scan over shuffled batches.
 
-`make_train(cfg)` returns pure functions of PRNG keys and pytrees (purejaxrl style), written for
-one (run, mode) and vmapped over modes and runs by the caller:
-  init(key) -> TrainState, chunk(state, data, n_epochs) -> (state, losses), evaluate(params) -> metrics,
-and `experiment(key)`: data generation + all epochs + the metric as one program.
+`make_train(cfg)` returns the one definition of a run: pure functions of PRNG keys and pytrees
+(purejaxrl style). A run's key gives its data and its initial states:
+  data(key) -> Transitions (every mode), start(key) -> TrainState (every mode),
+  chunk(state, data, n_epochs) -> (state, losses), evaluate(params) -> metrics  (one mode; vmap over modes),
+and `experiment(key)` = data + start + all epochs + the metric as one program. The sweep compiles the
+same pieces in chunks (`mjx_space.run`), so both give the same numbers.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from flax import struct
 
 from mjx_space.config import Config
 from mjx_space.explore import Transitions, explore_program, grid_positions
-from mjx_space.metric import dissimilarity, singular_values
+from mjx_space.metric import dissimilarity, project_positions, singular_values
 from mjx_space.model import Predictor, first_layer_on_h, scale_sensation
 
 
@@ -36,17 +38,14 @@ class Train(NamedTuple):
 
     model: Predictor
     init: Callable
-    init_modes: Callable
+    start: Callable
     chunk: Callable
     evaluate: Callable
     data: Callable
     experiment: Callable
+    batches: Callable
+    schedule: optax.Schedule
     steps_per_epoch: int
-
-
-def run_subkeys(key: jax.Array) -> tuple[jax.Array, jax.Array]:
-    """A run's key -> (data key, initialisation key); the sweep and `experiment` share it."""
-    return jax.random.fold_in(key, 0), jax.random.fold_in(key, 1)
 
 
 def alphas_profile(cfg: Config) -> jax.Array:
@@ -75,9 +74,9 @@ def make_train(cfg: Config) -> Train:
         params = model.init(k_init, jnp.zeros((1, 4)), jnp.zeros((1, dim_s)), jnp.zeros((1, 4)))
         return TrainState(params, tx.init(params), jnp.int32(0), k_train)
 
-    def init_modes(key: jax.Array) -> TrainState:
-        """One initial state per mode of cfg, the same for all: the modes of a run start alike."""
-        state = init(key)
+    def start(key: jax.Array) -> TrainState:
+        """A run's initial state for every mode of cfg, the same for all: the modes of a run start alike."""
+        state = init(jax.random.fold_in(key, 1))
         return jax.tree.map(lambda x: jnp.broadcast_to(x, (len(cfg.modes),) + x.shape), state)
 
     def loss_fn(params, m_t, s_t, m_tp1, s_tp1):
@@ -90,10 +89,14 @@ def make_train(cfg: Config) -> Train:
         updates, opt_state = tx.update(grads, opt_state, params)
         return (optax.apply_updates(params, updates), opt_state), loss
 
-    def epoch(state: TrainState, data: Transitions) -> tuple[TrainState, jax.Array]:
+    def batches(state: TrainState) -> jax.Array:
+        """The sample indices of the next epoch's batches, (steps, batch_size): a fresh shuffle per epoch."""
         perm = jax.random.permutation(jax.random.fold_in(state.key, state.epoch), n_samples)
-        batches = perm[: steps * cfg.batch_size].reshape(steps, cfg.batch_size)
-        (params, opt_state), losses = jax.lax.scan(lambda c, i: batch_step(c, i, data), (state.params, state.opt_state), batches)
+        return perm[: steps * cfg.batch_size].reshape(steps, cfg.batch_size)
+
+    def epoch(state: TrainState, data: Transitions) -> tuple[TrainState, jax.Array]:
+        (params, opt_state), losses = jax.lax.scan(lambda c, i: batch_step(c, i, data), (state.params, state.opt_state),
+                                                   batches(state))
         return state.replace(params=params, opt_state=opt_state, epoch=state.epoch + 1), jnp.mean(losses)
 
     def chunk(state: TrainState, data: Transitions, n_epochs: int) -> tuple[TrainState, jax.Array]:
@@ -101,7 +104,7 @@ def make_train(cfg: Config) -> Train:
         return jax.lax.scan(lambda s, _: epoch(s, data), state, None, length=n_epochs)
 
     def evaluate(params) -> dict[str, jax.Array]:
-        """h on the motor grid against the true positions: D0, D10, the profile, singular values."""
+        """h on the motor grid against the true positions: D0, D10, the profile, singular values; h, A p + b and the grid."""
         h = exact.apply(params, grid_m, method=Predictor.encode)
         profile = dissimilarity(h, grid_p, alphas)  # alphas run from 0 to 10: D0 and D10 are its ends
         w_t, w_tp1 = first_layer_on_h(params, cfg.dim_h)
@@ -113,17 +116,19 @@ def make_train(cfg: Config) -> Train:
             "sv_w_t": jnp.linalg.svd(w_t, compute_uv=False),
             "sv_w_tp1": jnp.linalg.svd(w_tp1, compute_uv=False),
             "h": h,
+            "q": project_positions(h, grid_p),
+            "grid_m": grid_m,
+            "grid_p": grid_p,
         }
 
     def data(key: jax.Array) -> Transitions:
-        """One run's transitions for every mode of cfg: (n_modes, N, ...)."""
-        return explore_program(key, cfg.n_rooms, cfg.n_transitions, cfg.mode_indices, cfg.resolution,
+        """A run's transitions for every mode of cfg: (n_modes, N, ...)."""
+        return explore_program(jax.random.fold_in(key, 0), cfg.n_rooms, cfg.n_transitions, cfg.mode_indices, cfg.resolution,
                                cfg.static_base, cfg.textures)[1]
 
     def experiment(key: jax.Array) -> tuple[jax.Array, dict[str, jax.Array]]:
         """One whole run, pure in its key: data, training of every mode, metrics. Returns (losses, metrics)."""
-        k_data, k_init = run_subkeys(key)
-        states, losses = jax.vmap(chunk, in_axes=(0, 0, None))(init_modes(k_init), data(k_data), cfg.n_epochs)
+        states, losses = jax.vmap(chunk, in_axes=(0, 0, None))(start(key), data(key), cfg.n_epochs)
         return losses, jax.vmap(evaluate)(states.params)
 
-    return Train(model, init, init_modes, chunk, evaluate, data, experiment, steps)
+    return Train(model, init, start, chunk, evaluate, data, experiment, batches, schedule, steps)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 
@@ -11,8 +10,11 @@ import jax
 import numpy as np
 
 from mjx_space.camera import render_view
-from mjx_space.explore import MODES, explore
-from mjx_space.room import HALF_SIZE, TEXTURES, room_to_mjcf
+from mjx_space.config import MODES, TEXTURES
+from mjx_space.devices import use_cpu_cores
+from mjx_space.explore import explore
+from mjx_space.results import atomic_write
+from mjx_space.room import HALF_SIZE, room_to_mjcf
 
 
 def overview(room, resolution: int = 256) -> np.ndarray:
@@ -57,11 +59,7 @@ def save_pictures(out: Path, seed: int = 0, n_pairs: int = 4, textures: str = "r
     plt.close(fig)
     written.append(path)
 
-    path = out / "room.xml"
-    tmp = path.with_suffix(".xml.tmp")
-    tmp.write_text(room_to_mjcf(room))
-    os.replace(tmp, path)
-    written.append(path)
+    written.append(atomic_write(out / "room.xml", room_to_mjcf(room)))
     return written
 
 
@@ -72,6 +70,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0, help="PRNG seed of the room and the moves")
     parser.add_argument("--textures", choices=TEXTURES, default="reference", help="the look of floor and walls")
     args = parser.parse_args(argv)
+    use_cpu_cores()
     for path in save_pictures(args.out, args.seed, textures=args.textures):
         print(path)
     return 0

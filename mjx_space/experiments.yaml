@@ -1,0 +1,55 @@
+# Named experiments for `python -m mjx_space.sweep --experiment NAME`.
+# Every key of mjx_space.config.Config may be set; `defaults` apply to all experiments.
+# The Config defaults are the experiment the paper ran (its reference code: docs/reference.md):
+# the 5-D motor input, PyTorch's initialisation, one static base per room, the low-contrast look;
+# products in bfloat16 with float32 accumulation (`precision: float32` for the reference's).
+defaults:
+  n_alphas: 21
+
+experiments:
+  # The paper, faithfully: 30 runs x 3 modes, 10 rooms x 10,000 transitions, 50 epochs, batch 128.
+  paper:
+    n_runs: 30
+    n_rooms: 10
+    n_transitions: 10000
+    n_epochs: 50
+    batch_size: 128
+
+  # The paper's sweep with the 4-D motor state its text describes instead of the reference's 5-D vector.
+  paper_4d:
+    n_runs: 30
+    n_rooms: 10
+    n_transitions: 10000
+    n_epochs: 50
+    batch_size: 128
+    motor_input: paper
+
+  # The smallest tried that shows the paper's orderings at the defaults, each by a paired test over
+  # its runs (D0 nominal < static < dynamic, D10 dynamic above both, D10 nominal ~ static): 12 runs
+  # on half of the paper's data, 10 epochs; under 5 minutes on two cores. With less data static is
+  # as metric as nominal, or more (docs/quick.md).
+  quick:
+    n_runs: 12
+    n_rooms: 10
+    n_transitions: 5000
+    n_epochs: 10
+    chunk_epochs: 5
+
+  # The paper's data for 10 of its 50 epochs, 4 runs: about 4 minutes.
+  medium:
+    n_runs: 4
+    n_rooms: 10
+    n_transitions: 10000
+    n_epochs: 10
+    chunk_epochs: 2
+
+  # Seconds: for tests and a first look.
+  smoke:
+    n_runs: 2
+    n_rooms: 2
+    n_transitions: 256
+    n_epochs: 2
+    batch_size: 64
+    chunk_epochs: 1
+    grid_n: 4
+    n_alphas: 5

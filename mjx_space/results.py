@@ -1,0 +1,131 @@
+"""A sweep's files: results.json, results.csv, the run-0 embedding; written atomically, read back for figures.
+
+Nothing here needs JAX: the figures (`mjx_space.plots`) are functions of these files alone.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import platform
+from importlib import metadata
+from pathlib import Path
+
+import numpy as np
+
+METRICS = ("D0", "D10")
+EMBEDDING = "embedding_run0.npz"
+
+
+def atomic_write(path: Path, data: str | bytes) -> Path:
+    """Write a file so that a crash leaves either the old or the new content, never half."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    with open(tmp, "wb") as f:
+        f.write(data.encode() if isinstance(data, str) else data)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+    return path
+
+
+def npz_bytes(arrays: dict[str, np.ndarray]) -> bytes:
+    """The bytes of an .npz file holding arrays."""
+    b = io.BytesIO()
+    np.savez(b, **arrays)
+    return b.getvalue()
+
+
+def versions() -> dict[str, str]:
+    """Versions of Python and the packages that produce the numbers."""
+    out = {"python": platform.python_version()}
+    for pkg in ("jax", "jaxlib", "mujoco", "mujoco-mjx", "flax", "optax", "orbax-checkpoint", "numpy", "mjx_space"):
+        try:
+            out[pkg] = metadata.version(pkg)
+        except metadata.PackageNotFoundError:
+            pass
+    return out
+
+
+def run_records(runs: list[int], modes: tuple[str, ...], metrics: dict, curves: np.ndarray) -> list[dict]:
+    """One record per (run, mode) of a trained group: D0, D10, losses, profile and spectra."""
+    out = []
+    for i, run in enumerate(runs):
+        for j, mode in enumerate(modes):
+            rec = {"run": run, "mode": mode, "D0": float(metrics["D0"][i, j]), "D10": float(metrics["D10"][i, j]),
+                   "final_loss": float(curves[i, j, -1]), "losses": [float(x) for x in curves[i, j]]}
+            for key in ("profile", "sv_h", "sv_w_t", "sv_w_tp1"):
+                rec[key] = [float(x) for x in metrics[key][i, j]]
+            out.append(rec)
+    return out
+
+
+def embedding_arrays(modes: tuple[str, ...], metrics: dict, i: int) -> dict[str, np.ndarray]:
+    """What the figures need of run i: h per mode (key: the mode), its projected positions (q_MODE), the grid's m and p."""
+    out = {mode: np.asarray(metrics["h"][i, j]) for j, mode in enumerate(modes)}
+    out |= {f"q_{mode}": np.asarray(metrics["q"][i, j]) for j, mode in enumerate(modes)}
+    out["m"], out["p"] = np.asarray(metrics["grid_m"][i, 0]), np.asarray(metrics["grid_p"][i, 0])
+    return out
+
+
+def summarise(runs: list[dict], modes: tuple[str, ...]) -> dict:
+    """Median and quartiles per mode and measure."""
+    out = {}
+    for mode in modes:
+        out[mode] = {}
+        for key in METRICS + ("final_loss",):
+            v = np.array([r[key] for r in runs if r["mode"] == mode], float)
+            out[mode][key] = {"median": float(np.median(v)), "q25": float(np.quantile(v, 0.25)),
+                              "q75": float(np.quantile(v, 0.75)), "n": int(v.size)}
+    return out
+
+
+def format_summary(results: dict) -> str:
+    """A small table of medians and quartiles per mode."""
+    lines = [f"{'mode':8s} {'D0 median [q25, q75]':>28s} {'D10 median [q25, q75]':>28s}"]
+    for mode, s in results["summary"].items():
+        cell = lambda k: f"{s[k]['median']:.4f} [{s[k]['q25']:.4f}, {s[k]['q75']:.4f}]"
+        lines.append(f"{mode:8s} {cell('D0'):>28s} {cell('D10'):>28s}")
+    return "\n".join(lines)
+
+
+def csv_text(results: dict) -> str:
+    """results.csv: one row per (run, mode)."""
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(["run", "mode", "D0", "D10", "final_loss"])
+    for r in results["runs"]:
+        w.writerow([r["run"], r["mode"], f"{r['D0']:.6f}", f"{r['D10']:.6f}", f"{r['final_loss']:.6f}"])
+    return buf.getvalue()
+
+
+def write_outputs(out: Path, results: dict, embedding: dict, log=print) -> list[Path]:
+    """results.json, results.csv, the run-0 embedding and the figures, each written atomically."""
+    from mjx_space import plots
+
+    written = [atomic_write(out / "results.json", json.dumps(results, indent=1)),
+               atomic_write(out / "results.csv", csv_text(results))]
+    if embedding:
+        written.append(atomic_write(out / EMBEDDING, npz_bytes(embedding)))
+    figures = plots.save_all(out, results, embedding)
+    log(f"results: {', '.join(str(p) for p in written)}")
+    log("figures: " + ", ".join(str(p) for p in figures))
+    return written + figures
+
+
+def load(folder: Path | str) -> tuple[dict, dict[str, np.ndarray]]:
+    """A sweep's results.json and run-0 embedding ({} if it has none), as written by `write_outputs`."""
+    folder = Path(folder)
+    results = json.loads((folder / "results.json").read_text())
+    return results, load_embedding(folder / EMBEDDING)
+
+
+def load_embedding(path: Path | str) -> dict[str, np.ndarray]:
+    """The arrays of an embedding file ({} if there is none)."""
+    path = Path(path)
+    if not path.exists():
+        return {}
+    with np.load(path) as z:
+        return {k: z[k] for k in z.files}

@@ -1,0 +1,66 @@
+"""Runs compiled for the devices: `make_train`'s pure functions vmapped over modes and runs, sharded over devices.
+
+A group of runs (one per device by default) is generated, initialised and trained in chunks of
+epochs; the host loop (`mjx_space.sweep`) and the bench use these programs, and `experiment(key)`
+of `make_train` is the same computation in one piece (a test checks they agree).
+"""
+
+from __future__ import annotations
+
+import functools
+from typing import Any
+
+import jax
+import numpy as np
+
+from mjx_space import devices
+from mjx_space.config import Config
+from mjx_space.train import make_train
+
+
+def run_key(seed: int, run: int) -> jax.Array:
+    """The key of run `run`: independent of how runs are grouped, so results don't depend on devices."""
+    return jax.random.fold_in(jax.random.PRNGKey(seed), run)
+
+
+def groups(n_runs: int, group: int) -> list[list[int]]:
+    """Runs per group; the last group is padded with copies of its last run (dropped afterwards)."""
+    runs = list(range(n_runs))
+    out = [runs[i : i + group] for i in range(0, len(runs), group)]
+    out[-1] = out[-1] + [out[-1][-1]] * (group - len(out[-1]))
+    return out
+
+
+class Program:
+    """The compiled pieces of one configuration for groups of `group` runs, split over the devices."""
+
+    def __init__(self, cfg: Config, group: int):
+        self.cfg, self.group = cfg, group
+        self.train = t = make_train(cfg)
+        self.data = devices.over_runs(jax.vmap(t.data))
+        self.start = devices.over_runs(jax.vmap(t.start))
+        # The metric runs on one device: its LAPACK calls (lstsq, SVD) from two device threads at
+        # once were seen to deadlock on CPU. It is a small part of the time.
+        self._evaluate = jax.jit(jax.vmap(jax.vmap(t.evaluate)))
+        self._chunks: dict[int, Any] = {}
+
+    def chunk(self, n_epochs: int):
+        """The compiled program for n_epochs more epochs of every (run, mode) of a group: (state, data) -> (state, losses)."""
+        if n_epochs not in self._chunks:
+            f = jax.vmap(jax.vmap(lambda s, d: self.train.chunk(s, d, n_epochs)))
+            self._chunks[n_epochs] = devices.over_runs(lambda sd: f(*sd))
+        return self._chunks[n_epochs]
+
+    def evaluate(self, params) -> dict[str, np.ndarray]:
+        """Metrics of every (run, mode) of a group, computed on this process's first device, on the host."""
+        return devices.to_host(self._evaluate(devices.on_first_device(params)))
+
+    def keys(self, runs: list[int], seed: int) -> jax.Array:
+        """The runs' keys, laid out over the devices of every process."""
+        return devices.put_runs(np.stack([np.asarray(run_key(seed, r)) for r in runs]))
+
+
+@functools.cache
+def program(cfg: Config, group: int) -> Program:
+    """The Program of (cfg, group), compiled once per process."""
+    return Program(cfg, group)
