@@ -19,6 +19,7 @@ from mjx_space.checks import check_last_dim, check_positive_int, check_range, is
 from mjx_space.devices import shard_batch
 from mjx_space.room import HALF_SIZE, KINDS, N_SLOTS, SLOT_KIND, SLOTS_PER_KIND, WALL_HEIGHT, Room
 from mjx_space.scene import AMBIENT, DIFFUSE, EYE_HEIGHT, FOVY_DEG, LIGHT_DIR, PITCH, SHININESS, SKY, SPECULAR  # noqa: F401
+
 FAR = 100.0
 EPS = 1e-4
 FLOOR_ID = N_SLOTS

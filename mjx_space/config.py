@@ -9,11 +9,10 @@ from __future__ import annotations
 import typing
 from importlib import resources
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 import yaml
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, ValidationInfo, field_validator
-from typing_extensions import Annotated
 
 MODES = ("nominal", "static", "dynamic")
 ACTIVATIONS = ("selu", "relu")
@@ -40,6 +39,19 @@ def _tuple(value: Any) -> Any:
     return tuple(value) if isinstance(value, list) else value
 
 
+def _number(value: Any) -> Any:
+    """YAML 1.1 reads 1e-3 (no dot) as a string: take it as the number it is."""
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return value
+    return value
+
+
+Number = Annotated[float, BeforeValidator(_number)]
+
+
 def _int(low: int, help_: str, default: int, high: int | None = None):
     return Field(default, ge=low, le=high, description=help_)
 
@@ -54,8 +66,8 @@ class Config(BaseModel):
     n_transitions: int = _int(1, "an integer >= 1 (transitions per room)", 10_000)
     n_epochs: int = _int(1, "an integer >= 1", 50)
     batch_size: int = _int(1, "an integer >= 1, at most n_rooms * n_transitions", 128)
-    lr: float = Field(3e-3, gt=0, description="a number > 0 (Adam's initial learning rate)")
-    lr_final_ratio: float = Field(1e-2, gt=0, le=1, description="a number in (0, 1] (the rate after n_epochs, relative to lr)")
+    lr: Number = Field(3e-3, gt=0, description="a number > 0 (Adam's initial learning rate)")
+    lr_final_ratio: Number = Field(1e-2, gt=0, le=1, description="a number in (0, 1] (the rate after n_epochs, relative to lr)")
     dim_h: int = _int(1, "an integer >= 1 (dimension of the motor representation h)", 3)
     activation: Literal[ACTIVATIONS] = Field("selu", description="one of selu, relu")
     precision: Literal[PRECISIONS] = Field("bfloat16", description="one of float32, bfloat16")

@@ -22,8 +22,18 @@ import numpy as np
 from mjx_space import devices
 from mjx_space.checkpoints import Checkpoints
 from mjx_space.config import MODES, Config, ConfigError, default_file, load_config, parse_set
-from mjx_space.results import EMBEDDING, atomic_write, embedding_arrays, format_summary, load_embedding, npz_bytes
-from mjx_space.results import run_records, summarise, versions, write_outputs
+from mjx_space.results import (
+    EMBEDDING,
+    atomic_write,
+    embedding_arrays,
+    format_summary,
+    load_embedding,
+    npz_bytes,
+    run_records,
+    summarise,
+    versions,
+    write_outputs,
+)
 from mjx_space.run import Program, groups, program
 from mjx_space.stats import claim_tests, format_tests
 from mjx_space.train import alphas_profile

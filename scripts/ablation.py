@@ -22,8 +22,8 @@ from pathlib import Path
 import numpy as np
 from scipy.stats import wilcoxon
 
-from mjx_space.config import load_config, make_config
-from mjx_space.explore import MODES
+from mjx_space.config import MODES, load_config, make_config
+from mjx_space.devices import use_cpu_cores
 from mjx_space.stats import claim_tests
 
 BEFORE = {"static_base": "origin", "init": "lecun", "motor_input": "paper", "textures": "checker"}
@@ -216,6 +216,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--settings", nargs="*", default=list(SETTINGS), choices=list(SETTINGS) + list(VARIANTS))
     parser.add_argument("--report-only", action="store_true", help="only tabulate the settings that have finished")
     args = parser.parse_args(argv)
+    use_cpu_cores()
     if args.runs < 2:
         print("error: --runs must be at least 2 (paired tests)", file=sys.stderr)
         return 2

@@ -21,6 +21,7 @@ import numpy as np
 from scipy.stats import wilcoxon
 
 from mjx_space.config import load_config, make_config
+from mjx_space.devices import use_cpu_cores
 from mjx_space.sweep import run_sweep
 
 
@@ -67,6 +68,7 @@ def main() -> int:
     parser.add_argument("--from", dest="sweeps", nargs=2, type=Path, metavar=("SWEEP_A", "SWEEP_B"),
                         help="pair two finished sweeps instead of running any")
     args = parser.parse_args()
+    use_cpu_cores()
     if args.sweeps:
         try:
             a, b = (json.loads((d / "results.json").read_text()) for d in args.sweeps)

@@ -16,6 +16,7 @@ import tempfile
 from pathlib import Path
 
 from mjx_space.config import make_config
+from mjx_space.devices import use_cpu_cores
 from mjx_space.sweep import run_sweep
 
 BASE = {"n_runs": 2, "n_rooms": 10, "n_transitions": 1000, "n_epochs": 4, "chunk_epochs": 4, "n_alphas": 5}
@@ -35,6 +36,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--out", type=Path, default=Path("docs/scaling"))
     args = parser.parse_args()
+    use_cpu_cores()
     rows = []
     for axis, sizes in AXES.items():
         for size in sizes:

@@ -70,20 +70,20 @@ def comparisons():
 
 def test_depth_agrees_with_mujoco(comparisons):
     rel = np.concatenate([np.abs(o - t).ravel() / t.ravel() for o, _, t, _, _ in comparisons])
-    assert np.mean(rel < 0.02) >= 0.95, f"only {np.mean(rel < 0.02):.3f} of pixels within 2%"
+    assert np.mean(rel < 0.02) >= 0.999, f"only {np.mean(rel < 0.02):.3f} of pixels within 2%"
 
 
 def test_depth_agrees_per_pose(comparisons):
     for ours_t, _, theirs_t, _, _ in comparisons:
         rel = np.abs(ours_t - theirs_t) / theirs_t
-        assert np.all(np.mean(rel < 0.02, axis=(1, 2)) >= 0.9)
+        assert np.all(np.mean(rel < 0.02, axis=(1, 2)) >= 0.99)
 
 
 def test_segmentation_agrees_with_mujoco(comparisons):
     agree = np.concatenate(
         [(our_ids_as_geoms(ids, names) == seg).ravel() for _, ids, _, seg, names in comparisons]
     )
-    assert agree.mean() >= 0.95, f"segmentation agrees on {agree.mean():.3f} of pixels"
+    assert agree.mean() >= 0.998, f"segmentation agrees on {agree.mean():.3f} of pixels"
 
 
 def test_every_object_kind_is_seen_and_matches(comparisons):

@@ -1,5 +1,6 @@
 """Bad configurations: one clear line on stderr naming the key, exit code 2, nothing written."""
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -93,3 +94,52 @@ def test_make_config_types():
     assert make_config({"lr": 1}).lr == 1.0
     with pytest.raises(ConfigError, match="dim_h"):
         make_config({"dim_h": 0})
+
+
+def test_set_overrides_keys_and_is_validated_the_same_way(tmp_path, capsys):
+    from mjx_space.config import parse_set
+
+    cfg = load_config("quick", overrides=parse_set(["n_runs=4", "dim_h=4", "modes=[nominal, static]", "lr=1e-3"]))
+    assert (cfg.n_runs, cfg.dim_h, cfg.modes, cfg.lr) == (4, 4, ("nominal", "static"), 1e-3)
+    assert cfg.n_transitions == load_config("quick").n_transitions
+    for bad, needle in ((["dim_h=0"], "dim_h"), (["n_run=4"], "n_run"), (["dim_h"], "KEY=VALUE"), (["textures=stripes"], "textures")):
+        out = tmp_path / "o"
+        assert main(["--experiment", "smoke", "--out", str(out), "--set", *bad]) == 2
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1 and err.startswith("error: --set") and needle in err
+        assert not out.exists()
+
+
+def test_the_experiments_ship_in_the_package_and_a_local_file_wins(tmp_path, monkeypatch):
+    from mjx_space.config import PACKAGE_FILE, default_file
+
+    assert PACKAGE_FILE.is_file() and PACKAGE_FILE.parent.name == "mjx_space"
+    monkeypatch.chdir(tmp_path)
+    assert default_file() == PACKAGE_FILE
+    assert load_config("smoke").n_runs == 2
+    (tmp_path / "experiments.yaml").write_text("experiments:\n  smoke:\n    n_runs: 5\n")
+    assert default_file() == Path("experiments.yaml")
+    assert load_config("smoke").n_runs == 5
+
+
+def test_config_needs_no_jax():
+    code = "import sys, mjx_space.config as c; c.load_config('paper'); assert 'jax' not in sys.modules, 'jax imported'"
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+
+
+@pytest.mark.parametrize("kind", ["file", "unwritable"])
+def test_bad_out_is_one_line_and_exit_2(tmp_path, capsys, kind):
+    if kind == "file":
+        out = tmp_path / "a_file"
+        out.write_text("x")
+    else:
+        if os.geteuid() == 0:
+            out = Path("/proc/mjx_space_out")  # even root cannot create folders there
+        else:
+            locked = tmp_path / "locked"
+            locked.mkdir(mode=0o500)
+            out = locked / "out"
+    assert main(["--experiment", "tiny", "--config", str(write(tmp_path, GOOD)), "--out", str(out), "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith("error: --out")

@@ -1,4 +1,4 @@
-"""The sweep end to end on `smoke` settings: outputs, determinism, resume after SIGKILL, divergence."""
+"""The sweep end to end on `smoke` settings: outputs, determinism, resume after SIGKILL or from a damaged checkpoint, divergence."""
 
 import json
 import os
@@ -8,10 +8,12 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
+from mjx_space.checkpoints import Checkpoints
 from mjx_space.config import load_config, make_config
-from mjx_space.sweep import Diverged, run_sweep
+from mjx_space.sweep import Diverged, main, run_sweep
 
 SMOKE = load_config("smoke")
 
@@ -52,6 +54,22 @@ def test_smoke_gives_the_numbers_recorded_before(smoke):
             assert r[key] == pytest.approx(want[key], rel=1e-4), (want["run"], want["mode"], key)
 
 
+def test_one_definition_of_a_run_the_whole_program_gives_the_sweeps_numbers(smoke):
+    """`experiment(key)` (data, training, metric as one jit-compiled program) = the sweep's chunked, sharded run."""
+    import jax
+
+    from mjx_space.run import run_key
+    from mjx_space.train import make_train
+
+    _, res = smoke
+    losses, metrics = jax.jit(make_train(SMOKE).experiment)(run_key(0, 1))
+    for j, mode in enumerate(SMOKE.modes):
+        rec = next(r for r in res["runs"] if r["run"] == 1 and r["mode"] == mode)
+        assert float(metrics["D0"][j]) == pytest.approx(rec["D0"], rel=1e-4)
+        assert float(metrics["D10"][j]) == pytest.approx(rec["D10"], rel=1e-4)
+        np.testing.assert_allclose(np.asarray(losses[j]), rec["losses"], rtol=1e-4)
+
+
 def test_same_seed_same_numbers_other_seed_other(smoke, tmp_path):
     _, res = smoke
     again = run_sweep(SMOKE, tmp_path / "a", "smoke", seed=0, progress=False, log=lambda *_: None)
@@ -62,8 +80,8 @@ def test_same_seed_same_numbers_other_seed_other(smoke, tmp_path):
 
 def test_results_do_not_depend_on_grouping(smoke, tmp_path):
     _, res = smoke
-    one_at_a_time = make_config({**SMOKE.to_dict(), "runs_per_step": 1})
-    alone = run_sweep(one_at_a_time, tmp_path / "c", "smoke", seed=0, progress=False, log=lambda *_: None)
+    padded = make_config({**SMOKE.to_dict(), "runs_per_step": 4})  # one group: two runs and two copies
+    alone = run_sweep(padded, tmp_path / "c", "smoke", seed=0, progress=False, log=lambda *_: None)
     for a, b in zip(numbers(alone), numbers(res)):
         assert a[:2] == b[:2]
         assert a[2] == pytest.approx(b[2], rel=1e-4) and a[3] == pytest.approx(b[3], rel=1e-4)
@@ -92,7 +110,7 @@ def test_two_devices_and_two_processes_give_the_numbers_of_one_device(tmp_path):
     """The runs axis sharded over 2 XLA devices, or over 2 processes joined by jax.distributed, changes nothing."""
     one = _smoke_in_subprocess(tmp_path / "one", {"MJX_SPACE_CPU_DEVICES": "1"})
     _finish(one)
-    two = _smoke_in_subprocess(tmp_path / "two", {"XLA_FLAGS": "--xla_force_host_platform_device_count=2"})
+    two = _smoke_in_subprocess(tmp_path / "two", {"MJX_SPACE_CPU_DEVICES": "2"})
     _finish(two)
     port = _free_port()
     procs = [_smoke_in_subprocess(tmp_path / "procs", {"MJX_SPACE_CPU_DEVICES": "1"},
@@ -113,8 +131,6 @@ def test_two_devices_and_two_processes_give_the_numbers_of_one_device(tmp_path):
 
 
 def test_incomplete_distributed_flags_are_refused(tmp_path, capsys):
-    from mjx_space.sweep import main
-
     assert main(["--experiment", "smoke", "--out", str(tmp_path / "x"), "--coordinator", "127.0.0.1:1234"]) == 2
     assert "--num-processes" in capsys.readouterr().err
     assert not (tmp_path / "x").exists()
@@ -124,8 +140,8 @@ def test_resume_after_sigkill_gives_identical_results(tmp_path):
     cfg_file = tmp_path / "exp.yaml"
     cfg_file.write_text(
         "experiments:\n  kill:\n    n_runs: 3\n    n_rooms: 1\n    n_transitions: 256\n    n_epochs: 4\n"
-        "    batch_size: 64\n    chunk_epochs: 1\n    grid_n: 3\n    n_alphas: 3\n    runs_per_step: 1\n"
-    )
+        "    batch_size: 64\n    chunk_epochs: 1\n    grid_n: 3\n    n_alphas: 3\n    runs_per_step: 2\n"
+    )  # two groups: runs 0-1, then run 2 (and a copy)
     cmd = [sys.executable, "-m", "mjx_space.sweep", "--experiment", "kill", "--config", str(cfg_file), "--no-progress"]
     ref = subprocess.run(cmd + ["--out", str(tmp_path / "ref")], capture_output=True, text=True)
     assert ref.returncode == 0, ref.stderr
@@ -133,13 +149,13 @@ def test_resume_after_sigkill_gives_identical_results(tmp_path):
     proc = subprocess.Popen(cmd + ["--out", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     runs_file = out / "checkpoints" / "runs.json"
     deadline = time.time() + 300
-    while time.time() < deadline and not (runs_file.exists() and (out / "checkpoints" / "state").exists()
-                                          and any((out / "checkpoints" / "state").iterdir())):
-        time.sleep(0.05)
-    time.sleep(0.3)
+    while time.time() < deadline and not runs_file.exists() and proc.poll() is None:
+        time.sleep(0.01)
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
+    # killed after the first group's checkpoint and its finished runs, before the second group's
     assert not (out / "results.json").exists()
+    assert sorted({r["run"] for r in json.loads(runs_file.read_text())}) == [0, 1]
     resumed = subprocess.run(cmd + ["--out", str(out), "--resume"], capture_output=True, text=True)
     assert resumed.returncode == 0, resumed.stderr
     a = json.loads((tmp_path / "ref" / "results.json").read_text())
@@ -156,11 +172,61 @@ def test_diverging_loss_stops_with_run_and_mode(tmp_path):
 
 
 def test_unfinished_sweep_is_not_overwritten_without_resume(tmp_path, capsys):
-    from mjx_space.sweep import main
-
     out = tmp_path / "o"
     (out / "checkpoints").mkdir(parents=True)
     (out / "checkpoints" / "meta.json").write_text("{}")
     assert main(["--experiment", "smoke", "--out", str(out), "--no-progress"]) == 2
     assert "--resume" in capsys.readouterr().err
     assert (out / "checkpoints" / "meta.json").exists()
+
+
+TINY = make_config({"n_runs": 2, "n_rooms": 1, "n_transitions": 256, "n_epochs": 4, "batch_size": 64,
+                    "chunk_epochs": 1, "grid_n": 3, "n_alphas": 3})
+
+
+def _stopped_after_epoch(tmp_path, monkeypatch, stop: int) -> Path:
+    """A sweep of TINY interrupted right after its checkpoint at epoch `stop` (Orbax keeps the last two)."""
+    out = tmp_path / "stopped"
+    save = Checkpoints.save
+
+    def save_then_stop(self, group, epoch, state):
+        save(self, group, epoch, state)
+        if epoch == stop:
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(Checkpoints, "save", save_then_stop)
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(TINY, out, "tiny", progress=False, log=lambda *_: None)
+    monkeypatch.undo()
+    assert sorted(int(d.name) for d in (out / "checkpoints" / "state").iterdir() if d.name.isdigit()) == [stop - 1, stop]
+    return out
+
+
+def _damage(step_dir: Path) -> None:
+    """Truncate every file of a checkpoint to half its size (as a crash of the disk or the copy would)."""
+    for f in step_dir.rglob("*"):
+        if f.is_file():
+            f.write_bytes(f.read_bytes()[: f.stat().st_size // 2])
+
+
+def test_resume_falls_back_past_a_damaged_checkpoint(tmp_path, monkeypatch):
+    ref = run_sweep(TINY, tmp_path / "ref", "tiny", progress=False, log=lambda *_: None)
+    out = _stopped_after_epoch(tmp_path, monkeypatch, stop=3)
+    _damage(out / "checkpoints" / "state" / "3")
+    lines = []
+    resumed = run_sweep(TINY, out, "tiny", resume=True, progress=False, log=lines.append)
+    said = [line for line in lines if line.startswith("resume:")]
+    assert len(said) == 1 and "epoch 3 is unreadable" in said[0] and "trying epoch 2" in said[0]
+    assert numbers(resumed) == numbers(ref)
+
+
+def test_resume_with_no_readable_checkpoint_is_one_line_and_exit_2(tmp_path, monkeypatch, capsys):
+    out = _stopped_after_epoch(tmp_path, monkeypatch, stop=3)
+    for step in ("2", "3"):
+        _damage(out / "checkpoints" / "state" / step)
+    cfg_file = tmp_path / "exp.yaml"
+    cfg_file.write_text("experiments:\n  tiny: " + json.dumps(TINY.to_dict()) + "\n")
+    capsys.readouterr()
+    assert main(["--experiment", "tiny", "--config", str(cfg_file), "--out", str(out), "--resume", "--no-progress"]) == 2
+    err = [line for line in capsys.readouterr().err.splitlines() if not line.startswith("resume:")]
+    assert len(err) == 1 and err[0].startswith("error: ") and "no readable checkpoint" in err[0]

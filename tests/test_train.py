@@ -2,17 +2,15 @@
 
 import re
 
+import flax.linen as nn
 import jax
 import jax.numpy as jnp
 import numpy as np
-import optax
 import pytest
 
+from mjx_space.body import motor_features, wrist_reading
 from mjx_space.config import make_config
 from mjx_space.explore import Transitions, grid_positions
-import flax.linen as nn
-
-from mjx_space.body import motor_features, wrist_reading
 from mjx_space.model import Dense, InputDense, Predictor, bf16_matmul, first_layer_on_h
 from mjx_space.train import make_train
 
@@ -217,10 +215,26 @@ def test_the_metric_sees_h_from_float32_products_at_any_training_precision():
 
 def test_schedule_falls_to_ratio_after_n_epochs():
     t = make_train(CFG)
-    assert t.steps_per_epoch == 300 // 64  # the last partial batch is dropped
-    sched = optax.exponential_decay(CFG.lr, t.steps_per_epoch, CFG.lr_final_ratio ** (1 / CFG.n_epochs), staircase=True)
-    np.testing.assert_allclose(sched(t.steps_per_epoch * CFG.n_epochs), CFG.lr * CFG.lr_final_ratio, rtol=1e-5)
-    np.testing.assert_allclose(sched(t.steps_per_epoch - 1), CFG.lr, rtol=1e-6)
+    n = t.steps_per_epoch
+    assert n == 300 // 64  # the last partial batch is dropped
+    np.testing.assert_allclose(t.schedule(n * CFG.n_epochs), CFG.lr * CFG.lr_final_ratio, rtol=1e-5)
+    np.testing.assert_allclose([t.schedule(0), t.schedule(n - 1)], [CFG.lr, CFG.lr], rtol=1e-6)  # constant within an epoch
+    ratio = CFG.lr_final_ratio ** (1 / CFG.n_epochs)
+    np.testing.assert_allclose([t.schedule(e * n) for e in range(CFG.n_epochs)], CFG.lr * ratio ** np.arange(CFG.n_epochs), rtol=1e-5)
+
+
+def test_adam_steps_follow_the_schedule():
+    """Adam's first update moves each weight by the learning rate (m / sqrt(v) = sign(g)); after one epoch by less."""
+    t = make_train(CFG)
+    state = t.init(jax.random.PRNGKey(0))
+    one = make_config({**CFG.to_dict(), "n_transitions": 64, "batch_size": 64})  # one step per epoch
+    t1 = make_train(one)
+    data = synthetic(64)
+    s1, _ = t1.chunk(state, data, 1)
+    step = np.abs(np.asarray(s1.params["params"]["predictor"]["dense1"]["kernel"] - state.params["params"]["predictor"]["dense1"]["kernel"]))
+    moved = step[step > 0]
+    np.testing.assert_allclose(np.median(moved), one.lr, rtol=1e-2)
+    assert int(jax.tree.leaves(s1.opt_state)[0]) == 1
 
 
 def synthetic(n=300, seed=0):
@@ -252,10 +266,16 @@ def test_training_lowers_the_loss_and_is_pure():
 
 
 def test_each_epoch_reshuffles():
+    """The batches the epoch code draws: distinct samples, a new order after each epoch, the same for the same state."""
     t = make_train(CFG)
     state = t.init(jax.random.PRNGKey(0))
-    keys = [jax.random.permutation(jax.random.fold_in(state.key, e), 300) for e in range(2)]
-    assert not np.array_equal(keys[0], keys[1])
+    after, _ = t.chunk(state, synthetic(), 1)
+    first, second = np.asarray(t.batches(state)), np.asarray(t.batches(after))
+    assert first.shape == (t.steps_per_epoch, CFG.batch_size)
+    for b in (first, second):
+        assert len(set(b.ravel())) == b.size and b.min() >= 0 and b.max() < 300
+    assert not np.array_equal(first, second)
+    np.testing.assert_array_equal(t.batches(state), first)
 
 
 def test_evaluate_gives_metrics_of_the_grid():
