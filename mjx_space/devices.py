@@ -83,6 +83,11 @@ def _int_env(name: str) -> int | None:
         raise ValueError(f"{name}: expected an integer, got {value!r}") from None
 
 
+def jit_disabled() -> bool:
+    """Whether JAX runs op by op (`jax.disable_jit()`): then nothing is sharded, every call is plain."""
+    return bool(jax.config.jax_disable_jit)
+
+
 def is_main() -> bool:
     """Whether this process writes files and draws progress (the first of a multi-process run)."""
     return jax.process_index() == 0
@@ -151,11 +156,12 @@ def shard_batch(fn, *args, batch_argnums: tuple[int, ...] = (1,)):
 
     fn must be hashable and stable (a module-level function or a cached partial) so that its
     compiled program is reused. The batch is padded to a multiple of the device count and the
-    padding dropped again; the other arguments are replicated. With one device: a plain call.
+    padding dropped again; the other arguments are replicated. With one device, or with jit
+    disabled: a plain call.
     """
     n_dev = jax.local_device_count()
     n = args[batch_argnums[0]].shape[0]
-    if n_dev == 1 or n < n_dev:
+    if n_dev == 1 or n < n_dev or jit_disabled():
         return fn(*args)
     pad = (-n) % n_dev
     padded = [

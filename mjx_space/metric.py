@@ -10,7 +10,7 @@ import numpy as np
 from jax.sharding import PartitionSpec
 
 from mjx_space.checks import is_concrete
-from mjx_space.devices import local_mesh
+from mjx_space.devices import jit_disabled, local_mesh
 
 BLOCK = 256
 WHOLE_MAX = 4096  # up to this many points, one block: a scan of smaller blocks is slower on CPU
@@ -86,7 +86,7 @@ def dissimilarity_reference_variant(h: jax.Array, p: jax.Array, alpha=0.0, block
 def _dispatch(h, p, alpha, block: int, reference: bool) -> jax.Array:
     """Concrete inputs of up to WHOLE_MAX points: block pairs split over this process's devices; else one program."""
     n_dev = jax.local_device_count()
-    if n_dev > 1 and h.shape[0] <= WHOLE_MAX and alpha.ndim <= 1 and is_concrete(h) and is_concrete(p) \
+    if n_dev > 1 and not jit_disabled() and h.shape[0] <= WHOLE_MAX and alpha.ndim <= 1 and is_concrete(h) and is_concrete(p) \
             and is_concrete(alpha):
         return _split_pairs(h, p, alpha, reference, n_dev)
     return _dissimilarity(h, p, alpha, block, reference)
