@@ -11,7 +11,7 @@ import orbax.checkpoint as ocp
 
 from mjx_space.config import ConfigError
 from mjx_space.devices import is_main
-from mjx_space.results import atomic_write
+from mjx_space.files import atomic_write
 
 STEP = 1_000_000  # a checkpoint's step is group * STEP + epochs done
 

@@ -15,7 +15,8 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from mjx_space.results import atomic_write, load
+from mjx_space.files import atomic_write
+from mjx_space.results import load
 
 COLOURS = {"nominal": "#1b9e77", "static": "#7570b3", "dynamic": "#d95f02"}
 

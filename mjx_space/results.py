@@ -8,34 +8,16 @@ from __future__ import annotations
 import csv
 import io
 import json
-import os
 import platform
 from importlib import metadata
 from pathlib import Path
 
 import numpy as np
 
+from mjx_space.files import atomic_write, npz_bytes
+
 METRICS = ("D0", "D10")
 EMBEDDING = "embedding_run0.npz"
-
-
-def atomic_write(path: Path, data: str | bytes) -> Path:
-    """Write a file so that a crash leaves either the old or the new content, never half."""
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    with open(tmp, "wb") as f:
-        f.write(data.encode() if isinstance(data, str) else data)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
-    return path
-
-
-def npz_bytes(arrays: dict[str, np.ndarray]) -> bytes:
-    """The bytes of an .npz file holding arrays."""
-    b = io.BytesIO()
-    np.savez(b, **arrays)
-    return b.getvalue()
 
 
 def versions() -> dict[str, str]:
@@ -101,18 +83,13 @@ def csv_text(results: dict) -> str:
     return buf.getvalue()
 
 
-def write_outputs(out: Path, results: dict, embedding: dict, log=print) -> list[Path]:
-    """results.json, results.csv, the run-0 embedding and the figures, each written atomically."""
-    from mjx_space import plots
-
+def write_outputs(out: Path, results: dict, embedding: dict) -> list[Path]:
+    """results.json, results.csv and the run-0 embedding, each written atomically."""
     written = [atomic_write(out / "results.json", json.dumps(results, indent=1)),
                atomic_write(out / "results.csv", csv_text(results))]
     if embedding:
         written.append(atomic_write(out / EMBEDDING, npz_bytes(embedding)))
-    figures = plots.save_all(out, results, embedding)
-    log(f"results: {', '.join(str(p) for p in written)}")
-    log("figures: " + ", ".join(str(p) for p in figures))
-    return written + figures
+    return written
 
 
 def load(folder: Path | str) -> tuple[dict, dict[str, np.ndarray]]:

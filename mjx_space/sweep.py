@@ -155,7 +155,11 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
         "tests": claim_tests(finished),
     }
     if devices.is_main():
-        write_outputs(out, results, load_embedding(ckpt.root / EMBEDDING), log)
+        from mjx_space import plots
+
+        embedding = load_embedding(ckpt.root / EMBEDDING)
+        log(f"results: {', '.join(str(p) for p in write_outputs(out, results, embedding))}")
+        log(f"figures: {', '.join(str(p) for p in plots.save_all(out, results, embedding))}")
     return results
 
 

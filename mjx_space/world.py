@@ -13,7 +13,7 @@ from mjx_space.camera import render_view
 from mjx_space.config import MODES, TEXTURES
 from mjx_space.devices import use_cpu_cores
 from mjx_space.explore import explore
-from mjx_space.results import atomic_write
+from mjx_space.files import atomic_write
 from mjx_space.room import HALF_SIZE, room_to_mjcf
 
 

@@ -5,7 +5,8 @@ checker textures), `all four` (today's defaults) and `all four but X` for each X
 sweep of --runs runs into OUT/<setting>/ (resumable: a finished setting is skipped, an unfinished
 one continues from its checkpoints). A setting whose configuration another finished sweep already
 ran (--reuse DIR ...; same seed, same config but for more runs) takes that sweep's first runs
-instead: a run's numbers depend only on the seed, its index and the config.
+instead: a run's numbers depend only on the seed, its index and the config (bit for bit at the
+same device count; across device counts and groupings to within 1e-4, as tests/test_sweep.py checks).
 
     python scripts/ablation.py [--runs 8] [--out docs/ablation] [--reuse results/paper results/paper_4d ...]
                                [--experiment paper] [--settings NAME ...]

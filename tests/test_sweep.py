@@ -54,17 +54,23 @@ def test_smoke_gives_the_numbers_recorded_before(smoke):
             assert r[key] == pytest.approx(want[key], rel=1e-4), (want["run"], want["mode"], key)
 
 
-def test_one_definition_of_a_run_the_whole_program_gives_the_sweeps_numbers(smoke):
-    """`experiment(key)` (data, training, metric as one jit-compiled program) = the sweep's chunked, sharded run."""
+def test_one_definition_of_a_run_the_whole_program_gives_the_sweeps_numbers(tmp_path):
+    """`experiment(key)` (data, training, metric as one jit-compiled program) = the sweep's chunked, sharded run.
+
+    In float32: bfloat16 products round differently when XLA fuses one program or chunks of it.
+    """
     import jax
 
     from mjx_space.run import run_key
     from mjx_space.train import make_train
 
-    _, res = smoke
-    losses, metrics = jax.jit(make_train(SMOKE).experiment)(run_key(0, 1))
-    for j, mode in enumerate(SMOKE.modes):
-        rec = next(r for r in res["runs"] if r["run"] == 1 and r["mode"] == mode)
+    cfg = SMOKE.replace(precision="float32")
+    res = run_sweep(cfg, tmp_path / "f32", "smoke", progress=False, log=lambda *_: None)
+    by_run = {(r["run"], r["mode"]): r for r in res["runs"]}
+    losses, metrics = jax.jit(make_train(cfg).experiment)(run_key(0, 1))
+    for j, mode in enumerate(cfg.modes):
+        rec, other = by_run[(1, mode)], by_run[(0, mode)]
+        assert abs(other["D0"] / rec["D0"] - 1) > 1e-2  # another key: far apart
         assert float(metrics["D0"][j]) == pytest.approx(rec["D0"], rel=1e-4)
         assert float(metrics["D10"][j]) == pytest.approx(rec["D10"], rel=1e-4)
         np.testing.assert_allclose(np.asarray(losses[j]), rec["losses"], rtol=1e-4)
