@@ -44,6 +44,8 @@ class Train(NamedTuple):
     data: Callable
     experiment: Callable
     batches: Callable
+    loss: Callable
+    optimizer: optax.GradientTransformation
     schedule: optax.Schedule
     steps_per_epoch: int
 
@@ -80,6 +82,7 @@ def make_train(cfg: Config) -> Train:
         return jax.tree.map(lambda x: jnp.broadcast_to(x, (len(cfg.modes),) + x.shape), state)
 
     def loss_fn(params, m_t, s_t, m_tp1, s_tp1):
+        """The mean squared error of the predicted s_t+1 (both scaled to [-1, 1]) on one batch."""
         pred = model.apply(params, m_t, scale_sensation(s_t), m_tp1)
         return jnp.mean((pred - scale_sensation(s_tp1)) ** 2)
 
@@ -131,4 +134,4 @@ def make_train(cfg: Config) -> Train:
         states, losses = jax.vmap(chunk, in_axes=(0, 0, None))(start(key), data(key), cfg.n_epochs)
         return losses, jax.vmap(evaluate)(states.params)
 
-    return Train(model, init, start, chunk, evaluate, data, experiment, batches, schedule, steps)
+    return Train(model, init, start, chunk, evaluate, data, experiment, batches, loss_fn, tx, schedule, steps)

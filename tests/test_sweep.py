@@ -24,6 +24,13 @@ def smoke(tmp_path_factory):
     return out, run_sweep(SMOKE, out, "smoke", seed=0, progress=False, log=lambda *_: None)
 
 
+@pytest.fixture(scope="module")
+def smoke_f32(tmp_path_factory):
+    """smoke in float32: bfloat16 products round differently when XLA fuses programs of other shapes."""
+    out = tmp_path_factory.mktemp("smoke_f32")
+    return out, run_sweep(SMOKE.replace(precision="float32"), out, "smoke", seed=0, progress=False, log=lambda *_: None)
+
+
 def numbers(results):
     return [(r["run"], r["mode"], r["D0"], r["D10"], r["losses"]) for r in results["runs"]]
 
@@ -54,18 +61,15 @@ def test_smoke_gives_the_numbers_recorded_before(smoke):
             assert r[key] == pytest.approx(want[key], rel=1e-4), (want["run"], want["mode"], key)
 
 
-def test_one_definition_of_a_run_the_whole_program_gives_the_sweeps_numbers(tmp_path):
-    """`experiment(key)` (data, training, metric as one jit-compiled program) = the sweep's chunked, sharded run.
-
-    In float32: bfloat16 products round differently when XLA fuses one program or chunks of it.
-    """
+def test_one_definition_of_a_run_the_whole_program_gives_the_sweeps_numbers(smoke_f32):
+    """`experiment(key)` (data, training, metric as one jit-compiled program) = the sweep's chunked, sharded run."""
     import jax
 
     from mjx_space.run import run_key
     from mjx_space.train import make_train
 
     cfg = SMOKE.replace(precision="float32")
-    res = run_sweep(cfg, tmp_path / "f32", "smoke", progress=False, log=lambda *_: None)
+    _, res = smoke_f32
     by_run = {(r["run"], r["mode"]): r for r in res["runs"]}
     losses, metrics = jax.jit(make_train(cfg).experiment)(run_key(0, 1))
     for j, mode in enumerate(cfg.modes):
@@ -84,11 +88,12 @@ def test_same_seed_same_numbers_other_seed_other(smoke, tmp_path):
     assert [r["D0"] for r in other["runs"]] != [r["D0"] for r in res["runs"]]
 
 
-def test_results_do_not_depend_on_grouping(smoke, tmp_path):
-    _, res = smoke
-    padded = make_config({**SMOKE.to_dict(), "runs_per_step": 4})  # one group: two runs and two copies
+def test_results_do_not_depend_on_grouping(smoke_f32, tmp_path):
+    """Groups of 4 (two runs and two copies, two runs vmapped per device) give the numbers of groups of 2."""
+    _, res = smoke_f32
+    padded = SMOKE.replace(precision="float32", runs_per_step=4)
     alone = run_sweep(padded, tmp_path / "c", "smoke", seed=0, progress=False, log=lambda *_: None)
-    for a, b in zip(numbers(alone), numbers(res)):
+    for a, b in zip(numbers(alone), numbers(res), strict=True):
         assert a[:2] == b[:2]
         assert a[2] == pytest.approx(b[2], rel=1e-4) and a[3] == pytest.approx(b[3], rel=1e-4)
 
