@@ -25,21 +25,22 @@ def overview(room, resolution: int = 256) -> np.ndarray:
 
 def save_pictures(out: Path, seed: int = 0, n_pairs: int = 4, textures: str = "reference") -> list[Path]:
     """Write overview.png, sensations.png and room.xml (the room for MuJoCo) into out."""
-    import matplotlib
+    import io
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
+    from matplotlib.image import imsave
 
     out.mkdir(parents=True, exist_ok=True)
     rooms, data = explore(jax.random.key(seed), n_rooms=1, n_transitions=n_pairs, textures=textures)
     room = jax.tree.map(lambda x: x[0], rooms)
     written = []
 
-    path = out / "overview.png"
-    plt.imsave(path, overview(room))
-    written.append(path)
+    buf = io.BytesIO()
+    imsave(buf, overview(room), format="png")
+    written.append(atomic_write(out / "overview.png", buf.getvalue()))
 
-    fig, axes = plt.subplots(len(MODES), 2 * n_pairs, figsize=(2 * n_pairs * 1.3, len(MODES) * 1.55))
+    fig = Figure(figsize=(2 * n_pairs * 1.3, len(MODES) * 1.55))  # no pyplot: the caller's backend is left alone
+    axes = fig.subplots(len(MODES), 2 * n_pairs)
     for row, mode in enumerate(MODES):
         for j in range(n_pairs):
             for k, (s, p, b) in enumerate(
@@ -54,10 +55,9 @@ def save_pictures(out: Path, seed: int = 0, n_pairs: int = 4, textures: str = "r
             axes[row, 2 * j].set_ylabel(mode if j == 0 else "", fontsize=8)
     fig.suptitle("What the agent sees (16 x 16): pairs s_t, s_t+1; eye position in the title", fontsize=8)
     fig.tight_layout()
-    path = out / "sensations.png"
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
-    written.append(path)
+    buf = io.BytesIO()
+    fig.savefig(buf, dpi=150, format="png")
+    written.append(atomic_write(out / "sensations.png", buf.getvalue()))
 
     written.append(atomic_write(out / "room.xml", room_to_mjcf(room)))
     return written

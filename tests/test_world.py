@@ -1,0 +1,20 @@
+"""`python -m mjx_space.world`: the pictures and the MJCF room it writes."""
+
+import matplotlib
+import mujoco
+import numpy as np
+from matplotlib.image import imread
+
+from mjx_space.world import main
+
+
+def test_world_writes_pictures_and_a_room_mujoco_loads(tmp_path):
+    backend = matplotlib.get_backend()
+    assert main(["--out", str(tmp_path), "--seed", "1"]) == 0
+    overview = imread(tmp_path / "overview.png")
+    assert overview.shape[:2] == (256, 256) and np.ptp(overview[..., :3]) > 0.2
+    assert imread(tmp_path / "sensations.png").shape[0] > 100
+    model = mujoco.MjModel.from_xml_string((tmp_path / "room.xml").read_text())
+    assert model.ngeom > 16
+    assert matplotlib.get_backend() == backend
+    assert not list(tmp_path.glob(".*tmp*"))
