@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import statistics
 import sys
 import time
@@ -63,103 +64,96 @@ def _epoch_samples(prog) -> int:
     return prog.group * len(prog.cfg.modes) * prog.train.steps_per_epoch * prog.cfg.batch_size
 
 
-def _products(cfg: Config) -> list[tuple[int, int, int, str]]:
-    """(rows, inner, columns, kind) of every matrix product of one training step of one mode.
+PROFILE_PARTS = ("products", "casts", "layout copies", "element-wise, forward", "element-wise, backward", "optimiser (Adam)",
+                 "batch gather", "shuffle and other")
 
-    kind: "fwd" (x @ w), "dw" (x^T @ dy: x transposed) or "dx" (dy @ w^T: w transposed).
+
+def _hlo_ops(hlo: str) -> dict[str, tuple[str, str, bool]]:
+    """Each instruction of an optimised HLO module: name -> (opcode, JAX op_name, whether it computes a product)."""
+    bodies = {m.group(1): m.group(2) for m in re.finditer(r"^%([\w.\-]+) [^\n]*\{\n(.*?)^\}", hlo, re.M | re.S)}
+    ops = {}
+    for line in hlo.splitlines():
+        m = re.match(r"\s*(?:ROOT )?%([\w.\-]+) = \S+ ([\w\-]+)\(", line)
+        if not m:
+            continue
+        called = re.search(r"calls=%([\w.\-]+)", line)
+        body = bodies.get(called.group(1), "") if called else ""
+        product = m.group(2) == "dot" or " dot(" in body or ("custom-call" in line and "matmul" in line)
+        op_name = re.search(r'op_name="([^"]+)"', line)
+        ops[m.group(1)] = (m.group(2), op_name.group(1) if op_name else "", product)
+    return ops
+
+
+def _part(opcode: str, op_name: str, product: bool, name: str) -> str:
+    """Which part of a training step an HLO instruction belongs to (PROFILE_PARTS), from its opcode and JAX op_name."""
+    if product:
+        return "products"
+    if op_name.endswith("convert_element_type"):
+        return "casts"
+    if opcode in ("copy", "transpose") or name.startswith(("bitcast_bitcast_fusion", "copy", "transpose")):
+        return "layout copies"
+    if "_shuffle" in op_name or opcode in ("sort", "while"):
+        return "shuffle and other"
+    if opcode in ("gather", "dynamic-slice") or "gather" in name:
+        return "batch gather"
+    if "transpose(jvp(" in op_name:
+        return "element-wise, backward"
+    if "jvp(" in op_name:
+        return "element-wise, forward"
+    return "optimiser (Adam)" if op_name else "shuffle and other"
+
+
+def profile_step(n_steps: int = 100, precision: str | None = None) -> dict:
+    """Where a training step's time goes at the paper's settings, per device, from XLA's own profile.
+
+    Runs one epoch of n_steps steps as the sweep does (one run per device, its modes vmapped) under
+    `jax.profiler`, reads the time of every executed HLO instruction from the trace, and sorts the
+    instructions by the JAX operation they came from (their op_name): products (dot fusions),
+    casts (convert_element_type), layout copies (copies and transposes), element-wise work of the
+    forward and the backward pass, the optimiser (what is neither: Adam's update), the batch's
+    gather, and the rest (the per-epoch shuffle, loop control). Milliseconds per step and device.
     """
-    from mjx_space.model import ENCODER_HIDDEN, PREDICTOR_HIDDEN
-
-    b, dim_s = cfg.batch_size, 3 * cfg.resolution**2
-    n_in = {"paper": 4, "reference": 5, "unwrapped": 5, "cos_sin": 6}[cfg.motor_input]
-    enc = list(zip((n_in, *ENCODER_HIDDEN), (*ENCODER_HIDDEN, cfg.dim_h)))
-    pred = list(zip((2 * cfg.dim_h, *PREDICTOR_HIDDEN), (*PREDICTOR_HIDDEN, dim_s)))
-    layers = ([(2 * b, k, n, i > 0) for i, (k, n) in enumerate(enc)] + [(b, k, n, True) for k, n in pred]
-              + [(b, dim_s, PREDICTOR_HIDDEN[0], False)])  # the first predictor layer's data part: no input gradient
-    out = []
-    for rows, k, n, needs_dx in layers:
-        out += [(rows, k, n, "fwd"), (k, rows, n, "dw")] + ([(rows, n, k, "dx")] if needs_dx else [])
-    return out
-
-
-def profile_step(n_steps: int = 100, repeats: int = 3, precision: str | None = None) -> dict:
-    """Milliseconds per training step at the paper's settings, per device, taken apart by leaving work out.
-
-    Every variant is a lax.scan of n_steps steps, one run per device and its modes vmapped, as the
-    sweep trains: `step` the real step (forward, backward, Adam: `make_train`'s epoch);
-    `grad` forward and backward with the parameters moved by p - lr g instead of Adam; `products`
-    the step's matrix products alone (`_products`), bfloat16 operands cast and laid out once
-    outside the loop; `products_in_step` the same with the float32 -> bfloat16 casts and row-major
-    copies inside it. Shares: products; casts and copies (products_in_step - products); other
-    element-wise work (grad - products_in_step); the optimiser (step - grad).
-    """
-    import jax.numpy as jnp
-
-    from mjx_space import devices
-    from mjx_space.model import transposed
+    import glob
+    import gzip
+    import tempfile
 
     cfg = make_config({"n_rooms": 1, "n_transitions": n_steps * 128, "precision": precision or Config().precision})
     prog = program(cfg, jax.device_count())
-    t = prog.train
     keys = prog.keys(list(range(prog.group)), seed=0)
     data = jax.block_until_ready(prog.data(keys))
-    state = prog.start(keys)
-    n_modes = len(cfg.modes)
-    step_s = median_seconds(lambda: prog.chunk(1)((state, data)), repeats)
-
-    def grad_epoch(st, d):
-        def body(params, idx):
-            g = jax.grad(t.loss)(params, d.m_t[idx], d.s_t[idx], d.m_tp1[idx], d.s_tp1[idx])
-            return jax.tree.map(lambda p, gi: p - cfg.lr * gi, params, g), None
-        return jax.lax.scan(body, st.params, t.batches(st))[0]
-
-    grad_prog = devices.over_runs(jax.vmap(jax.vmap(grad_epoch)))
-    grad_s = median_seconds(lambda: grad_prog(state, data), repeats)
-
-    shapes = _products(cfg)
-    dtype = jnp.bfloat16 if cfg.precision == "bfloat16" else jnp.float32
-
-    def product_loop(in_step: bool):
-        def run(key):
-            ks = jax.random.split(key, 2 * len(shapes))
-            ops = []
-            for i, (m, k, n, kind) in enumerate(shapes):
-                a = jax.random.normal(ks[2 * i], (n_modes, k, m) if kind == "dw" else (n_modes, m, k))
-                b = jax.random.normal(ks[2 * i + 1], (n_modes, n, k) if kind == "dx" else (n_modes, k, n))
-                if not in_step:  # cast and laid out once, outside the loop
-                    a = jnp.swapaxes(a, 1, 2) if kind == "dw" else a
-                    b = jnp.swapaxes(b, 1, 2) if kind == "dx" else b
-                    a, b = a.astype(dtype), b.astype(dtype)
-                ops.append((a, b, kind))
-
-            def body(acc, _):
-                cur = jax.lax.optimization_barrier(([(a, b) for a, b, _ in ops], acc))[0]  # keeps the work in the loop
-                total = acc
-                for (a, b), (_, _, kind) in zip(cur, ops):
-                    if in_step:
-                        a, b = a.astype(dtype), b.astype(dtype)
-                        a = transposed(a) if kind == "dw" else a
-                        b = transposed(b) if kind == "dx" else b
-                    total = total + jnp.matmul(a, b, preferred_element_type=jnp.float32)[:, 0, 0].sum()
-                return total, None
-
-            return jax.lax.scan(body, jnp.float32(0), None, length=n_steps)[0]
-        return devices.over_runs(jax.vmap(run))
-
-    rkeys = prog.keys(list(range(prog.group)), seed=1)
-    prod_s = median_seconds(lambda: product_loop(False)(rkeys), repeats)
-    prod_in_s = median_seconds(lambda: product_loop(True)(rkeys), repeats)
-    ms_ = lambda x: round(1e3 * x / n_steps, 3)
-    flops = 2 * n_modes * sum(m * k * n for m, k, n, _ in shapes)
+    state, chunk = prog.start(keys), prog.chunk(1)
+    wall = median_seconds(lambda: chunk((state, data)), 3)
+    ops = _hlo_ops(chunk.lower((state, data)).compile().as_text())
+    with tempfile.TemporaryDirectory() as tmp:
+        jax.profiler.start_trace(tmp, create_perfetto_trace=True)
+        jax.block_until_ready(chunk((state, data)))
+        jax.profiler.stop_trace()
+        trace = json.load(gzip.open(sorted(glob.glob(f"{tmp}/**/*.trace.json.gz", recursive=True))[-1]))
+    spent = dict.fromkeys(PROFILE_PARTS, 0.0)
+    for e in trace["traceEvents"]:
+        name = e.get("args", {}).get("hlo_op")
+        if e.get("ph") == "X" and name in ops:
+            spent[_part(*ops[name], name)] += e["dur"] / 1e3
+    n_dev = jax.local_device_count()
+    per_step = {k: round(v / n_steps / n_dev, 3) for k, v in spent.items()}
     return {
-        "ms_per_step": {"step": ms_(step_s), "grad": ms_(grad_s), "products": ms_(prod_s), "products_in_step": ms_(prod_in_s)},
-        "shares_ms": {"products": ms_(prod_s), "casts_and_copies": ms_(prod_in_s - prod_s),
-                      "other_elementwise": ms_(grad_s - prod_in_s), "optimiser": ms_(step_s - grad_s)},
-        "gflop_per_step": round(flops / 1e9, 3),
-        "products_gflops_per_device": round(flops / (prod_s / n_steps) / 1e9, 1),
-        "samples_per_s": round(prog.group * n_modes * cfg.batch_size * n_steps / step_s),
+        "ms_per_step": per_step,
+        "ms_per_step_ops_total": round(sum(per_step.values()), 3),
+        "ms_per_step_wall": round(1e3 * wall / n_steps, 3),
+        "samples_per_s": round(prog.group * len(cfg.modes) * cfg.batch_size * n_steps / wall),
         "precision": cfg.precision, "devices": jax.device_count(), "platform": jax.default_backend(),
     }
+
+
+def format_profile(p: dict) -> str:
+    """The profile as a small table."""
+    total = p["ms_per_step_ops_total"]
+    lines = [f"one training step, per device ({p['devices']} {p['platform']} device(s), {p['precision']}): "
+             f"{p['ms_per_step_wall']:.2f} ms wall, {p['samples_per_s']:,} samples/s",
+             f"{'part':24s} {'ms/step':>8s} {'share':>6s}"]
+    lines += [f"{k:24s} {v:8.3f} {100 * v / total:5.0f}%" for k, v in p["ms_per_step"].items()]
+    lines.append(f"{'sum of the ops':24s} {total:8.3f}")
+    return "\n".join(lines)
 
 
 def bench_metric(repeats: int = 7) -> float:
@@ -268,8 +262,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("--repeats: expected a positive integer")
     use_cpu_cores()
     if args.profile:
-        result = profile_step(repeats=args.repeats)
-        print(json.dumps(result) if args.json else json.dumps(result, indent=1))
+        result = profile_step()
+        print(json.dumps(result) if args.json else format_profile(result))
         return 0
     if args.project:
         try:
