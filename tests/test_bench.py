@@ -22,3 +22,23 @@ def test_projection_of_smoke_adds_up(capsys):
 def test_projection_of_unknown_experiment_is_refused(capsys):
     assert main(["--project", "nope"]) == 2
     assert "available" in capsys.readouterr().err
+
+
+def test_profile_sorts_instructions_by_the_jax_operation_they_came_from():
+    """A product, a cast, forward and backward element-wise work and an update, each found where it belongs."""
+    import jax
+    import jax.numpy as jnp
+
+    from mjx_space.bench import _hlo_ops, _part
+
+    def step(w, x):
+        loss = lambda w: jnp.sum(jnp.tanh(jnp.matmul(x.astype(jnp.bfloat16), w.astype(jnp.bfloat16),
+                                                     preferred_element_type=jnp.float32)) ** 2)
+        return w - 0.1 * jnp.sqrt(jnp.abs(jax.grad(loss)(w)))
+
+    w, x = jnp.ones((64, 32)), jnp.ones((16, 64))
+    ops = _hlo_ops(jax.jit(step).lower(w, x).compile().as_text())
+    parts = {_part(*info, name) for name, info in ops.items()}
+    assert {"products", "casts", "optimiser (Adam)"} <= parts
+    assert parts & {"element-wise, forward", "element-wise, backward"}
+    assert all(_part(*ops[n], n) == "products" for n, (opcode, _, product) in ops.items() if opcode == "dot")
