@@ -53,3 +53,10 @@ experiments:
     chunk_epochs: 1
     grid_n: 4
     n_alphas: 5
+
+  # The robustness study (scripts/robustness.py, docs/robustness/): one knob changed from the
+  # defaults at the paper's data size, 10 runs each; the baseline is the first 10 runs of `paper`.
+  robust_dim_h2: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 2}
+  robust_dim_h4: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 4}
+  robust_dim_h6: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 6}
+  robust_dim_h10: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 10}

@@ -1,0 +1,162 @@
+"""The robustness study: the paper's claims in every `robust_*` experiment, beside the defaults.
+
+    python scripts/robustness.py [--out docs/robustness] [--only NAME ...]   # runs what is unfinished, then reports
+    python scripts/robustness.py --report-only
+
+Every experiment of the package's experiments file whose name starts with `robust_` is a variant
+(one knob changed from the defaults, at the paper's data size, 10 runs). Each is a sweep into
+OUT/<name>/: a finished one (results.json of the same config and seed) is skipped, an unfinished
+one resumes from its checkpoints. The baseline is the first runs of the `paper` sweep
+(results/paper; a run's numbers depend only on the seed, its index and the config). The report is
+OUT/table.md (medians per mode, the five claims' p-values, whether each holds at p < 0.01),
+OUT/robustness.json and OUT/robustness.png (D0 and D10 per mode per variant).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from mjx_space.config import MODES, load_config, load_experiments
+from mjx_space.devices import use_cpu_cores
+from mjx_space.stats import claim_tests
+
+ALPHA = 0.01
+BASELINE = "paper"
+
+
+def variants() -> list[str]:
+    """The study's experiments, in the file's order."""
+    return [name for name in load_experiments() if name.startswith("robust_")]
+
+
+def holds(test: dict) -> bool:
+    """A claim holds at ALPHA: a < b significant, or for "alike" (two-sided) no significant difference."""
+    return test["p"] < ALPHA if test["alternative"] == "less" else not test["p"] < ALPHA
+
+
+def finished(out: Path, name: str, seed: int) -> dict | None:
+    """The results of a finished sweep of experiment name in out/name, if its config is today's."""
+    path = out / name / "results.json"
+    if not path.exists():
+        return None
+    res = json.loads(path.read_text())
+    return res if res["config"] == load_config(name).to_dict() and res["seed"] == seed else None
+
+
+def run(out: Path, name: str, seed: int) -> dict:
+    """Run (or resume) one variant's sweep."""
+    from mjx_space.sweep import run_sweep
+
+    folder = out / name
+    resume = (folder / "checkpoints" / "meta.json").exists() and not (folder / "results.json").exists()
+    print(f"{name}: {'resuming' if resume else 'running'} into {folder}", file=sys.stderr, flush=True)
+    return run_sweep(load_config(name), folder, name, seed=seed, resume=resume, progress=True,
+                     log=lambda line: print(line, file=sys.stderr))
+
+
+def baseline(n_runs: int, seed: int, folder: Path = Path("results") / BASELINE) -> dict | None:
+    """The first n_runs runs of the paper sweep at the defaults, as a results dict."""
+    path = folder / "results.json"
+    if not path.exists():
+        return None
+    res = json.loads(path.read_text())
+    if res["seed"] != seed:
+        return None
+    runs = [r for r in res["runs"] if r["run"] < n_runs]
+    return {"experiment": f"{BASELINE} (runs 0-{n_runs - 1})", "config": res["config"], "runs": runs, "tests": claim_tests(runs)}
+
+
+def medians(res: dict) -> dict:
+    """Median D0 and D10 per mode."""
+    return {m: {k: float(np.median([r[k] for r in res["runs"] if r["mode"] == m])) for k in ("D0", "D10")}
+            for m in MODES if any(r["mode"] == m for r in res["runs"])}
+
+
+def claim_name(t: dict) -> str:
+    return f"{t['measure']} {t['a']} {'<' if t['alternative'] == 'less' else '~'} {t['b']}"
+
+
+def table(rows: dict[str, dict]) -> str:
+    """Markdown: per variant the medians, and each claim's p with whether it holds."""
+    claims = [claim_name(t) for t in next(iter(rows.values()))["tests"]]
+    head = "| variant | runs | " + " | ".join(f"{m} D0 / D10" for m in MODES) + " | " + " | ".join(claims) + " |"
+    lines = [head, "|" + "---|" * (2 + len(MODES) + len(claims))]
+    for name, res in rows.items():
+        med = medians(res)
+        n = len({r["run"] for r in res["runs"]})
+        cells = [f"{med[m]['D0']:.4f} / {med[m]['D10']:.4f}" if m in med else "" for m in MODES]
+        tests = {claim_name(t): t for t in res["tests"]}
+        cells += [f"{tests[c]['p']:.2g} {'yes' if holds(tests[c]) else '**no**'}" if c in tests else "" for c in claims]
+        lines.append(f"| {name} | {n} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def figure(rows: dict[str, dict], path: Path) -> None:
+    """D0 and D10 of every run per mode, one column of dots per variant, medians as bars."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = list(rows)
+    fig, axes = plt.subplots(2, len(MODES), figsize=(4.5 * len(MODES), 7), sharey="row", squeeze=False)
+    for i, measure in enumerate(("D0", "D10")):
+        for j, mode in enumerate(MODES):
+            ax = axes[i, j]
+            for k, name in enumerate(names):
+                v = [r[measure] for r in rows[name]["runs"] if r["mode"] == mode]
+                if not v:
+                    continue
+                ax.scatter(np.full(len(v), k), v, s=10, color="C3" if k == 0 else "C0", zorder=2)
+                ax.hlines(np.median(v), k - 0.3, k + 0.3, color="k", lw=2, zorder=3)
+            ax.set_xticks(range(len(names)), [n.removeprefix("robust_") for n in names], rotation=60, ha="right", fontsize=7)
+            ax.set_title(f"{mode}: {measure}")
+            ax.set_yscale("log")
+            ax.grid(axis="y", alpha=0.3)
+    fig.suptitle("Robustness: D0 and D10 per mode and variant (red: the defaults, the paper sweep's first runs)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--out", type=Path, default=Path("docs/robustness"))
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--only", nargs="*", help="run only these variants (the report takes every finished one)")
+    parser.add_argument("--report-only", action="store_true", help="no sweeps: report what has finished")
+    args = parser.parse_args(argv)
+    use_cpu_cores()
+    names = variants()
+    for name in args.only or []:
+        if name not in names:
+            parser.error(f"--only: no variant {name!r} (variants: {', '.join(names)})")
+    if not args.report_only:
+        for name in args.only or names:
+            if finished(args.out, name, args.seed) is None:
+                run(args.out, name, args.seed)
+    done = {name: res for name in names if (res := finished(args.out, name, args.seed)) is not None}
+    if not done:
+        print("no variant has finished yet", file=sys.stderr)
+        return 0
+    n_runs = min(len({r["run"] for r in res["runs"]}) for res in done.values())
+    base = baseline(n_runs, args.seed)
+    rows = ({"defaults": base} if base else {}) | done
+    args.out.mkdir(parents=True, exist_ok=True)
+    md = table(rows)
+    (args.out / "table.md").write_text(md + "\n")
+    (args.out / "robustness.json").write_text(json.dumps(
+        {name: {"experiment": res["experiment"], "config": res["config"], "medians": medians(res), "tests": res["tests"],
+                "holds": {claim_name(t): holds(t) for t in res["tests"]}} for name, res in rows.items()}, indent=1))
+    figure(rows, args.out / "robustness.png")
+    print(md)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,38 @@
+"""scripts/robustness.py: its variants are valid experiments, and its verdicts read the tests the right way."""
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+
+from mjx_space.config import load_config
+from mjx_space.stats import claim_tests
+
+spec = importlib.util.spec_from_file_location("robustness", Path(__file__).parents[1] / "scripts" / "robustness.py")
+robustness = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(robustness)
+
+
+def test_variants_are_valid_and_at_the_papers_size():
+    names = robustness.variants()
+    assert {"robust_dim_h2", "robust_dim_h4", "robust_dim_h6", "robust_dim_h10"} <= set(names)
+    for name in names:
+        cfg = load_config(name)
+        assert (cfg.n_rooms, cfg.n_transitions, cfg.n_epochs) == (10, 10_000, 50) and cfg.n_runs >= 10
+
+
+def test_verdicts_and_table_from_synthetic_runs():
+    rng = np.random.default_rng(0)
+    runs = []
+    for run in range(10):
+        d = {"nominal": (0.01, 0.001), "static": (0.03, 0.001), "dynamic": (0.05, 0.01)}
+        for mode, (d0, d10) in d.items():
+            runs.append({"run": run, "mode": mode, "D0": d0 * (1 + 0.05 * rng.standard_normal()),
+                         "D10": d10 * (1 + 0.05 * rng.standard_normal())})
+    tests = {robustness.claim_name(t): robustness.holds(t) for t in claim_tests(runs)}
+    assert tests == {"D0 nominal < static": True, "D0 static < dynamic": True, "D10 nominal < dynamic": True,
+                     "D10 static < dynamic": True, "D10 nominal ~ static": True}
+    flipped = [{**r, "D0": 0.1} if r["mode"] == "nominal" else r for r in runs]
+    assert not robustness.holds(claim_tests(flipped)[0])
+    md = robustness.table({"v": {"runs": runs, "tests": claim_tests(runs)}})
+    assert md.count("\n") == 2 and "| v | 10 |" in md and "**no**" not in md
