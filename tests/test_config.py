@@ -143,3 +143,16 @@ def test_bad_out_is_one_line_and_exit_2(tmp_path, capsys, kind):
     assert main(["--experiment", "tiny", "--config", str(write(tmp_path, GOOD)), "--out", str(out), "--no-progress"]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and err.startswith("error: --out")
+
+
+def test_a_group_that_does_not_divide_over_the_devices_is_refused(tmp_path, capsys):
+    import jax
+
+    if jax.device_count() == 1:
+        pytest.skip("every group divides over one device")
+    out = tmp_path / "o"
+    bad = jax.device_count() + 1
+    assert main(["--experiment", "smoke", "--out", str(out), "--set", f"runs_per_step={bad}"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "runs_per_step" in err and "divide" in err
+    assert not out.exists()
