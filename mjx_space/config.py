@@ -85,6 +85,8 @@ class Config(BaseModel):
     resolution: int = _int(1, "an integer in 1..64 (image side in pixels)", 16, high=64)
     grid_n: int = _int(2, "an integer >= 2 (values per motor component on the evaluation grid)", 7)
     n_alphas: int = _int(2, "an integer >= 2 (points of the D(alpha) profile over [0, 10])", 21)
+    noise_motor: Number = Field(0.0, ge=0, description="a number >= 0 (std of Gaussian noise on the motor states the network is given)")
+    noise_sensor: Number = Field(0.0, ge=0, description="a number >= 0 (std of Gaussian noise on the scaled sensations the network is given)")
     chunk_epochs: int = _int(1, "an integer >= 1 (epochs between progress updates and checkpoints)", 5)
     runs_per_step: int = _int(0, "an integer >= 0 (runs trained together, a multiple of the device count; 0: one per device)", 0)
 

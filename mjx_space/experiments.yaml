@@ -60,3 +60,7 @@ experiments:
   robust_dim_h4: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 4}
   robust_dim_h6: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 6}
   robust_dim_h10: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 10}
+  robust_noise_motor_0.05: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, noise_motor: 0.05}
+  robust_noise_motor_0.2: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, noise_motor: 0.2}
+  robust_noise_sensor_0.1: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, noise_sensor: 0.1}
+  robust_noise_sensor_0.5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, noise_sensor: 0.5}

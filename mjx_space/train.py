@@ -44,6 +44,7 @@ class Train(NamedTuple):
     data: Callable
     experiment: Callable
     batches: Callable
+    batch: Callable
     loss: Callable
     optimizer: optax.GradientTransformation
     schedule: optax.Schedule
@@ -82,13 +83,31 @@ def make_train(cfg: Config) -> Train:
         return jax.tree.map(lambda x: jnp.broadcast_to(x, (len(cfg.modes),) + x.shape), state)
 
     def loss_fn(params, m_t, s_t, m_tp1, s_tp1):
-        """The mean squared error of the predicted s_t+1 (both scaled to [-1, 1]) on one batch."""
-        pred = model.apply(params, m_t, scale_sensation(s_t), m_tp1)
-        return jnp.mean((pred - scale_sensation(s_tp1)) ** 2)
+        """The mean squared error of the predicted s_t+1 on one batch; sensations already scaled to [-1, 1]."""
+        pred = model.apply(params, m_t, s_t, m_tp1)
+        return jnp.mean((pred - s_tp1) ** 2)
 
-    def batch_step(carry, idx, data: Transitions):
+    noisy = cfg.noise_motor > 0 or cfg.noise_sensor > 0
+
+    def batch(data: Transitions, idx: jax.Array, key: jax.Array | None) -> tuple[jax.Array, ...]:
+        """The network's inputs and target for the samples idx: (m_t, s_t, m_t+1, s_t+1), sensations scaled.
+
+        With noise_motor or noise_sensor, Gaussian noise of that std is added to the motor states
+        and to both scaled sensations (fresh noise every step, from key); the world's data stay clean.
+        """
+        m_t, m_tp1 = data.m_t[idx], data.m_tp1[idx]
+        s_t, s_tp1 = scale_sensation(data.s_t[idx]), scale_sensation(data.s_tp1[idx])
+        if key is None:
+            return m_t, s_t, m_tp1, s_tp1
+        k = jax.random.split(key, 4)
+        add = lambda x, std, kk: x + std * jax.random.normal(kk, x.shape, x.dtype) if std > 0 else x
+        return (add(m_t, cfg.noise_motor, k[0]), add(s_t, cfg.noise_sensor, k[1]),
+                add(m_tp1, cfg.noise_motor, k[2]), add(s_tp1, cfg.noise_sensor, k[3]))
+
+    def batch_step(carry, xs, data: Transitions):
         params, opt_state = carry
-        loss, grads = jax.value_and_grad(loss_fn)(params, data.m_t[idx], data.s_t[idx], data.m_tp1[idx], data.s_tp1[idx])
+        idx, key = xs if noisy else (xs, None)
+        loss, grads = jax.value_and_grad(loss_fn)(params, *batch(data, idx, key))
         updates, opt_state = tx.update(grads, opt_state, params)
         return (optax.apply_updates(params, updates), opt_state), loss
 
@@ -97,9 +116,13 @@ def make_train(cfg: Config) -> Train:
         perm = jax.random.permutation(jax.random.fold_in(state.key, state.epoch), n_samples)
         return perm[: steps * cfg.batch_size].reshape(steps, cfg.batch_size)
 
+    def noise_keys(state: TrainState) -> jax.Array:
+        """One key per step of the next epoch, for the noise (independent of the shuffle's key)."""
+        return jax.random.split(jax.random.fold_in(jax.random.fold_in(state.key, state.epoch), 1), steps)
+
     def epoch(state: TrainState, data: Transitions) -> tuple[TrainState, jax.Array]:
-        (params, opt_state), losses = jax.lax.scan(lambda c, i: batch_step(c, i, data), (state.params, state.opt_state),
-                                                   batches(state))
+        xs = (batches(state), noise_keys(state)) if noisy else batches(state)
+        (params, opt_state), losses = jax.lax.scan(lambda c, x: batch_step(c, x, data), (state.params, state.opt_state), xs)
         return state.replace(params=params, opt_state=opt_state, epoch=state.epoch + 1), jnp.mean(losses)
 
     def chunk(state: TrainState, data: Transitions, n_epochs: int) -> tuple[TrainState, jax.Array]:
@@ -134,4 +157,4 @@ def make_train(cfg: Config) -> Train:
         states, losses = jax.vmap(chunk, in_axes=(0, 0, None))(start(key), data(key), cfg.n_epochs)
         return losses, jax.vmap(evaluate)(states.params)
 
-    return Train(model, init, start, chunk, evaluate, data, experiment, batches, loss_fn, tx, schedule, steps)
+    return Train(model, init, start, chunk, evaluate, data, experiment, batches, batch, loss_fn, tx, schedule, steps)

@@ -42,6 +42,8 @@ def write(tmp_path: Path, text: str) -> Path:
         ("experiments:\n  tiny:\n    motor_input: 6d\n", "motor_input"),
         ("experiments:\n  tiny:\n    static_base: 0\n", "static_base"),
         ("experiments:\n  tiny:\n    textures: stripes\n", "textures"),
+        ("experiments:\n  tiny:\n    noise_motor: -0.1\n", "noise_motor"),
+        ("experiments:\n  tiny:\n    noise_sensor: loud\n", "noise_sensor"),
         ("experiments:\n  tiny:\n    batch_size: 100000\n    n_rooms: 1\n    n_transitions: 10\n", "batch_size"),
         ("experiments:\n  tiny: [1, 2]\n", "tiny"),
         ("experiments: {tiny: {n_runs: 1}\n", "malformed YAML"),

@@ -298,3 +298,24 @@ def test_experiment_is_one_pure_program():
 def test_batch_larger_than_data_is_refused():
     with pytest.raises(ValueError, match="batch_size"):
         make_train(CFG.__class__(n_rooms=1, n_transitions=10, batch_size=64))
+
+
+def test_noise_has_the_requested_std_and_leaves_the_world_clean():
+    cfg = make_config({**CFG.to_dict(), "noise_motor": 0.2, "noise_sensor": 0.5})
+    t, clean_t = make_train(cfg), make_train(CFG)
+    data = synthetic(300)
+    before = jax.tree.map(np.array, data)
+    idx = jnp.arange(256)
+    clean = [np.asarray(x) for x in clean_t.batch(data, idx, None)]
+    np.testing.assert_allclose(clean[1], np.asarray(data.s_t[:256], np.float32) / 127.5 - 1.0, atol=1e-6)
+    noisy = [np.asarray(x) for x in t.batch(data, idx, jax.random.PRNGKey(1))]
+    for x, y, std in zip(noisy, clean, (0.2, 0.5, 0.2, 0.5)):
+        d = (x - y).ravel()
+        assert abs(d.std() / std - 1) < 0.1 and abs(d.mean()) < 0.1 * std
+    assert not np.allclose(noisy[0] - clean[0], noisy[2] - clean[2])  # m_t and m_t+1 draw their own noise
+    again = np.asarray(t.batch(data, idx, jax.random.PRNGKey(2))[0])
+    assert not np.allclose(again, noisy[0])
+    for a, b in zip(jax.tree.leaves(before), jax.tree.leaves(data)):
+        np.testing.assert_array_equal(a, b)
+    state, losses = t.chunk(t.init(jax.random.PRNGKey(0)), data, 2)
+    assert np.all(np.isfinite(losses)) and int(state.epoch) == 2
