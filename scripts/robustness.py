@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mjx_space.config import MODES, load_config, load_experiments
+from mjx_space.config import MODES, load_config, load_experiments, make_config
 from mjx_space.devices import use_cpu_cores
 from mjx_space.stats import claim_tests
 
@@ -45,7 +45,8 @@ def finished(out: Path, name: str, seed: int) -> dict | None:
     if not path.exists():
         return None
     res = json.loads(path.read_text())
-    return res if res["config"] == load_config(name).to_dict() and res["seed"] == seed else None
+    same = make_config(res["config"]).to_dict() == load_config(name).to_dict()  # keys added since: their defaults
+    return res if same and res["seed"] == seed else None
 
 
 def run(out: Path, name: str, seed: int) -> dict:

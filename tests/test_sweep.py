@@ -241,3 +241,19 @@ def test_resume_with_no_readable_checkpoint_is_one_line_and_exit_2(tmp_path, mon
     assert main(["--experiment", "tiny", "--config", str(cfg_file), "--out", str(out), "--resume", "--no-progress"]) == 2
     err = [line for line in capsys.readouterr().err.splitlines() if not line.startswith("resume:")]
     assert len(err) == 1 and err[0].startswith("error: ") and "no readable checkpoint" in err[0]
+
+
+def test_checkpoints_from_before_a_key_existed_resume_at_its_default(tmp_path):
+    from mjx_space.config import ConfigError
+
+    root = tmp_path / "checkpoints"
+    identity = {"experiment": "smoke", "config": SMOKE.to_dict(), "seed": 0}
+    older = {**identity, "config": {k: v for k, v in SMOKE.to_dict().items() if k != "noise_sensor"}}
+    root.mkdir()
+    (root / "meta.json").write_text(json.dumps(older))
+    ckpt = Checkpoints(root, identity)
+    ckpt.check_identity()
+    ckpt.close()
+    (root / "meta.json").write_text(json.dumps({**older, "config": {**older["config"], "dim_h": 4}}))
+    with pytest.raises(ConfigError, match="another sweep"):
+        Checkpoints(root, identity).check_identity()
