@@ -140,7 +140,7 @@ def profile_step(n_steps: int = 100, precision: str | None = None) -> dict:
         "ms_per_step": per_step,
         "ms_per_step_ops_total": round(sum(per_step.values()), 3),
         "ms_per_step_wall": round(1e3 * wall / n_steps, 3),
-        "samples_per_s": round(prog.group * len(cfg.modes) * cfg.batch_size * n_steps / wall),
+        "samples_per_s": round(_epoch_samples(prog) / wall),
         "precision": cfg.precision, "devices": jax.device_count(), "platform": jax.default_backend(),
     }
 
