@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import functools
 import io
 
@@ -14,14 +15,79 @@ with contextlib.redirect_stdout(io.StringIO()):  # MJX prints its optional warp 
     from mujoco import mjx
 
 from mjx_space.checks import check_last_dim, check_range, is_concrete
-from mjx_space.config import MOTOR_INPUTS
+from mjx_space.config import CAMERA_YAWS, MOTOR_INPUTS
 from mjx_space.devices import shard_batch
 from mjx_space.scene import EYE_HEIGHT, FOVY_DEG, PITCH, camera_xyaxes  # noqa: F401  (PITCH: part of the body's API)
 
-SEGMENT = 0.5
-N_MOTORS = 4
+REACH = 1.5  # metres: the arm's length, whatever its number of segments
+YAW_RADIUS = 0.5  # metres: in a pose's embedding, a turn counts as a move on a circle of this radius
 
-BODY_XML = f"""
+
+@dataclasses.dataclass(frozen=True)
+class Body:
+    """The agent's body: n_joints arm segments of REACH / n_joints, n_distractors motors that change nothing,
+    and the camera's yaw: "fixed" (a wrist joint compensates the arm's turn) or "motor" (one more
+    motor drives the wrist, so the camera turns with the arm).
+
+    Motor states are laid out (m_1..m_n_joints, [m_wrist], distractors...), each in [-1, 1].
+    """
+
+    n_joints: int = 3
+    n_distractors: int = 1
+    camera_yaw: str = "fixed"
+
+    def __post_init__(self):
+        if not (isinstance(self.n_joints, int) and self.n_joints >= 1):
+            raise ValueError(f"n_joints: expected an integer >= 1, got {self.n_joints!r}")
+        if not (isinstance(self.n_distractors, int) and self.n_distractors >= 0):
+            raise ValueError(f"n_distractors: expected an integer >= 0, got {self.n_distractors!r}")
+        if self.camera_yaw not in CAMERA_YAWS:
+            raise ValueError(f"camera_yaw: expected one of {CAMERA_YAWS}, got {self.camera_yaw!r}")
+
+    @classmethod
+    def of(cls, cfg) -> Body:
+        """The body of a Config."""
+        return cls(cfg.n_joints, cfg.n_distractors, cfg.camera_yaw)
+
+    @property
+    def turns(self) -> bool:
+        """Whether the camera turns (camera_yaw "motor")."""
+        return self.camera_yaw == "motor"
+
+    @property
+    def n_motors(self) -> int:
+        """The motor state's dimension: joints, the wrist's motor if it has one, distractors."""
+        return self.n_joints + int(self.turns) + self.n_distractors
+
+    @property
+    def segment(self) -> float:
+        return REACH / self.n_joints
+
+
+DEFAULT = Body()
+N_MOTORS = DEFAULT.n_motors  # the default body's motor count (4)
+SEGMENT = DEFAULT.segment
+
+
+def body_xml(body: Body = DEFAULT) -> str:
+    """The MJCF of a body: a base sliding in x and y, the arm's hinges nested, the wrist and its camera."""
+    colours = ("0.8 0.3 0.2 1", "0.2 0.6 0.3 1", "0.2 0.3 0.8 1", "0.8 0.7 0.2 1", "0.6 0.2 0.7 1", "0.2 0.7 0.7 1")
+    seg = f"{body.segment:.9g}"
+    inner = f"""<body name="wrist" pos="{seg} 0 0">
+  <joint name="wrist" type="hinge" axis="0 0 1"/>
+  <site name="sensor" size="0.04"/>
+  <geom type="box" size="0.04 0.03 0.03" rgba="0.1 0.1 0.1 1" contype="0" conaffinity="0"/>
+  <camera name="eye" fovy="{FOVY_DEG}" xyaxes="{camera_xyaxes()}"/>
+</body>"""
+    for k in range(body.n_joints, 0, -1):
+        pos = f"0 0 {EYE_HEIGHT}" if k == 1 else f"{seg} 0 0"
+        inner = f"""<body name="segment{k}" pos="{pos}">
+  <joint name="theta{k}" type="hinge" axis="0 0 1"/>
+  <geom type="capsule" fromto="0 0 0 {seg} 0 0" size="0.03" rgba="{colours[(k - 1) % len(colours)]}"
+        contype="0" conaffinity="0"/>
+""" + "\n".join("  " + line for line in inner.splitlines()) + "\n</body>"
+    arm = "\n".join("      " + line for line in inner.splitlines())
+    return f"""
 <mujoco model="agent">
   <compiler angle="radian"/>
   <worldbody>
@@ -32,41 +98,24 @@ BODY_XML = f"""
             contype="0" conaffinity="0"/>
       <geom type="cylinder" fromto="0 0 0 0 0 {EYE_HEIGHT}" size="0.03" rgba="0.3 0.3 0.3 1"
             contype="0" conaffinity="0"/>
-      <body name="segment1" pos="0 0 {EYE_HEIGHT}">
-        <joint name="theta1" type="hinge" axis="0 0 1"/>
-        <geom type="capsule" fromto="0 0 0 {SEGMENT} 0 0" size="0.03" rgba="0.8 0.3 0.2 1"
-              contype="0" conaffinity="0"/>
-        <body name="segment2" pos="{SEGMENT} 0 0">
-          <joint name="theta2" type="hinge" axis="0 0 1"/>
-          <geom type="capsule" fromto="0 0 0 {SEGMENT} 0 0" size="0.03" rgba="0.2 0.6 0.3 1"
-                contype="0" conaffinity="0"/>
-          <body name="segment3" pos="{SEGMENT} 0 0">
-            <joint name="theta3" type="hinge" axis="0 0 1"/>
-            <geom type="capsule" fromto="0 0 0 {SEGMENT} 0 0" size="0.03" rgba="0.2 0.3 0.8 1"
-                  contype="0" conaffinity="0"/>
-            <body name="wrist" pos="{SEGMENT} 0 0">
-              <joint name="wrist" type="hinge" axis="0 0 1"/>
-              <site name="sensor" size="0.04"/>
-              <geom type="box" size="0.04 0.03 0.03" rgba="0.1 0.1 0.1 1" contype="0" conaffinity="0"/>
-              <camera name="eye" fovy="{FOVY_DEG}" xyaxes="{camera_xyaxes()}"/>
-            </body>
-          </body>
-        </body>
-      </body>
+{arm}
     </body>
   </worldbody>
 </mujoco>
 """
 
 
-@functools.cache
-def body_model() -> mujoco.MjModel:
-    """The agent's MuJoCo model (cached: it never changes)."""
-    return mujoco.MjModel.from_xml_string(BODY_XML)
+BODY_XML = body_xml()
 
 
 @functools.cache
-def _mjx_model() -> tuple[mjx.Model, mjx.Data]:
+def body_model(body: Body = DEFAULT) -> mujoco.MjModel:
+    """The agent's MuJoCo model (cached per body)."""
+    return mujoco.MjModel.from_xml_string(body_xml(body))
+
+
+@functools.cache
+def _mjx_model(body: Body = DEFAULT) -> tuple[mjx.Model, mjx.Data]:
     """The MJX model and a data template, built eagerly even when first asked for inside a trace.
 
     They are placed on this process's first device: MJX's default (jax.devices()[0]) belongs to
@@ -74,78 +123,120 @@ def _mjx_model() -> tuple[mjx.Model, mjx.Data]:
     """
     with jax.ensure_compile_time_eval():
         device = jax.local_devices()[0]
-        mx = mjx.put_model(body_model(), device=device)
+        mx = mjx.put_model(body_model(body), device=device)
         return mx, mjx.make_data(mx, device=device)
 
 
-def motor_to_qpos(m: jax.Array, base_xy: jax.Array) -> jax.Array:
-    """Joint positions for motor states m (..., 4) and base positions (..., 2).
+def wrist_angle(m: jax.Array, body: Body = DEFAULT) -> jax.Array:
+    """The wrist's joint angle (..., 1): minus the arm's summed angle ("fixed"), or pi * m_wrist ("motor")."""
+    n = body.n_joints
+    if body.turns:
+        return jnp.pi * m[..., n : n + 1]
+    return -jnp.pi * jnp.sum(m[..., :n], axis=-1, keepdims=True)
 
-    Relative joint angles are pi * m_1..m_3; m_4 is a distractor; the wrist turns by minus the
-    sum of the three so that the camera keeps the base's orientation (yaw 0).
+
+def motor_to_qpos(m: jax.Array, base_xy: jax.Array, body: Body = DEFAULT) -> jax.Array:
+    """Joint positions for motor states m (..., n_motors) and base positions (..., 2).
+
+    Relative joint angles are pi * m_1..m_n; distractors drive nothing; the wrist turns by minus the
+    sum of the arm's angles so that the camera keeps the base's orientation (yaw 0), or by pi * m_wrist.
     """
-    theta = jnp.pi * m[..., :3]
-    wrist = -jnp.sum(theta, axis=-1, keepdims=True)
+    theta = jnp.pi * m[..., : body.n_joints]
+    wrist = jnp.pi * m[..., body.n_joints : body.n_joints + 1] if body.turns else -jnp.sum(theta, axis=-1, keepdims=True)
     base_xy = jnp.broadcast_to(base_xy, m.shape[:-1] + (2,))
     return jnp.concatenate([base_xy, theta, wrist], axis=-1)
 
 
-def wrist_reading(m: jax.Array) -> jax.Array:
-    """The compensating wrist's angle over pi, wrapped to [-1, 1): wrap(-(theta_1 + theta_2 + theta_3)) / pi.
+def wrist_reading(m: jax.Array, body: Body = DEFAULT) -> jax.Array:
+    """The wrist's angle over pi, wrapped to [-1, 1); for the fixed camera wrap(-(theta_1 + ... + theta_n)) / pi.
 
-    A periodic function of m_1..m_3 with jumps where their sum crosses an odd integer.
+    For the fixed camera a periodic function of m_1..m_n with jumps where their sum crosses an odd
+    integer; for the motor-driven one it is m_wrist itself.
     """
-    return jnp.mod(1.0 - jnp.sum(m[..., :3], axis=-1, keepdims=True), 2.0) - 1.0
+    if body.turns:
+        return m[..., body.n_joints : body.n_joints + 1]
+    return jnp.mod(1.0 - jnp.sum(m[..., : body.n_joints], axis=-1, keepdims=True), 2.0) - 1.0
 
 
-def motor_features(m: jax.Array, motor_input: str = "reference") -> jax.Array:
-    """What the encoder reads of motor states m (..., 4).
+def motor_features(m: jax.Array, motor_input: str = "reference", body: Body = DEFAULT) -> jax.Array:
+    """What the encoder reads of motor states m (..., n_motors).
 
-    "paper": m itself (the paper's 4-D motor state); "reference": the reference code's 5-D vector
-    (m_1, m_2, m_3, wrist reading, m_4), see `wrist_reading`. Two variants of the wrist's reading,
-    for studying it: "unwrapped", the same angle over pi without wrapping, -(m_1 + m_2 + m_3)
-    (linear in m); "cos_sin", its cosine and sine (periodic and smooth; 6-D).
+    "paper": m itself (the paper's motor state, 4-D by default); "reference": the reference code's
+    joint readings (m_1..m_n, the wrist's reading, the distractors: 5-D by default), see
+    `wrist_reading`. Two variants of the wrist's reading, for studying it: "unwrapped", the wrist's
+    angle over pi without wrapping (linear in m); "cos_sin", its cosine and sine (periodic, smooth).
+    With a motor-driven wrist, its motor is replaced by the reading.
     """
+    n = body.n_joints
     if motor_input == "paper":
         return m
     if motor_input == "reference":
-        extra = wrist_reading(m)
+        extra = wrist_reading(m, body)
     elif motor_input == "unwrapped":
-        extra = -jnp.sum(m[..., :3], axis=-1, keepdims=True)
+        extra = m[..., n : n + 1] if body.turns else -jnp.sum(m[..., :n], axis=-1, keepdims=True)
     elif motor_input == "cos_sin":
-        angle = -jnp.pi * jnp.sum(m[..., :3], axis=-1, keepdims=True)
+        angle = wrist_angle(m, body)
         extra = jnp.concatenate([jnp.cos(angle), jnp.sin(angle)], axis=-1)
     else:
         raise ValueError(f"motor_input: expected one of {MOTOR_INPUTS}, got {motor_input!r}")
-    return jnp.concatenate([m[..., :3], extra, m[..., 3:]], axis=-1)
+    return jnp.concatenate([m[..., :n], extra, m[..., n + int(body.turns):]], axis=-1)
 
 
-def _sensor_xy(qpos: jax.Array) -> jax.Array:
-    mx, d = _mjx_model()
+def n_features(motor_input: str, body: Body = DEFAULT) -> int:
+    """The encoder's input dimension for motor_input and body."""
+    return body.n_motors + {"paper": 0, "reference": 1, "unwrapped": 1, "cos_sin": 2}[motor_input] - (
+        int(body.turns) if motor_input != "paper" else 0)
+
+
+def _sensor_xy(qpos: jax.Array, body: Body) -> jax.Array:
+    mx, d = _mjx_model(body)
     d = d.replace(qpos=qpos)
     d = mjx.kinematics(mx, d)
     return d.site_xpos[0, :2]
 
 
-@jax.jit
-def _positions(qpos: jax.Array) -> jax.Array:
-    return jax.vmap(_sensor_xy)(qpos)
+def _sensor_pose(qpos: jax.Array, body: Body) -> jax.Array:
+    """(x, y, yaw): the site's position and the heading of its x axis (the camera's forward, level)."""
+    mx, d = _mjx_model(body)
+    d = mjx.kinematics(mx, d.replace(qpos=qpos))
+    rot = d.site_xmat[0].reshape(3, 3)
+    return jnp.concatenate([d.site_xpos[0, :2], jnp.arctan2(rot[1:2, 0], rot[0:1, 0])])
 
 
-def sensor_position(m: jax.Array, base_xy: jax.Array | tuple = (0.0, 0.0)) -> jax.Array:
-    """World (x, y) of the camera for motor states m (..., 4) and base positions (..., 2), via MJX.
+@functools.partial(jax.jit, static_argnames=("body", "pose"))
+def _positions(qpos: jax.Array, body: Body = DEFAULT, pose: bool = False) -> jax.Array:
+    return jax.vmap(lambda q: _sensor_pose(q, body) if pose else _sensor_xy(q, body))(qpos)
 
-    Batched over any leading shape (m and base_xy broadcast); jit-able and vmappable. Called on
-    concrete arrays, the batch is split over all devices.
-    """
-    check_last_dim("m", m, N_MOTORS, "motor states")
+
+def _kinematics(m, base_xy, body: Body, pose: bool) -> jax.Array:
+    check_last_dim("m", m, body.n_motors, "motor states")
     check_last_dim("base_xy", base_xy, 2, "base positions (x, y)")
     check_range("m", m, -1.0, 1.0)
     m = jnp.asarray(m, jnp.float32)
     base_xy = jnp.asarray(base_xy, jnp.float32)
     batch = jnp.broadcast_shapes(m.shape[:-1], base_xy.shape[:-1])
-    m = jnp.broadcast_to(m, batch + (N_MOTORS,))
-    qpos = motor_to_qpos(m, jnp.broadcast_to(base_xy, batch + (2,)))
+    m = jnp.broadcast_to(m, batch + (body.n_motors,))
+    qpos = motor_to_qpos(m, jnp.broadcast_to(base_xy, batch + (2,)), body)
     flat = qpos.reshape(-1, qpos.shape[-1])
-    out = shard_batch(_positions, flat, batch_argnums=(0,)) if is_concrete(flat) else _positions(flat)
-    return out.reshape(batch + (2,))
+    run = functools.partial(_positions, body=body, pose=pose)
+    out = shard_batch(run, flat, batch_argnums=(0,)) if is_concrete(flat) else run(flat)
+    return out.reshape(batch + out.shape[-1:])
+
+
+def sensor_position(m: jax.Array, base_xy: jax.Array | tuple = (0.0, 0.0), body: Body = DEFAULT) -> jax.Array:
+    """World (x, y) of the camera for motor states m (..., n_motors) and base positions (..., 2), via MJX.
+
+    Batched over any leading shape (m and base_xy broadcast); jit-able and vmappable. Called on
+    concrete arrays, the batch is split over all devices.
+    """
+    return _kinematics(m, base_xy, body, pose=False)
+
+
+def sensor_pose(m: jax.Array, base_xy: jax.Array | tuple = (0.0, 0.0), body: Body = DEFAULT) -> jax.Array:
+    """World (x, y, yaw) of the camera, yaw in (-pi, pi] from MJX's frame (0 for the fixed camera), as `sensor_position`."""
+    return _kinematics(m, base_xy, body, pose=True)
+
+
+def pose_embedding(xy: jax.Array, yaw: jax.Array) -> jax.Array:
+    """Poses (..., 2) and (...) embedded as (x, y, r cos(yaw), r sin(yaw)), r = YAW_RADIUS: a flat chart of the turning camera."""
+    return jnp.concatenate([xy, YAW_RADIUS * jnp.stack([jnp.cos(yaw), jnp.sin(yaw)], -1)], -1)

@@ -1,8 +1,8 @@
 """A jitted ray-cast camera: analytic ray-primitive intersections, Lambert + ambient shading, hard shadows.
 
-Rays are traced in each object's local frame. The agent's camera only translates, so its ray
-directions are constants. A first loop keeps one packed int32 per ray (distance and id of the
-nearest hit); a second derives normals, colours and shadow rays from it and packs each pixel's
+Rays are traced in each object's local frame. The agent's camera translates and, given yaws, turns
+about the vertical; without them its ray directions are constants. A first loop keeps one packed
+int32 per ray (distance and id of the nearest hit); a second derives normals, colours and shadow rays from it and packs each pixel's
 colour into one uint32 (see `_pack` and `shade` for why single outputs matter to XLA).
 """
 
@@ -347,27 +347,33 @@ def _check_eyes(room: Room, eye_xy, resolution) -> int:
     return resolution
 
 
-def _agent_view(room: Room, eye_xy: jax.Array, resolution: int, fn, chunk: int = 64):
-    """Apply fn(hit, ray_d) to the agent's view from every eye in eye_xy (..., 2), in chunks.
+def _agent_view(room: Room, eyes: jax.Array, resolution: int, fn, chunk: int = 64):
+    """Apply fn(hit, ray_d) to the agent's view from every eye in eyes (..., 2) or, with yaws, (..., 3), in chunks.
 
     Two loops: the first keeps only the packed nearest hit per ray, so the intersections are
-    materialised once before the second derives normals, colours and shadows from them.
+    materialised once before the second derives normals, colours and shadows from them. Eyes of
+    (x, y, yaw) turn the camera by yaw about the vertical: each eye gets its own ray directions.
     """
-    batch = eye_xy.shape[:-1]
-    eyes = jnp.asarray(eye_xy, jnp.float32).reshape(-1, 2)
+    batch, width = eyes.shape[:-1], eyes.shape[-1]
+    eyes = jnp.asarray(eyes, jnp.float32).reshape(-1, width)
     n = eyes.shape[0]
     size = min(chunk, max(n, 1))
     pad = (-n) % size
-    eyes = jnp.concatenate([eyes, jnp.zeros((pad, 2), eyes.dtype)]) if pad else eyes
-    eyes = eyes.reshape(-1, size, 2)
+    eyes = jnp.concatenate([eyes, jnp.zeros((pad, width), eyes.dtype)]) if pad else eyes
+    eyes = eyes.reshape(-1, size, width)
     dirs = jnp.asarray(agent_dirs(resolution))
-    d = (dirs[None, :, 0], dirs[None, :, 1], dirs[None, :, 2])
+    fixed = (dirs[None, :, 0], dirs[None, :, 1], dirs[None, :, 2])
 
-    def origins(e):
-        return e[:, 0:1], e[:, 1:2], jnp.full((e.shape[0], 1), EYE_HEIGHT, jnp.float32)
+    def rays(e):
+        o = e[:, 0:1], e[:, 1:2], jnp.full((e.shape[0], 1), EYE_HEIGHT, jnp.float32)
+        if width == 2:
+            return o, fixed
+        c, s = jnp.cos(e[:, 2:3]), jnp.sin(e[:, 2:3])
+        dx, dy, dz = fixed
+        return o, (c * dx - s * dy, s * dx + c * dy, jnp.broadcast_to(dz, (e.shape[0], dz.shape[1])))
 
-    keys = jax.lax.map(lambda e: _nearest_key(room, origins(e), d), eyes)
-    out = jax.lax.map(lambda a: fn(hit_from_key(room, origins(a[0]), d, a[1]), d), (eyes, keys))
+    keys = jax.lax.map(lambda e: _nearest_key(room, *rays(e)), eyes)
+    out = jax.lax.map(lambda a: fn(hit_from_key(room, *rays(a[0]), a[1]), rays(a[0])[1]), (eyes, keys))
     out = out.reshape((-1,) + out.shape[2:])[:n]
     return out.reshape(batch + (resolution, resolution) + out.shape[2:])
 
@@ -377,20 +383,29 @@ def _bound(kernel, resolution: int, static: tuple):
     return functools.partial(kernel, resolution=resolution, **dict(static))
 
 
-def _agent_call(kernel, room: Room, eye_xy, resolution: int, **static):
-    """Check, flatten the eyes, run the jitted kernel sharded over devices, restore the batch shape."""
+def _agent_call(kernel, room: Room, eye_xy, resolution: int, yaw=None, **static):
+    """Check, flatten the eyes (with their yaws, if any), run the jitted kernel sharded over devices, restore the batch shape."""
     resolution = _check_eyes(room, eye_xy, resolution)
     eye_xy = jnp.asarray(eye_xy, jnp.float32)
     batch = eye_xy.shape[:-1]
-    flat = eye_xy.reshape(-1, 2)
+    if yaw is not None:
+        yaw = jnp.asarray(yaw, jnp.float32)
+        if yaw.shape != batch:
+            raise ValueError(f"yaw: expected one angle per eye, shape {batch}, got {yaw.shape}")
+        check_range("yaw", yaw, -1e3, 1e3)
+        eye_xy = jnp.concatenate([eye_xy, yaw[..., None]], axis=-1)
+    flat = eye_xy.reshape(-1, eye_xy.shape[-1])
     run = _bound(kernel, resolution, tuple(sorted(static.items())))
     out = run(room, flat) if not is_concrete(flat) else shard_batch(run, room, flat)
     return out.reshape(batch + out.shape[1:])
 
 
-def render(room: Room, eye_xy, resolution: int = 16, shadows: bool = True) -> jax.Array:
-    """What the agent sees from eyes at world (x, y) (..., 2): uint8 RGB (..., R, R, 3)."""
-    return _agent_call(_render_kernel, room, eye_xy, resolution, shadows=shadows)
+def render(room: Room, eye_xy, resolution: int = 16, shadows: bool = True, yaw=None) -> jax.Array:
+    """What the agent sees from eyes at world (x, y) (..., 2): uint8 RGB (..., R, R, 3).
+
+    yaw (...,), radians: the camera turned from +x towards +y (default: every camera looks along +x).
+    """
+    return _agent_call(_render_kernel, room, eye_xy, resolution, yaw, shadows=shadows)
 
 
 @functools.partial(jax.jit, static_argnames=("resolution", "shadows"))
@@ -398,9 +413,9 @@ def _render_kernel(room, eye_xy, resolution, shadows=True):
     return unpack_rgb(_agent_view(room, eye_xy, resolution, lambda hit, d: shade(room, hit, d, shadows)))
 
 
-def render_depth(room: Room, eye_xy, resolution: int = 16) -> jax.Array:
+def render_depth(room: Room, eye_xy, resolution: int = 16, yaw=None) -> jax.Array:
     """Metres along each of the agent's rays (..., R, R), FAR where nothing is hit."""
-    return _agent_call(_depth_kernel, room, eye_xy, resolution)
+    return _agent_call(_depth_kernel, room, eye_xy, resolution, yaw)
 
 
 @functools.partial(jax.jit, static_argnames=("resolution",))
@@ -408,9 +423,9 @@ def _depth_kernel(room, eye_xy, resolution):
     return _agent_view(room, eye_xy, resolution, lambda hit, d: hit.t)
 
 
-def render_ids(room: Room, eye_xy, resolution: int = 16) -> jax.Array:
+def render_ids(room: Room, eye_xy, resolution: int = 16, yaw=None) -> jax.Array:
     """What each of the agent's rays hits (..., R, R): object slot, FLOOR_ID, WALL_IDS or SKY_ID."""
-    return _agent_call(_ids_kernel, room, eye_xy, resolution)
+    return _agent_call(_ids_kernel, room, eye_xy, resolution, yaw)
 
 
 @functools.partial(jax.jit, static_argnames=("resolution",))

@@ -21,6 +21,8 @@ INITS = ("torch", "lecun")
 MOTOR_INPUTS = ("reference", "paper", "unwrapped", "cos_sin")
 STATIC_BASES = ("room", "origin")
 TEXTURES = ("reference", "checker")
+CAMERA_YAWS = ("fixed", "motor")
+WORLDS = ("room", "ether")
 
 PACKAGE_FILE = Path(str(resources.files("mjx_space") / "experiments.yaml"))
 
@@ -85,6 +87,12 @@ class Config(BaseModel):
     resolution: int = _int(1, "an integer in 1..64 (image side in pixels)", 16, high=64)
     grid_n: int = _int(2, "an integer >= 2 (values per motor component on the evaluation grid)", 7)
     n_alphas: int = _int(2, "an integer >= 2 (points of the D(alpha) profile over [0, 10])", 21)
+    n_joints: int = _int(1, "an integer in 1..8 (arm segments, each 1.5 m / n_joints)", 3, high=8)
+    n_distractors: int = _int(0, "an integer in 0..8 (motor components that change nothing)", 1, high=8)
+    camera_yaw: Literal[CAMERA_YAWS] = Field(
+        "fixed", description="one of fixed, motor (fixed: a wrist compensates the arm's turn; motor: one more motor turns the camera)")
+    world: Literal[WORLDS] = Field(
+        "room", description="one of room, ether (room: rendered rooms; ether: a smooth random sensory field per room, no pictures)")
     noise_motor: Number = Field(0.0, ge=0, description="a number >= 0 (std of Gaussian noise on the motor states the network is given)")
     noise_sensor: Number = Field(0.0, ge=0, description="a number >= 0 (std of Gaussian noise on the scaled sensations the network is given)")
     chunk_epochs: int = _int(1, "an integer >= 1 (epochs between progress updates and checkpoints)", 5)

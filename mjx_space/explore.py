@@ -8,11 +8,12 @@ import jax
 import jax.numpy as jnp
 from flax import struct
 
-from mjx_space.body import N_MOTORS, sensor_position
+from mjx_space.body import DEFAULT, N_MOTORS, Body, sensor_pose, sensor_position
 from mjx_space.camera import render
 from mjx_space.checks import check_positive_int
-from mjx_space.config import MODES, STATIC_BASES, TEXTURES
-from mjx_space.room import Room, sample_room
+from mjx_space.config import MODES, STATIC_BASES, TEXTURES, WORLDS
+from mjx_space.ether import sample_ether, sense
+from mjx_space.room import sample_room
 
 HOP = 1.5  # base hops uniform in [-HOP, HOP]^2: the arm's reach
 
@@ -31,17 +32,23 @@ class Transitions:
     """Sensorimotor transitions (m_t, s_t, m_t+1, s_t+1) and, for evaluation only, the truth.
 
     Sensations s are uint8 images flattened to R*R*3 values (the network scales them to [-1, 1]);
-    p are the sensor's egocentric positions (relative to the base at that time step).
+    p are the sensor's egocentric positions (relative to the base at that time step, in its frame),
+    yaw the camera's egocentric yaw (0 for the fixed camera), turn the base's world yaw (0 unless
+    the camera turns). The eye is at base + rot(turn) p, looking along turn + yaw.
     """
 
-    m_t: jax.Array  # (N, 4)
+    m_t: jax.Array  # (N, n_motors)
     s_t: jax.Array  # (N, 768) uint8
-    m_tp1: jax.Array  # (N, 4)
+    m_tp1: jax.Array  # (N, n_motors)
     s_tp1: jax.Array  # (N, 768) uint8
     p_t: jax.Array  # (N, 2) egocentric
     p_tp1: jax.Array  # (N, 2) egocentric
     base_t: jax.Array  # (N, 2) world
     base_tp1: jax.Array  # (N, 2) world
+    yaw_t: jax.Array  # (N,) egocentric
+    yaw_tp1: jax.Array  # (N,) egocentric
+    turn_t: jax.Array  # (N,) world
+    turn_tp1: jax.Array  # (N,) world
 
 
 def bases(key: jax.Array, mode: jax.Array | int, n: int, static_base: str = "room") -> tuple[jax.Array, jax.Array]:
@@ -66,24 +73,52 @@ def bases(key: jax.Array, mode: jax.Array | int, n: int, static_base: str = "roo
     return base_t, base_tp1
 
 
-def explore_room(key: jax.Array, room: Room, mode: jax.Array | int, n_transitions: int, resolution: int = 16,
-                 static_base: str = "room") -> Transitions:
-    """n_transitions random transitions in one room under one mode (same key: same m and hops)."""
+def turns(key: jax.Array, mode: jax.Array | int, n: int, static_base: str = "room") -> tuple[jax.Array, jax.Array]:
+    """The base's yaw at t and t+1 when the camera turns: a hop also turns the base by a uniform angle.
+
+    The same rule as `bases`: static keeps one turn per room (drawn, or 0 at the origin), dynamic
+    turns again between m_t and m_t+1.
+    """
+    k1, k2 = jax.random.split(key)
+    turn_t = jax.random.uniform(k1, (n,), minval=-jnp.pi, maxval=jnp.pi)
+    turn_tp1 = jax.random.uniform(k2, (n,), minval=-jnp.pi, maxval=jnp.pi)
+    still = jax.random.uniform(jax.random.fold_in(key, 1), (), minval=-jnp.pi, maxval=jnp.pi) if static_base == "room" else 0.0
+    mode = jnp.asarray(mode)
+    turn_t = jnp.where(mode == MODES.index("static"), still, turn_t)
+    return turn_t, jnp.where(mode == MODES.index("dynamic"), turn_tp1, turn_t)
+
+
+def explore_room(key: jax.Array, room, mode: jax.Array | int, n_transitions: int, resolution: int = 16,
+                 static_base: str = "room", body: Body = DEFAULT, world: str = "room") -> Transitions:
+    """n_transitions random transitions in one room (a Room, or an Ether field) under one mode (same key: same m and hops)."""
     k_m, k_base = jax.random.split(key)
-    m = jax.random.uniform(k_m, (2, n_transitions, N_MOTORS), minval=-1.0, maxval=1.0)
+    m = jax.random.uniform(k_m, (2, n_transitions, body.n_motors), minval=-1.0, maxval=1.0)
     base_t, base_tp1 = bases(k_base, mode, n_transitions, static_base)
     base = jnp.stack([base_t, base_tp1])
-    p = sensor_position(m, jnp.zeros(2))
-    s = render(room, p + base, resolution=resolution).reshape(2, n_transitions, -1)
-    return Transitions(m[0], s[0], m[1], s[1], p[0], p[1], base_t, base_tp1)
+    if body.turns:
+        pose = sensor_pose(m, jnp.zeros(2), body)
+        p, yaw = pose[..., :2], pose[..., 2]
+        turn = jnp.stack(turns(jax.random.fold_in(k_base, 2), mode, n_transitions, static_base))
+        c, s = jnp.cos(turn), jnp.sin(turn)
+        eye = base + jnp.stack([c * p[..., 0] - s * p[..., 1], s * p[..., 0] + c * p[..., 1]], -1)
+        eye_yaw = turn + yaw
+    else:
+        p = sensor_position(m, jnp.zeros(2), body)
+        yaw = turn = jnp.zeros(m.shape[:2])
+        eye, eye_yaw = p + base, None
+    if world == "ether":
+        s = sense(room, eye, eye_yaw, resolution).reshape(2, n_transitions, -1)
+    else:
+        s = render(room, eye, resolution=resolution, yaw=eye_yaw).reshape(2, n_transitions, -1)
+    return Transitions(m[0], s[0], m[1], s[1], p[0], p[1], base_t, base_tp1, yaw[0], yaw[1], turn[0], turn[1])
 
 
 def explore(key: jax.Array, n_rooms: int = 10, n_transitions: int = 10_000, modes=MODES, resolution: int = 16,
-            static_base: str = "room", textures: str = "reference"):
+            static_base: str = "room", textures: str = "reference", body: Body = DEFAULT, world: str = "room"):
     """One run's data: the same n_rooms rooms and motor draws for every mode (names or indices).
 
-    Returns (rooms, transitions) with transitions of shape (n_modes, n_rooms * n_transitions, ...).
-    Pure in key; jit-compiled (sizes, modes and the two styles are static).
+    Returns (rooms, transitions) with transitions of shape (n_modes, n_rooms * n_transitions, ...);
+    rooms are Ether fields for world "ether". Pure in key; jit-compiled (sizes, modes, styles and the body are static).
     """
     modes = check_explore_args(n_rooms, n_transitions, modes)
     check_positive_int("resolution", resolution)
@@ -91,18 +126,29 @@ def explore(key: jax.Array, n_rooms: int = 10, n_transitions: int = 10_000, mode
         raise ValueError(f"static_base: expected one of {STATIC_BASES}, got {static_base!r}")
     if textures not in TEXTURES:
         raise ValueError(f"textures: expected one of {TEXTURES}, got {textures!r}")
-    return explore_program(key, n_rooms, n_transitions, modes, resolution, static_base, textures)
+    if world not in WORLDS:
+        raise ValueError(f"world: expected one of {WORLDS}, got {world!r}")
+    if not isinstance(body, Body):
+        raise ValueError(f"body: expected a mjx_space.body.Body, got {body!r}")
+    return explore_program(key, n_rooms, n_transitions, modes, resolution, static_base, textures, body, world)
 
 
-@functools.partial(jax.jit, static_argnames=("n_rooms", "n_transitions", "modes", "resolution", "static_base", "textures"))
-def explore_program(key, n_rooms, n_transitions, modes, resolution=16, static_base="room", textures="reference"):
+@functools.partial(jax.jit, static_argnames=("n_rooms", "n_transitions", "modes", "resolution", "static_base", "textures",
+                                             "body", "world"))
+def explore_program(key, n_rooms, n_transitions, modes, resolution=16, static_base="room", textures="reference",
+                    body=DEFAULT, world="room"):
     """`explore` without the argument checks, for callers that validated them (the training program)."""
     k_rooms, k_explore = jax.random.split(key)
-    rooms = jax.vmap(functools.partial(sample_room, textures=textures))(jax.random.split(k_rooms, n_rooms))
+    if world == "ether":
+        rooms = jax.vmap(functools.partial(sample_ether, dim_s=3 * resolution**2))(jax.random.split(k_rooms, n_rooms))
+    else:
+        rooms = jax.vmap(functools.partial(sample_room, textures=textures))(jax.random.split(k_rooms, n_rooms))
     room_keys = jax.random.split(k_explore, n_rooms)
-    per_room = jax.vmap(explore_room, in_axes=(0, 0, None, None, None, None))
-    per_mode = jax.vmap(per_room, in_axes=(None, None, 0, None, None, None))
-    data = per_mode(room_keys, rooms, jnp.asarray(modes), n_transitions, resolution, static_base)
+    one = functools.partial(explore_room, n_transitions=n_transitions, resolution=resolution, static_base=static_base,
+                            body=body, world=world)
+    per_room = jax.vmap(one, in_axes=(0, 0, None))
+    per_mode = jax.vmap(per_room, in_axes=(None, None, 0))
+    data = per_mode(room_keys, rooms, jnp.asarray(modes))
     return rooms, jax.tree.map(lambda x: x.reshape((x.shape[0], -1) + x.shape[3:]), data)
 
 
@@ -113,14 +159,20 @@ def check_explore_args(n_rooms: int, n_transitions: int, modes) -> tuple[int, ..
     return tuple(mode_index(m) for m in modes)
 
 
-def motor_grid(n: int = 7) -> jax.Array:
-    """The evaluation grid: n values per motor component in [-1, 1], n^4 states (2401 for n = 7)."""
+def motor_grid(n: int = 7, n_motors: int = N_MOTORS) -> jax.Array:
+    """The evaluation grid: n values per motor component in [-1, 1], n^n_motors states (2401 for 7 and 4)."""
     n = check_positive_int("n", n)
     axis = jnp.linspace(-1.0, 1.0, n)
-    return jnp.stack(jnp.meshgrid(*([axis] * N_MOTORS), indexing="ij"), -1).reshape(-1, N_MOTORS)
+    return jnp.stack(jnp.meshgrid(*([axis] * n_motors), indexing="ij"), -1).reshape(-1, n_motors)
 
 
-def grid_positions(n: int = 7) -> tuple[jax.Array, jax.Array]:
+def grid_positions(n: int = 7, body: Body = DEFAULT) -> tuple[jax.Array, jax.Array]:
     """The evaluation grid and its sensor positions, base at the origin."""
-    m = motor_grid(n)
-    return m, sensor_position(m, jnp.zeros(2))
+    m = motor_grid(n, body.n_motors)
+    return m, sensor_position(m, jnp.zeros(2), body)
+
+
+def grid_poses(n: int = 7, body: Body = DEFAULT) -> tuple[jax.Array, jax.Array]:
+    """The evaluation grid and its sensor poses (x, y, yaw), base at the origin."""
+    m = motor_grid(n, body.n_motors)
+    return m, sensor_pose(m, jnp.zeros(2), body)

@@ -56,8 +56,8 @@ def _pairwise_fold(h: jax.Array, q: jax.Array, fn, init, block: int):
 
 
 def _check(h, p) -> None:
-    if h.ndim != 2 or p.ndim != 2 or p.shape[1] != 2 or h.shape[0] != p.shape[0] or h.shape[0] < 2:
-        raise ValueError(f"h, p: expected h (N, k) and p (N, 2) with the same N >= 2, got {h.shape} and {p.shape}")
+    if h.ndim != 2 or p.ndim != 2 or h.shape[0] != p.shape[0] or h.shape[0] < 2:
+        raise ValueError(f"h, p: expected h (N, k) and p (N, d) with the same N >= 2, got {h.shape} and {p.shape}")
 
 
 def dissimilarity(h: jax.Array, p: jax.Array, alpha=0.0, block: int = BLOCK) -> jax.Array:

@@ -9,7 +9,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjx_space.body import motor_features
+from mjx_space.body import DEFAULT, Body, motor_features
 from mjx_space.config import INITS
 
 ACTIVATIONS: dict[str, Callable] = {"selu": nn.selu, "relu": nn.relu}
@@ -151,7 +151,7 @@ class InputDense(nn.Module):
 
 
 class Predictor(nn.Module):
-    """Encoder [4 or 5] -> 150 -> 100 -> 50 -> [dim_h]; predictor [2 dim_h + 768] -> 200 -> 150 -> 100 -> [768].
+    """Encoder [4 or 5 by default] -> 150 -> 100 -> 50 -> [dim_h]; predictor [2 dim_h + 768] -> 200 -> 150 -> 100 -> [768].
 
     The encoder reads m through `motor_features(m, motor_input)` (5-D for "reference");
     `param_init` (the config's `init`) draws every layer (see `kernel_init`).
@@ -166,14 +166,15 @@ class Predictor(nn.Module):
     precision: str = "float32"
     param_init: str = "torch"
     motor_input: str = "reference"
+    body: Body = DEFAULT
 
     def setup(self):
         self.encoder = MLP((*ENCODER_HIDDEN, self.dim_h), self.activation, self.precision, self.param_init)
         self.predictor = MLP((*PREDICTOR_HIDDEN, self.dim_s), self.activation, self.precision, self.param_init)
 
     def encode(self, m: jax.Array) -> jax.Array:
-        """The motor representation h of motor states m (..., 4), read through `motor_features`."""
-        return self.encoder(motor_features(m, self.motor_input))
+        """The motor representation h of motor states m (..., n_motors), read through `motor_features`."""
+        return self.encoder(motor_features(m, self.motor_input, self.body))
 
     def __call__(self, m_t: jax.Array, s_t: jax.Array, m_tp1: jax.Array) -> jax.Array:
         """The predicted s_t+1 (scaled to [-1, 1]) from m_t, s_t (scaled) and m_t+1."""

@@ -17,6 +17,7 @@ import numpy as np
 from mjx_space.files import atomic_write, npz_bytes
 
 METRICS = ("D0", "D10")
+POSE_METRICS = ("D0_pose", "D10_pose")  # with a turning camera: against the configuration (x, y, r cos yaw, r sin yaw)
 EMBEDDING = "embedding_run0.npz"
 
 
@@ -38,8 +39,10 @@ def run_records(runs: list[int], modes: tuple[str, ...], metrics: dict, curves: 
         for j, mode in enumerate(modes):
             rec = {"run": run, "mode": mode, "D0": float(metrics["D0"][i, j]), "D10": float(metrics["D10"][i, j]),
                    "final_loss": float(curves[i, j, -1]), "losses": [float(x) for x in curves[i, j]]}
-            for key in ("profile", "sv_h", "sv_w_t", "sv_w_tp1"):
-                rec[key] = [float(x) for x in metrics[key][i, j]]
+            rec |= {key: float(metrics[key][i, j]) for key in POSE_METRICS if key in metrics}
+            for key in ("profile", "sv_h", "sv_w_t", "sv_w_tp1", "profile_pose"):
+                if key in metrics:
+                    rec[key] = [float(x) for x in metrics[key][i, j]]
             out.append(rec)
     return out
 
@@ -57,7 +60,7 @@ def summarise(runs: list[dict], modes: tuple[str, ...]) -> dict:
     out = {}
     for mode in modes:
         out[mode] = {}
-        for key in METRICS + ("final_loss",):
+        for key in METRICS + tuple(k for k in POSE_METRICS if runs and k in runs[0]) + ("final_loss",):
             v = np.array([r[key] for r in runs if r["mode"] == mode], float)
             out[mode][key] = {"median": float(np.median(v)), "q25": float(np.quantile(v, 0.25)),
                               "q75": float(np.quantile(v, 0.75)), "n": int(v.size)}
@@ -70,6 +73,8 @@ def format_summary(results: dict) -> str:
     for mode, s in results["summary"].items():
         cell = lambda k: f"{s[k]['median']:.4f} [{s[k]['q25']:.4f}, {s[k]['q75']:.4f}]"
         lines.append(f"{mode:8s} {cell('D0'):>28s} {cell('D10'):>28s}")
+        if "D0_pose" in s:
+            lines.append(f"{'  pose':8s} {cell('D0_pose'):>28s} {cell('D10_pose'):>28s}")
     return "\n".join(lines)
 
 
@@ -77,9 +82,10 @@ def csv_text(results: dict) -> str:
     """results.csv: one row per (run, mode)."""
     buf = io.StringIO()
     w = csv.writer(buf)
-    w.writerow(["run", "mode", "D0", "D10", "final_loss"])
+    pose = [k for k in POSE_METRICS if results["runs"] and k in results["runs"][0]]
+    w.writerow(["run", "mode", "D0", "D10", "final_loss"] + pose)
     for r in results["runs"]:
-        w.writerow([r["run"], r["mode"], f"{r['D0']:.6f}", f"{r['D10']:.6f}", f"{r['final_loss']:.6f}"])
+        w.writerow([r["run"], r["mode"], f"{r['D0']:.6f}", f"{r['D10']:.6f}", f"{r['final_loss']:.6f}"] + [f"{r[k]:.6f}" for k in pose])
     return buf.getvalue()
 
 

@@ -23,9 +23,14 @@ def paired(runs: list[dict], measure: str, a: str, b: str) -> tuple[np.ndarray, 
 
 
 def claim_tests(runs: list[dict]) -> list[dict]:
-    """Every claim whose two modes are present: medians, the median paired difference, the p-value."""
+    """Every claim whose two modes are present: medians, the median paired difference, the p-value.
+
+    Runs with a turning camera also have D0_pose and D10_pose: the claims are tested on them too.
+    """
     out = []
-    for measure, a, b, alternative in CLAIMS:
+    pose = bool(runs) and "D0_pose" in runs[0]
+    claims = CLAIMS + (tuple((f"{m}_pose", a, b, alt) for m, a, b, alt in CLAIMS) if pose else ())
+    for measure, a, b, alternative in claims:
         x, y = paired(runs, measure, a, b)
         if x.size == 0:
             continue
@@ -38,9 +43,9 @@ def claim_tests(runs: list[dict]) -> list[dict]:
 
 def format_tests(tests: list[dict]) -> str:
     """The tests as a small table (one-sided tests read 'a < b')."""
-    lines = [f"{'claim':28s} {'n':>3s} {'median a':>9s} {'median b':>9s} {'p':>9s}"]
+    lines = [f"{'claim':34s} {'n':>3s} {'median a':>9s} {'median b':>9s} {'p':>9s}"]
     for t in tests:
         rel = "<" if t["alternative"] == "less" else "~"
-        lines.append(f"{t['measure'] + ' ' + t['a'] + ' ' + rel + ' ' + t['b']:28s} {t['n']:3d} "
+        lines.append(f"{t['measure'] + ' ' + t['a'] + ' ' + rel + ' ' + t['b']:34s} {t['n']:3d} "
                      f"{t['median_a']:9.4f} {t['median_b']:9.4f} {t['p']:9.2g}")
     return "\n".join(lines)

@@ -17,8 +17,9 @@ import jax.numpy as jnp
 import optax
 from flax import struct
 
+from mjx_space.body import Body, pose_embedding
 from mjx_space.config import Config
-from mjx_space.explore import Transitions, explore_program, grid_positions
+from mjx_space.explore import Transitions, explore_program, grid_poses, grid_positions
 from mjx_space.metric import dissimilarity, project_positions, singular_values
 from mjx_space.model import Predictor, first_layer_on_h, scale_sensation
 
@@ -58,8 +59,9 @@ def alphas_profile(cfg: Config) -> jax.Array:
 
 def make_train(cfg: Config) -> Train:
     """Build the model, optimiser and the pure training functions for cfg."""
+    body = Body.of(cfg)
     model = Predictor(dim_h=cfg.dim_h, dim_s=3 * cfg.resolution**2, activation=cfg.activation,
-                      precision=cfg.precision, param_init=cfg.init, motor_input=cfg.motor_input)
+                      precision=cfg.precision, param_init=cfg.init, motor_input=cfg.motor_input, body=body)
     exact = model.clone(precision="float32")  # the metric sees h from float32 products, whatever trained it
     n_samples = cfg.n_rooms * cfg.n_transitions
     steps = n_samples // cfg.batch_size
@@ -68,13 +70,18 @@ def make_train(cfg: Config) -> Train:
     schedule = optax.exponential_decay(cfg.lr, transition_steps=steps, decay_rate=cfg.lr_final_ratio ** (1 / cfg.n_epochs),
                                        staircase=True)
     tx = optax.adam(schedule)
-    grid_m, grid_p = grid_positions(cfg.grid_n)
+    if body.turns:
+        grid_m, grid_pose = grid_poses(cfg.grid_n, body)
+        grid_p, grid_c = grid_pose[:, :2], pose_embedding(grid_pose[:, :2], grid_pose[:, 2])
+    else:
+        grid_m, grid_p = grid_positions(cfg.grid_n, body)
     alphas = alphas_profile(cfg)
 
     def init(key: jax.Array) -> TrainState:
         k_init, k_train = jax.random.split(key)
         dim_s = 3 * cfg.resolution**2
-        params = model.init(k_init, jnp.zeros((1, 4)), jnp.zeros((1, dim_s)), jnp.zeros((1, 4)))
+        m = jnp.zeros((1, body.n_motors))
+        params = model.init(k_init, m, jnp.zeros((1, dim_s)), m)
         return TrainState(params, tx.init(params), jnp.int32(0), k_train)
 
     def start(key: jax.Array) -> TrainState:
@@ -130,11 +137,19 @@ def make_train(cfg: Config) -> Train:
         return jax.lax.scan(lambda s, _: epoch(s, data), state, None, length=n_epochs)
 
     def evaluate(params) -> dict[str, jax.Array]:
-        """h on the motor grid against the true positions: D0, D10, the profile, singular values; h, A p + b and the grid."""
+        """h on the motor grid against the true positions: D0, D10, the profile, singular values; h, A p + b and the grid.
+
+        With a turning camera also against the egocentric configuration (x, y, r cos yaw, r sin yaw):
+        D0_pose, D10_pose, profile_pose.
+        """
         h = exact.apply(params, grid_m, method=Predictor.encode)
         profile = dissimilarity(h, grid_p, alphas)  # alphas run from 0 to 10: D0 and D10 are its ends
         w_t, w_tp1 = first_layer_on_h(params, cfg.dim_h)
-        return {
+        pose = {}
+        if body.turns:
+            profile_pose = dissimilarity(h, grid_c, alphas)
+            pose = {"D0_pose": profile_pose[0], "D10_pose": profile_pose[-1], "profile_pose": profile_pose}
+        return pose | {
             "D0": profile[0],
             "D10": profile[-1],
             "profile": profile,
@@ -150,7 +165,7 @@ def make_train(cfg: Config) -> Train:
     def data(key: jax.Array) -> Transitions:
         """A run's transitions for every mode of cfg: (n_modes, N, ...)."""
         return explore_program(jax.random.fold_in(key, 0), cfg.n_rooms, cfg.n_transitions, cfg.mode_indices, cfg.resolution,
-                               cfg.static_base, cfg.textures)[1]
+                               cfg.static_base, cfg.textures, body, cfg.world)[1]
 
     def experiment(key: jax.Array) -> tuple[jax.Array, dict[str, jax.Array]]:
         """One whole run, pure in its key: data, training of every mode, metrics. Returns (losses, metrics)."""

@@ -84,7 +84,7 @@ def claim_name(t: dict) -> str:
 
 def table(rows: dict[str, dict]) -> str:
     """Markdown: per variant the medians, and each claim's p with whether it holds."""
-    claims = [claim_name(t) for t in next(iter(rows.values()))["tests"]]
+    claims = list(dict.fromkeys(claim_name(t) for res in rows.values() for t in res["tests"]))
     head = "| variant | runs | " + " | ".join(f"{m} D0 / D10" for m in MODES) + " | " + " | ".join(claims) + " |"
     lines = [head, "|" + "---|" * (2 + len(MODES) + len(claims))]
     for name, res in rows.items():

@@ -16,15 +16,18 @@ N_ROOMS = 8
 POSES_PER_ROOM = 6
 
 
-def mujoco_views(room, eyes, res=RES):
-    """Depth along each ray and segmentation from MuJoCo's renderer, camera `eye` moved to each pose."""
+def mujoco_views(room, eyes, res=RES, yaws=None):
+    """Depth along each ray and segmentation from MuJoCo's renderer, camera `eye` moved to each pose (and turned by yaw)."""
     model = mujoco.MjModel.from_xml_string(ms.room_to_mjcf(room))
     data = mujoco.MjData(model)
     cam = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, "eye")
     renderer = mujoco.Renderer(model, res, res)
     depths, segs = [], []
-    for eye in eyes:
+    q0 = model.cam_quat[cam].copy()
+    for i, eye in enumerate(eyes):
         model.cam_pos[cam, :2] = eye
+        if yaws is not None:
+            mujoco.mju_mulQuat(model.cam_quat[cam], np.array([np.cos(yaws[i] / 2), 0, 0, np.sin(yaws[i] / 2)]), q0)
         mujoco.mj_forward(model, data)
         renderer.update_scene(data, camera="eye")
         renderer.enable_depth_rendering()
@@ -97,6 +100,29 @@ def test_every_object_kind_is_seen_and_matches(comparisons):
             assert np.mean(seg[mask] == mapped[mask]) > 0.8
             seen.add(int(SLOT_KIND[slot]))
     assert seen == {0, 1, 2, 3, 4}
+
+
+def test_turned_camera_agrees_with_mujoco():
+    """Eyes with yaws: depth and segmentation against MuJoCo's camera turned by the same yaw about z."""
+    key = jax.random.key(7)
+    rel, agree = [], []
+    for _ in range(3):
+        k_room, k_eye, k_yaw, key = jax.random.split(key, 4)
+        room = ms.sample_room(k_room)
+        eyes = np.asarray(jax.random.uniform(k_eye, (POSES_PER_ROOM, 2), minval=-3.0, maxval=3.0))
+        yaws = np.asarray(jax.random.uniform(k_yaw, (POSES_PER_ROOM,), minval=-np.pi, maxval=np.pi))
+        theirs_t, theirs_seg, names = mujoco_views(room, eyes, yaws=yaws)
+        ours_t = np.asarray(ms.render_depth(room, eyes, resolution=RES, yaw=yaws))
+        ours_id = np.asarray(ms.render_ids(room, eyes, resolution=RES, yaw=yaws))
+        rel.append((np.abs(ours_t - theirs_t) / theirs_t).ravel())
+        agree.append((our_ids_as_geoms(ours_id, names) == theirs_seg).ravel())
+    assert np.mean(np.concatenate(rel) < 0.02) >= 0.999
+    assert np.concatenate(agree).mean() >= 0.998
+    room = ms.sample_room(jax.random.key(3))
+    eyes = np.array([[0.5, -0.5], [1.0, 1.0]])
+    np.testing.assert_array_equal(ms.render(room, eyes, yaw=np.zeros(2)), ms.render(room, eyes))
+    with pytest.raises(ValueError, match="yaw"):
+        ms.render(room, eyes, yaw=np.zeros(3))
 
 
 def test_image_orientation_rows_and_columns():
