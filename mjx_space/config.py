@@ -24,6 +24,8 @@ TEXTURES = ("reference", "checker")
 CAMERA_YAWS = ("fixed", "motor")
 WORLDS = ("room", "ether")
 
+MAX_GRID = 50_000  # evaluation grid states: the metric's pairs grow as the square
+
 PACKAGE_FILE = Path(str(resources.files("mjx_space") / "experiments.yaml"))
 
 
@@ -82,17 +84,18 @@ class Config(BaseModel):
         "room", description="one of room, origin (static mode's base: one hop per room, or the origin for every room)")
     textures: Literal[TEXTURES] = Field(
         "reference", description="one of reference, checker (floor and walls: low-contrast as the reference's, or jittered checkers)")
-    modes: Annotated[tuple[Literal[MODES], ...], BeforeValidator(_tuple)] = Field(
-        MODES, min_length=1, description=f"a non-empty list of distinct modes from {list(MODES)}")
-    resolution: int = _int(1, "an integer in 1..64 (image side in pixels)", 16, high=64)
-    grid_n: int = _int(2, "an integer >= 2 (values per motor component on the evaluation grid)", 7)
-    n_alphas: int = _int(2, "an integer >= 2 (points of the D(alpha) profile over [0, 10])", 21)
     n_joints: int = _int(1, "an integer in 1..8 (arm segments, each 1.5 m / n_joints)", 3, high=8)
     n_distractors: int = _int(0, "an integer in 0..8 (motor components that change nothing)", 1, high=8)
     camera_yaw: Literal[CAMERA_YAWS] = Field(
         "fixed", description="one of fixed, motor (fixed: a wrist compensates the arm's turn; motor: one more motor turns the camera)")
     world: Literal[WORLDS] = Field(
         "room", description="one of room, ether (room: rendered rooms; ether: a smooth random sensory field per room, no pictures)")
+    modes: Annotated[tuple[Literal[MODES], ...], BeforeValidator(_tuple)] = Field(
+        MODES, min_length=1, description=f"a non-empty list of distinct modes from {list(MODES)}")
+    resolution: int = _int(1, "an integer in 1..64 (image side in pixels)", 16, high=64)
+    grid_n: int = Field(7, ge=2, validate_default=True, description=f"an integer >= 2 with grid_n ** n_motors <= {MAX_GRID:,} "
+                        "(values per motor component on the evaluation grid; n_motors = n_joints + n_distractors, +1 for camera_yaw motor)")
+    n_alphas: int = _int(2, "an integer >= 2 (points of the D(alpha) profile over [0, 10])", 21)
     noise_motor: Number = Field(0.0, ge=0, description="a number >= 0 (std of Gaussian noise on the motor states the network is given)")
     noise_sensor: Number = Field(0.0, ge=0, description="a number >= 0 (std of Gaussian noise on the scaled sensations the network is given)")
     chunk_epochs: int = _int(1, "an integer >= 1 (epochs between progress updates and checkpoints)", 5)
@@ -104,6 +107,15 @@ class Config(BaseModel):
         if len(set(modes)) != len(modes):
             raise ValueError("modes repeat")
         return modes
+
+    @field_validator("grid_n")
+    @classmethod
+    def _grid_fits(cls, grid_n: int, info: ValidationInfo) -> int:
+        d = info.data
+        n_motors = d.get("n_joints", 3) + (d.get("camera_yaw") == "motor") + d.get("n_distractors", 1)
+        if grid_n**n_motors > MAX_GRID:
+            raise ValueError(f"{grid_n}^{n_motors} grid states")
+        return grid_n
 
     @field_validator("batch_size")
     @classmethod
@@ -149,7 +161,8 @@ def make_config(overrides: dict[str, Any], where: str = "config", set_keys: froz
         if err["type"] == "extra_forbidden":
             raise ConfigError(f"{at}: unknown key '{key}' (accepted: {', '.join(sorted(Config.model_fields))})") from None
         help_ = Config.model_fields[key].description if key in Config.model_fields else err["msg"]
-        raise ConfigError(f"{at}: key '{key}' must be {help_}, got {overrides.get(key)!r}") from None
+        got = overrides.get(key, Config.model_fields[key].default if key in Config.model_fields else None)
+        raise ConfigError(f"{at}: key '{key}' must be {help_}, got {got!r}") from None
 
 
 def parse_set(items: list[str]) -> dict[str, Any]:

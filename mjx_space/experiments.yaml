@@ -60,6 +60,16 @@ experiments:
   robust_dim_h4: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 4}
   robust_dim_h6: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 6}
   robust_dim_h10: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 10}
+  # More or fewer joints and distractors: the grid keeps 7 values per component up to 4 motors,
+  # 5 values for 6 motors (15,625 states; 7 would give 117,649).
+  robust_n_joints_2: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, n_joints: 2}
+  robust_n_joints_5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, n_joints: 5, grid_n: 5}
+  robust_n_distractors_0: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, n_distractors: 0}
+  robust_n_distractors_3: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, n_distractors: 3, grid_n: 5}
+  # A camera that turns with the arm (5 motors: 16,807 grid states); D also against (x, y, r cos yaw, r sin yaw).
+  robust_camera_yaw_motor: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, camera_yaw: motor}
+  robust_camera_yaw_motor_dim_h4: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, camera_yaw: motor, dim_h: 4}
+  robust_world_ether: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, world: ether}
   robust_noise_motor_0.05: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, noise_motor: 0.05}
   robust_noise_motor_0.2: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, noise_motor: 0.2}
   robust_noise_sensor_0.1: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, noise_sensor: 0.1}
