@@ -9,9 +9,11 @@ from pathlib import Path
 import jax
 import numpy as np
 
+from mjx_space.body import Body
 from mjx_space.camera import render_view
-from mjx_space.config import MODES, TEXTURES
+from mjx_space.config import CAMERA_YAWS, MODES, TEXTURES, WORLDS
 from mjx_space.devices import use_cpu_cores
+from mjx_space.ether import sense
 from mjx_space.explore import explore
 from mjx_space.files import atomic_write
 from mjx_space.room import HALF_SIZE, room_to_mjcf
@@ -23,43 +25,63 @@ def overview(room, resolution: int = 256) -> np.ndarray:
     return np.asarray(render_view(room, eye, (0.6, 0.6, 0.0), resolution=resolution, fovy_deg=68.0))
 
 
-def save_pictures(out: Path, seed: int = 0, n_pairs: int = 4, textures: str = "reference") -> list[Path]:
-    """Write overview.png, sensations.png and room.xml (the room for MuJoCo) into out."""
+def ether_map(field, resolution: int = 160) -> np.ndarray:
+    """The ether seen from above: the colour of the agent's first pixel at every position (yaw 0), uint8 RGB."""
+    c = np.linspace(-HALF_SIZE, HALF_SIZE, resolution, dtype=np.float32)
+    x, y = np.meshgrid(c, -c)
+    s = np.asarray(sense(field, np.stack([x, y], -1)))
+    return s[:, :, 0, 0, :]
+
+
+def save_pictures(out: Path, seed: int = 0, n_pairs: int = 4, textures: str = "reference", body: Body = Body(),
+                  world: str = "room") -> list[Path]:
+    """Write overview.png, sensations.png and, for a room, room.xml (the room for MuJoCo) into out.
+
+    For the ether, overview.png is a map of the field (`ether_map`); a turning camera shows its
+    yaw in the sensations' titles.
+    """
     import io
 
     from matplotlib.figure import Figure
     from matplotlib.image import imsave
 
     out.mkdir(parents=True, exist_ok=True)
-    rooms, data = explore(jax.random.key(seed), n_rooms=1, n_transitions=n_pairs, textures=textures)
+    rooms, data = explore(jax.random.key(seed), n_rooms=1, n_transitions=n_pairs, textures=textures, body=body, world=world)
     room = jax.tree.map(lambda x: x[0], rooms)
     written = []
 
     buf = io.BytesIO()
-    imsave(buf, overview(room), format="png")
+    imsave(buf, ether_map(room) if world == "ether" else overview(room), format="png")
     written.append(atomic_write(out / "overview.png", buf.getvalue()))
 
     fig = Figure(figsize=(2 * n_pairs * 1.3, len(MODES) * 1.55))  # no pyplot: the caller's backend is left alone
     axes = fig.subplots(len(MODES), 2 * n_pairs)
     for row, mode in enumerate(MODES):
         for j in range(n_pairs):
-            for k, (s, p, b) in enumerate(
-                [(data.s_t, data.p_t, data.base_t), (data.s_tp1, data.p_tp1, data.base_tp1)]
+            for k, (s, p, b, turn, yaw) in enumerate(
+                [(data.s_t, data.p_t, data.base_t, data.turn_t, data.yaw_t),
+                 (data.s_tp1, data.p_tp1, data.base_tp1, data.turn_tp1, data.yaw_tp1)]
             ):
                 ax = axes[row, 2 * j + k]
                 ax.imshow(np.asarray(s[row, j]).reshape(16, 16, 3), interpolation="nearest")
                 ax.set_xticks([])
                 ax.set_yticks([])
-                eye = np.asarray(p[row, j] + b[row, j])
-                ax.set_title(f"{'t' if k == 0 else 't+1'} ({eye[0]:+.1f},{eye[1]:+.1f})", fontsize=6)
+                t = float(turn[row, j])
+                px, py = np.asarray(p[row, j], float)
+                eye = np.asarray(b[row, j]) + [np.cos(t) * px - np.sin(t) * py, np.sin(t) * px + np.cos(t) * py]
+                heading = f" {np.degrees(np.angle(np.exp(1j * (t + float(yaw[row, j]))))):+.0f}deg" if body.turns else ""
+                ax.set_title(f"{'t' if k == 0 else 't+1'} ({eye[0]:+.1f},{eye[1]:+.1f}){heading}", fontsize=6)
             axes[row, 2 * j].set_ylabel(mode if j == 0 else "", fontsize=8)
-    fig.suptitle("What the agent sees (16 x 16): pairs s_t, s_t+1; eye position in the title", fontsize=8)
+    what = "senses in the ether (16 x 16 x 3 values)" if world == "ether" else "sees (16 x 16)"
+    where = "eye position and heading" if body.turns else "eye position"
+    fig.suptitle(f"What the agent {what}: pairs s_t, s_t+1; {where} in the title", fontsize=8)
     fig.tight_layout()
     buf = io.BytesIO()
     fig.savefig(buf, dpi=150, format="png")
     written.append(atomic_write(out / "sensations.png", buf.getvalue()))
 
-    written.append(atomic_write(out / "room.xml", room_to_mjcf(room)))
+    if world == "room":
+        written.append(atomic_write(out / "room.xml", room_to_mjcf(room)))
     return written
 
 
@@ -69,9 +91,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=Path("out/world"), help="output folder")
     parser.add_argument("--seed", type=int, default=0, help="PRNG seed of the room and the moves")
     parser.add_argument("--textures", choices=TEXTURES, default="reference", help="the look of floor and walls")
+    parser.add_argument("--world", choices=WORLDS, default="room", help="rendered rooms or the picture-free ether")
+    parser.add_argument("--camera-yaw", choices=CAMERA_YAWS, default="fixed", help="a fixed camera or one the wrist's motor turns")
+    parser.add_argument("--n-joints", type=int, default=3, help="arm segments (1.5 m in all)")
     args = parser.parse_args(argv)
+    if args.n_joints < 1:
+        parser.error(f"--n-joints: expected an integer >= 1, got {args.n_joints}")
     use_cpu_cores()
-    for path in save_pictures(args.out, args.seed, textures=args.textures):
+    body = Body(n_joints=args.n_joints, camera_yaw=args.camera_yaw)
+    for path in save_pictures(args.out, args.seed, textures=args.textures, body=body, world=args.world):
         print(path)
     return 0
 

@@ -18,3 +18,12 @@ def test_world_writes_pictures_and_a_room_mujoco_loads(tmp_path):
     assert model.ngeom > 16
     assert matplotlib.get_backend() == backend
     assert not list(tmp_path.glob(".*tmp*"))
+
+
+def test_world_pictures_of_the_ether_and_a_turning_camera(tmp_path):
+    assert main(["--out", str(tmp_path), "--world", "ether", "--camera-yaw", "motor", "--n-joints", "2"]) == 0
+    ether = imread(tmp_path / "overview.png")
+    assert ether.shape[:2] == (160, 160) and np.ptp(ether[..., :3]) > 0.2
+    near = np.abs(np.diff(ether[..., :3], axis=0)).mean()
+    assert near < 0.2 * np.abs(ether[:80, :, :3] - ether[80:, :, :3]).mean()  # smooth: neighbours alike, far points not
+    assert imread(tmp_path / "sensations.png").shape[0] > 100 and not (tmp_path / "room.xml").exists()
