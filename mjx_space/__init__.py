@@ -10,6 +10,7 @@ import importlib
 from typing import Any
 
 _API = {
+    "Body": "body",
     "Room": "room",
     "dissimilarity": "metric",
     "dissimilarity_reference_variant": "metric",
@@ -19,6 +20,9 @@ _API = {
     "render_view": "camera",
     "room_to_mjcf": "room",
     "sample_room": "room",
+    "sample_ether": "ether",
+    "sense": "ether",
+    "sensor_pose": "body",
     "sensor_position": "body",
 }
 

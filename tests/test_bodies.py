@@ -12,6 +12,8 @@ import mjx_space as ms
 from mjx_space.body import Body, body_model, motor_features, motor_to_qpos, sensor_pose
 from mjx_space.ether import sample_ether, sense
 from mjx_space.explore import explore, grid_poses, motor_grid
+from mjx_space.results import load_embedding
+from mjx_space.sweep import main
 
 
 def closed_form(m, n_joints):
@@ -128,13 +130,13 @@ def test_ether_is_smooth_differs_between_rooms_and_sees_the_turn():
 def test_a_sweep_with_every_new_knob_reports_the_pose_metric(tmp_path):
     """A turning camera on a 2-joint arm in the ether: the sweep runs and reports D against the configuration too."""
     out = tmp_path / "o"
-    code = ms.sweep.main(["--experiment", "smoke", "--out", str(out), "--no-progress", "--set", "camera_yaw=motor",
+    code = main(["--experiment", "smoke", "--out", str(out), "--no-progress", "--set", "camera_yaw=motor",
                           "world=ether", "n_joints=2", "n_distractors=2", "grid_n=3", "n_runs=2"])
     assert code == 0
     res = json.loads((out / "results.json").read_text())
     assert all("D0_pose" in r and "D10_pose" in r for r in res["runs"])
     assert any(t["measure"] == "D0_pose" for t in res["tests"])
     m, pose = grid_poses(3, Body(n_joints=2, n_distractors=2, camera_yaw="motor"))
-    emb = ms.results.load_embedding(out / "embedding_run0.npz")
+    emb = load_embedding(out / "embedding_run0.npz")
     np.testing.assert_allclose(emb["m"], m)
     np.testing.assert_allclose(emb["p"], pose[:, :2], atol=1e-6)
