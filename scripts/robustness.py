@@ -9,7 +9,9 @@ OUT/<name>/: a finished one (results.json of the same config and seed) is skippe
 one resumes from its checkpoints. The baseline is the first runs of the `paper` sweep
 (results/paper; a run's numbers depend only on the seed, its index and the config). The report is
 OUT/table.md (medians per mode, the five claims' p-values, whether each holds at p < 0.01),
-OUT/robustness.json and OUT/robustness.png (D0 and D10 per mode per variant).
+OUT/robustness.json and OUT/robustness.png (D0 and D10 per mode per variant). A variant with a
+turning camera gets a second row, "NAME (pose)": D measured against the configuration
+(x, y, r cos yaw, r sin yaw) instead of the positions.
 """
 
 from __future__ import annotations
@@ -78,13 +80,22 @@ def medians(res: dict) -> dict:
             for m in MODES if any(r["mode"] == m for r in res["runs"])}
 
 
+def against_pose(res: dict) -> dict | None:
+    """A turning camera's results measured against the configuration: D0_pose, D10_pose read as D0, D10 (None without them)."""
+    if not res["runs"] or "D0_pose" not in res["runs"][0]:
+        return None
+    runs = [{**r, "D0": r["D0_pose"], "D10": r["D10_pose"]} for r in res["runs"]]
+    return {**res, "experiment": f"{res['experiment']} (against the pose)", "runs": runs,
+            "tests": [t for t in claim_tests(runs) if t["measure"] in ("D0", "D10")]}
+
+
 def claim_name(t: dict) -> str:
     return f"{t['measure']} {t['a']} {'<' if t['alternative'] == 'less' else '~'} {t['b']}"
 
 
 def table(rows: dict[str, dict]) -> str:
     """Markdown: per variant the medians, and each claim's p with whether it holds."""
-    claims = list(dict.fromkeys(claim_name(t) for res in rows.values() for t in res["tests"]))
+    claims = list(dict.fromkeys(claim_name(t) for res in rows.values() for t in res["tests"] if t["measure"] in ("D0", "D10")))
     head = "| variant | runs | " + " | ".join(f"{m} D0 / D10" for m in MODES) + " | " + " | ".join(claims) + " |"
     lines = [head, "|" + "---|" * (2 + len(MODES) + len(claims))]
     for name, res in rows.items():
@@ -141,7 +152,12 @@ def main(argv: list[str] | None = None) -> int:
         for name in args.only or names:
             if finished(args.out, name, args.seed) is None:
                 run(args.out, name, args.seed)
-    done = {name: res for name in names if (res := finished(args.out, name, args.seed)) is not None}
+    done = {}
+    for name in names:
+        if (res := finished(args.out, name, args.seed)) is not None:
+            done[name] = res
+            if (pose := against_pose(res)) is not None:
+                done[f"{name} (pose)"] = pose
     if not done:
         print("no variant has finished yet", file=sys.stderr)
         return 0

@@ -36,3 +36,16 @@ def test_verdicts_and_table_from_synthetic_runs():
     assert not robustness.holds(claim_tests(flipped)[0])
     md = robustness.table({"v": {"runs": runs, "tests": claim_tests(runs)}})
     assert md.count("\n") == 2 and "| v | 10 |" in md and "**no**" not in md
+
+
+def test_a_turning_cameras_pose_measures_make_a_second_row():
+    runs = [{"run": i, "mode": m, "D0": 0.1, "D10": 0.01, "D0_pose": d, "D10_pose": d / 10}
+            for i in range(10) for m, d in (("nominal", 0.01 + 0.001 * i), ("static", 0.03 + 0.001 * i), ("dynamic", 0.05))]
+    res = {"experiment": "robust_x", "runs": runs, "tests": claim_tests(runs)}
+    pose = robustness.against_pose(res)
+    assert [r["D0"] for r in pose["runs"]] == [r["D0_pose"] for r in runs]
+    assert {robustness.claim_name(t) for t in pose["tests"]} == {
+        "D0 nominal < static", "D0 static < dynamic", "D10 nominal < dynamic", "D10 static < dynamic", "D10 nominal ~ static"}
+    assert robustness.against_pose({"runs": [{k: v for k, v in r.items() if "pose" not in k} for r in runs]}) is None
+    md = robustness.table({"robust_x": res, "robust_x (pose)": pose})
+    assert md.splitlines()[0].count("|") == 2 + 3 + 5 + 1
