@@ -76,4 +76,11 @@ def test_bad_shapes():
     with pytest.raises(ValueError, match="h, p"):
         dissimilarity(np.zeros((10, 3)), np.zeros((9, 2)))
     with pytest.raises(ValueError, match="h, p"):
-        dissimilarity(np.zeros((10, 3)), np.zeros((10, 3)))
+        dissimilarity(np.zeros((10, 3)), np.zeros(10))
+
+
+def test_positions_of_any_dimension_as_for_a_turning_cameras_pose():
+    rng = np.random.default_rng(4)
+    p, h = rng.uniform(-1, 1, (150, 4)), rng.normal(size=(150, 3))
+    for a in (0.0, 10.0):
+        np.testing.assert_allclose(dissimilarity(h, p, a), paper_D(h, p, a), rtol=2e-4)
