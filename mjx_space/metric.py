@@ -23,6 +23,12 @@ def project_positions(h: jax.Array, p: jax.Array) -> jax.Array:
     return x @ coef
 
 
+def explained(h: jax.Array, p: jax.Array) -> jax.Array:
+    """The share of h's variance that a linear function of p explains (R^2 of the regression of h on p)."""
+    q = project_positions(h, p)
+    return 1.0 - jnp.sum((h - q) ** 2) / jnp.sum((h - h.mean(0)) ** 2)
+
+
 def _blocks(x: jax.Array, block: int):
     n = x.shape[0]
     pad = (-n) % block

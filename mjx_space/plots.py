@@ -75,7 +75,7 @@ def embedding_figure(results: dict, embedding: dict):
         rec = next(r for r in results["runs"] if r["run"] == 0 and r["mode"] == mode)
         ax.set_title(f"{mode}: D0 {rec['D0']:.3f}, D10 {rec['D10']:.3f}", fontsize=8)
         ax.tick_params(labelsize=6)
-    fig.suptitle("h on the 2401-state grid (dots, coloured by true x) vs projected positions (red x), run 0", fontsize=8)
+    fig.suptitle(f"h on the {len(p):,}-state grid (dots, coloured by true x) vs projected positions (red x), run 0", fontsize=8)
     return fig
 
 
@@ -105,6 +105,35 @@ def embedding_2d_figure(results: dict, embedding: dict):
         ax.set_xlabel("h, first main axis", fontsize=7)
         ax.set_ylabel("h, second main axis", fontsize=7)
     fig.suptitle("h on its two main axes (dots, coloured by true x) and the projected positions (red x), run 0",
+                 fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def yaw_figure(results: dict, embedding: dict):
+    """A turning camera: run 0's h on its main axes coloured by the camera's yaw; its third axis against the yaw."""
+    yaw = np.asarray(embedding["yaw"], float)
+    modes = _modes(results, embedding)
+    fig, axes = plt.subplots(2, len(modes), figsize=(3.4 * len(modes), 6.4), squeeze=False)
+    for k, mode in enumerate(modes):
+        h = np.asarray(embedding[mode], float)
+        centre, main = principal_axes(h, min(3, h.shape[1]))
+        hh = (h - centre) @ main.T
+        ax = axes[0, k]
+        ax.scatter(hh[:, 0], hh[:, 1], s=3, c=yaw, cmap="twilight", vmin=-np.pi, vmax=np.pi, alpha=0.6)
+        ax.set_aspect("equal", adjustable="datalim")
+        rec = next(r for r in results["runs"] if r["run"] == 0 and r["mode"] == mode)
+        ax.set_title(f"{mode}: R2 position {rec['r2_position']:.2f}, pose {rec['r2_pose']:.2f}", fontsize=8)
+        ax.set_xlabel("h, first main axis", fontsize=7)
+        ax.set_ylabel("h, second main axis", fontsize=7)
+        ax = axes[1, k]
+        if hh.shape[1] >= 3:
+            ax.scatter(yaw, hh[:, 2], s=2, c=np.asarray(embedding["p"])[:, 0], cmap="viridis", alpha=0.5)
+        ax.set_xlabel("camera yaw (rad)", fontsize=7)
+        ax.set_ylabel("h, third main axis", fontsize=7)
+        for a in axes[:, k]:
+            a.tick_params(labelsize=6)
+    fig.suptitle("A turning camera, run 0: h coloured by yaw (top); h's third axis against yaw, coloured by x (bottom)",
                  fontsize=8)
     fig.tight_layout()
     return fig
@@ -181,6 +210,8 @@ def save_all(out: Path, results: dict, embedding: dict) -> list[Path]:
         written.append(_save(embedding_figure(results, embedding), out / "embedding.png"))
         written.append(_save(embedding_2d_figure(results, embedding), out / "embedding_2d.png"))
         written.append(_save(distances_figure(results, embedding), out / "distances.png"))
+        if "yaw" in embedding and all("r2_pose" in r for r in results["runs"]):
+            written.append(_save(yaw_figure(results, embedding), out / "embedding_yaw.png"))
     return written
 
 

@@ -18,6 +18,7 @@ from mjx_space.files import atomic_write, npz_bytes
 
 METRICS = ("D0", "D10")
 POSE_METRICS = ("D0_pose", "D10_pose")  # with a turning camera: against the configuration (x, y, r cos yaw, r sin yaw)
+SHARES = ("r2_position", "r2_pose")  # with a turning camera: h's variance linear in the position, in the configuration
 EMBEDDING = "embedding_run0.npz"
 
 
@@ -39,7 +40,7 @@ def run_records(runs: list[int], modes: tuple[str, ...], metrics: dict, curves: 
         for j, mode in enumerate(modes):
             rec = {"run": run, "mode": mode, "D0": float(metrics["D0"][i, j]), "D10": float(metrics["D10"][i, j]),
                    "final_loss": float(curves[i, j, -1]), "losses": [float(x) for x in curves[i, j]]}
-            rec |= {key: float(metrics[key][i, j]) for key in POSE_METRICS if key in metrics}
+            rec |= {key: float(metrics[key][i, j]) for key in POSE_METRICS + SHARES if key in metrics}
             for key in ("profile", "sv_h", "sv_w_t", "sv_w_tp1", "profile_pose"):
                 if key in metrics:
                     rec[key] = [float(x) for x in metrics[key][i, j]]
@@ -48,10 +49,12 @@ def run_records(runs: list[int], modes: tuple[str, ...], metrics: dict, curves: 
 
 
 def embedding_arrays(modes: tuple[str, ...], metrics: dict, i: int) -> dict[str, np.ndarray]:
-    """What the figures need of run i: h per mode (key: the mode), its projected positions (q_MODE), the grid's m and p."""
+    """What the figures need of run i: h per mode (key: the mode), its projected positions (q_MODE), the grid's m and p (and yaw)."""
     out = {mode: np.asarray(metrics["h"][i, j]) for j, mode in enumerate(modes)}
     out |= {f"q_{mode}": np.asarray(metrics["q"][i, j]) for j, mode in enumerate(modes)}
     out["m"], out["p"] = np.asarray(metrics["grid_m"][i, 0]), np.asarray(metrics["grid_p"][i, 0])
+    if "grid_yaw" in metrics:
+        out["yaw"] = np.asarray(metrics["grid_yaw"][i, 0])
     return out
 
 

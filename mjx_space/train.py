@@ -20,7 +20,7 @@ from flax import struct
 from mjx_space.body import Body, pose_embedding
 from mjx_space.config import Config
 from mjx_space.explore import Transitions, explore_program, grid_poses, grid_positions
-from mjx_space.metric import dissimilarity, project_positions, singular_values
+from mjx_space.metric import dissimilarity, explained, project_positions, singular_values
 from mjx_space.model import Predictor, first_layer_on_h, scale_sensation
 
 
@@ -140,7 +140,8 @@ def make_train(cfg: Config) -> Train:
         """h on the motor grid against the true positions: D0, D10, the profile, singular values; h, A p + b and the grid.
 
         With a turning camera also against the egocentric configuration (x, y, r cos yaw, r sin yaw):
-        D0_pose, D10_pose, profile_pose.
+        D0_pose, D10_pose, profile_pose; the share of h's variance linear in the position and in the
+        configuration (r2_position, r2_pose), and the grid's yaws.
         """
         h = exact.apply(params, grid_m, method=Predictor.encode)
         profile = dissimilarity(h, grid_p, alphas)  # alphas run from 0 to 10: D0 and D10 are its ends
@@ -148,7 +149,8 @@ def make_train(cfg: Config) -> Train:
         pose = {}
         if body.turns:
             profile_pose = dissimilarity(h, grid_c, alphas)
-            pose = {"D0_pose": profile_pose[0], "D10_pose": profile_pose[-1], "profile_pose": profile_pose}
+            pose = {"D0_pose": profile_pose[0], "D10_pose": profile_pose[-1], "profile_pose": profile_pose,
+                    "r2_position": explained(h, grid_p), "r2_pose": explained(h, grid_c), "grid_yaw": grid_pose[:, 2]}
         return pose | {
             "D0": profile[0],
             "D10": profile[-1],

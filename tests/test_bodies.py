@@ -136,7 +136,10 @@ def test_a_sweep_with_every_new_knob_reports_the_pose_metric(tmp_path):
     res = json.loads((out / "results.json").read_text())
     assert all("D0_pose" in r and "D10_pose" in r for r in res["runs"])
     assert any(t["measure"] == "D0_pose" for t in res["tests"])
+    assert all(0 <= r["r2_position"] <= r["r2_pose"] + 1e-5 <= 1 + 1e-5 for r in res["runs"])  # more regressors explain no less
+    assert (out / "embedding_yaw.png").stat().st_size > 10_000
     m, pose = grid_poses(3, Body(n_joints=2, n_distractors=2, camera_yaw="motor"))
     emb = load_embedding(out / "embedding_run0.npz")
     np.testing.assert_allclose(emb["m"], m)
     np.testing.assert_allclose(emb["p"], pose[:, :2], atol=1e-6)
+    np.testing.assert_allclose(emb["yaw"], pose[:, 2], atol=1e-6)

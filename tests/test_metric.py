@@ -84,3 +84,14 @@ def test_positions_of_any_dimension_as_for_a_turning_cameras_pose():
     p, h = rng.uniform(-1, 1, (150, 4)), rng.normal(size=(150, 3))
     for a in (0.0, 10.0):
         np.testing.assert_allclose(dissimilarity(h, p, a), paper_D(h, p, a), rtol=2e-4)
+
+
+def test_explained_share_is_the_r2_of_the_regression():
+    from mjx_space.metric import explained
+
+    rng = np.random.default_rng(5)
+    p = rng.uniform(-1, 1, (200, 2))
+    h = np.c_[p @ rng.normal(size=(2, 3)) + 0.3 * rng.normal(size=(200, 3))]
+    x = np.c_[p, np.ones(200)]
+    resid = h - x @ np.linalg.lstsq(x, h, rcond=None)[0]
+    np.testing.assert_allclose(explained(h, p), 1 - (resid**2).sum() / ((h - h.mean(0)) ** 2).sum(), rtol=1e-4)
