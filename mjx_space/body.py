@@ -61,6 +61,7 @@ class Body:
 
     @property
     def segment(self) -> float:
+        """Each segment's length: the reach stays REACH whatever the number of joints."""
         return REACH / self.n_joints
 
 
@@ -180,12 +181,6 @@ def motor_features(m: jax.Array, motor_input: str = "reference", body: Body = DE
     else:
         raise ValueError(f"motor_input: expected one of {MOTOR_INPUTS}, got {motor_input!r}")
     return jnp.concatenate([m[..., :n], extra, m[..., n + int(body.turns):]], axis=-1)
-
-
-def n_features(motor_input: str, body: Body = DEFAULT) -> int:
-    """The encoder's input dimension for motor_input and body."""
-    return body.n_motors + {"paper": 0, "reference": 1, "unwrapped": 1, "cos_sin": 2}[motor_input] - (
-        int(body.turns) if motor_input != "paper" else 0)
 
 
 def _sensor_xy(qpos: jax.Array, body: Body) -> jax.Array:

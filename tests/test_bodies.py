@@ -143,3 +143,12 @@ def test_a_sweep_with_every_new_knob_reports_the_pose_metric(tmp_path):
     np.testing.assert_allclose(emb["m"], m)
     np.testing.assert_allclose(emb["p"], pose[:, :2], atol=1e-6)
     np.testing.assert_allclose(emb["yaw"], pose[:, 2], atol=1e-6)
+
+
+@pytest.mark.parametrize("kwargs, match", [(dict(n_joints=0), "n_joints"), (dict(n_distractors=-1), "n_distractors"),
+                                           (dict(camera_yaw="free"), "camera_yaw")])
+def test_bad_bodies_are_refused(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        Body(**kwargs)
+    with pytest.raises(ValueError, match="m"):
+        ms.sensor_position(np.zeros(4), np.zeros(2), Body(camera_yaw="motor"))  # 5 motors expected
