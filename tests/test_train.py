@@ -243,8 +243,8 @@ def synthetic(n=300, seed=0):
     m_t, m_tp1 = rng.uniform(-1, 1, (n, 4)), rng.uniform(-1, 1, (n, 4))
     proj = rng.normal(size=(4, 768))
     img = lambda m: np.clip(127.5 + 60 * np.tanh(m @ proj), 0, 255).astype(np.uint8)
-    z = np.zeros((n, 2))
-    return Transitions(jnp.asarray(m_t), jnp.asarray(img(m_t)), jnp.asarray(m_tp1), jnp.asarray(img(m_tp1)), z, z, z, z)
+    z, a = np.zeros((n, 2)), np.zeros(n)
+    return Transitions(jnp.asarray(m_t), jnp.asarray(img(m_t)), jnp.asarray(m_tp1), jnp.asarray(img(m_tp1)), z, z, z, z, a, a, a, a)
 
 
 def test_training_lowers_the_loss_and_is_pure():
