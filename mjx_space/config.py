@@ -88,6 +88,7 @@ class Config(BaseModel):
     n_distractors: int = _int(0, "an integer in 0..8 (motor components that change nothing)", 1, high=8)
     camera_yaw: Literal[CAMERA_YAWS] = Field(
         "fixed", description="one of fixed, motor (fixed: a wrist compensates the arm's turn; motor: one more motor turns the camera)")
+    turn_base: bool = Field(True, description="true or false (with camera_yaw motor: whether a hop also turns the base)")
     world: Literal[WORLDS] = Field(
         "room", description="one of room, ether (room: rendered rooms; ether: a smooth random sensory field per room, no pictures)")
     modes: Annotated[tuple[Literal[MODES], ...], BeforeValidator(_tuple)] = Field(

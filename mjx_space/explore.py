@@ -89,8 +89,11 @@ def turns(key: jax.Array, mode: jax.Array | int, n: int, static_base: str = "roo
 
 
 def explore_room(key: jax.Array, room, mode: jax.Array | int, n_transitions: int, resolution: int = 16,
-                 static_base: str = "room", body: Body = DEFAULT, world: str = "room") -> Transitions:
-    """n_transitions random transitions in one room (a Room, or an Ether field) under one mode (same key: same m and hops)."""
+                 static_base: str = "room", body: Body = DEFAULT, world: str = "room", turn_base: bool = True) -> Transitions:
+    """n_transitions random transitions in one room (a Room, or an Ether field) under one mode (same key: same m and hops).
+
+    With a turning camera, hops also turn the base (`turns`) unless turn_base is false.
+    """
     k_m, k_base = jax.random.split(key)
     m = jax.random.uniform(k_m, (2, n_transitions, body.n_motors), minval=-1.0, maxval=1.0)
     base_t, base_tp1 = bases(k_base, mode, n_transitions, static_base)
@@ -99,6 +102,7 @@ def explore_room(key: jax.Array, room, mode: jax.Array | int, n_transitions: int
         pose = sensor_pose(m, jnp.zeros(2), body)
         p, yaw = pose[..., :2], pose[..., 2]
         turn = jnp.stack(turns(jax.random.fold_in(k_base, 2), mode, n_transitions, static_base))
+        turn = turn if turn_base else jnp.zeros_like(turn)
         c, s = jnp.cos(turn), jnp.sin(turn)
         eye = base + jnp.stack([c * p[..., 0] - s * p[..., 1], s * p[..., 0] + c * p[..., 1]], -1)
         eye_yaw = turn + yaw
@@ -114,7 +118,8 @@ def explore_room(key: jax.Array, room, mode: jax.Array | int, n_transitions: int
 
 
 def explore(key: jax.Array, n_rooms: int = 10, n_transitions: int = 10_000, modes=MODES, resolution: int = 16,
-            static_base: str = "room", textures: str = "reference", body: Body = DEFAULT, world: str = "room"):
+            static_base: str = "room", textures: str = "reference", body: Body = DEFAULT, world: str = "room",
+            turn_base: bool = True):
     """One run's data: the same n_rooms rooms and motor draws for every mode (names or indices).
 
     Returns (rooms, transitions) with transitions of shape (n_modes, n_rooms * n_transitions, ...);
@@ -130,13 +135,13 @@ def explore(key: jax.Array, n_rooms: int = 10, n_transitions: int = 10_000, mode
         raise ValueError(f"world: expected one of {WORLDS}, got {world!r}")
     if not isinstance(body, Body):
         raise ValueError(f"body: expected a mjx_space.body.Body, got {body!r}")
-    return explore_program(key, n_rooms, n_transitions, modes, resolution, static_base, textures, body, world)
+    return explore_program(key, n_rooms, n_transitions, modes, resolution, static_base, textures, body, world, bool(turn_base))
 
 
 @functools.partial(jax.jit, static_argnames=("n_rooms", "n_transitions", "modes", "resolution", "static_base", "textures",
-                                             "body", "world"))
+                                             "body", "world", "turn_base"))
 def explore_program(key, n_rooms, n_transitions, modes, resolution=16, static_base="room", textures="reference",
-                    body=DEFAULT, world="room"):
+                    body=DEFAULT, world="room", turn_base=True):
     """`explore` without the argument checks, for callers that validated them (the training program)."""
     k_rooms, k_explore = jax.random.split(key)
     if world == "ether":
@@ -145,7 +150,7 @@ def explore_program(key, n_rooms, n_transitions, modes, resolution=16, static_ba
         rooms = jax.vmap(functools.partial(sample_room, textures=textures))(jax.random.split(k_rooms, n_rooms))
     room_keys = jax.random.split(k_explore, n_rooms)
     one = functools.partial(explore_room, n_transitions=n_transitions, resolution=resolution, static_base=static_base,
-                            body=body, world=world)
+                            body=body, world=world, turn_base=turn_base)
     per_room = jax.vmap(one, in_axes=(0, 0, None))
     per_mode = jax.vmap(per_room, in_axes=(None, None, 0))
     data = per_mode(room_keys, rooms, jnp.asarray(modes))

@@ -167,7 +167,7 @@ def make_train(cfg: Config) -> Train:
     def data(key: jax.Array) -> Transitions:
         """A run's transitions for every mode of cfg: (n_modes, N, ...)."""
         return explore_program(jax.random.fold_in(key, 0), cfg.n_rooms, cfg.n_transitions, cfg.mode_indices, cfg.resolution,
-                               cfg.static_base, cfg.textures, body, cfg.world)[1]
+                               cfg.static_base, cfg.textures, body, cfg.world, cfg.turn_base)[1]
 
     def experiment(key: jax.Array) -> tuple[jax.Array, dict[str, jax.Array]]:
         """One whole run, pure in its key: data, training of every mode, metrics. Returns (losses, metrics)."""

@@ -48,6 +48,7 @@ def write(tmp_path: Path, text: str) -> Path:
         ("experiments:\n  tiny:\n    n_distractors: -1\n", "n_distractors"),
         ("experiments:\n  tiny:\n    camera_yaw: free\n", "camera_yaw"),
         ("experiments:\n  tiny:\n    world: void\n", "world"),
+        ("experiments:\n  tiny:\n    turn_base: maybe\n", "turn_base"),
         ("experiments:\n  tiny:\n    n_joints: 6\n", "grid_n"),
         ("experiments:\n  tiny:\n    noise_sensor: loud\n", "noise_sensor"),
         ("experiments:\n  tiny:\n    batch_size: 100000\n    n_rooms: 1\n    n_transitions: 10\n", "batch_size"),
