@@ -69,6 +69,7 @@ experiments:
   # A camera that turns with the arm (5 motors: 16,807 grid states); D also against (x, y, r cos yaw, r sin yaw).
   robust_camera_yaw_motor: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, camera_yaw: motor}
   robust_camera_yaw_motor_dim_h4: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, camera_yaw: motor, dim_h: 4}
+  robust_camera_yaw_motor_still_base: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, camera_yaw: motor, turn_base: false}
   robust_world_ether: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, world: ether}
   robust_noise_motor_0.05: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, noise_motor: 0.05}
   robust_noise_motor_0.2: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, noise_motor: 0.2}
