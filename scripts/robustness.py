@@ -9,9 +9,10 @@ OUT/<name>/: a finished one (results.json of the same config and seed) is skippe
 one resumes from its checkpoints. The baseline is the first runs of the `paper` sweep
 (results/paper; a run's numbers depend only on the seed, its index and the config). The report is
 OUT/table.md (medians per mode, the five claims' p-values, whether each holds at p < 0.01),
-OUT/robustness.json and OUT/robustness.png (D0 and D10 per mode per variant). A variant with a
-turning camera gets a second row, "NAME (pose)": D measured against the configuration
-(x, y, r cos yaw, r sin yaw) instead of the positions.
+OUT/verdicts.md (the README's table: whether each claim holds, per variant), OUT/robustness.json
+and OUT/robustness.png (D0 and D10 per mode per variant). A variant with a turning camera gets a
+second row, "NAME (pose)": D measured against the configuration (x, y, r cos yaw, r sin yaw)
+instead of the positions.
 """
 
 from __future__ import annotations
@@ -23,12 +24,13 @@ from pathlib import Path
 
 import numpy as np
 
-from mjx_space.config import MODES, load_config, load_experiments, make_config
+from mjx_space.config import MODES, Config, load_config, load_experiments, make_config
 from mjx_space.devices import use_cpu_cores
 from mjx_space.stats import claim_tests
 
 ALPHA = 0.01
 BASELINE = "paper"
+SIZES = ("n_runs", "n_rooms", "n_transitions", "n_epochs", "grid_n")
 
 
 def variants() -> list[str]:
@@ -108,6 +110,30 @@ def table(rows: dict[str, dict]) -> str:
     return "\n".join(lines)
 
 
+def label(name: str, res: dict) -> str:
+    """A row's name for readers: the keys the variant changes from the defaults (sizes left out)."""
+    if name == "defaults":
+        return f"defaults (`{BASELINE}`, runs 0-{max(r['run'] for r in res['runs'])})"
+    default = Config().to_dict()
+    changed = [f"`{k}` {str(v).lower() if isinstance(v, bool) else v}" for k, v in make_config(res["config"]).to_dict().items()
+               if k not in SIZES and v != default[k]]
+    return ", ".join(changed) + (", D against the pose" if name.endswith("(pose)") else "")
+
+
+def verdicts(rows: dict[str, dict]) -> str:
+    """Markdown for the README: per variant whether each claim holds (p where not), and static's median D0."""
+    short = {"nominal": "nom", "static": "stat", "dynamic": "dyn"}
+    claims = list(dict.fromkeys(claim_name(t) for res in rows.values() for t in res["tests"] if t["measure"] in ("D0", "D10")))
+    heads = [" ".join(short.get(w, w) for w in c.split()) for c in claims]
+    lines = ["| variant | " + " | ".join(heads) + " | static D0 |", "|---|" + "---|" * (len(claims) + 1)]
+    for name, res in rows.items():
+        tests = {claim_name(t): t for t in res["tests"]}
+        cells = [("yes" if holds(tests[c]) else f"**no** ({tests[c]['p']:.2g})") if c in tests else "" for c in claims]
+        static = medians(res).get("static", {}).get("D0")
+        lines.append(f"| {label(name, res)} | " + " | ".join(cells) + f" | {'' if static is None else f'{static:.3f}'} |")
+    return "\n".join(lines)
+
+
 def figure(rows: dict[str, dict], path: Path) -> None:
     """D0 and D10 of every run per mode, one column of dots per variant, medians as bars."""
     import matplotlib
@@ -167,6 +193,7 @@ def main(argv: list[str] | None = None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     md = table(rows)
     (args.out / "table.md").write_text(md + "\n")
+    (args.out / "verdicts.md").write_text(verdicts(rows) + "\n")
     (args.out / "robustness.json").write_text(json.dumps(
         {name: {"experiment": res["experiment"], "config": res["config"], "medians": medians(res), "tests": res["tests"],
                 "holds": {claim_name(t): holds(t) for t in res["tests"]}} for name, res in rows.items()}, indent=1))

@@ -49,3 +49,14 @@ def test_a_turning_cameras_pose_measures_make_a_second_row():
     assert robustness.against_pose({"runs": [{k: v for k, v in r.items() if "pose" not in k} for r in runs]}) is None
     md = robustness.table({"robust_x": res, "robust_x (pose)": pose})
     assert md.splitlines()[0].count("|") == 2 + 3 + 5 + 1
+
+
+def test_verdicts_name_the_changed_keys_and_say_which_claims_fail():
+    runs = [{"run": i, "mode": m, "D0": d + 0.001 * i, "D10": d / 10}
+            for i in range(10) for m, d in (("nominal", 0.01), ("static", 0.06), ("dynamic", 0.05))]
+    config = {"n_runs": 10, "grid_n": 5, "n_joints": 5, "turn_base": False}
+    res = {"experiment": "robust_x", "config": config, "runs": runs, "tests": claim_tests(runs)}
+    rows = robustness.verdicts({"defaults": {**res, "config": {}}, "robust_x": res}).splitlines()
+    assert rows[0].startswith("| variant | D0 nom < stat | D0 stat < dyn |") and rows[0].endswith("| static D0 |")
+    assert rows[2].startswith("| defaults (`paper`, runs 0-9) | yes | **no** (1) |")
+    assert rows[3].startswith("| `n_joints` 5, `turn_base` false | yes | **no** (1) |") and rows[3].endswith("| 0.065 |")
