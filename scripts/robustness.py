@@ -121,16 +121,19 @@ def label(name: str, res: dict) -> str:
 
 
 def verdicts(rows: dict[str, dict]) -> str:
-    """Markdown for the README: per variant whether each claim holds (p where not), and static's median D0."""
+    """Markdown for the README: whether each claim holds (p where not) and static's median D0; variants alike in every verdict share a row."""
     short = {"nominal": "nom", "static": "stat", "dynamic": "dyn"}
     claims = list(dict.fromkeys(claim_name(t) for res in rows.values() for t in res["tests"] if t["measure"] in ("D0", "D10")))
-    heads = [" ".join(short.get(w, w) for w in c.split()) for c in claims]
-    lines = ["| variant | " + " | ".join(heads) + " | static D0 |", "|---|" + "---|" * (len(claims) + 1)]
+    groups: dict[tuple, list[tuple[str, str]]] = {}
     for name, res in rows.items():
         tests = {claim_name(t): t for t in res["tests"]}
-        cells = [("yes" if holds(tests[c]) else f"**no** ({tests[c]['p']:.2g})") if c in tests else "" for c in claims]
+        cells = tuple(("yes" if holds(tests[c]) else f"**no** ({tests[c]['p']:.2g})") if c in tests else "" for c in claims)
         static = medians(res).get("static", {}).get("D0")
-        lines.append(f"| {label(name, res)} | " + " | ".join(cells) + f" | {'' if static is None else f'{static:.3f}'} |")
+        groups.setdefault((name == "defaults", *cells), []).append((label(name, res), "" if static is None else f"{static:.3f}"))
+    lines = ["| variant | " + " | ".join(" ".join(short.get(w, w) for w in c.split()) for c in claims) + " | static D0 |",
+             "|---|" + "---|" * (len(claims) + 1)]
+    for (_, *cells), members in groups.items():
+        lines.append(f"| {'; '.join(m[0] for m in members)} | " + " | ".join(cells) + f" | {', '.join(m[1] for m in members)} |")
     return "\n".join(lines)
 
 

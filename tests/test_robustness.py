@@ -56,7 +56,10 @@ def test_verdicts_name_the_changed_keys_and_say_which_claims_fail():
             for i in range(10) for m, d in (("nominal", 0.01), ("static", 0.06), ("dynamic", 0.05))]
     config = {"n_runs": 10, "grid_n": 5, "n_joints": 5, "turn_base": False}
     res = {"experiment": "robust_x", "config": config, "runs": runs, "tests": claim_tests(runs)}
-    rows = robustness.verdicts({"defaults": {**res, "config": {}}, "robust_x": res}).splitlines()
+    other = {**res, "config": {"dim_h": 2}, "runs": [{**r, "D0": r["D0"] * 2} for r in runs]}
+    other["tests"] = claim_tests(other["runs"])
+    rows = robustness.verdicts({"defaults": {**res, "config": {}}, "robust_x": res, "robust_y": other}).splitlines()
     assert rows[0].startswith("| variant | D0 nom < stat | D0 stat < dyn |") and rows[0].endswith("| static D0 |")
     assert rows[2].startswith("| defaults (`paper`, runs 0-9) | yes | **no** (1) |")
-    assert rows[3].startswith("| `n_joints` 5, `turn_base` false | yes | **no** (1) |") and rows[3].endswith("| 0.065 |")
+    assert rows[3].startswith("| `n_joints` 5, `turn_base` false; `dim_h` 2 | yes | **no** (1) |")
+    assert rows[3].endswith("| 0.065, 0.129 |") and len(rows) == 4
