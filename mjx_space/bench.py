@@ -15,7 +15,7 @@ import numpy as np
 
 import mjx_space as ms
 from mjx_space.config import Config, ConfigError, load_config, make_config
-from mjx_space.devices import group_size, use_cpu_cores
+from mjx_space.devices import group_size, over_runs, put_runs, use_cpu_cores
 from mjx_space.run import groups, program
 
 
@@ -156,6 +156,77 @@ def format_profile(p: dict) -> str:
     return "\n".join(lines)
 
 
+ENCODER = ((5, 150), (150, 100), (100, 50), (50, 3))
+PREDICTOR = ((6, 200), (768, 200), (200, 150), (150, 100), (100, 768))
+
+
+def floor(repeats: int = 5, steps: int = 50) -> dict:
+    """What one training step cannot go below here: its products alone, and one pass over Adam's state.
+
+    On every device at once, as the sweep trains (one run per device, three modes): (1) the
+    forward and both backward products of the paper's layers for batch 128 (the encoder on m_t and
+    m_t+1 together, no input gradients for m and the pixels), with bfloat16 operands already cast
+    and laid out row-major and float32 accumulation, nothing else; (2) one pass that reads the
+    parameters, gradients and both Adam moments (float32) and writes one array: less than any Adam
+    update moves, which writes three; (3) optax's Adam update and apply, as the sweep runs it.
+    Milliseconds per step and device, and the samples/s that (1) + (2) would leave at most.
+    """
+    import jax.numpy as jnp
+    import optax
+
+    n_dev, batch, n_modes = jax.device_count(), 128, 3
+    rng = np.random.default_rng(0)
+    bf = lambda *shape: jnp.asarray(rng.standard_normal(shape), jnp.bfloat16)
+    layers = [(2 * batch, k, n) for k, n in ENCODER] + [(batch, k, n) for k, n in PREDICTOR]
+    no_dx = {0, len(ENCODER), len(ENCODER) + 1}  # m's layer, and the first predictor layer's two inputs (h's part is tiny)
+    ops = [(bf(n_modes, b, k), bf(n_modes, k, n), bf(n_modes, b, n), bf(n_modes, k, b), bf(n_modes, n, k)) for b, k, n in layers]
+    dot = lambda a, b: jnp.matmul(a, b, preferred_element_type=jnp.float32)
+
+    def products(ops, acc):
+        """The step's products; acc ties each repetition to the last so none is hoisted out of the loop."""
+        ops = jax.lax.optimization_barrier((ops, acc))[0]
+        out = []
+        for i, (x, w, dy, x_t, w_t) in enumerate(ops):
+            out += [dot(x, w), dot(x_t, dy)] + ([] if i in no_dx else [dot(dy, w_t)])
+        return ops, acc + sum(o[0, 0, 0] for o in out)
+
+    biases = [n for _, n in ENCODER] + [n for _, n in PREDICTOR[1:]]  # the first predictor layer's two kernels share one
+    shapes = [(k, n) for k, n in ENCODER + PREDICTOR] + [(n,) for n in biases]
+    tree = [jnp.asarray(rng.standard_normal((n_modes, *s)), jnp.float32) for s in shapes]
+    tx = optax.adam(1e-3)
+
+    def traffic(p, g, m, v):
+        return [a + b + c + d for a, b, c, d in zip(p, g, m, v)], g, m, v
+
+    def adam(p, g, opt):
+        up, opt = jax.vmap(tx.update)(g, opt, p)
+        return optax.apply_updates(p, up), g, opt
+
+    def repeated(step):
+        return lambda carry: jax.lax.fori_loop(0, steps, lambda _, c: step(*c), carry)
+
+    everywhere = lambda xs: jax.tree.map(lambda x: put_runs(np.broadcast_to(np.asarray(x), (n_dev, *x.shape))), xs)
+    timings = {}
+    for name, step, carry in (("products", products, (ops, jnp.float32(0))),
+                              ("Adam's state, one pass", traffic, (tree, tree, tree, tree)),
+                              ("optax Adam", adam, (tree, tree, jax.vmap(tx.init)(tree)))):
+        f, a = over_runs(jax.vmap(repeated(step))), everywhere(carry)
+        timings[name] = round(1e3 * median_seconds(lambda f=f, a=a: f(a), repeats) / steps, 3)
+    bound = timings["products"] + timings["Adam's state, one pass"]
+    return {"ms_per_step": timings, "parameters_per_device": int(sum(x.size for x in tree)),
+            "samples_per_s_at_most": round(n_dev * n_modes * batch / (bound / 1e3)),
+            "devices": n_dev, "platform": jax.default_backend()}
+
+
+def format_floor(f: dict) -> str:
+    """The floor as a few lines."""
+    lines = [f"one training step's floor, per device ({f['devices']} {f['platform']} device(s) at once, "
+             f"{f['parameters_per_device']:,} parameters each):"]
+    lines += [f"{k:24s} {v:8.3f} ms" for k, v in f["ms_per_step"].items()]
+    lines.append(f"products + one pass over Adam's state leave at most {f['samples_per_s_at_most']:,} samples/s")
+    return "\n".join(lines)
+
+
 def bench_metric(repeats: int = 7) -> float:
     """Milliseconds for one D_alpha on the 2401-state grid."""
     from mjx_space.explore import grid_positions
@@ -255,6 +326,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--repeats", type=int, default=5, help="timed runs per stage (median)")
     parser.add_argument("--profile", action="store_true", help="instead: one training step taken apart (ms per step per device)")
+    parser.add_argument("--floor", action="store_true",
+                        help="instead: what a training step cannot go below here (its products alone, one pass over Adam's state)")
     parser.add_argument("--project", metavar="EXPERIMENT",
                         help="instead: time one group of EXPERIMENT at full size and project the whole sweep")
     args = parser.parse_args(argv)
@@ -264,6 +337,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.profile:
         result = profile_step()
         print(json.dumps(result) if args.json else format_profile(result))
+        return 0
+    if args.floor:
+        result = floor(args.repeats)
+        print(json.dumps(result) if args.json else format_floor(result))
         return 0
     if args.project:
         try:

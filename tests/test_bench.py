@@ -42,3 +42,21 @@ def test_profile_sorts_instructions_by_the_jax_operation_they_came_from():
     assert {"products", "casts", "optimiser (Adam)"} <= parts
     assert parts & {"element-wise, forward", "element-wise, backward"}
     assert all(_part(*ops[n], n) == "products" for n, (opcode, _, product) in ops.items() if opcode == "dot")
+
+
+def test_floor_has_the_models_layers_and_its_bound_follows_from_its_timings():
+    """The floor's layer shapes and parameter count are the paper model's; the bound is devices x 384 / (products + pass)."""
+    import jax
+
+    from mjx_space.bench import ENCODER, PREDICTOR, floor
+    from mjx_space.config import load_config
+    from mjx_space.train import make_train
+
+    params = make_train(load_config("paper")).init(jax.random.key(0)).params["params"]
+    kernels = sorted(x.shape for path, x in jax.tree_util.tree_leaves_with_path(params) if "kernel" in jax.tree_util.keystr(path))
+    assert kernels == sorted(ENCODER + PREDICTOR)
+    f = floor(repeats=1, steps=2)
+    assert f["parameters_per_device"] == 3 * sum(x.size for x in jax.tree.leaves(params))
+    t = f["ms_per_step"]
+    assert f["samples_per_s_at_most"] == pytest.approx(
+        f["devices"] * 3 * 128 / ((t["products"] + t["Adam's state, one pass"]) / 1e3), rel=1e-3)
