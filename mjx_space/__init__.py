@@ -12,6 +12,8 @@ from typing import Any
 _API = {
     "Body": "body",
     "Room": "room",
+    "Style": "room",
+    "image_statistics": "imagestats",
     "dissimilarity": "metric",
     "dissimilarity_reference_variant": "metric",
     "render": "camera",

@@ -17,7 +17,7 @@ import numpy as np
 
 from mjx_space.checks import check_last_dim, check_positive_int, check_range, is_concrete
 from mjx_space.devices import shard_batch
-from mjx_space.room import HALF_SIZE, KINDS, N_SLOTS, SLOT_KIND, SLOTS_PER_KIND, WALL_HEIGHT, Room
+from mjx_space.room import DETAIL_CELL, HALF_SIZE, KINDS, N_SLOTS, SLOT_KIND, SLOTS_PER_KIND, WALL_HEIGHT, Room
 from mjx_space.scene import AMBIENT, DIFFUSE, EYE_HEIGHT, FOVY_DEG, LIGHT_DIR, PITCH, SHININESS, SKY, SPECULAR  # noqa: F401
 
 FAR = 100.0
@@ -274,8 +274,23 @@ def _hash01(i, j):
     return (h & 1023).astype(jnp.float32) / 1024.0
 
 
+def _detail(room: Room, hit: Hit) -> jax.Array:
+    """The world-fixed fine detail: a gain uniform in 1 +- amplitude per DETAIL_CELL cell of floor or wall.
+
+    Point-sampled at the ray's hit, so a pixel sees one cell's value, which changes as the eye moves
+    by a few centimetres (the reference's texel lookups do the same with its texture images).
+    """
+    x, y, z = hit.point
+    on_floor = hit.id == FLOOR_ID
+    on_x_wall = (hit.id == WALL_IDS[0]) | (hit.id == WALL_IDS[1])
+    u = jnp.floor(jnp.where(on_floor, x, jnp.where(on_x_wall, y, x)) / DETAIL_CELL)
+    v = jnp.floor(jnp.where(on_floor, y, z) / DETAIL_CELL) + 1000.0 * (hit.id - FLOOR_ID)
+    amplitude = jnp.where(on_floor, room.detail[0], room.detail[1])
+    return 1.0 + amplitude * (2.0 * _hash01(u, v) - 1.0)
+
+
 def _albedo(room: Room, hit: Hit) -> tuple:
-    """Surface colour as (r, g, b) arrays: object colours, tiled floor, panelled walls, sky."""
+    """Surface colour as (r, g, b) arrays: object colours, tiled floor, panelled walls (with their fine detail), sky."""
     x, y, z = hit.point
     fi, fj = jnp.floor(x / room.floor_tile), jnp.floor(y / room.floor_tile)
     odd = jnp.mod(fi + fj, 2.0) > 0.5
@@ -289,11 +304,12 @@ def _albedo(room: Room, hit: Hit) -> tuple:
     radius = 0.3 * jnp.minimum(room.wall_panel, 1 / rows)
     panel = jnp.where(room.wall_circles, du * du + dv * dv < radius * radius, jnp.mod(wi + wj, 2.0) > 0.5)
     wall_gain = room.tile_gain[1, 0] + room.tile_gain[1, 1] * _hash01(wi + 31.0, wj)
+    detail = _detail(room, hit)
     out = []
     for k in range(3):
         floor = jnp.where(odd, room.floor_colours[1, k], room.floor_colours[0, k]) * floor_gain
         wall = jnp.where(panel, room.wall_colours[1, k], room.wall_colours[0, k]) * wall_gain
-        env = jnp.where(hit.id == FLOOR_ID, floor, jnp.where(hit.id == SKY_ID, SKY[k], wall))
+        env = jnp.where(hit.id == FLOOR_ID, floor, jnp.where(hit.id == SKY_ID, SKY[k], wall)) * detail
         out.append(jnp.where(hit.id < N_SLOTS, hit.colour[k], env))
     return tuple(out)
 
@@ -309,21 +325,28 @@ def _lit(room: Room, hit: Hit, light) -> jax.Array:
 
 
 def shade(room: Room, hit: Hit, ray_d, shadows: bool = True) -> jax.Array:
-    """Packed RGB (one uint32 per ray, see `unpack_rgb`): albedo x (ambient + Lambert), specular, shadows.
+    """Packed RGB (one uint32 per ray, see `unpack_rgb`): albedo x (ambient + direct light), the room's shading.
 
-    One scalar output per ray on purpose: XLA evaluates a fused expression once per output
-    element, so an (..., 3) result would trace every pixel three times.
+    Reference shading (docs/reference.md): albedo x (AMBIENT + v (DIFFUSE n.l + SPECULAR max(r_z, 0)^2)),
+    v = shadow_direct + (1 - shadow_direct) lit, r the light's reflection: ambient is never shadowed
+    and the specular does not depend on the view. Phong: albedo x (AMBIENT + DIFFUSE n.l lit) +
+    SPECULAR lit (n.h)^SHININESS. One scalar output per ray on purpose: XLA evaluates a fused
+    expression once per output element, so an (..., 3) result would trace every pixel three times.
     """
     light = np.asarray(LIGHT_DIR, np.float32) / np.linalg.norm(LIGHT_DIR)
     n = hit.normal
-    ndotl = jnp.maximum(n[0] * light[0] + n[1] * light[1] + n[2] * light[2], 0.0)
+    n_l = n[0] * light[0] + n[1] * light[1] + n[2] * light[2]
+    ndotl = jnp.maximum(n_l, 0.0)
+    lit = _lit(room, hit, light) if shadows else 1.0
+    lit = lit * (ndotl > 0)
     hx, hy, hz = light[0] - ray_d[0], light[1] - ray_d[1], light[2] - ray_d[2]
     hinv = jax.lax.rsqrt(hx * hx + hy * hy + hz * hz)
     ndoth = jnp.maximum((n[0] * hx + n[1] * hy + n[2] * hz) * hinv, 0.0)
-    lit = _lit(room, hit, light) if shadows else 1.0
-    lit = lit * (ndotl > 0)
-    gain = AMBIENT + DIFFUSE * ndotl * lit
-    spec = SPECULAR * lit * ndoth**SHININESS
+    r_z = jnp.maximum(2.0 * n_l * n[2] - light[2], 0.0)
+    visible = room.shadow_direct + (1.0 - room.shadow_direct) * lit
+    phong = room.specular_view
+    gain = AMBIENT + visible * (DIFFUSE * ndotl + jnp.where(phong, 0.0, SPECULAR * r_z * r_z))
+    spec = jnp.where(phong, SPECULAR * lit * ndoth**SHININESS, 0.0)
     is_sky = hit.id == SKY_ID
     packed = jnp.uint32(0)
     for k, a in enumerate(_albedo(room, hit)):

@@ -1,7 +1,7 @@
 """Experiment configuration: a frozen pydantic model, loaded from YAML (and `--set KEY=VALUE`) and validated.
 
 This module imports neither JAX nor the rest of the package: it is the root of the layout, and the
-other modules take their choices (modes, textures, ...) from it.
+other modules take their choices (modes, looks, ...) from it.
 """
 
 from __future__ import annotations
@@ -20,7 +20,8 @@ PRECISIONS = ("float32", "bfloat16")
 INITS = ("torch", "lecun")
 MOTOR_INPUTS = ("reference", "paper", "unwrapped", "cos_sin")
 STATIC_BASES = ("room", "origin")
-TEXTURES = ("reference", "checker")
+LOOKS = ("reference", "plain", "checker")
+SHADINGS = ("reference", "phong")
 CAMERA_YAWS = ("fixed", "motor")
 WORLDS = ("room", "ether")
 
@@ -81,9 +82,15 @@ class Config(BaseModel):
         "reference", description="one of reference, paper, unwrapped, cos_sin "
                                  "(reference: the 5-D vector with the wrist's reading; paper: m, 4-D)")
     static_base: Literal[STATIC_BASES] = Field(
-        "room", description="one of room, origin (static mode's base: one hop per room, or the origin for every room)")
-    textures: Literal[TEXTURES] = Field(
-        "reference", description="one of reference, checker (floor and walls: low-contrast as the reference's, or jittered checkers)")
+        "origin", description="one of origin, room (static mode's base: the origin for every room, or one hop per room)")
+    look: Literal[LOOKS] = Field(
+        "reference", description="one of reference, plain, checker (floor and walls: colours drawn per room over the "
+                                 "reference's brightness ranges; the earlier pale floor and dark walls; jittered checkers)")
+    texture_detail: Number = Field(
+        1.0, ge=0, le=4, description="a number in [0, 4] (world-fixed fine detail on floor and walls, relative to the reference's; 0: none)")
+    shading: Literal[SHADINGS] = Field(
+        "reference", description="one of reference, phong (reference: direct light x 0.8 in shadow, view-independent specular; "
+                                 "phong: only ambient in shadow, Blinn-Phong specular)")
     n_joints: int = _int(1, "an integer in 1..8 (arm segments, each 1.5 m / n_joints)", 3, high=8)
     n_distractors: int = _int(0, "an integer in 0..8 (motor components that change nothing)", 1, high=8)
     camera_yaw: Literal[CAMERA_YAWS] = Field(
@@ -164,6 +171,20 @@ def make_config(overrides: dict[str, Any], where: str = "config", set_keys: froz
         help_ = Config.model_fields[key].description if key in Config.model_fields else err["msg"]
         got = overrides.get(key, Config.model_fields[key].default if key in Config.model_fields else None)
         raise ConfigError(f"{at}: key '{key}' must be {help_}, got {got!r}") from None
+
+
+def upgrade_recorded(config: dict[str, Any]) -> dict[str, Any]:
+    """A config recorded by an earlier version (a results.json), in today's keys, meaning what it ran.
+
+    Before the reference look, `textures` named the look ("reference" is today's `look: plain`),
+    with no fine detail and Phong shading; before `static_base` existed, static's base was the origin.
+    """
+    config = dict(config)
+    if "look" not in config:
+        textures = config.pop("textures", "reference")
+        config.update(look="plain" if textures == "reference" else textures, texture_detail=0.0, shading="phong")
+    config.setdefault("static_base", "origin")
+    return config
 
 
 def parse_set(items: list[str]) -> dict[str, Any]:

@@ -1,8 +1,9 @@
 # Named experiments for `python -m mjx_space.sweep --experiment NAME`.
 # Every key of mjx_space.config.Config may be set; `defaults` apply to all experiments.
 # The Config defaults are the experiment the paper ran (its reference code: docs/reference.md):
-# the 5-D motor input, PyTorch's initialisation, one static base per room, the low-contrast look;
-# products in bfloat16 with float32 accumulation (`precision: float32` for the reference's).
+# the 5-D motor input, PyTorch's initialisation, static's base at the origin, the reference's look
+# (per-room floor and wall colours, world-fixed fine detail, its shading); products in bfloat16 with
+# float32 accumulation (`precision: float32` for the reference's).
 defaults:
   n_alphas: 21
 
@@ -24,10 +25,8 @@ experiments:
     batch_size: 128
     motor_input: paper
 
-  # The smallest tried that shows the paper's orderings at the defaults, each by a paired test over
-  # its runs (D0 nominal < static < dynamic, D10 dynamic above both, D10 nominal ~ static): 12 runs
-  # on half of the paper's data, 10 epochs; under 5 minutes on two cores. With less data static is
-  # as metric as nominal, or more (docs/quick.md).
+  # 12 runs on half of the paper's data, 10 epochs; under 5 minutes on two cores: a first look at
+  # the paper's orderings (docs/quick.md says which hold at this size).
   quick:
     n_runs: 12
     n_rooms: 10

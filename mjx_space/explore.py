@@ -11,9 +11,9 @@ from flax import struct
 from mjx_space.body import DEFAULT, N_MOTORS, Body, sensor_pose, sensor_position
 from mjx_space.camera import render
 from mjx_space.checks import check_positive_int
-from mjx_space.config import MODES, STATIC_BASES, TEXTURES, WORLDS
+from mjx_space.config import MODES, STATIC_BASES, WORLDS
 from mjx_space.ether import sample_ether, sense
-from mjx_space.room import sample_room
+from mjx_space.room import Style, sample_room
 
 HOP = 1.5  # base hops uniform in [-HOP, HOP]^2: the arm's reach
 
@@ -51,12 +51,12 @@ class Transitions:
     turn_tp1: jax.Array  # (N,) world
 
 
-def bases(key: jax.Array, mode: jax.Array | int, n: int, static_base: str = "room") -> tuple[jax.Array, jax.Array]:
+def bases(key: jax.Array, mode: jax.Array | int, n: int, static_base: str = "origin") -> tuple[jax.Array, jax.Array]:
     """Base positions at t and t+1 for n transitions in one room: the defining rule of each mode.
 
     nominal: one hop, then both motor states from there; static: the base never moves in the
-    room, at one hop drawn for the room ("room", as the paper and its reference code) or at the
-    origin ("origin"); dynamic: an independent hop between m_t and m_t+1. `mode` may be traced.
+    room, at the origin ("origin", as the reference ran it) or at one hop drawn for the room
+    ("room", as an earlier version of the reference); dynamic: an independent hop between m_t and m_t+1. `mode` may be traced.
     """
     if static_base not in STATIC_BASES:
         raise ValueError(f"static_base: expected one of {STATIC_BASES}, got {static_base!r}")
@@ -73,7 +73,7 @@ def bases(key: jax.Array, mode: jax.Array | int, n: int, static_base: str = "roo
     return base_t, base_tp1
 
 
-def turns(key: jax.Array, mode: jax.Array | int, n: int, static_base: str = "room") -> tuple[jax.Array, jax.Array]:
+def turns(key: jax.Array, mode: jax.Array | int, n: int, static_base: str = "origin") -> tuple[jax.Array, jax.Array]:
     """The base's yaw at t and t+1 when the camera turns: a hop also turns the base by a uniform angle.
 
     The same rule as `bases`: static keeps one turn per room (drawn, or 0 at the origin), dynamic
@@ -89,7 +89,7 @@ def turns(key: jax.Array, mode: jax.Array | int, n: int, static_base: str = "roo
 
 
 def explore_room(key: jax.Array, room, mode: jax.Array | int, n_transitions: int, resolution: int = 16,
-                 static_base: str = "room", body: Body = DEFAULT, world: str = "room", turn_base: bool = True) -> Transitions:
+                 static_base: str = "origin", body: Body = DEFAULT, world: str = "room", turn_base: bool = True) -> Transitions:
     """n_transitions random transitions in one room (a Room, or an Ether field) under one mode (same key: same m and hops).
 
     With a turning camera, hops also turn the base (`turns`) unless turn_base is false.
@@ -118,36 +118,36 @@ def explore_room(key: jax.Array, room, mode: jax.Array | int, n_transitions: int
 
 
 def explore(key: jax.Array, n_rooms: int = 10, n_transitions: int = 10_000, modes=MODES, resolution: int = 16,
-            static_base: str = "room", textures: str = "reference", body: Body = DEFAULT, world: str = "room",
+            static_base: str = "origin", style: Style = Style(), body: Body = DEFAULT, world: str = "room",
             turn_base: bool = True):
     """One run's data: the same n_rooms rooms and motor draws for every mode (names or indices).
 
     Returns (rooms, transitions) with transitions of shape (n_modes, n_rooms * n_transitions, ...);
-    rooms are Ether fields for world "ether". Pure in key; jit-compiled (sizes, modes, styles and the body are static).
+    rooms are Ether fields for world "ether". Pure in key; jit-compiled (sizes, modes, the room's style and the body are static).
     """
     modes = check_explore_args(n_rooms, n_transitions, modes)
     check_positive_int("resolution", resolution)
     if static_base not in STATIC_BASES:
         raise ValueError(f"static_base: expected one of {STATIC_BASES}, got {static_base!r}")
-    if textures not in TEXTURES:
-        raise ValueError(f"textures: expected one of {TEXTURES}, got {textures!r}")
+    if not isinstance(style, Style):
+        raise ValueError(f"style: expected a mjx_space.room.Style, got {style!r}")
     if world not in WORLDS:
         raise ValueError(f"world: expected one of {WORLDS}, got {world!r}")
     if not isinstance(body, Body):
         raise ValueError(f"body: expected a mjx_space.body.Body, got {body!r}")
-    return explore_program(key, n_rooms, n_transitions, modes, resolution, static_base, textures, body, world, bool(turn_base))
+    return explore_program(key, n_rooms, n_transitions, modes, resolution, static_base, style, body, world, bool(turn_base))
 
 
-@functools.partial(jax.jit, static_argnames=("n_rooms", "n_transitions", "modes", "resolution", "static_base", "textures",
+@functools.partial(jax.jit, static_argnames=("n_rooms", "n_transitions", "modes", "resolution", "static_base", "style",
                                              "body", "world", "turn_base"))
-def explore_program(key, n_rooms, n_transitions, modes, resolution=16, static_base="room", textures="reference",
+def explore_program(key, n_rooms, n_transitions, modes, resolution=16, static_base="origin", style=Style(),
                     body=DEFAULT, world="room", turn_base=True):
     """`explore` without the argument checks, for callers that validated them (the training program)."""
     k_rooms, k_explore = jax.random.split(key)
     if world == "ether":
         rooms = jax.vmap(functools.partial(sample_ether, dim_s=3 * resolution**2))(jax.random.split(k_rooms, n_rooms))
     else:
-        rooms = jax.vmap(functools.partial(sample_room, textures=textures))(jax.random.split(k_rooms, n_rooms))
+        rooms = jax.vmap(functools.partial(sample_room, style=style))(jax.random.split(k_rooms, n_rooms))
     room_keys = jax.random.split(k_explore, n_rooms)
     one = functools.partial(explore_room, n_transitions=n_transitions, resolution=resolution, static_base=static_base,
                             body=body, world=world, turn_base=turn_base)

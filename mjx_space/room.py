@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import jax
 import jax.numpy as jnp
 import numpy as np
 from flax import struct
 
-from mjx_space.config import TEXTURES
+from mjx_space.config import LOOKS, SHADINGS
 from mjx_space.scene import AMBIENT, DIFFUSE, EYE_HEIGHT, FOVY_DEG, LIGHT_DIR, SPECULAR, camera_xyaxes
 
 HALF_SIZE = 3.5
@@ -35,6 +37,48 @@ KIND_SIZE = np.array(
 )
 KIND_CENTRE_Z = np.array([0.425, 0.45, 0.425, 0.22, 0.34], np.float32)
 N_HUES = 12
+
+# The reference look (docs/reference.md): per room, a floor and a wall colour of uniform hue, saturation
+# uniform over these ranges and brightness (the mean of R, G, B) uniform over the reference's textures'
+# ranges; world-fixed multiplicative detail on DETAIL_CELL cells, uniform in 1 +- DETAIL_AMPLITUDE
+# (floor, walls) at texture_detail 1.
+FLOOR_SATURATION, FLOOR_BRIGHTNESS = (0.2, 0.7), (0.09, 0.86)
+WALL_SATURATION, WALL_BRIGHTNESS = (0.1, 0.6), (0.30, 0.72)
+DETAIL_CELL = 0.02
+DETAIL_AMPLITUDE = (0.14, 0.25)
+SHADOW_DIRECT = 0.8  # reference shading: the share of direct light a shadowed point keeps
+
+
+@dataclasses.dataclass(frozen=True)
+class Style:
+    """How rooms look, one key per part (hashable: a static argument of the jitted programs).
+
+    look: floor and wall colours ("reference": drawn per room over the reference's brightness
+    ranges; "plain": the earlier pale floor and dark walls; "checker": jittered checkers).
+    texture_detail: amplitude of the world-fixed fine detail, relative to the reference's (0: none).
+    shading: "reference" (ambient unshadowed, direct light x 0.8 in shadow, view-independent
+    specular) or "phong" (the earlier: no direct light in shadow, Blinn-Phong specular).
+    """
+
+    look: str = "reference"
+    texture_detail: float = 1.0
+    shading: str = "reference"
+
+    def __post_init__(self):
+        if self.look not in LOOKS:
+            raise ValueError(f"look: expected one of {LOOKS}, got {self.look!r}")
+        if self.shading not in SHADINGS:
+            raise ValueError(f"shading: expected one of {SHADINGS}, got {self.shading!r}")
+        if not (isinstance(self.texture_detail, (int, float)) and 0 <= self.texture_detail <= 1 / max(DETAIL_AMPLITUDE)):
+            raise ValueError(f"texture_detail: expected a number in [0, {1 / max(DETAIL_AMPLITUDE):g}], got {self.texture_detail!r}")
+
+    @classmethod
+    def of(cls, cfg) -> "Style":
+        """The style of a Config."""
+        return cls(look=cfg.look, texture_detail=float(cfg.texture_detail), shading=cfg.shading)
+
+
+PLAIN = Style(look="plain", texture_detail=0.0, shading="phong")  # the look before the reference's was measured
 
 
 def hsv(h: jax.Array, s: float, v: float) -> jax.Array:
@@ -68,17 +112,29 @@ class Room:
     wall_panel: jax.Array  # () panel width in metres
     tile_gain: jax.Array  # (2, 2) per-tile brightness jitter, floor and walls: gain = a + b * hash(tile)
     wall_circles: jax.Array  # () bool: a circle in each wall panel instead of a checker of panels
+    detail: jax.Array  # (2,) amplitude of the world-fixed fine detail on the floor and on the walls
+    shadow_direct: jax.Array  # () share of direct light kept in shadow (0: only ambient remains)
+    specular_view: jax.Array  # () bool: Blinn-Phong (view-dependent) specular instead of the reference's
 
 
-def sample_room(key: jax.Array, textures: str = "reference") -> Room:
-    """Draw one room from a PRNG key: 16 objects on the jittered 4 x 4 grid, textures, colours.
+def _uniform(key: jax.Array, lo_hi: tuple[float, float]) -> jax.Array:
+    return jax.random.uniform(key, (), minval=lo_hi[0], maxval=lo_hi[1])
 
-    textures "reference": low-contrast floor tiles and dark walls with a darker circle in each
-    panel, no per-tile jitter (the look of the paper's rooms); "checker": saturated checkers with
-    a brightness jitter per tile. The objects are the same for both (same key, same draws).
+
+def _colour(key: jax.Array, hue: jax.Array, saturation: tuple[float, float], brightness: tuple[float, float]) -> jax.Array:
+    """An RGB colour of the given hue, a uniform saturation and a uniform brightness (mean of R, G, B; clipped to 1)."""
+    k_s, k_b = jax.random.split(key)
+    c = hsv(hue, _uniform(k_s, saturation), 1.0)
+    return jnp.clip(c * _uniform(k_b, brightness) / jnp.mean(c), 0.0, 1.0)
+
+
+def sample_room(key: jax.Array, style: Style = Style()) -> Room:
+    """Draw one room from a PRNG key: 16 objects on the jittered 4 x 4 grid, floor and walls as `style` says.
+
+    The objects are the same whatever the style (same key, same draws); so are the tile and panel sizes.
     """
-    if textures not in TEXTURES:
-        raise ValueError(f"textures: expected one of {TEXTURES}, got {textures!r}")
+    if not isinstance(style, Style):
+        raise ValueError(f"style: expected a mjx_space.room.Style, got {style!r}")
     k_extra, k_cells, k_jit, k_yaw, k_hue, k_floor, k_wall, k_tile = jax.random.split(key, 8)
     extra_kind = jax.random.randint(k_extra, (), 0, len(KINDS))
     in_kind = np.tile(np.arange(SLOTS_PER_KIND), len(KINDS))
@@ -93,7 +149,12 @@ def sample_room(key: jax.Array, textures: str = "reference") -> Room:
     hue = jax.random.randint(k_hue, (N_SLOTS,), 0, N_HUES) / N_HUES
     colour = hsv(hue, 0.9, 0.9)
     h_floor, h_wall = jax.random.uniform(k_floor, ()), jax.random.uniform(k_wall, ())
-    if textures == "checker":
+    if style.look == "reference":
+        floor = _colour(jax.random.fold_in(k_floor, 1), h_floor, FLOOR_SATURATION, FLOOR_BRIGHTNESS)
+        wall = _colour(jax.random.fold_in(k_wall, 1), h_wall, WALL_SATURATION, WALL_BRIGHTNESS)
+        floor_colours, wall_colours = jnp.stack([floor, floor]), jnp.stack([wall, wall])
+        tile_gain = jnp.array([[1.0, 0.0], [1.0, 0.0]], jnp.float32)
+    elif style.look == "checker":
         floor_colours = jnp.stack([hsv(h_floor, 0.45, 0.85), hsv(h_floor, 0.45, 0.62)])
         wall_colours = jnp.stack([hsv(h_wall, 0.2, 0.42), hsv(h_wall, 0.2, 0.26)])
         tile_gain = jnp.array([[0.92, 0.16], [0.9, 0.2]], jnp.float32)
@@ -113,7 +174,10 @@ def sample_room(key: jax.Array, textures: str = "reference") -> Room:
         wall_colours=wall_colours,
         wall_panel=tile[1],
         tile_gain=tile_gain,
-        wall_circles=jnp.asarray(textures == "reference"),
+        wall_circles=jnp.asarray(style.look == "plain"),
+        detail=jnp.asarray(DETAIL_AMPLITUDE, jnp.float32) * style.texture_detail,
+        shadow_direct=jnp.float32(SHADOW_DIRECT if style.shading == "reference" else 0.0),
+        specular_view=jnp.asarray(style.shading == "phong"),
     )
 
 

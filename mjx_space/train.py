@@ -22,6 +22,7 @@ from mjx_space.config import Config
 from mjx_space.explore import Transitions, explore_program, grid_poses, grid_positions
 from mjx_space.metric import dissimilarity, explained, project_positions, singular_values
 from mjx_space.model import Predictor, first_layer_on_h, scale_sensation
+from mjx_space.room import Style
 
 
 @struct.dataclass
@@ -167,7 +168,7 @@ def make_train(cfg: Config) -> Train:
     def data(key: jax.Array) -> Transitions:
         """A run's transitions for every mode of cfg: (n_modes, N, ...)."""
         return explore_program(jax.random.fold_in(key, 0), cfg.n_rooms, cfg.n_transitions, cfg.mode_indices, cfg.resolution,
-                               cfg.static_base, cfg.textures, body, cfg.world, cfg.turn_base)[1]
+                               cfg.static_base, Style.of(cfg), body, cfg.world, cfg.turn_base)[1]
 
     def experiment(key: jax.Array) -> tuple[jax.Array, dict[str, jax.Array]]:
         """One whole run, pure in its key: data, training of every mode, metrics. Returns (losses, metrics)."""

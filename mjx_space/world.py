@@ -1,8 +1,9 @@
-"""`python -m mjx_space.world`: pictures of a room and of what the agent sees in the three modes."""
+"""`python -m mjx_space.world`: pictures of a room and of what the agent sees in the three modes, or (--stats) its image statistics."""
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
@@ -11,12 +12,12 @@ import numpy as np
 
 from mjx_space.body import Body
 from mjx_space.camera import render_view
-from mjx_space.config import CAMERA_YAWS, MODES, TEXTURES, WORLDS
+from mjx_space.config import CAMERA_YAWS, LOOKS, MODES, SHADINGS, WORLDS
 from mjx_space.devices import use_cpu_cores
 from mjx_space.ether import sense
 from mjx_space.explore import explore
 from mjx_space.files import atomic_write
-from mjx_space.room import HALF_SIZE, room_to_mjcf
+from mjx_space.room import HALF_SIZE, Style, room_to_mjcf
 
 
 def overview(room, resolution: int = 256) -> np.ndarray:
@@ -33,7 +34,7 @@ def ether_map(field, resolution: int = 160) -> np.ndarray:
     return s[:, :, 0, 0, :]
 
 
-def save_pictures(out: Path, seed: int = 0, n_pairs: int = 4, textures: str = "reference", body: Body = Body(),
+def save_pictures(out: Path, seed: int = 0, n_pairs: int = 4, style: Style = Style(), body: Body = Body(),
                   world: str = "room") -> list[Path]:
     """Write overview.png, sensations.png and, for a room, room.xml (the room for MuJoCo) into out.
 
@@ -46,7 +47,7 @@ def save_pictures(out: Path, seed: int = 0, n_pairs: int = 4, textures: str = "r
     from matplotlib.image import imsave
 
     out.mkdir(parents=True, exist_ok=True)
-    rooms, data = explore(jax.random.key(seed), n_rooms=1, n_transitions=n_pairs, textures=textures, body=body, world=world)
+    rooms, data = explore(jax.random.key(seed), n_rooms=1, n_transitions=n_pairs, style=style, body=body, world=world)
     room = jax.tree.map(lambda x: x[0], rooms)
     written = []
 
@@ -85,21 +86,47 @@ def save_pictures(out: Path, seed: int = 0, n_pairs: int = 4, textures: str = "r
     return written
 
 
+def save_statistics(out: Path, style: Style, world: str, seed: int, n_rooms: int, n_positions: int) -> Path:
+    """Write the world's image statistics (`mjx_space.imagestats`) to out/image_stats.json and print their table."""
+    from mjx_space.imagestats import format_statistics, image_statistics
+
+    stats = image_statistics(style, n_rooms=n_rooms, n_positions=n_positions, seed=seed, world=world)
+    out.mkdir(parents=True, exist_ok=True)
+    print(format_statistics([(f"{style.look}, detail {style.texture_detail:g}, {style.shading} shading", stats)]))
+    return atomic_write(out / "image_stats.json", json.dumps(stats, indent=1) + "\n")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Command line entry point."""
     parser = argparse.ArgumentParser(prog="python -m mjx_space.world", description=__doc__)
     parser.add_argument("--out", type=Path, default=Path("out/world"), help="output folder")
-    parser.add_argument("--seed", type=int, default=0, help="PRNG seed of the room and the moves")
-    parser.add_argument("--textures", choices=TEXTURES, default="reference", help="the look of floor and walls")
+    parser.add_argument("--seed", type=int, default=0, help="PRNG seed of the rooms and the moves")
+    parser.add_argument("--look", choices=LOOKS, default="reference", help="floor and wall colours")
+    parser.add_argument("--texture-detail", type=float, default=1.0, help="world-fixed fine detail, relative to the reference's (0: none)")
+    parser.add_argument("--shading", choices=SHADINGS, default="reference", help="the light model")
     parser.add_argument("--world", choices=WORLDS, default="room", help="rendered rooms or the picture-free ether")
     parser.add_argument("--camera-yaw", choices=CAMERA_YAWS, default="fixed", help="a fixed camera or one the wrist's motor turns")
     parser.add_argument("--n-joints", type=int, default=3, help="arm segments (1.5 m in all)")
+    stats = parser.add_argument_group("image statistics (instead of pictures)")
+    stats.add_argument("--stats", action="store_true", help="write image_stats.json: how the pictures change with position")
+    stats.add_argument("--rooms", type=int, default=10, help="rooms measured (default 10)")
+    stats.add_argument("--positions", type=int, default=300, help="eye positions per room (default 300)")
     args = parser.parse_args(argv)
     if args.n_joints < 1:
         parser.error(f"--n-joints: expected an integer >= 1, got {args.n_joints}")
+    for flag, value in (("--rooms", args.rooms), ("--positions", args.positions)):
+        if value < 1:
+            parser.error(f"{flag}: expected an integer >= 1, got {value}")
+    try:
+        style = Style(look=args.look, texture_detail=args.texture_detail, shading=args.shading)
+    except ValueError as e:
+        parser.error(str(e).replace("texture_detail", "--texture-detail"))
     use_cpu_cores()
+    if args.stats:
+        print(save_statistics(args.out, style, args.world, args.seed, args.rooms, args.positions))
+        return 0
     body = Body(n_joints=args.n_joints, camera_yaw=args.camera_yaw)
-    for path in save_pictures(args.out, args.seed, textures=args.textures, body=body, world=args.world):
+    for path in save_pictures(args.out, args.seed, style=style, body=body, world=args.world):
         print(path)
     return 0
 

@@ -24,11 +24,10 @@ from pathlib import Path
 
 import numpy as np
 
-from mjx_space.config import MODES, Config, load_config, load_experiments, make_config
+from mjx_space.config import MODES, Config, load_config, load_experiments, make_config, upgrade_recorded
 from mjx_space.devices import use_cpu_cores
-from mjx_space.stats import claim_tests
+from mjx_space.stats import claim_label, claim_tests, holds
 
-ALPHA = 0.01
 BASELINE = "paper"
 SIZES = ("n_runs", "n_rooms", "n_transitions", "n_epochs", "grid_n")
 
@@ -38,19 +37,14 @@ def variants() -> list[str]:
     return [name for name in load_experiments() if name.startswith("robust_")]
 
 
-def holds(test: dict) -> bool:
-    """A claim holds at ALPHA: a < b significant, or for "alike" (two-sided) no significant difference."""
-    return test["p"] < ALPHA if test["alternative"] == "less" else not test["p"] < ALPHA
-
-
 def finished(out: Path, name: str, seed: int) -> dict | None:
     """The results of a finished sweep of experiment name in out/name, if its config is today's."""
     path = out / name / "results.json"
     if not path.exists():
         return None
     res = json.loads(path.read_text())
-    same = make_config(res["config"]).to_dict() == load_config(name).to_dict()  # keys added since: their defaults
-    return res if same and res["seed"] == seed else None
+    same = make_config(upgrade_recorded(res["config"])).to_dict() == load_config(name).to_dict()  # keys added since: their defaults
+    return {**res, "tests": claim_tests(res["runs"])} if same and res["seed"] == seed else None
 
 
 def run(out: Path, name: str, seed: int) -> dict:
@@ -91,20 +85,16 @@ def against_pose(res: dict) -> dict | None:
             "tests": [t for t in claim_tests(runs) if t["measure"] in ("D0", "D10")]}
 
 
-def claim_name(t: dict) -> str:
-    return f"{t['measure']} {t['a']} {'<' if t['alternative'] == 'less' else '~'} {t['b']}"
-
-
 def table(rows: dict[str, dict]) -> str:
     """Markdown: per variant the medians, and each claim's p with whether it holds."""
-    claims = list(dict.fromkeys(claim_name(t) for res in rows.values() for t in res["tests"] if t["measure"] in ("D0", "D10")))
+    claims = list(dict.fromkeys(claim_label(t) for res in rows.values() for t in res["tests"] if t["measure"] in ("D0", "D10")))
     head = "| variant | runs | " + " | ".join(f"{m} D0 / D10" for m in MODES) + " | " + " | ".join(claims) + " |"
     lines = [head, "|" + "---|" * (2 + len(MODES) + len(claims))]
     for name, res in rows.items():
         med = medians(res)
         n = len({r["run"] for r in res["runs"]})
         cells = [f"{med[m]['D0']:.4f} / {med[m]['D10']:.4f}" if m in med else "" for m in MODES]
-        tests = {claim_name(t): t for t in res["tests"]}
+        tests = {claim_label(t): t for t in res["tests"]}
         cells += [f"{tests[c]['p']:.2g} {'yes' if holds(tests[c]) else '**no**'}" if c in tests else "" for c in claims]
         lines.append(f"| {name} | {n} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
@@ -115,7 +105,7 @@ def label(name: str, res: dict) -> str:
     if name == "defaults":
         return f"defaults (`{BASELINE}`, runs 0-{max(r['run'] for r in res['runs'])})"
     default = Config().to_dict()
-    changed = [f"`{k}` {str(v).lower() if isinstance(v, bool) else v}" for k, v in make_config(res["config"]).to_dict().items()
+    changed = [f"`{k}` {str(v).lower() if isinstance(v, bool) else v}" for k, v in make_config(upgrade_recorded(res["config"])).to_dict().items()
                if k not in SIZES and v != default[k]]
     return ", ".join(changed) + (", D against the pose" if name.endswith("(pose)") else "")
 
@@ -123,10 +113,10 @@ def label(name: str, res: dict) -> str:
 def verdicts(rows: dict[str, dict]) -> str:
     """Markdown for the README: whether each claim holds (p where not) and static's median D0; variants alike in every verdict share a row."""
     short = {"nominal": "nom", "static": "stat", "dynamic": "dyn"}
-    claims = list(dict.fromkeys(claim_name(t) for res in rows.values() for t in res["tests"] if t["measure"] in ("D0", "D10")))
+    claims = list(dict.fromkeys(claim_label(t) for res in rows.values() for t in res["tests"] if t["measure"] in ("D0", "D10")))
     groups: dict[tuple, list[tuple[str, str]]] = {}
     for name, res in rows.items():
-        tests = {claim_name(t): t for t in res["tests"]}
+        tests = {claim_label(t): t for t in res["tests"]}
         cells = tuple(("yes" if holds(tests[c]) else f"**no** ({tests[c]['p']:.2g})") if c in tests else "" for c in claims)
         static = medians(res).get("static", {}).get("D0")
         groups.setdefault((name == "defaults", *cells), []).append((label(name, res), "" if static is None else f"{static:.3f}"))
@@ -199,7 +189,7 @@ def main(argv: list[str] | None = None) -> int:
     (args.out / "verdicts.md").write_text(verdicts(rows) + "\n")
     (args.out / "robustness.json").write_text(json.dumps(
         {name: {"experiment": res["experiment"], "config": res["config"], "medians": medians(res), "tests": res["tests"],
-                "holds": {claim_name(t): holds(t) for t in res["tests"]}} for name, res in rows.items()}, indent=1))
+                "holds": {claim_label(t): holds(t) for t in res["tests"]}} for name, res in rows.items()}, indent=1))
     figure(rows, args.out / "robustness.png")
     print(md)
     return 0

@@ -159,6 +159,52 @@ def test_shadows_darken_and_light_matters():
     assert np.all(shadowed <= lit + 1) and np.mean(shadowed < lit - 5) > 0.01
 
 
+def _room_with_one_box(style):
+    """An empty room but for one box at (2, 0) in the agent's view, floor and walls without fine detail."""
+    room = ms.sample_room(jax.random.key(2), style)
+    active = jnp.zeros_like(room.active).at[0].set(True)
+    return room.replace(active=active, centre=room.centre.at[0].set(jnp.array([2.0, 0.0, 0.425])))
+
+
+def test_reference_shading_is_the_closed_form():
+    """Floor pixels: albedo x (0.6 + v (0.35 l_z + 0.05 l_z^2)), v = 1 lit, 0.8 in the box's shadow; the same from every view."""
+    room = _room_with_one_box(ms.Style(texture_detail=0.0))
+    eyes = np.array([[0.0, 0.0], [-0.5, 0.7], [0.3, -1.0]])
+    img = np.asarray(ms.render(room, eyes, resolution=32)).astype(float)
+    unshadowed = np.asarray(ms.render(room, eyes, resolution=32, shadows=False)).astype(float)
+    floor = np.asarray(ms.render_ids(room, eyes, resolution=32)) == FLOOR_ID
+    l_z = 1.0 / np.linalg.norm([-0.5, -0.4, 1.0])
+    albedo = np.asarray(room.floor_colours[0], float)
+    lit = np.round(255 * albedo * (0.6 + 0.35 * l_z + 0.05 * l_z**2))
+    dark = np.round(255 * albedo * (0.6 + 0.8 * (0.35 * l_z + 0.05 * l_z**2)))
+    is_lit = np.all(np.abs(img[floor] - lit) <= 1, axis=1)
+    is_dark = np.all(np.abs(img[floor] - dark) <= 1, axis=1)
+    assert np.all(is_lit | is_dark)
+    shadowed = np.any(img[floor] != unshadowed[floor], axis=1)
+    assert 0.01 < shadowed.mean() < 0.5 and np.all(is_dark[shadowed])
+    assert np.all(np.abs(unshadowed[floor] - lit) <= 1)  # view-independent: one colour for the whole floor
+
+
+def test_phong_shading_keeps_only_ambient_in_shadow_and_depends_on_the_view():
+    room = _room_with_one_box(ms.Style(texture_detail=0.0, shading="phong"))
+    eyes = np.array([[0.0, 0.0], [-0.5, 0.7]])
+    img = np.asarray(ms.render(room, eyes, resolution=32)).astype(float)
+    unshadowed = np.asarray(ms.render(room, eyes, resolution=32, shadows=False)).astype(float)
+    floor = np.asarray(ms.render_ids(room, eyes, resolution=32)) == FLOOR_ID
+    shadowed = np.any(img[floor] != unshadowed[floor], axis=1)
+    ambient = np.round(255 * 0.6 * np.asarray(room.floor_colours[0], float))
+    assert shadowed.mean() > 0.01 and np.all(np.abs(img[floor][shadowed] - ambient) <= 1)
+    from mjx_space.camera import agent_dirs
+
+    light = np.array([-0.5, -0.4, 1.0]) / np.linalg.norm([-0.5, -0.4, 1.0])
+    h = light - agent_dirs(32).reshape(32, 32, 3).astype(float)  # Blinn-Phong's half vector, per ray
+    n_h = h[..., 2] / np.linalg.norm(h, axis=-1)
+    expected = 255 * (np.asarray(room.floor_colours[0], float) * (0.6 + 0.35 * light[2]) + 0.05 * n_h[..., None] ** 32)
+    expected = np.round(np.broadcast_to(expected, unshadowed.shape))
+    assert np.all(np.abs(unshadowed[floor] - expected[floor]) <= 1)
+    assert len(np.unique(unshadowed[floor], axis=0)) > 1  # the specular highlight depends on the view
+
+
 @pytest.mark.parametrize(
     "kwargs, match",
     [

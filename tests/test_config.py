@@ -41,7 +41,7 @@ def write(tmp_path: Path, text: str) -> Path:
         ("experiments:\n  tiny:\n    init: xavier\n", "init"),
         ("experiments:\n  tiny:\n    motor_input: 6d\n", "motor_input"),
         ("experiments:\n  tiny:\n    static_base: 0\n", "static_base"),
-        ("experiments:\n  tiny:\n    textures: stripes\n", "textures"),
+        ("experiments:\n  tiny:\n    look: stripes\n", "look"),
         ("experiments:\n  tiny:\n    noise_motor: -0.1\n", "noise_motor"),
         ("experiments:\n  tiny:\n    n_joints: 0\n", "n_joints"),
         ("experiments:\n  tiny:\n    n_joints: 2.5\n", "n_joints"),
@@ -111,7 +111,7 @@ def test_set_overrides_keys_and_is_validated_the_same_way(tmp_path, capsys):
     cfg = load_config("quick", overrides=parse_set(["n_runs=4", "dim_h=4", "modes=[nominal, static]", "lr=1e-3"]))
     assert (cfg.n_runs, cfg.dim_h, cfg.modes, cfg.lr) == (4, 4, ("nominal", "static"), 1e-3)
     assert cfg.n_transitions == load_config("quick").n_transitions
-    for bad, needle in ((["dim_h=0"], "dim_h"), (["n_run=4"], "n_run"), (["dim_h"], "KEY=VALUE"), (["textures=stripes"], "textures")):
+    for bad, needle in ((["dim_h=0"], "dim_h"), (["n_run=4"], "n_run"), (["dim_h"], "KEY=VALUE"), (["look=stripes"], "look"), (["texture_detail=-1"], "texture_detail"), (["shading=flat"], "shading")):
         out = tmp_path / "o"
         assert main(["--experiment", "smoke", "--out", str(out), "--set", *bad]) == 2
         err = capsys.readouterr().err.strip()

@@ -49,11 +49,16 @@ def test_outputs(smoke):
     assert not list(out.glob(".*tmp*"))
 
 
-def test_smoke_gives_the_numbers_recorded_before(smoke):
-    """A smoke sweep gives the numbers recorded in tests/data (catches a change of behaviour in a refactoring)."""
-    _, res = smoke
-    recorded = json.loads((Path(__file__).parent / "data" / "smoke_seed0.json").read_text())
-    assert {k: SMOKE.to_dict().get(k) for k in recorded["config"]} == recorded["config"]
+@pytest.mark.parametrize("recorded_file", ["smoke_seed0.json", "smoke_seed0_reference_look.json"])
+def test_smoke_gives_the_numbers_recorded_before(smoke, tmp_path, recorded_file):
+    """A smoke sweep gives the numbers recorded in tests/data (catches a change of behaviour in a refactoring).
+
+    smoke_seed0.json holds the numbers of the earlier look (plain, no detail, Phong, one static base
+    per room), recorded before the reference look existed: the look's keys leave that world untouched.
+    """
+    recorded = json.loads((Path(__file__).parent / "data" / recorded_file).read_text())
+    cfg = make_config({**SMOKE.to_dict(), **recorded["config"]})
+    res = smoke[1] if cfg == SMOKE else run_sweep(cfg, tmp_path, "smoke", seed=0, progress=False, log=lambda *_: None)
     got = {(r["run"], r["mode"]): r for r in res["runs"]}
     for want in recorded["runs"]:
         r = got[(want["run"], want["mode"])]
