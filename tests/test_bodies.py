@@ -85,13 +85,15 @@ def test_a_motor_driven_wrist_turns_the_camera_as_mujoco_says():
 
 def test_exploring_with_a_turning_camera_renders_from_the_turned_pose():
     body = Body(camera_yaw="motor")
-    rooms, data = explore(jax.random.key(3), n_rooms=2, n_transitions=40, body=body)
+    rooms, data = explore(jax.random.key(3), n_rooms=2, n_transitions=40, body=body, static_base="room")
     i_nom, i_stat, i_dyn = range(3)
     np.testing.assert_array_equal(data.turn_t[i_nom], data.turn_tp1[i_nom])
     assert np.all(data.turn_t[i_dyn] != data.turn_tp1[i_dyn])
-    for r in range(2):  # static: one turn per room, different between rooms
+    for r in range(2):  # static with a base per room: one turn per room, different between rooms
         assert np.unique(np.asarray(data.turn_t[i_stat, 40 * r : 40 * (r + 1)])).size == 1
     assert data.turn_t[i_stat, 0] != data.turn_t[i_stat, 40]
+    _, at_origin = explore(jax.random.key(3), n_rooms=2, n_transitions=40, body=body)
+    assert np.all(np.asarray(at_origin.turn_t[i_stat]) == 0) and np.all(np.asarray(at_origin.base_t[i_stat]) == 0)
     assert np.std(np.asarray(data.turn_t[i_nom])) > 1.0  # uniform over the circle: std pi / sqrt(3)
     room = jax.tree.map(lambda x: x[0], rooms)
     for mode in range(3):

@@ -10,7 +10,8 @@ from mjx_space.explore import MODES, explore, grid_positions, motor_grid
 
 @pytest.fixture(scope="module")
 def run():
-    return explore(jax.random.key(0), n_rooms=2, n_transitions=50)
+    """Static with one base per room (the origin is the default; see the test of static_base below)."""
+    return explore(jax.random.key(0), n_rooms=2, n_transitions=50, static_base="room")
 
 
 def test_shapes_and_types(run):
@@ -33,7 +34,7 @@ def test_static_base_one_hop_per_room(run):
 
 def test_static_bases_spread_like_hops():
     """Over many rooms the static bases cover [-1.5, 1.5]^2 evenly (mean 0, variance 3^2 / 12)."""
-    _, data = explore(jax.random.key(1), n_rooms=400, n_transitions=1, modes=("static",), resolution=1)
+    _, data = explore(jax.random.key(1), n_rooms=400, n_transitions=1, modes=("static",), resolution=1, static_base="room")
     b = np.asarray(data.base_t[0])
     assert np.all(np.abs(b) <= 1.5)
     np.testing.assert_allclose(b.mean(0), 0, atol=0.2)
@@ -43,7 +44,7 @@ def test_static_bases_spread_like_hops():
 def test_static_base_origin_and_the_other_modes_unchanged(run):
     """static_base "origin" keeps the base at 0; nominal, dynamic, m and s of those modes don't depend on it."""
     _, data = run
-    _, origin = explore(jax.random.key(0), n_rooms=2, n_transitions=50, static_base="origin")
+    _, origin = explore(jax.random.key(0), n_rooms=2, n_transitions=50)  # the default: the origin
     i = MODES.index("static")
     assert np.all(np.asarray(origin.base_t[i]) == 0) and np.all(np.asarray(origin.base_tp1[i]) == 0)
     for mode in ("nominal", "dynamic"):

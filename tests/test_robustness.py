@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 
 from mjx_space.config import load_config
-from mjx_space.stats import claim_tests
+from mjx_space.stats import claim_label, claim_tests, holds
 
 spec = importlib.util.spec_from_file_location("robustness", Path(__file__).parents[1] / "scripts" / "robustness.py")
 robustness = importlib.util.module_from_spec(spec)
@@ -29,11 +29,11 @@ def test_verdicts_and_table_from_synthetic_runs():
         for mode, (d0, d10) in d.items():
             runs.append({"run": run, "mode": mode, "D0": d0 * (1 + 0.05 * rng.standard_normal()),
                          "D10": d10 * (1 + 0.05 * rng.standard_normal())})
-    tests = {robustness.claim_name(t): robustness.holds(t) for t in claim_tests(runs)}
+    tests = {claim_label(t): holds(t) for t in claim_tests(runs)}
     assert tests == {"D0 nominal < static": True, "D0 static < dynamic": True, "D10 nominal < dynamic": True,
-                     "D10 static < dynamic": True, "D10 nominal ~ static": True}
+                     "D10 static < dynamic": True, "D10 nominal not > static": True}
     flipped = [{**r, "D0": 0.1} if r["mode"] == "nominal" else r for r in runs]
-    assert not robustness.holds(claim_tests(flipped)[0])
+    assert not holds(claim_tests(flipped)[0])
     md = robustness.table({"v": {"runs": runs, "tests": claim_tests(runs)}})
     assert md.count("\n") == 2 and "| v | 10 |" in md and "**no**" not in md
 
@@ -44,8 +44,8 @@ def test_a_turning_cameras_pose_measures_make_a_second_row():
     res = {"experiment": "robust_x", "runs": runs, "tests": claim_tests(runs)}
     pose = robustness.against_pose(res)
     assert [r["D0"] for r in pose["runs"]] == [r["D0_pose"] for r in runs]
-    assert {robustness.claim_name(t) for t in pose["tests"]} == {
-        "D0 nominal < static", "D0 static < dynamic", "D10 nominal < dynamic", "D10 static < dynamic", "D10 nominal ~ static"}
+    assert {claim_label(t) for t in pose["tests"]} == {
+        "D0 nominal < static", "D0 static < dynamic", "D10 nominal < dynamic", "D10 static < dynamic", "D10 nominal not > static"}
     assert robustness.against_pose({"runs": [{k: v for k, v in r.items() if "pose" not in k} for r in runs]}) is None
     md = robustness.table({"robust_x": res, "robust_x (pose)": pose})
     assert md.splitlines()[0].count("|") == 2 + 3 + 5 + 1
@@ -54,9 +54,9 @@ def test_a_turning_cameras_pose_measures_make_a_second_row():
 def test_verdicts_name_the_changed_keys_and_say_which_claims_fail():
     runs = [{"run": i, "mode": m, "D0": d + 0.001 * i, "D10": d / 10}
             for i in range(10) for m, d in (("nominal", 0.01), ("static", 0.06), ("dynamic", 0.05))]
-    config = {"n_runs": 10, "grid_n": 5, "n_joints": 5, "turn_base": False}
+    config = {"n_runs": 10, "grid_n": 5, "n_joints": 5, "turn_base": False, "look": "reference"}
     res = {"experiment": "robust_x", "config": config, "runs": runs, "tests": claim_tests(runs)}
-    other = {**res, "config": {"dim_h": 2}, "runs": [{**r, "D0": r["D0"] * 2} for r in runs]}
+    other = {**res, "config": {"dim_h": 2, "look": "reference"}, "runs": [{**r, "D0": r["D0"] * 2} for r in runs]}
     other["tests"] = claim_tests(other["runs"])
     rows = robustness.verdicts({"defaults": {**res, "config": {}}, "robust_x": res, "robust_y": other}).splitlines()
     assert rows[0].startswith("| variant | D0 nom < stat | D0 stat < dyn |") and rows[0].endswith("| static D0 |")

@@ -1,6 +1,7 @@
 """The claims' tests against scipy on hand-made paired runs."""
 
 import numpy as np
+import pytest
 from scipy.stats import wilcoxon
 
 from mjx_space.stats import ALPHA, CLAIMS, claim_tests, format_tests, paired
@@ -26,7 +27,7 @@ def test_pairs_by_run_and_tests_each_claim():
     not_above = tests[-1]  # D10 nominal not above static: the one-sided test of nominal > static
     assert not_above["p"] == wilcoxon(x / 10, y / 10, alternative="greater").pvalue
     assert not_above["p"] > 0.99 and not_above["holds"] is True
-    assert not_above["ratio"] == np.median(x) / np.median(y)
+    assert not_above["ratio"] == pytest.approx(np.median(x) / np.median(y))
 
 
 def test_a_significant_excess_fails_not_above_and_a_tie_is_not_equality():
