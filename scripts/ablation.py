@@ -1,14 +1,16 @@
-"""The ablation of the four differences from the reference: every setting at the paper's size, the same seeds.
+"""The ablation of the reference look: every part removed in turn, at the paper's size, the same seeds.
 
-Settings: `before` (the four as they were: origin static base, lecun init, 4-D motor input,
-checker textures), `all four` (today's defaults) and `all four but X` for each X. Each setting is a
-sweep of --runs runs into OUT/<setting>/ (resumable: a finished setting is skipped, an unfinished
-one continues from its checkpoints). A setting whose configuration another finished sweep already
-ran (--reuse DIR ...; same seed, same config but for more runs) takes that sweep's first runs
-instead: a run's numbers depend only on the seed, its index and the config (bit for bit at the
-same device count; across device counts and groupings to within 1e-4, as tests/test_sweep.py checks).
+Settings: `defaults` (the reference look, static's base at the origin), `before` (the earlier
+defaults: the plain look, no fine detail, Phong shading, one static base per room) and one setting
+per part with that part alone set back: `no_look` (look: plain), `no_detail` (texture_detail: 0),
+`no_shading` (shading: phong), `static_base_room`. Each setting is a sweep of --runs runs into
+OUT/<setting>/ (resumable: a finished setting is skipped, an unfinished one continues from its
+checkpoints). A setting whose configuration another sweep already ran (--reuse DIR ...; same seed,
+same config but for more runs) takes that sweep's first runs instead: a run's numbers depend only
+on the seed, its index and the config (tests/test_sweep.py). The ablation of the four differences
+of the static-mode issue, made by an earlier version of this script, is in docs/ablation_static/.
 
-    python scripts/ablation.py [--runs 8] [--out docs/ablation] [--reuse results/paper results/paper_4d ...]
+    python scripts/ablation.py [--runs 8] [--out docs/ablation] [--reuse results/paper docs/paper_plain_look ...]
                                [--experiment paper] [--settings NAME ...]
     python scripts/ablation.py --report-only      # table and figure from what has finished
 """
@@ -23,25 +25,23 @@ from pathlib import Path
 import numpy as np
 from scipy.stats import wilcoxon
 
-from mjx_space.config import MODES, load_config, make_config
+from mjx_space.config import MODES, load_config, make_config, upgrade_recorded
 from mjx_space.devices import use_cpu_cores
-from mjx_space.stats import claim_tests
+from mjx_space.stats import claim_label, claim_tests
 
-BEFORE = {"static_base": "origin", "init": "lecun", "motor_input": "paper", "textures": "checker"}
-DIFFERENCES = {"static_base": "static base", "init": "init", "motor_input": "motor input", "textures": "textures"}
-SETTINGS: dict[str, dict] = {
-    "before": BEFORE,
-    "all_four": {},
-    **{f"all_but_{key}": {key: BEFORE[key]} for key in DIFFERENCES},
-}
-# Beyond the ablation proper, for what the wrist's reading does (run with --settings):
-VARIANTS: dict[str, dict] = {"wrist_unwrapped": {"motor_input": "unwrapped"}, "wrist_cos_sin": {"motor_input": "cos_sin"}}
-LABELS = {"before": "before (none of the four)", "all_four": "all four (defaults)",
-          **{f"all_but_{k}": f"all four but {v}" for k, v in DIFFERENCES.items()}}
-LABELS.update(wrist_unwrapped="all four, wrist reading unwrapped", wrist_cos_sin="all four, wrist reading as cos, sin")
-TICKS = {"before": "before\n(none)", "all_four": "all four\n(defaults)",
-         **{f"all_but_{k}": f"all but\n{v}" for k, v in DIFFERENCES.items()},
-         "wrist_unwrapped": "wrist\nunwrapped", "wrist_cos_sin": "wrist\ncos, sin"}
+BEFORE = {"look": "plain", "texture_detail": 0.0, "shading": "phong", "static_base": "room"}
+PARTS = {"look": ("no_look", "look"), "texture_detail": ("no_detail", "fine detail"),
+         "shading": ("no_shading", "shading"), "static_base": ("static_base_room", "static base at the origin")}
+SETTINGS: dict[str, dict] = {"defaults": {}, **{name: {key: BEFORE[key]} for key, (name, _) in PARTS.items()}, "before": BEFORE}
+VARIANTS: dict[str, dict] = {}
+REFERENCE = "defaults"
+LABELS = {"defaults": "defaults (all parts)", "before": "before (none: the earlier defaults)",
+          **{name: f"without {what}" for name, what in PARTS.values()}}
+LABELS["static_base_room"] = "static base per room"
+TICKS = {"defaults": "defaults", "before": "before\n(none)", "no_look": "without\nlook", "no_detail": "without\ndetail",
+         "no_shading": "without\nshading", "static_base_room": "static base\nper room"}
+# A run's h is flat when the third centred singular value of h on the grid is under this share of the second.
+FLAT = 0.1
 
 
 def setting_config(name: str, n_runs: int, experiment: str = "paper"):
@@ -54,7 +54,7 @@ def reusable(cfg, seed: int, dirs: list[Path]) -> dict | None:
     """The first cfg.n_runs runs of another sweep of cfg (but for its number of runs) at seed, if it has them.
 
     A finished sweep's results.json, or an unfinished one's checkpoints (its finished runs) will do.
-    A config recorded before a key of BEFORE existed ran at that key's earlier value (`before`).
+    Configs recorded by earlier versions are read in today's keys (`upgrade_recorded`).
     """
     want = {**cfg.to_dict(), "n_runs": None}
     for d in dirs:
@@ -63,7 +63,7 @@ def reusable(cfg, seed: int, dirs: list[Path]) -> dict | None:
             if not (meta.exists() and runs_file.exists()):
                 continue
             ident = json.loads(meta.read_text())
-            if {**BEFORE, **ident["config"], "n_runs": None} != want or ident["seed"] != seed:
+            if {**make_config(upgrade_recorded(ident["config"])).to_dict(), "n_runs": None} != want or ident["seed"] != seed:
                 continue
             done = json.loads(runs_file.read_text())
             runs = [r for r in (done["runs"] if isinstance(done, dict) else done) if r["run"] < cfg.n_runs]
@@ -102,9 +102,15 @@ def by_run(res: dict, mode: str, measure: str) -> dict[int, float]:
     return {r["run"]: r[measure] for r in res["runs"] if r["mode"] == mode}
 
 
+def flat_share(res: dict, mode: str) -> tuple[int, int]:
+    """(runs whose h is flat, runs) in one mode: third centred singular value under FLAT x the second."""
+    sv = [r["sv_h"] for r in res["runs"] if r["mode"] == mode]
+    return sum(s[2] < FLAT * s[1] for s in sv), len(sv)
+
+
 def table(results: dict[str, dict]) -> tuple[list[dict], str]:
-    """Rows per setting and mode: D0 and D10 median [q25, q75], p against all four, static's singular values."""
-    ref = results.get("all_four")
+    """Rows per setting and mode: D0 and D10 median [q25, q75], p against the defaults, h's singular values and flatness."""
+    ref = results.get(REFERENCE)
     rows = []
     for name, res in results.items():
         for mode in MODES:
@@ -114,32 +120,35 @@ def table(results: dict[str, dict]) -> tuple[list[dict], str]:
                 x = np.array(list(v.values()))
                 row[measure] = {"median": float(np.median(x)), "q25": float(np.quantile(x, 0.25)),
                                 "q75": float(np.quantile(x, 0.75)), "n": int(x.size)}
-                if ref is not None and name != "all_four":
+                if ref is not None and name != REFERENCE:
                     r = by_run(ref, mode, measure)
                     ids = sorted(set(v) & set(r))
                     a, b = np.array([v[i] for i in ids]), np.array([r[i] for i in ids])
                     row[measure]["identical"] = bool(np.array_equal(a, b))
-                    row[measure]["p_vs_all_four"] = None if row[measure]["identical"] else float(wilcoxon(a, b).pvalue)
-                    row[measure]["median_diff_vs_all_four"] = float(np.median(a - b))
-            if mode == "static":
-                sv = np.array([r["sv_h"] for r in res["runs"] if r["mode"] == mode])
-                row["sv_h_static"] = [float(s) for s in np.median(sv, 0)]
+                    row[measure]["p_vs_defaults"] = None if row[measure]["identical"] else float(wilcoxon(a, b).pvalue)
+                    row[measure]["median_diff_vs_defaults"] = float(np.median(a - b))
+            sv = np.array([r["sv_h"] for r in res["runs"] if r["mode"] == mode])
+            row["sv_h"] = [float(s) for s in np.median(sv, 0)]
+            row["flat"] = list(flat_share(res, mode))
             rows.append(row)
     cell = lambda d: f"{d['median']:.4f} [{d['q25']:.4f}, {d['q75']:.4f}]"
-    pcell = lambda d: "same runs" if d.get("identical") else ("" if d.get("p_vs_all_four") is None else f"{d['p_vs_all_four']:.2g}")
-    lines = ["| setting | mode | D0 median [q25, q75] | p (D0) | D10 median [q25, q75] | p (D10) | static h: centred singular values |",
-             "|---|---|---|---|---|---|---|"]
+    pcell = lambda d: "same runs" if d.get("identical") else ("" if d.get("p_vs_defaults") is None else f"{d['p_vs_defaults']:.2g}")
+    lines = ["| setting | mode | D0 median [q25, q75] | p (D0) | D10 median [q25, q75] | p (D10) | h: centred singular values | h flat |",
+             "|---|---|---|---|---|---|---|---|"]
     for row in rows:
-        sv = ", ".join(f"{s:.0f}" for s in row.get("sv_h_static", []))
+        sv = ", ".join(f"{s:.0f}" for s in row["sv_h"])
         lines.append(f"| {LABELS[row['setting']]} | {row['mode']} | {cell(row['D0'])} | {pcell(row['D0'])} | "
-                     f"{cell(row['D10'])} | {pcell(row['D10'])} | {sv} |")
-    lines += ["", "p: two-sided paired Wilcoxon signed-rank test against `all four`, pairing runs by index (same seeds);",
-              "`same runs`: the setting does not touch this mode, and its numbers equal all four's.", "",
-              "The paper's claims within each setting (one-sided paired Wilcoxon; `~`: two-sided):", "",
-              "| setting | " + " | ".join(claim_name(t) for t in next(iter(results.values()))["tests"]) + " |",
-              "|---|" + "---|" * len(next(iter(results.values()))["tests"])]
-    for name, res in results.items():
-        lines.append(f"| {LABELS[name]} | " + " | ".join(f"{t['p']:.2g}" for t in res["tests"]) + " |")
+                     f"{cell(row['D10'])} | {pcell(row['D10'])} | {sv} | {row['flat'][0]} of {row['flat'][1]} |")
+    tests = {name: claim_tests(res["runs"]) for name, res in results.items()}
+    first = next(iter(tests.values()))
+    lines += ["", "p: two-sided paired Wilcoxon signed-rank test against the defaults, pairing runs by index (same seeds);",
+              "`same runs`: the setting does not touch this mode, and its numbers equal the defaults'. h flat: third",
+              f"centred singular value of h on the grid under {FLAT} x the second.", "",
+              "The paper's claims within each setting (one-sided paired Wilcoxon p; `not >`: the test of an excess, which the",
+              "claim passes when it is not significant; **bold**: the claim fails at p < 0.01):", "",
+              "| setting | " + " | ".join(claim_label(t) for t in first) + " |", "|---|" + "---|" * len(first)]
+    for name, ts in tests.items():
+        lines.append(f"| {LABELS[name]} | " + " | ".join(f"{t['p']:.2g}" if t["holds"] else f"**{t['p']:.2g}**" for t in ts) + " |")
     lines += effects(results)
     return rows, "\n".join(lines) + "\n"
 
@@ -152,27 +161,23 @@ def paired_change(a: dict, b: dict, mode: str, measure: str) -> float:
 
 
 def effects(results: dict[str, dict]) -> list[str]:
-    """What each difference is worth: D's median paired rise when it is taken out of all four, beside the whole change."""
-    if "all_four" not in results or "before" not in results:
+    """What each part is worth: D's median paired rise when it alone is taken out of the defaults, beside the whole change."""
+    if REFERENCE not in results:
         return []
-    ref = results["all_four"]
-    outs = [n for n in results if n.startswith("all_but_")]
+    ref = results[REFERENCE]
+    outs = [name for name, _ in PARTS.values() if name in results]
     cols = [(mode, m) for mode in MODES for m in ("D0", "D10")]
-    lines = ["", "What each difference is worth: the median paired change of D when it alone is taken out of all four",
-             "(all four but X minus all four), the sum of those, and the whole change (before minus all four):", "",
+    lines = ["", "What each part is worth: the median paired change of D when it alone is taken out of the defaults",
+             "(setting minus defaults), the sum of those, and the whole change (before minus defaults):", "",
              "| taken out | " + " | ".join(f"{mode} {m}" for mode, m in cols) + " |", "|---|" + "---|" * len(cols)]
     for n in outs:
-        lines.append(f"| {DIFFERENCES[n[len('all_but_'):]]} | "
-                     + " | ".join(f"{paired_change(results[n], ref, mode, m):+.4f}" for mode, m in cols) + " |")
+        lines.append(f"| {LABELS[n]} | " + " | ".join(f"{paired_change(results[n], ref, mode, m):+.4f}" for mode, m in cols) + " |")
     lines.append("| sum of the above | " + " | ".join(
         f"{sum(paired_change(results[n], ref, mode, m) for n in outs):+.4f}" for mode, m in cols) + " |")
-    lines.append("| all four at once (before) | " + " | ".join(
-        f"{paired_change(results['before'], ref, mode, m):+.4f}" for mode, m in cols) + " |")
+    if "before" in results:
+        lines.append("| all at once (before) | " + " | ".join(
+            f"{paired_change(results['before'], ref, mode, m):+.4f}" for mode, m in cols) + " |")
     return lines
-
-
-def claim_name(t: dict) -> str:
-    return f"{t['measure']} {t['a']} {'<' if t['alternative'] == 'less' else '~'} {t['b']}"
 
 
 def figure(results: dict[str, dict], path: Path) -> None:
@@ -193,13 +198,13 @@ def figure(results: dict[str, dict], path: Path) -> None:
                 ax.plot(range(len(names)), row, color="0.8", lw=0.7, zorder=1)
             for k, n in enumerate(names):
                 v = list(by_run(results[n], mode, measure).values())
-                ax.scatter(np.full(len(v), k), v, s=12, color="C0" if n != "all_four" else "C3", zorder=2)
+                ax.scatter(np.full(len(v), k), v, s=12, color="C0" if n != REFERENCE else "C3", zorder=2)
                 ax.hlines(np.median(v), k - 0.3, k + 0.3, color="k", lw=2, zorder=3)
             ax.set_xticks(range(len(names)), [TICKS[n] for n in names], fontsize=8)
             ax.set_title(f"{mode}: {measure}")
             ax.set_yscale("log")
             ax.grid(axis="y", alpha=0.3)
-    fig.suptitle("Ablation of the four differences from the reference (paper size, runs joined by seed)")
+    fig.suptitle("Ablation of the reference look: each part taken out in turn (paper size; lines join a run across settings)")
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
@@ -211,9 +216,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--experiment", default="paper", help="the sizes to run at (default: the paper's)")
     parser.add_argument("--out", type=Path, default=Path("docs/ablation"))
-    parser.add_argument("--reuse", type=Path, nargs="*", default=[Path("results/paper"), Path("results/paper_4d"),
-                                                                   Path("docs/paper_before"), Path("runs/paper_4d")],
-                        help="sweeps whose first runs may stand for a setting (default: the paper sweeps)")
+    parser.add_argument("--reuse", type=Path, nargs="*", default=[Path("results/paper"), Path("docs/paper_plain_look")],
+                        help="sweeps whose first runs may stand for a setting (default: the paper sweeps, now and before)")
     parser.add_argument("--settings", nargs="*", default=list(SETTINGS), choices=list(SETTINGS) + list(VARIANTS))
     parser.add_argument("--report-only", action="store_true", help="only tabulate the settings that have finished")
     args = parser.parse_args(argv)
