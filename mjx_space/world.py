@@ -34,9 +34,27 @@ def ether_map(field, resolution: int = 160) -> np.ndarray:
     return s[:, :, 0, 0, :]
 
 
+def rooms_figure(seed: int = 0, n_rooms: int = 10, n_views: int = 10, style: Style = Style(), world: str = "room"):
+    """A matplotlib Figure: n_rooms rooms (rows), n_views random nominal sensations each, as the agent sees them."""
+    from matplotlib.figure import Figure
+
+    _, data = explore(jax.random.key(seed), n_rooms=n_rooms, n_transitions=n_views, modes=("nominal",), style=style, world=world)
+    s = np.asarray(data.s_t[0]).reshape(n_rooms, n_views, 16, 16, 3)
+    fig = Figure(figsize=(n_views * 0.62, n_rooms * 0.62 + 0.35))
+    axes = fig.subplots(n_rooms, n_views, squeeze=False)
+    for i in range(n_rooms):
+        for j in range(n_views):
+            axes[i, j].imshow(s[i, j], interpolation="nearest")
+            axes[i, j].set_axis_off()
+    what = f"look {style.look}, detail {style.texture_detail:g}, {style.shading} shading" if world == "room" else "the ether"
+    fig.suptitle(f"{n_rooms} rooms (rows), {n_views} random sensations each (16 x 16): {what}", fontsize=8)
+    fig.subplots_adjust(left=0.01, right=0.99, bottom=0.01, top=1 - 0.3 / (n_rooms * 0.62 + 0.35), wspace=0.08, hspace=0.08)
+    return fig
+
+
 def save_pictures(out: Path, seed: int = 0, n_pairs: int = 4, style: Style = Style(), body: Body = Body(),
                   world: str = "room") -> list[Path]:
-    """Write overview.png, sensations.png and, for a room, room.xml (the room for MuJoCo) into out.
+    """Write overview.png, sensations.png, rooms.png (ten rooms as the agent sees them) and, for a room, room.xml into out.
 
     For the ether, overview.png is a map of the field (`ether_map`); a turning camera shows its
     yaw in the sensations' titles.
@@ -80,6 +98,10 @@ def save_pictures(out: Path, seed: int = 0, n_pairs: int = 4, style: Style = Sty
     buf = io.BytesIO()
     fig.savefig(buf, dpi=150, format="png")
     written.append(atomic_write(out / "sensations.png", buf.getvalue()))
+
+    buf = io.BytesIO()
+    rooms_figure(seed, style=style, world=world).savefig(buf, dpi=100, format="png")
+    written.append(atomic_write(out / "rooms.png", buf.getvalue()))
 
     if world == "room":
         written.append(atomic_write(out / "room.xml", room_to_mjcf(room)))

@@ -6,10 +6,10 @@
   </visual>
   <asset>
     <texture name="floor" type="2d" builtin="checker" width="64" height="64"
-             rgb1="0.5160 0.8600 0.7720" rgb2="0.4860 0.8100 0.7271"/>
+             rgb1="0.1898 0.5059 0.4251" rgb2="0.1898 0.5059 0.4251"/>
     <material name="floor" texture="floor" texrepeat="6.8585 6.8585"/>
     <texture name="wall" type="2d" builtin="checker" width="64" height="64"
-             rgb1="0.3200 0.3008 0.3037" rgb2="0.2000 0.1880 0.1898"/>
+             rgb1="1.0000 0.4512 0.5513" rgb2="1.0000 0.4512 0.5513"/>
     <material name="wall" texture="wall" texrepeat="4 2" texuniform="false"/>
   </asset>
   <worldbody>
