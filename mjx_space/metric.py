@@ -79,10 +79,10 @@ def dissimilarity(h: jax.Array, p: jax.Array, alpha=0.0, block: int = BLOCK) -> 
 
 
 def dissimilarity_reference_variant(h: jax.Array, p: jax.Array, alpha=0.0, block: int = BLOCK) -> jax.Array:
-    """The reference code's variant (not the paper's formula): mean of |dh - dq| / max(dh) exp(-alpha dq).
+    """The reference code's variant (not the paper's formula): mean over pairs of |dh - dq| / max(dh) exp(-alpha dq / max(dq)).
 
-    dh and dq are the raw distances of h and of the projected positions; only the h distances'
-    maximum normalises, and the weight uses the raw projected distances.
+    dh and dq are the raw distances of h and of the projected positions: the difference is divided
+    by the h distances' maximum only, the weight's distance by its own maximum (docs/reference.md).
     """
     h, p = jnp.asarray(h, jnp.float32), jnp.asarray(p, jnp.float32)
     _check(h, p)
@@ -161,7 +161,7 @@ def _split_pairs(h, p, alpha, reference: bool, n_dev: int) -> jax.Array:
 def _terms(dh, dq, inv_h, inv_q, alphas, reference: bool):
     """|d_h - d_p| exp(-alpha d_p) per alpha (leading axis) for raw pair distances dh, dq."""
     if reference:
-        diff, weight_d = jnp.abs(dh - dq) * inv_h, dq
+        diff, weight_d = jnp.abs(dh - dq) * inv_h, dq * inv_q
     else:
         diff, weight_d = jnp.abs(dh * inv_h - dq * inv_q), dq * inv_q
     return diff[None] * jnp.exp(-alphas.reshape((-1,) + (1,) * dh.ndim) * weight_d[None])

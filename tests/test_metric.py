@@ -19,10 +19,11 @@ def paper_D(h, p, alpha):
 
 
 def reference_D(h, p, alpha):
+    """The reference code's variant, transcribed: |dh - dq| over max dh only, the weight's distance over max dq, plain mean."""
     x = np.c_[p, np.ones(len(p))]
     q = x @ np.linalg.lstsq(x, h, rcond=None)[0]
     dh, dq = pdist(h), pdist(q)
-    return np.mean(np.abs(dh - dq) / dh.max() * np.exp(-alpha * dq))
+    return np.mean(np.abs(dh - dq) / dh.max() * np.exp(-alpha * dq / dq.max()))
 
 
 @pytest.mark.parametrize("n, k", [(50, 3), (301, 2), (700, 5), (2401, 3)])
