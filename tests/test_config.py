@@ -92,8 +92,12 @@ def test_exit_code_from_the_command_line(tmp_path):
 
 
 def test_shipped_experiments_are_valid():
-    for name in ("paper", "medium", "quick", "smoke"):
-        assert isinstance(load_config(name), Config)
+    from mjx_space.config import load_experiments
+
+    names = list(load_experiments())
+    assert {"paper", "paper_4d", "medium", "quick", "smoke"} <= set(names)
+    for name in names:
+        assert isinstance(load_config(name), Config), name
     paper = load_config("paper")
     assert (paper.n_runs, paper.n_rooms, paper.n_transitions, paper.n_epochs, paper.batch_size) == (30, 10, 10_000, 50, 128)
     assert paper.modes == ("nominal", "static", "dynamic")

@@ -237,6 +237,26 @@ def test_adam_steps_follow_the_schedule():
     assert int(jax.tree.leaves(s1.opt_state)[0]) == 1
 
 
+def test_the_schedule_reaches_the_optimiser():
+    """Two configs differing only in lr_final_ratio: the same first step, second steps in the ratio of their rates.
+
+    With one step per epoch the first update uses lr in both, so the second step's gradients and
+    Adam moments are the same too, and its update scales with the schedule's rate alone.
+    """
+    state = make_train(CFG).init(jax.random.PRNGKey(0))
+    data = synthetic(64)
+    kernel = lambda s: np.asarray(s.params["params"]["predictor"]["dense1"]["kernel"], np.float64)
+    steps = {}
+    for ratio in (1.0, 1e-2):
+        t = make_train(make_config({**CFG.to_dict(), "n_transitions": 64, "batch_size": 64, "lr_final_ratio": ratio}))
+        s1, _ = t.chunk(state, data, 1)
+        s2, _ = t.chunk(s1, data, 1)
+        steps[ratio] = (kernel(s1), kernel(s2) - kernel(s1))
+    np.testing.assert_array_equal(steps[1.0][0], steps[1e-2][0])
+    big = np.abs(steps[1.0][1]) > 1e-4
+    np.testing.assert_allclose(np.median(steps[1e-2][1][big] / steps[1.0][1][big]), 1e-2 ** (1 / CFG.n_epochs), rtol=1e-3)
+
+
 def synthetic(n=300, seed=0):
     """s_t+1 is a function of m_t+1 alone: a learnable toy problem."""
     rng = np.random.default_rng(seed)
