@@ -17,7 +17,7 @@ import numpy as np
 
 from mjx_space.checks import check_last_dim, check_positive_int, check_range, is_concrete
 from mjx_space.devices import shard_batch
-from mjx_space.room import DETAIL_CELL, HALF_SIZE, KINDS, N_SLOTS, SLOT_KIND, SLOTS_PER_KIND, WALL_HEIGHT, Room
+from mjx_space.room import DETAIL_CELL, HALF_SIZE, KINDS, N_SLOTS, SLOTS_PER_KIND, WALL_HEIGHT, Room
 from mjx_space.scene import AMBIENT, DIFFUSE, EYE_HEIGHT, FOVY_DEG, LIGHT_DIR, PITCH, SHININESS, SKY, SPECULAR  # noqa: F401
 
 FAR = 100.0
@@ -156,10 +156,23 @@ def _local(v, c, s, centre=None):
 def _over_slots(room: Room, o, d, init, update):
     """Fold update(acc, t, slot, active) over every object slot's ray distances t.
 
-    A fori_loop over rounds of one slot per kind: a fifth of the program of a fully unrolled
-    loop (XLA compiles in seconds, not tens of seconds) at the cost of one materialised carry.
+    Balanced rooms: a fori_loop over rounds of one slot per kind, a fifth of the program of a
+    fully unrolled loop (XLA compiles in seconds, not tens of seconds) at the cost of one
+    materialised carry. Objects drawn with replacement: a loop over the slots that branches on
+    each slot's kind (one kind's intersection per slot, as fast as a balanced room when the room
+    is not batched; under vmap over rooms every branch is computed, five times the work).
     """
     c_all, s_all = jnp.cos(room.yaw), jnp.sin(room.yaw)
+    if not room.kinds_fixed:
+        branches = [lambda o_, d_, size, f=_T_KIND[kind]: f(o_, d_, size) for kind in KINDS]
+
+        def one_slot(i, acc):
+            c, s = c_all[i], s_all[i]
+            size = tuple(room.size[i, k] for k in range(3))
+            t = jax.lax.switch(room.kind[i], branches, _local(o, c, s, tuple(room.centre[i])), _local(d, c, s), size)
+            return update(acc, t, i, room.active[i])
+
+        return jax.lax.fori_loop(0, N_SLOTS, one_slot, init)
 
     def one_round(r, acc):
         for k, kind in enumerate(KINDS):
@@ -220,7 +233,7 @@ def _object_normal(room: Room, slot, point):
     c, s = jnp.cos(room.yaw)[slot], jnp.sin(room.yaw)[slot]
     size = tuple(room.size[slot, i] for i in range(3))
     q = _local(point, c, s, tuple(room.centre[slot, i] for i in range(3)))
-    kind = jnp.asarray(SLOT_KIND)[slot]
+    kind = room.kind[slot]
     n = [jnp.zeros_like(point[0])] * 3
     for k, name in enumerate(KINDS):
         nk = _n_kind(name, q, size)

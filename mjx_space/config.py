@@ -22,6 +22,7 @@ MOTOR_INPUTS = ("reference", "paper", "unwrapped", "cos_sin")
 STATIC_BASES = ("room", "origin")
 LOOKS = ("reference", "plain", "checker")
 SHADINGS = ("reference", "phong")
+OBJECTS = ("balanced", "replacement")
 CAMERA_YAWS = ("fixed", "motor")
 WORLDS = ("room", "ether")
 
@@ -91,6 +92,9 @@ class Config(BaseModel):
     shading: Literal[SHADINGS] = Field(
         "reference", description="one of reference, phong (reference: direct light x 0.8 in shadow, view-independent specular; "
                                  "phong: only ambient in shadow, Blinn-Phong specular)")
+    objects: Literal[OBJECTS] = Field(
+        "balanced", description="one of balanced, replacement (the 16 objects' shapes: three or four of each kind, "
+                                "or each drawn uniformly with replacement as the reference does)")
     n_joints: int = _int(1, "an integer in 1..8 (arm segments, each 1.5 m / n_joints)", 3, high=8)
     n_distractors: int = _int(0, "an integer in 0..8 (motor components that change nothing)", 1, high=8)
     camera_yaw: Literal[CAMERA_YAWS] = Field(

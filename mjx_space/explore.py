@@ -151,7 +151,10 @@ def explore_program(key, n_rooms, n_transitions, modes, resolution=16, static_ba
     room_keys = jax.random.split(k_explore, n_rooms)
     one = functools.partial(explore_room, n_transitions=n_transitions, resolution=resolution, static_base=static_base,
                             body=body, world=world, turn_base=turn_base)
-    per_room = jax.vmap(one, in_axes=(0, 0, None))
+    if world == "room" and style.objects == "replacement":  # one room at a time, so that the camera can branch on kinds
+        per_room = lambda keys, rs, mode: jax.lax.map(lambda kr: one(kr[0], kr[1], mode), (keys, rs))
+    else:
+        per_room = jax.vmap(one, in_axes=(0, 0, None))
     per_mode = jax.vmap(per_room, in_axes=(None, None, 0))
     data = per_mode(room_keys, rooms, jnp.asarray(modes))
     return rooms, jax.tree.map(lambda x: x.reshape((x.shape[0], -1) + x.shape[3:]), data)

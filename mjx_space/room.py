@@ -9,7 +9,7 @@ import jax.numpy as jnp
 import numpy as np
 from flax import struct
 
-from mjx_space.config import LOOKS, SHADINGS
+from mjx_space.config import LOOKS, OBJECTS, SHADINGS
 from mjx_space.scene import AMBIENT, DIFFUSE, EYE_HEIGHT, FOVY_DEG, LIGHT_DIR, SPECULAR, camera_xyaxes
 
 HALF_SIZE = 3.5
@@ -58,24 +58,29 @@ class Style:
     texture_detail: amplitude of the world-fixed fine detail, relative to the reference's (0: none).
     shading: "reference" (ambient unshadowed, direct light x 0.8 in shadow, view-independent
     specular) or "phong" (the earlier: no direct light in shadow, Blinn-Phong specular).
+    objects: "balanced" (three or four objects of each kind) or "replacement" (each of the 16
+    drawn uniformly, as the reference does; the camera then branches on each object's kind).
     """
 
     look: str = "reference"
     texture_detail: float = 1.0
     shading: str = "reference"
+    objects: str = "balanced"
 
     def __post_init__(self):
         if self.look not in LOOKS:
             raise ValueError(f"look: expected one of {LOOKS}, got {self.look!r}")
         if self.shading not in SHADINGS:
             raise ValueError(f"shading: expected one of {SHADINGS}, got {self.shading!r}")
+        if self.objects not in OBJECTS:
+            raise ValueError(f"objects: expected one of {OBJECTS}, got {self.objects!r}")
         if not (isinstance(self.texture_detail, (int, float)) and 0 <= self.texture_detail <= 1 / max(DETAIL_AMPLITUDE)):
             raise ValueError(f"texture_detail: expected a number in [0, {1 / max(DETAIL_AMPLITUDE):g}], got {self.texture_detail!r}")
 
     @classmethod
     def of(cls, cfg) -> "Style":
         """The style of a Config."""
-        return cls(look=cfg.look, texture_detail=float(cfg.texture_detail), shading=cfg.shading)
+        return cls(look=cfg.look, texture_detail=float(cfg.texture_detail), shading=cfg.shading, objects=cfg.objects)
 
 
 PLAIN = Style(look="plain", texture_detail=0.0, shading="phong")  # the look before the reference's was measured
@@ -95,13 +100,16 @@ def hsv(h: jax.Array, s: float, v: float) -> jax.Array:
 
 @struct.dataclass
 class Room:
-    """One room: 20 object slots of static kind (`SLOT_KIND`), of which 16 are active, and textures.
+    """One room: 20 object slots, of which 16 are active, and how floor, walls and light look.
 
-    Every kind has 4 slots; each room fills 3 of each kind plus a 4th of one kind drawn at random,
-    so the five shapes are drawn evenly and the arrays keep a fixed shape (rooms vmap).
+    Balanced objects (`kinds_fixed`): every kind has 4 slots of static kind (`SLOT_KIND`); each
+    room fills 3 of each kind plus a 4th of one kind drawn at random, so the five shapes are drawn
+    evenly and the camera knows each slot's kind when it compiles. Drawn with replacement: the
+    first 16 slots are active and `kind` says what each is. Arrays keep a fixed shape (rooms vmap).
     """
 
     active: jax.Array  # (20,) bool
+    kind: jax.Array  # (20,) int32 index into KINDS
     centre: jax.Array  # (20, 3) world position of each object's centre
     yaw: jax.Array  # (20,) rotation about z
     size: jax.Array  # (20, 3) MuJoCo geom size, see KIND_SIZE
@@ -115,6 +123,7 @@ class Room:
     detail: jax.Array  # (2,) amplitude of the world-fixed fine detail on the floor and on the walls
     shadow_direct: jax.Array  # () share of direct light kept in shadow (0: only ambient remains)
     specular_view: jax.Array  # () bool: Blinn-Phong (view-dependent) specular instead of the reference's
+    kinds_fixed: bool = struct.field(pytree_node=False, default=True)  # kind == SLOT_KIND (static, for the camera)
 
 
 def _uniform(key: jax.Array, lo_hi: tuple[float, float]) -> jax.Array:
@@ -136,15 +145,20 @@ def sample_room(key: jax.Array, style: Style = Style()) -> Room:
     if not isinstance(style, Style):
         raise ValueError(f"style: expected a mjx_space.room.Style, got {style!r}")
     k_extra, k_cells, k_jit, k_yaw, k_hue, k_floor, k_wall, k_tile = jax.random.split(key, 8)
-    extra_kind = jax.random.randint(k_extra, (), 0, len(KINDS))
-    in_kind = np.tile(np.arange(SLOTS_PER_KIND), len(KINDS))
-    active = (in_kind < SLOTS_PER_KIND - 1) | (jnp.asarray(SLOT_KIND) == extra_kind)
+    if style.objects == "balanced":
+        extra_kind = jax.random.randint(k_extra, (), 0, len(KINDS))
+        in_kind = np.tile(np.arange(SLOTS_PER_KIND), len(KINDS))
+        active = (in_kind < SLOTS_PER_KIND - 1) | (jnp.asarray(SLOT_KIND) == extra_kind)
+        kind = jnp.asarray(SLOT_KIND, jnp.int32)
+    else:
+        active = jnp.arange(N_SLOTS) < N_OBJECTS
+        kind = jax.random.randint(jax.random.fold_in(k_extra, 1), (N_SLOTS,), 0, len(KINDS))
     order = jnp.cumsum(active) - 1
     cells = jax.random.permutation(k_cells, N_OBJECTS)[jnp.clip(order, 0, N_OBJECTS - 1)]
     grid = jnp.asarray(GRID, jnp.float32)
     xy = jnp.stack([grid[cells // 4], grid[cells % 4]], -1)
     xy = xy + jax.random.uniform(k_jit, (N_SLOTS, 2), minval=-JITTER, maxval=JITTER)
-    centre = jnp.concatenate([xy, jnp.asarray(KIND_CENTRE_Z[SLOT_KIND])[:, None]], -1)
+    centre = jnp.concatenate([xy, jnp.asarray(KIND_CENTRE_Z)[kind][:, None]], -1)
     yaw = jax.random.uniform(k_yaw, (N_SLOTS,), minval=-jnp.pi, maxval=jnp.pi)
     hue = jax.random.randint(k_hue, (N_SLOTS,), 0, N_HUES) / N_HUES
     colour = hsv(hue, 0.9, 0.9)
@@ -165,9 +179,10 @@ def sample_room(key: jax.Array, style: Style = Style()) -> Room:
     tile = jax.random.uniform(k_tile, (2,), minval=jnp.array([0.35, 0.4]), maxval=jnp.array([0.6, 0.9]))
     return Room(
         active=active,
+        kind=kind,
         centre=centre,
         yaw=yaw,
-        size=jnp.asarray(KIND_SIZE[SLOT_KIND]),
+        size=jnp.asarray(KIND_SIZE)[kind],
         colour=colour,
         floor_colours=floor_colours,
         floor_tile=tile[0],
@@ -178,6 +193,7 @@ def sample_room(key: jax.Array, style: Style = Style()) -> Room:
         detail=jnp.asarray(DETAIL_AMPLITUDE, jnp.float32) * style.texture_detail,
         shadow_direct=jnp.float32(SHADOW_DIRECT if style.shading == "reference" else 0.0),
         specular_view=jnp.asarray(style.shading == "phong"),
+        kinds_fixed=style.objects == "balanced",
     )
 
 
@@ -222,7 +238,7 @@ def room_to_mjcf(room: Room, camera_xy: tuple[float, float] = (0.0, 0.0)) -> str
     n_tiles = 2 * h / float(r.floor_tile)
     geoms = []
     for slot in np.flatnonzero(r.active):
-        kind = KINDS[SLOT_KIND[slot]]
+        kind = KINDS[int(r.kind[slot])]
         size = r.size[slot][: 3 if kind in ("box", "sphere", "ellipsoid") else 2]
         if kind == "sphere":
             size = size[:1]

@@ -37,7 +37,10 @@ class Program:
     def __init__(self, cfg: Config, group: int):
         self.cfg, self.group = cfg, group
         self.train = t = make_train(cfg)
-        self.data = devices.over_runs(jax.vmap(t.data))
+        # With objects drawn with replacement the camera branches on each object's kind, which needs
+        # rooms that are not batched: a device's runs are then made one after the other.
+        sequential = cfg.world == "room" and cfg.objects == "replacement"
+        self.data = devices.over_runs(lambda keys: jax.lax.map(t.data, keys) if sequential else jax.vmap(t.data)(keys))
         self.start = devices.over_runs(jax.vmap(t.start))
         # The metric runs on one device: its LAPACK calls (lstsq, SVD) from two device threads at
         # once were seen to deadlock on CPU. It is a small part of the time.

@@ -33,13 +33,16 @@ BEFORE = {"look": "plain", "texture_detail": 0.0, "shading": "phong", "static_ba
 PARTS = {"look": ("no_look", "look"), "texture_detail": ("no_detail", "fine detail"),
          "shading": ("no_shading", "shading"), "static_base": ("static_base_room", "static base at the origin")}
 SETTINGS: dict[str, dict] = {"defaults": {}, **{name: {key: BEFORE[key]} for key, (name, _) in PARTS.items()}, "before": BEFORE}
-VARIANTS: dict[str, dict] = {}
+# Beyond the ablation proper (run with --settings): a difference from the reference that the defaults keep.
+VARIANTS: dict[str, dict] = {"objects_replacement": {"objects": "replacement"}}
 REFERENCE = "defaults"
 LABELS = {"defaults": "defaults (all parts)", "before": "before (none: the earlier defaults)",
           **{name: f"without {what}" for name, what in PARTS.values()}}
 LABELS["static_base_room"] = "static base per room"
+LABELS["objects_replacement"] = "defaults, objects drawn with replacement"
 TICKS = {"defaults": "defaults", "before": "before\n(none)", "no_look": "without\nlook", "no_detail": "without\ndetail",
-         "no_shading": "without\nshading", "static_base_room": "static base\nper room"}
+         "no_shading": "without\nshading", "static_base_room": "static base\nper room",
+         "objects_replacement": "objects with\nreplacement"}
 # A run's h is flat when the third centred singular value of h on the grid is under this share of the second.
 FLAT = 0.1
 

@@ -98,8 +98,27 @@ def test_every_object_kind_is_seen_and_matches(comparisons):
         for slot in np.unique(ids[ids < N_SLOTS]):
             mask = ids == slot
             assert np.mean(seg[mask] == mapped[mask]) > 0.8
-            seen.add(int(SLOT_KIND[slot]))
+            seen.add(int(SLOT_KIND[slot]))  # balanced rooms: the slot says the kind
     assert seen == {0, 1, 2, 3, 4}
+
+
+def test_objects_drawn_with_replacement_agree_with_mujoco():
+    """Rooms whose 16 shapes are drawn with replacement: the branching camera against MuJoCo's renderer."""
+    key = jax.random.key(11)
+    rel, agree = [], []
+    for _ in range(3):
+        k_room, k_eye, key = jax.random.split(key, 3)
+        room = ms.sample_room(k_room, ms.Style(objects="replacement"))
+        eyes = np.asarray(jax.random.uniform(k_eye, (POSES_PER_ROOM, 2), minval=-3.0, maxval=3.0))
+        theirs_t, theirs_seg, names = mujoco_views(room, eyes)
+        ours_t = np.asarray(ms.render_depth(room, eyes, resolution=RES))
+        ours_id = np.asarray(ms.render_ids(room, eyes, resolution=RES))
+        rel.append((np.abs(ours_t - theirs_t) / theirs_t).ravel())
+        agree.append((our_ids_as_geoms(ours_id, names) == theirs_seg).ravel())
+    assert np.mean(np.concatenate(rel) < 0.02) >= 0.999
+    assert np.concatenate(agree).mean() >= 0.998
+    batched = jax.vmap(lambda r: ms.render(r, jnp.asarray(eyes)))(jax.tree.map(lambda x: x[None], room))
+    np.testing.assert_array_equal(batched[0], ms.render(room, eyes))  # under vmap every branch is computed: same images
 
 
 def test_turned_camera_agrees_with_mujoco():

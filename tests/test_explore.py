@@ -63,6 +63,24 @@ def test_static_images_seen_from_the_room_base(run):
     np.testing.assert_array_equal(np.asarray(ms.render(room, eye)).reshape(3, -1), np.asarray(data.s_t[i][50:53]))
 
 
+def test_rooms_with_objects_drawn_with_replacement_are_explored_one_by_one_to_the_same_images():
+    """The sequential path (the camera branches on kinds) renders what ms.render renders, in every room and mode.
+
+    But for a few values: the two programs fuse the same float arithmetic differently, so a colour
+    on a rounding boundary, or a ray grazing an object's edge, may land on either side (3 of 3072 here).
+    """
+    style = ms.Style(objects="replacement")
+    rooms, data = explore(jax.random.key(2), n_rooms=2, n_transitions=20, style=style)
+    assert not rooms.kinds_fixed
+    for mode in range(3):
+        for r in range(2):
+            room = jax.tree.map(lambda x: x[r], rooms)
+            eye = np.asarray(data.base_t[mode][20 * r : 20 * r + 4]) + np.asarray(ms.sensor_position(data.m_t[mode][20 * r : 20 * r + 4]))
+            ours = np.asarray(ms.render(room, eye)).reshape(4, -1).astype(int)
+            diff = np.abs(ours - np.asarray(data.s_t[mode][20 * r : 20 * r + 4]).astype(int))
+            assert np.mean(diff == 0) > 0.99
+
+
 def test_nominal_same_base_at_t_and_t1(run):
     _, data = run
     i = MODES.index("nominal")

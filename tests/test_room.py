@@ -8,7 +8,7 @@ import pytest
 
 import mjx_space as ms
 from mjx_space.camera import FLOOR_ID, WALL_IDS, Hit, _albedo
-from mjx_space.room import GRID, KINDS, N_SLOTS, SLOT_KIND, object_geom_name
+from mjx_space.room import GRID, KIND_SIZE, KINDS, N_SLOTS, SLOT_KIND, object_geom_name
 
 
 def test_rooms_have_fixed_shapes_and_vmap():
@@ -52,6 +52,21 @@ def test_colours_are_twelve_hues_and_shapes_are_even():
 
 PLAIN_LOOK = ms.Style(look="plain", texture_detail=0.0)
 CHECKER_LOOK = ms.Style(look="checker", texture_detail=0.0)
+
+
+def test_objects_drawn_with_replacement_count_as_binomials():
+    """Each room's 16 kinds drawn uniformly: a kind's count is Binomial(16, 1/5) (mean 3.2, variance 2.56) over rooms."""
+    rooms = jax.vmap(lambda k: ms.sample_room(k, ms.Style(objects="replacement")))(jax.random.split(jax.random.key(0), 400))
+    kind, active = np.asarray(rooms.kind), np.asarray(rooms.active)
+    assert np.all(active.sum(1) == 16)
+    counts = np.stack([((kind == k) & active).sum(1) for k in range(len(KINDS))], 1)
+    np.testing.assert_allclose(counts.mean(0), 3.2, atol=0.3)  # standard error 0.08
+    np.testing.assert_allclose(counts.var(0), 2.56, rtol=0.25)
+    assert counts.max() >= 7 and counts.min() == 0  # more than the balanced rooms' 4, and none
+    r = jax.tree.map(lambda x: np.asarray(x[0]), rooms)
+    np.testing.assert_allclose(r.size, KIND_SIZE[r.kind])
+    balanced = ms.sample_room(jax.random.key(5))
+    np.testing.assert_array_equal(balanced.kind, SLOT_KIND)
 
 
 def test_checker_floor_is_not_uniform():
@@ -155,11 +170,11 @@ def test_fine_detail_is_fixed_in_the_world_uniform_and_of_the_asked_amplitude(su
 def test_style_changes_only_the_look():
     """The same key gives the same objects whatever the style; bad styles are refused in one line."""
     a = ms.sample_room(jax.random.key(4))
-    for style in (PLAIN_LOOK, CHECKER_LOOK, ms.Style(shading="phong"), ms.Style(texture_detail=2.0)):
+    for style in (PLAIN_LOOK, CHECKER_LOOK, ms.Style(shading="phong"), ms.Style(texture_detail=2.0)):  # objects: balanced
         b = ms.sample_room(jax.random.key(4), style)
         for field in ("active", "centre", "yaw", "size", "colour", "floor_tile", "wall_panel"):
             np.testing.assert_array_equal(getattr(a, field), getattr(b, field))
-    for bad, match in ((dict(look="marble"), "look"), (dict(shading="flat"), "shading"),
+    for bad, match in ((dict(look="marble"), "look"), (dict(shading="flat"), "shading"), (dict(objects="some"), "objects"),
                        (dict(texture_detail=-1.0), "texture_detail"), (dict(texture_detail=5.0), "texture_detail")):
         with pytest.raises(ValueError, match=match):
             ms.Style(**bad)
