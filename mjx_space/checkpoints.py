@@ -9,7 +9,7 @@ from typing import Any, Callable
 import jax
 import orbax.checkpoint as ocp
 
-from mjx_space.config import ConfigError, make_config
+from mjx_space.config import ConfigError, make_config, upgrade_recorded
 from mjx_space.devices import is_main
 from mjx_space.files import atomic_write
 
@@ -33,8 +33,8 @@ class Checkpoints:
         if path.exists():
             old = json.loads(path.read_text())
             if isinstance(old.get("config"), dict):
-                try:  # keys added since these checkpoints were written take their defaults, as they did then
-                    old["config"] = make_config(old["config"]).to_dict()
+                try:  # keys added since these checkpoints were written take the values they had then
+                    old["config"] = make_config(upgrade_recorded(old["config"])).to_dict()
                 except ConfigError:
                     pass
             if old != self.identity:

@@ -87,7 +87,7 @@ def run_setting(name: str, n_runs: int, seed: int, out: Path, reuse: list[Path],
     path = folder / "results.json"
     if path.exists():
         res = json.loads(path.read_text())
-        if res["config"] == cfg.to_dict() and res["seed"] == seed:
+        if make_config(upgrade_recorded(res["config"])).to_dict() == cfg.to_dict() and res["seed"] == seed:
             print(f"{name}: finished, kept", flush=True)
             return res
     found = reusable(cfg, seed, reuse)
