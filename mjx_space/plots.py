@@ -52,10 +52,12 @@ def dissimilarity_figure(results: dict):
         for i, m in enumerate(modes):
             ax.scatter(i + 1 + rng.uniform(-0.06, 0.06, vals[m].size), vals[m], s=6, color=COLOURS.get(m, "k"), zorder=3)
         ax.set_xticks(range(1, len(modes) + 1), modes)
-        ax.set_title(f"$D_{{{key[1:]}}}$")
+        ax.set_title(f"$D_{{{key[1:]}}}$ ({'metric' if key == 'D0' else 'topological'})", fontsize=9)
+        ax.set_ylabel(f"{key} (lower: h closer to p)", fontsize=8)
         ax.set_ylim(bottom=0)
     n = len(_by_mode(results, "D0")[results["config"]["modes"][0]])
     fig.suptitle(f"Dissimilarity of h and p over {n} runs ({results['experiment']})", fontsize=9)
+    fig.tight_layout(rect=(0, 0, 1, 0.94))
     return fig
 
 
@@ -87,26 +89,33 @@ def principal_axes(h: np.ndarray, k: int = 2) -> tuple[np.ndarray, np.ndarray]:
 
 
 def embedding_2d_figure(results: dict, embedding: dict):
-    """Figure 2b flat: run 0's h on its two main axes (dots) with the projected positions A p + b in the same frame."""
+    """Figure 2b flat: run 0's h on its two main axes (dots) over the projected positions A p + b (rings), same frame.
+
+    Each panel is scaled so that its projected positions span one unit (their largest distance),
+    so the panels share axes whatever the units of each mode's h.
+    """
     p = embedding["p"]
     modes = _modes(results, embedding)
-    fig, axes = plt.subplots(1, len(modes), figsize=(3.4 * len(modes), 3.4), squeeze=False)
+    fig, axes = plt.subplots(1, len(modes), figsize=(3.4 * len(modes), 3.6), squeeze=False, sharex=True, sharey=True)
     for ax, mode in zip(axes[0], modes):
         h = np.asarray(embedding[mode], float)
         q = np.asarray(embedding[f"q_{mode}"], float)
         centre, axes2 = principal_axes(h)
-        hh, qq = (h - centre) @ axes2.T, (q - centre) @ axes2.T
-        ax.scatter(hh[:, 0], hh[:, 1], s=3, c=np.asarray(p[:, 0]), cmap="viridis", alpha=0.5)
-        ax.scatter(qq[:, 0], qq[:, 1], s=25, marker="x", color="red", linewidths=0.8)
+        unit = max(float(np.max(np.linalg.norm(q[:, None] - q[None], axis=-1))), 1e-12)
+        hh, qq = (h - centre) @ axes2.T / unit, (q - centre) @ axes2.T / unit
+        ax.scatter(qq[:, 0], qq[:, 1], s=60, facecolors="none", edgecolors="red", linewidths=0.9, zorder=1)
+        dots = ax.scatter(hh[:, 0], hh[:, 1], s=3, c=np.asarray(p[:, 0]), cmap="viridis", alpha=0.6, zorder=2)
         rec = next(r for r in results["runs"] if r["run"] == 0 and r["mode"] == mode)
         ax.set_title(f"{mode}: D0 {rec['D0']:.3f}, D10 {rec['D10']:.3f}", fontsize=8)
-        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_aspect("equal", adjustable="box")
         ax.tick_params(labelsize=6)
         ax.set_xlabel("h, first main axis", fontsize=7)
-        ax.set_ylabel("h, second main axis", fontsize=7)
-    fig.suptitle("h on its two main axes (dots, coloured by true x) and the projected positions (red x), run 0",
-                 fontsize=8)
-    fig.tight_layout()
+    axes[0, 0].set_ylabel("h, second main axis", fontsize=7)
+    bar = fig.colorbar(dots, ax=axes[0].tolist(), shrink=0.8, pad=0.01)
+    bar.set_label("sensor's true x (m)", fontsize=7)
+    bar.ax.tick_params(labelsize=6)
+    fig.suptitle("Run 0's h on its two main axes (dots) and the positions mapped into h (red rings);\n"
+                 "scale: the positions' largest distance = 1", fontsize=8)
     return fig
 
 
