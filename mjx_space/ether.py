@@ -13,7 +13,7 @@ import jax
 import jax.numpy as jnp
 from flax import struct
 
-from mjx_space.body import pose_embedding
+from mjx_space.motors import pose_embedding
 from mjx_space.checks import check_last_dim, check_positive_int
 
 N_FEATURES = 256

@@ -9,8 +9,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjx_space.body import DEFAULT, Body, motor_features
 from mjx_space.config import INITS
+from mjx_space.motors import DEFAULT, Body, motor_features
 
 ACTIVATIONS: dict[str, Callable] = {"selu": nn.selu, "relu": nn.relu}
 ENCODER_HIDDEN = (150, 100, 50)

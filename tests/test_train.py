@@ -22,6 +22,17 @@ def n_weights(**kw) -> int:
     return sum(x.size for x in jax.tree.leaves(params))
 
 
+def test_the_network_imports_no_simulator():
+    """mjx_space.model needs the motor layout and features (mjx_space.motors), not MuJoCo or MJX."""
+    import subprocess
+    import sys
+
+    code = "import sys, mjx_space.model; print(sorted(m for m in sys.modules if m.split('.')[0] == 'mujoco'))"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "[]"
+
+
 def test_model_shapes_and_shared_encoder():
     model = Predictor(dim_h=5)
     params = model.init(jax.random.PRNGKey(0), jnp.zeros((1, 4)), jnp.zeros((1, 768)), jnp.zeros((1, 4)))
