@@ -81,7 +81,14 @@ def paired(now: list[dict], before: list[dict]) -> list[dict]:
     return rows
 
 
-def markdown(s: dict, tests: list[dict], pairs: list[dict] | None) -> str:
+def agreeing(runs: list[dict], t: dict) -> tuple[int, int]:
+    """(runs that go the claim's way, paired runs): a below b for "<", a not above b for "not >"."""
+    x, y = per_mode(runs, t["a"], t["measure"]), per_mode(runs, t["b"], t["measure"])
+    ids = sorted(set(x) & set(y))
+    return sum((x[i] < y[i]) if t["claim"] == "less" else (x[i] <= y[i]) for i in ids), len(ids)
+
+
+def markdown(s: dict, tests: list[dict], pairs: list[dict] | None, runs: list[dict]) -> str:
     q = lambda v: f"{v[0]:.4f} [{v[1]:.4f}, {v[2]:.4f}]"
     lines = ["| mode | runs | D0 | D0 / reference's | D10 | D10 / reference's | final loss | h: centred singular values | h flat (reference's) |",
              "|---|---|---|---|---|---|---|---|---|"]
@@ -92,8 +99,10 @@ def markdown(s: dict, tests: list[dict], pairs: list[dict] | None) -> str:
                      f"{', '.join(f'{x:.0f}' for x in r['sv_h'])} | {r['flat']} of {r['n']} ({ref['flat'][0]} of {ref['flat'][1]}) |")
     lines += ["", "| claim of the paper | median a | median b | a / b | p | holds (p < 0.01) |", "|---|---|---|---|---|---|"]
     for t in tests:
+        k, n = agreeing(runs, t)
+        way = "below" if t["claim"] == "less" else "not above"
         lines.append(f"| {claim_label(t)} | {t['median_a']:.4f} | {t['median_b']:.4f} | {t['ratio']:.2f} | {t['p']:.2g} | "
-                     f"{'yes' if t['holds'] else '**no**'} |")
+                     f"{'yes' if t['holds'] else '**no**'} ({t['a']} {way} {t['b']} in {k} of {n} runs) |")
     if pairs:
         lines += ["", "| mode | measure | before | now | median paired change | lower now in | p (two-sided) |", "|---|---|---|---|---|---|---|"]
         for r in pairs:
@@ -116,7 +125,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     s, tests = summary(runs), claim_tests(runs)
     pairs = paired(runs, before) if before is not None else None
-    print(markdown(s, tests, pairs))
+    print(markdown(s, tests, pairs, runs))
     if args.json:
         args.json.write_text(json.dumps({"sweep": str(args.sweep), "summary": s, "tests": tests, "paired": pairs}, indent=1) + "\n")
     return 0
