@@ -6,6 +6,7 @@ import dataclasses
 
 import jax
 import jax.numpy as jnp
+import mujoco
 import numpy as np
 from flax import struct
 
@@ -202,20 +203,12 @@ def _rgba(c) -> str:
 
 
 def _quat(yaw: float, lying: bool) -> str:
-    q_yaw = np.array([np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)])
-    if not lying:
-        return " ".join(f"{v:.8f}" for v in q_yaw)
-    q_zx = np.array([np.cos(np.pi / 4), 0.0, np.sin(np.pi / 4), 0.0])  # turns local z onto x
-    w1, x1, y1, z1 = q_yaw
-    w2, x2, y2, z2 = q_zx
-    q = np.array(
-        [
-            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
-        ]
-    )
+    """MJCF quat of a geom turned by yaw about z; a capsule (lying) first turns its local z onto x."""
+    q = np.array([np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)])
+    if lying:
+        out = np.zeros(4)
+        mujoco.mju_mulQuat(out, q, np.array([np.cos(np.pi / 4), 0.0, np.sin(np.pi / 4), 0.0]))
+        q = out
     return " ".join(f"{v:.8f}" for v in q)
 
 
