@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 from typing import Any, Callable
 
@@ -59,8 +60,9 @@ class Checkpoints:
     def restore_newest(self, group: int, like: Any, log: Callable[[str], None]) -> tuple[int, Any]:
         """(epochs done, state) of the group's newest readable checkpoint, or (0, like) if it has none.
 
-        An unreadable one (a crash while writing, a truncated file) is reported in one line, deleted
-        and the next older one tried; if the group has checkpoints but none is readable, ConfigError.
+        An unreadable one (a crash while writing, a truncated file) is reported in one line, moved
+        aside into checkpoints/damaged/ (kept, not deleted) and the next older one tried; if the
+        group has checkpoints but none is readable, ConfigError.
         """
         steps = sorted((s for s in self.manager.all_steps() if s // STEP == group), reverse=True)
         abstract = jax.tree.map(
@@ -71,10 +73,14 @@ class Checkpoints:
                 return step % STEP, self.manager.restore(step, args=ocp.args.StandardRestore(abstract))
             except Exception as e:  # Orbax raises many kinds for damaged files
                 older = f"trying epoch {steps[k + 1] % STEP}" if k + 1 < len(steps) else "no older one"
+                aside = self.root / "damaged" / str(step)
                 log(f"resume: the checkpoint of group {group} at epoch {step % STEP} is unreadable "
-                    f"({type(e).__name__}); {older}")
+                    f"({type(e).__name__}); kept in {aside}; {older}")
                 if is_main():
-                    self.manager.delete(step)
+                    aside.parent.mkdir(exist_ok=True)
+                    shutil.rmtree(aside, ignore_errors=True)
+                    shutil.move(str(self.root / "state" / str(step)), aside)
+                self.manager.reload()
         if steps:
             raise ConfigError(f"{self.root / 'state'}: no readable checkpoint of the unfinished group {group}; delete "
                               "that folder to train it again from its start (finished runs are kept)")

@@ -239,6 +239,8 @@ def test_resume_falls_back_past_a_damaged_checkpoint(tmp_path, monkeypatch):
     said = [line for line in lines if line.startswith("resume:")]
     assert len(said) == 1 and "epoch 3 is unreadable" in said[0] and "trying epoch 2" in said[0]
     assert numbers(resumed) == numbers(ref)
+    kept = out / "checkpoints" / "damaged" / "3"
+    assert str(kept) in said[0] and kept.is_dir() and any(kept.rglob("*"))  # moved aside, not deleted
 
 
 def test_resume_with_no_readable_checkpoint_is_one_line_and_exit_2(tmp_path, monkeypatch, capsys):
