@@ -10,6 +10,7 @@ the group's data and continues from the checkpoint to the same numbers as an uni
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
 import sys
 import time
@@ -43,6 +44,54 @@ EXIT_CONFIG, EXIT_DIVERGED = 2, 3
 
 class Diverged(RuntimeError):
     """A training loss became NaN or infinite."""
+
+
+LOCK = ".sweep.lock"
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def acquire_lock(out: Path) -> Path | None:
+    """Claim out for this sweep (a file holding our pid); ConfigError if a live process holds it. A dead holder's lock is taken over."""
+    if not devices.is_main():
+        return None
+    path = out / LOCK
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        try:
+            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+        except FileExistsError:
+            try:
+                holder = int(path.read_text().strip() or 0)
+            except (OSError, ValueError):
+                holder = 0
+            if holder and holder != os.getpid() and _alive(holder):
+                raise ConfigError(f"--out {out}: another sweep (pid {holder}) is writing there; wait for it to finish "
+                                  "or use another --out") from None
+            path.write_text(str(os.getpid()))
+            return path
+        with os.fdopen(fd, "w") as f:
+            f.write(str(os.getpid()))
+    except OSError as e:
+        raise ConfigError(f"--out {out}: cannot write there ({e.strerror or type(e).__name__})") from None
+    return path
+
+
+def release_lock(path: Path | None) -> None:
+    """Give out back, if this process still holds it."""
+    try:
+        if path is not None and path.read_text().strip() == str(os.getpid()):
+            path.unlink()
+    except OSError:
+        pass
 
 
 def prepare_out(out: Path, resume: bool) -> None:
@@ -102,7 +151,22 @@ def train_group(prog: Program, ckpt: Checkpoints, g: int, runs: list[int], seed:
 
 def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0, resume: bool = False,
               progress: bool = True, log: Callable[[str], None] = print) -> dict:
-    """Run (or resume) a sweep and write its results into out; returns results.json's content."""
+    """Run (or resume) a sweep and write its results into out; returns results.json's content.
+
+    out is locked while the sweep runs: a second sweep on the same folder is refused (ConfigError).
+    """
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"--out {out}: exists and is not a folder")
+    lock = acquire_lock(out)
+    try:
+        return _run_sweep(cfg, out, experiment, seed, resume, progress, log)
+    finally:
+        release_lock(lock)
+
+
+def _run_sweep(cfg: Config, out: Path, experiment: str, seed: int, resume: bool, progress: bool,
+               log: Callable[[str], None]) -> dict:
     from tqdm.auto import tqdm
 
     t_start = time.perf_counter()

@@ -151,6 +151,31 @@ def test_two_devices_and_two_processes_give_the_numbers_of_one_device(tmp_path):
             assert a[4] == pytest.approx(b[4], rel=3e-4)
 
 
+def test_a_second_sweep_on_the_same_out_is_refused_and_the_first_finishes(tmp_path, capsys):
+    out = tmp_path / "shared"
+    first = _smoke_in_subprocess(out, {})
+    deadline = time.time() + 300
+    while not (out / ".sweep.lock").exists() and first.poll() is None and time.time() < deadline:
+        time.sleep(0.05)
+    assert (out / ".sweep.lock").exists(), "the first sweep never took the lock"
+    capsys.readouterr()
+    assert main(["--experiment", "smoke", "--out", str(out), "--resume", "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "another sweep" in err[0] and str(first.pid) in err[0]
+    _finish(first)
+    assert (out / "results.json").exists() and not (out / ".sweep.lock").exists()
+
+
+def test_a_dead_sweeps_lock_is_taken_over(tmp_path):
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    out = tmp_path / "stale"
+    out.mkdir()
+    (out / ".sweep.lock").write_text(str(dead.pid))
+    res = run_sweep(SMOKE.replace(n_runs=1, modes=["nominal"]), out, "smoke", progress=False, log=lambda *_: None)
+    assert res["runs"] and not (out / ".sweep.lock").exists()
+
+
 def test_incomplete_distributed_flags_are_refused(tmp_path, capsys):
     assert main(["--experiment", "smoke", "--out", str(tmp_path / "x"), "--coordinator", "127.0.0.1:1234"]) == 2
     assert "--num-processes" in capsys.readouterr().err
