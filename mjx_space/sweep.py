@@ -156,6 +156,10 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
     out is locked while the sweep runs: a second sweep on the same folder is refused (ConfigError).
     """
     out = Path(out)
+    try:
+        devices.group_size(cfg.runs_per_step)  # a config that cannot run writes nothing, not even the lock
+    except ValueError as e:
+        raise ConfigError(str(e)) from None
     if out.exists() and not out.is_dir():
         raise ConfigError(f"--out {out}: exists and is not a folder")
     lock = acquire_lock(out)
