@@ -4,20 +4,21 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import re
 import statistics
 import sys
 import time
-from typing import Callable
+from typing import Callable, NamedTuple
 
 import jax
 import numpy as np
 
 import mjx_space as ms
 from mjx_space import devices
-from mjx_space.config import Config, ConfigError, load_config, make_config
+from mjx_space.config import PRECISIONS, Config, ConfigError, load_config
 from mjx_space.devices import group_size, over_runs, put_runs, use_cpu_cores
-from mjx_space.run import groups, program
+from mjx_space.run import Program, groups, program
 
 
 def median_seconds(fn: Callable[[], object], repeats: int = 5) -> float:
@@ -48,18 +49,35 @@ def bench_kinematics(n: int = 262144, repeats: int = 5) -> float:
     return n / median_seconds(lambda: kinematics(m, base), repeats)
 
 
-def bench_train(precision: str | None = None, n_transitions: int = 12_800, repeats: int = 3) -> float:
-    """Training samples/s, aggregated over the runs (one per device) and modes trained together.
+class Group(NamedTuple):
+    """One group of an experiment ready to train: the sweep's compiled program, its initial state and its data."""
 
-    Uses the sweep's own compiled program on real exploration data; one epoch per timed call.
-    precision None: the default precision (Config).
+    prog: Program
+    state: object
+    data: object
+
+
+def training_group(experiment: str = "paper", precision: str | None = None, data: object | None = None) -> Group:
+    """One group of `experiment` at its full size (its data per run, one run per device), as the sweep trains it.
+
+    precision None: the experiment's. data: an earlier group's data of the same experiment (the data do
+    not depend on the precision), so that both precisions are timed on the same transitions.
     """
-    prog = program(make_config({"n_rooms": 1, "n_transitions": n_transitions,
-                                "precision": precision or Config().precision}), jax.device_count())
+    cfg = load_config(experiment)
+    prog = program(cfg.replace(precision=precision) if precision else cfg, group_size(cfg.runs_per_step))
     keys = prog.keys(list(range(prog.group)), seed=0)
-    data = jax.block_until_ready(prog.data(keys))
-    state, chunk = prog.start(keys), prog.chunk(1)
-    return _epoch_samples(prog) / median_seconds(lambda: chunk((state, data)), repeats)
+    data = jax.block_until_ready(prog.data(keys)) if data is None else data
+    return Group(prog, prog.start(keys), data)
+
+
+def bench_train(group: Group, repeats: int = 3) -> float:
+    """Training samples/s of a group, aggregated over its runs and modes: the median of `repeats` epochs after one that compiles.
+
+    One epoch per timed call of the sweep's own compiled chunk; a chunk of several epochs is the same
+    loop run longer (the per-epoch time of a 5-epoch chunk is within the noise of it, docs/performance.md).
+    """
+    chunk = group.prog.chunk(1)
+    return _epoch_samples(group.prog) / median_seconds(lambda: chunk((group.state, group.data)), repeats)
 
 
 def _epoch_samples(prog) -> int:
@@ -106,25 +124,24 @@ def _part(opcode: str, op_name: str, product: bool, name: str) -> str:
     return "optimiser (Adam)" if op_name else "shuffle and other"
 
 
-def profile_step(n_steps: int = 100, precision: str | None = None) -> dict:
-    """Where a training step's time goes at the paper's settings, per device, from XLA's own profile.
+def profile_step(experiment: str = "paper", precision: str | None = None) -> dict:
+    """Where a training step's time goes at `experiment`'s sizes, per device, from XLA's own profile.
 
-    Runs one epoch of n_steps steps as the sweep does (one run per device, its modes vmapped) under
-    `jax.profiler`, reads the time of every executed HLO instruction from the trace, and sorts the
-    instructions by the JAX operation they came from (their op_name): products (dot fusions),
-    casts (convert_element_type), layout copies (copies and transposes), element-wise work of the
-    forward and the backward pass, the optimiser (what is neither: Adam's update), the batch's
-    gather, and the rest (the per-epoch shuffle, loop control). Milliseconds per step and device.
+    Runs one epoch of one group of the experiment at its full size as the sweep does (one run per
+    device, its modes vmapped) under `jax.profiler`, reads the time of every executed HLO instruction
+    from the trace, and sorts the instructions by the JAX operation they came from (their op_name):
+    products (dot fusions), casts (convert_element_type), layout copies (copies and transposes),
+    element-wise work of the forward and the backward pass, the optimiser (what is neither: Adam's
+    update), the batch's gather, and the rest (the per-epoch shuffle, loop control). Milliseconds per
+    step and device.
     """
     import glob
     import gzip
     import tempfile
 
-    cfg = make_config({"n_rooms": 1, "n_transitions": n_steps * 128, "precision": precision or Config().precision})
-    prog = program(cfg, jax.device_count())
-    keys = prog.keys(list(range(prog.group)), seed=0)
-    data = jax.block_until_ready(prog.data(keys))
-    state, chunk = prog.start(keys), prog.chunk(1)
+    prog, state, data = training_group(experiment, precision)
+    cfg, n_steps = prog.cfg, prog.train.steps_per_epoch
+    chunk = prog.chunk(1)
     wall = median_seconds(lambda: chunk((state, data)), 3)
     ops = _hlo_ops(chunk.lower((state, data)).compile().as_text())
     with tempfile.TemporaryDirectory() as tmp:
@@ -144,14 +161,15 @@ def profile_step(n_steps: int = 100, precision: str | None = None) -> dict:
         "ms_per_step_ops_total": round(sum(per_step.values()), 3),
         "ms_per_step_wall": round(1e3 * wall / n_steps, 3),
         "samples_per_s": round(_epoch_samples(prog) / wall),
-        "precision": cfg.precision, "devices": jax.device_count(), "platform": jax.default_backend(),
+        "experiment": experiment, "steps": n_steps, "precision": cfg.precision, **machine(),
     }
 
 
 def format_profile(p: dict) -> str:
     """The profile as a small table."""
     total = p["ms_per_step_ops_total"]
-    lines = [f"one training step, per device ({p['devices']} {p['platform']} device(s), {p['precision']}): "
+    lines = [f"one training step of `{p['experiment']}`, per device ({p['devices']} {p['platform']} device(s), {p['cpu']}, "
+             f"{p['precision']}): "
              f"{p['ms_per_step_wall']:.2f} ms wall, {p['samples_per_s']:,} samples/s",
              f"{'part':24s} {'ms/step':>8s} {'share':>6s}"]
     lines += [f"{k:24s} {v:8.3f} {100 * v / total:5.0f}%" for k, v in p["ms_per_step"].items()]
@@ -217,8 +235,7 @@ def floor(repeats: int = 5, steps: int = 50) -> dict:
         timings[name] = round(1e3 * median_seconds(lambda f=f, a=a: f(a), repeats) / steps, 3)
     bound = timings["products"] + timings["Adam's state, one pass"]
     return {"ms_per_step": timings, "parameters_per_device": int(sum(x.size for x in tree)),
-            "samples_per_s_at_most": round(n_dev * n_modes * batch / (bound / 1e3)),
-            "devices": n_dev, "platform": jax.default_backend()}
+            "samples_per_s_at_most": round(n_dev * n_modes * batch / (bound / 1e3)), **machine()}
 
 
 def format_floor(f: dict) -> str:
@@ -247,14 +264,15 @@ def timed(fn: Callable[[], object]) -> tuple[object, float]:
     return out, time.perf_counter() - t0
 
 
-def project(experiment: str = "paper", log=print) -> dict:
+def project(experiment: str = "paper", log=print, precision: str | None = None) -> dict:
     """Each stage of one group of `experiment` measured at full size, and the whole sweep projected.
 
     Compiles and runs the sweep's own programs once (first call: compile + run) and again (run
     only): the data of one group, one epoch of its training, and its metric. The projection is
-    compile + n_groups x (data + n_epochs x epoch + metric).
+    compile + n_groups x (data + n_epochs x epoch + metric). precision None: the experiment's.
     """
     cfg = load_config(experiment)
+    cfg = cfg.replace(precision=precision) if precision else cfg
     prog = program(cfg, group_size(cfg.runs_per_step))
     keys = prog.keys(list(range(prog.group)), seed=0)
     stages = {}
@@ -288,8 +306,7 @@ def project(experiment: str = "paper", log=print) -> dict:
             "total": round(compile_s + n_groups * per_group, 1),
         },
         "precision": cfg.precision,
-        "devices": jax.device_count(),
-        "platform": jax.default_backend(),
+        **machine(),
     }
 
 
@@ -297,7 +314,7 @@ def format_projection(p: dict) -> str:
     """The projection as a small table of stages."""
     total = p["projected_s"]["total"]
     lines = [f"projection of `{p['experiment']}`: {p['groups']} groups of {p['runs_per_group']} run(s) on "
-             f"{p['devices']} {p['platform']} device(s); training in {p['precision']} at {p['train_samples_per_s']:,} samples/s",
+             f"{p['devices']} {p['platform']} device(s) ({p['cpu']}); training in {p['precision']} at {p['train_samples_per_s']:,} samples/s",
              f"{'stage':10s} {'measured once':>14s} {'whole sweep':>12s} {'share':>6s}"]
     once = {"compile": p["seconds"]["compile"], "data": p["seconds"]["data"], "train": p["seconds"]["epoch"],
             "metric": p["seconds"]["metric"]}
@@ -309,19 +326,38 @@ def format_projection(p: dict) -> str:
     return "\n".join(lines)
 
 
-def run(repeats: int = 5) -> dict:
-    """Every stage's figure, with the machine it was measured on (training at the default precision and in float32)."""
-    return {
-        "render_images_per_s": round(bench_render(repeats=repeats)),
-        "kinematics_states_per_s": round(bench_kinematics(repeats=repeats)),
-        "train_samples_per_s": round(bench_train(repeats=max(3, repeats // 2))),
-        "train_samples_per_s_float32": round(bench_train("float32", repeats=max(3, repeats // 2))),
-        "precision": Config().precision,
-        "metric_ms_2401": round(bench_metric(repeats=repeats + 2), 2),
-        "devices": jax.device_count(),
-        "platform": jax.default_backend(),
-        "repeats": repeats,
-    }
+def machine() -> dict:
+    """What a figure was measured on: the CPU (model, the flags that decide its speed), XLA's flags, the devices."""
+    cpu = devices.cpu_info()
+    return {"cpu": cpu["model"], "cpu_flags": cpu["flags"], "xla_flags": os.environ.get("XLA_FLAGS", ""),
+            "devices": jax.device_count(), "platform": jax.default_backend()}
+
+
+def run(repeats: int = 5, train_at: str = "paper", log=print) -> dict:
+    """Every stage's figure, with the machine it was measured on; training at `train_at`'s sizes in both precisions.
+
+    Training is timed on one group of `train_at` at its full size (the paper's: 100,000 transitions a
+    run), as the sweep trains: the figure a sweep of it runs at, not a small problem's that fits in cache.
+    """
+    out = {"render_images_per_s": round(bench_render(repeats=repeats))}
+    log(f"render: {out['render_images_per_s']:,} images/s")
+    out["kinematics_states_per_s"] = round(bench_kinematics(repeats=repeats))
+    log(f"kinematics: {out['kinematics_states_per_s']:,} states/s")
+    out["metric_ms_2401"] = round(bench_metric(repeats=repeats + 2), 2)
+    log(f"metric: {out['metric_ms_2401']} ms")
+    data = None
+    for precision in PRECISIONS_TIMED:
+        group = training_group(train_at, precision, data)
+        data = group.data
+        out[f"train_samples_per_s_{precision}"] = round(bench_train(group, repeats=max(3, repeats // 2)))
+        log(f"training in {precision} at {train_at}'s sizes: {out[f'train_samples_per_s_{precision}']:,} samples/s")
+        del group
+    default = Config().precision
+    out["train_samples_per_s"] = out[f"train_samples_per_s_{default}"]
+    return {**out, "precision": default, "train_at": train_at, "repeats": repeats, **machine()}
+
+
+PRECISIONS_TIMED = ("bfloat16", "float32")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -335,34 +371,42 @@ def main(argv: list[str] | None = None) -> int:
                         help="instead: what a training step cannot go below here (its products alone, one pass over Adam's state)")
     parser.add_argument("--project", metavar="EXPERIMENT",
                         help="instead: time one group of EXPERIMENT at full size and project the whole sweep")
+    parser.add_argument("--at", metavar="EXPERIMENT", default="paper",
+                        help="the experiment whose sizes training and --profile are timed at (default: paper)")
+    parser.add_argument("--precision", choices=PRECISIONS,
+                        help="for --profile and --project: train in this precision (default: the experiment's)")
+    parser.add_argument("--no-compile-cache", action="store_true", help="compile every program anew (default: the persistent cache)")
     args = parser.parse_args(argv)
+    if args.no_compile_cache:
+        os.environ[devices.CACHE_ENV] = "off"
     if args.repeats < 1:
         parser.error("--repeats: expected a positive integer")
     if args.cpu_devices is not None and args.cpu_devices < 1:
         parser.error(f"--cpu-devices: expected N >= 1, got {args.cpu_devices}")
+    quiet = (lambda *_: None) if args.json else (lambda line: print(line, file=sys.stderr))
+    try:
+        load_config(args.project or args.at)
+    except ConfigError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
     use_cpu_cores(args.cpu_devices)
-    if args.profile:
-        result = profile_step()
-        print(json.dumps(result) if args.json else format_profile(result))
-        return 0
-    if args.floor:
-        result = floor(args.repeats)
-        print(json.dumps(result) if args.json else format_floor(result))
-        return 0
-    if args.project:
-        try:
-            result = project(args.project, log=(lambda *_: None) if args.json else print)
-        except (ConfigError, ValueError) as e:
-            print(f"error: {e}", file=sys.stderr)
-            return 2
-        print(json.dumps(result) if args.json else format_projection(result))
-        return 0
-    result = run(args.repeats)
-    if args.json:
-        print(json.dumps(result))
-    else:
-        for k, v in result.items():
-            print(f"{k:28s} {v:>14,}" if isinstance(v, int) else f"{k:28s} {v:>14}")
+    try:
+        if args.profile:
+            result = profile_step(args.at, args.precision)
+            text = format_profile(result)
+        elif args.floor:
+            result = floor(args.repeats)
+            text = format_floor(result)
+        elif args.project:
+            result = project(args.project, log=quiet, precision=args.precision)
+            text = format_projection(result)
+        else:
+            result = run(args.repeats, args.at, log=quiet)
+            text = "\n".join(f"{k:30s} {v:>14,}" if isinstance(v, int) else f"{k:30s} {v!s:>14}" for k, v in result.items())
+    except ValueError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    print(json.dumps(result) if args.json else text)
     return 0
 
 

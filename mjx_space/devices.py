@@ -5,15 +5,20 @@ XLA:CPU runs one jitted loop on one core; `use_cpu_cores()` exposes the cores as
 core (and every GPU on a GPU host). Entry points call it before any JAX computation; importing the
 package changes nothing. `--cpu-devices N` (sweep, bench) or MJX_SPACE_CPU_DEVICES=N chooses N (1: one device).
 The device count is JAX's own setting; the two XLA flags written have no JAX setting: one Eigen
-thread per device when there are several, and 512-bit vectors in XLA:CPU's element-wise loops
-(about 4% faster steps on AVX-512 CPUs; no measure moved over 20 paired runs, docs/performance.md).
+thread per device when there are several, and, on CPUs with AVX-512 only, 512-bit vectors in
+XLA:CPU's element-wise loops (about 4% faster steps on an AVX-512 Xeon; no measure moved over 20
+paired runs, docs/performance.md). It also turns on JAX's persistent compilation cache in a folder
+per CPU (`use_compilation_cache`), so that a second process does not compile the same programs again.
 """
 
 from __future__ import annotations
 
 import functools
+import hashlib
 import os
+import platform
 import warnings
+from pathlib import Path
 from typing import Any
 
 import jax
@@ -24,16 +29,82 @@ from jax.sharding import Mesh, NamedSharding, PartitionSpec
 
 _ONE_THREAD = "--xla_cpu_multi_thread_eigen=false"
 _VECTOR_WIDTH = "--xla_cpu_prefer_vector_width=512"
+CPU_FLAGS = ("avx2", "fma", "avx512f", "avx512_bf16", "amx_tile", "amx_bf16")  # those that decide XLA:CPU's speed here
+CACHE_ENV = "MJX_SPACE_COMPILATION_CACHE"
+
+
+@functools.lru_cache(maxsize=1)
+def cpu_info() -> dict:
+    """This machine's CPU: its model name, which of CPU_FLAGS it has, and a short key of all its flags (for caches).
+
+    Read from /proc/cpuinfo on Linux; elsewhere the model is platform.processor() and no flag is known.
+    """
+    fields: dict[str, str] = {}
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            key, _, value = line.partition(":")
+            fields.setdefault(key.strip(), value.strip())
+    except OSError:
+        pass
+    model = fields.get("model name") or fields.get("Model") or platform.processor() or platform.machine()
+    flags = set((fields.get("flags") or fields.get("Features") or "").split())
+    digest = hashlib.sha256(" ".join([platform.machine(), model, *sorted(flags)]).encode()).hexdigest()[:12]
+    return {"model": model, "flags": [f for f in CPU_FLAGS if f in flags], "key": f"{platform.machine()}-{digest}"}
+
+
+def has_avx512() -> bool:
+    """Whether this CPU has AVX-512 (where XLA:CPU's 512-bit vectors are measured to help)."""
+    return "avx512f" in cpu_info()["flags"]
+
+
+def compilation_cache_dir() -> Path | None:
+    """Where compiled programs are kept: one folder per CPU and jaxlib, under MJX_SPACE_COMPILATION_CACHE or the user's cache.
+
+    MJX_SPACE_COMPILATION_CACHE=off (or 0, false, no) turns the cache off (None); another value is the folder
+    to use instead of ~/.cache/mjx_space (XDG_CACHE_HOME is respected). A CPU of other flags or another jaxlib
+    gets a folder of its own, so a program compiled for one CPU is never served to another.
+    """
+    chosen = os.environ.get(CACHE_ENV, "").strip()
+    if chosen.lower() in ("off", "0", "false", "no"):
+        return None
+    import jaxlib
+
+    root = Path(chosen).expanduser() if chosen else (
+        Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "mjx_space")
+    return root / f"jax-{jaxlib.__version__}-{cpu_info()['key']}"
+
+
+def use_compilation_cache() -> Path | None:
+    """Turn JAX's persistent compilation cache on in `compilation_cache_dir()`; returns the folder, or None if off.
+
+    A folder the user gave JAX itself (JAX_COMPILATION_CACHE_DIR, jax_compilation_cache_dir) is kept.
+    A folder that cannot be created leaves the cache off with a warning: compiling again is only slower.
+    """
+    if jax.config.jax_compilation_cache_dir:
+        return Path(jax.config.jax_compilation_cache_dir)
+    folder = compilation_cache_dir()
+    if folder is None:
+        return None
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        warnings.warn(f"compilation cache off: cannot create {folder} ({e.strerror or type(e).__name__})", stacklevel=2)
+        return None
+    jax.config.update("jax_compilation_cache_dir", str(folder))
+    return folder
 
 
 def use_cpu_cores(n: int | None = None) -> int:
     """Expose n CPU cores (default: MJX_SPACE_CPU_DEVICES, else all) as JAX devices; returns the device count.
 
     Must run before JAX's first computation; later, it warns and leaves the devices as they are.
-    XLA:CPU prefers 512-bit vectors unless XLA_FLAGS chooses a width. With several devices each
-    gets one thread: intra-op threads of two devices sharing a pool were seen to deadlock (in the
-    metric), and spinning BLAS threads only slow each other down.
+    On a CPU with AVX-512, XLA:CPU prefers 512-bit vectors unless XLA_FLAGS chooses a width (on an AVX2
+    EPYC the flag gave the same smoke numbers bit for bit, so nothing is written there). With several devices
+    each gets one thread: intra-op threads of two devices sharing a pool were seen to deadlock (in the
+    metric), and spinning BLAS threads only slow each other down. The compilation cache is turned on
+    (`use_compilation_cache`).
     """
+    use_compilation_cache()
     flags = os.environ.get("XLA_FLAGS", "")
     if n is None and "--xla_force_host_platform_device_count" in flags:
         return jax.device_count()  # the user chose with XLA's own flag
@@ -41,7 +112,7 @@ def use_cpu_cores(n: int | None = None) -> int:
         n = int(os.environ.get("MJX_SPACE_CPU_DEVICES", os.cpu_count() or 1))
     if n < 1:
         raise ValueError(f"use_cpu_cores: expected n >= 1, got {n}")
-    written = [] if "--xla_cpu_prefer_vector_width" in flags else [_VECTOR_WIDTH]
+    written = [] if "--xla_cpu_prefer_vector_width" in flags or not has_avx512() else [_VECTOR_WIDTH]
     if n > 1 and _ONE_THREAD not in flags:
         written.append(_ONE_THREAD)
     if written:

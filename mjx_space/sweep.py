@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -31,6 +32,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--cpu-devices", type=int, metavar="N",
                    help="CPU cores exposed as JAX devices (default: MJX_SPACE_CPU_DEVICES, else every core)")
+    p.add_argument("--no-compile-cache", action="store_true",
+                   help=f"compile every program anew (default: JAX's persistent cache, one folder per CPU; {devices.CACHE_ENV})")
     dist = p.add_argument_group("several hosts (jax.distributed; run the same command on each)")
     dist.add_argument("--coordinator", help="HOST:PORT of process 0, or 'auto' (Slurm, Open MPI, TPU)")
     dist.add_argument("--num-processes", type=int, help="how many processes take part")
@@ -52,6 +55,8 @@ def main(argv: list[str] | None = None) -> int:
             raise ConfigError(str(e)) from None
         if args.cpu_devices is not None and args.cpu_devices < 1:
             raise ConfigError(f"--cpu-devices: expected N >= 1, got {args.cpu_devices}")
+        if args.no_compile_cache:
+            os.environ[devices.CACHE_ENV] = "off"
         devices.use_cpu_cores(args.cpu_devices)
         results = run_sweep(cfg, out, args.experiment, args.seed, args.resume, progress=not args.no_progress,
                             log=lambda line: print(line, file=sys.stderr))

@@ -51,21 +51,70 @@ def test_outputs(smoke):
     assert not list(out.glob(".*tmp*"))
 
 
-@pytest.mark.parametrize("recorded_file", ["smoke_seed0.json", "smoke_seed0_reference_look.json"])
-def test_smoke_gives_the_numbers_recorded_before(smoke, tmp_path, recorded_file):
-    """A smoke sweep gives the numbers recorded in tests/data (catches a change of behaviour in a refactoring).
+DATA = Path(__file__).parent / "data"
+CPUS = ("xeon_amx", "epyc_zen3")  # the CPUs whose smoke numbers are recorded in tests/data
 
-    smoke_seed0.json holds the numbers of the earlier look (plain, no detail, Phong, one static base
-    per room), recorded before the reference look existed: the look's keys leave that world untouched.
+# How far a CPU's trained numbers may be from each recorded CPU's, relative. Measured: the Xeon (AVX-512, AMX)
+# and the EPYC (Zen 3, AVX2) differ by at most 0.57% in D0, 2.9% in D10, 2.1e-4 in the final loss (12 run-modes
+# over the two recorded settings; on one CPU the same code gives the same numbers bit for bit). The tolerances are
+# about 2.5x, 2x and 5x that: wide enough for a third x86-64 CPU, far below the 5-15% between two runs' numbers.
+TRAINED_REL = {"D0": 0.015, "D10": 0.06, "final_loss": 1e-3}
+
+
+@pytest.mark.parametrize("setting", ["smoke_seed0", "smoke_seed0_reference_look"])
+def test_smoke_gives_the_numbers_recorded_on_every_cpu(smoke, tmp_path, setting):
+    """A smoke sweep's D0, D10 and final loss are within TRAINED_REL of those recorded on each CPU we know (a refactoring
+    that changes behaviour moves them further; the exact part is test_smoke_is_made_of_what_was_recorded).
+
+    smoke_seed0 holds the numbers of the earlier look (plain, no detail, Phong, one static base per room),
+    recorded before the reference look existed: the look's keys leave that world untouched.
     """
-    recorded = json.loads((Path(__file__).parent / "data" / recorded_file).read_text())
-    cfg = make_config({**SMOKE.to_dict(), **recorded["config"]})
+    recorded = {cpu: json.loads((DATA / f"{setting}.{cpu}.json").read_text()) for cpu in CPUS}
+    configs = {json.dumps(r["config"], sort_keys=True) for r in recorded.values()}
+    assert len(configs) == 1, "the CPUs' records are of different settings"
+    cfg = make_config({**SMOKE.to_dict(), **recorded[CPUS[0]]["config"]})
     res = smoke[1] if cfg == SMOKE else run_sweep(cfg, tmp_path, "smoke", seed=0, progress=False, log=lambda *_: None)
     got = {(r["run"], r["mode"]): r for r in res["runs"]}
-    for want in recorded["runs"]:
-        r = got[(want["run"], want["mode"])]
-        for key in ("D0", "D10", "final_loss"):
-            assert r[key] == pytest.approx(want[key], rel=1e-4), (want["run"], want["mode"], key)
+    for cpu, rec in recorded.items():
+        for want in rec["runs"]:
+            r = got[(want["run"], want["mode"])]
+            for key, rel in TRAINED_REL.items():
+                assert r[key] == pytest.approx(want[key], rel=rel), (cpu, want["run"], want["mode"], key)
+
+
+def test_the_cpus_records_are_as_close_as_the_tolerance_says():
+    """The recorded CPUs' numbers are within half of TRAINED_REL of each other: the margin the tolerance claims."""
+    for setting in ("smoke_seed0", "smoke_seed0_reference_look"):
+        a, b = ({(r["run"], r["mode"]): r for r in json.loads((DATA / f"{setting}.{cpu}.json").read_text())["runs"]}
+                for cpu in CPUS)
+        for k, r in a.items():
+            for key, rel in TRAINED_REL.items():
+                assert b[k][key] == pytest.approx(r[key], rel=rel / 2), (setting, k, key)
+
+
+def test_smoke_is_made_of_what_was_recorded():
+    """Run 0 of smoke (seed 0) before training: the same motor draws, grid and object colours exactly; hops, rooms
+    and initial weights to float32 rounding; positions, pixels and the first batch's loss as tightly as the
+    arithmetic allows.
+
+    Tolerances measured on the EPYC between its AVX2 code and XLA's code without FMA (`--xla_cpu_max_isa=AVX`,
+    the largest change of arithmetic we can make on one machine): hops, rooms 2.4e-7 m (or rad), weights 3e-8,
+    positions 2.4e-7 m (the bounds: 4x these), one pixel value in 73,728 one level apart (the bound: 0.1%, 74
+    values), the first loss 7e-7 relative (the bound, 1e-4, allows products summed in another order: AMX's
+    bfloat16). A change of behaviour (another key, draw, range, scale or camera) moves these by far more.
+    """
+    import fingerprint as fp
+
+    want = dict(np.load(DATA / "fingerprint_smoke_seed0.epyc_zen3.npz"))
+    got = fp.fingerprint(make_config({**SMOKE.to_dict(), **json.loads(str(want["config"]))}))
+    d = fp.compare(want, got)
+    for key in ("m_t", "m_tp1", "grid_m", "room_colour"):
+        assert d[key] == 0, key
+    for key in ("base_t", "base_tp1", "room_centre", "room_yaw", "room_floor", "room_wall"):
+        np.testing.assert_allclose(got[key], want[key], rtol=0, atol=1e-6, err_msg=key)
+    np.testing.assert_allclose(got["params"], want["params"], rtol=0, atol=1.2e-7)
+    assert max(d["p_t"], d["p_tp1"], d["grid_p"]) < 1e-6
+    assert max(d["s_t_share"], d["s_tp1_share"]) < 1e-3 and d["first_loss"] < 1e-4
 
 
 def test_one_definition_of_a_run_the_whole_program_gives_the_sweeps_numbers(smoke_f32):
