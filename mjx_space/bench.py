@@ -149,19 +149,23 @@ def profile_step(experiment: str = "paper", precision: str | None = None) -> dic
         jax.block_until_ready(chunk((state, data)))
         jax.profiler.stop_trace()
         trace = json.load(gzip.open(sorted(glob.glob(f"{tmp}/**/*.trace.json.gz", recursive=True))[-1]))
-    spent = dict.fromkeys(PROFILE_PARTS, 0.0)
+    spent, each = dict.fromkeys(PROFILE_PARTS, 0.0), {}
     for e in trace["traceEvents"]:
         name = e.get("args", {}).get("hlo_op")
         if e.get("ph") == "X" and name in ops:
             spent[_part(*ops[name], name)] += e["dur"] / 1e3
+            each[name] = each.get(name, 0.0) + e["dur"] / 1e3
     n_dev = jax.local_device_count()
     per_step = {k: round(v / n_steps / n_dev, 3) for k, v in spent.items()}
+    largest = [{"instruction": name, "part": _part(*ops[name], name), "op_name": ops[name][1][-120:],
+                "ms_per_step": round(t / n_steps / n_dev, 3)} for name, t in sorted(each.items(), key=lambda kv: -kv[1])[:12]]
     return {
         "ms_per_step": per_step,
+        "largest": largest,
         "ms_per_step_ops_total": round(sum(per_step.values()), 3),
         "ms_per_step_wall": round(1e3 * wall / n_steps, 3),
         "samples_per_s": round(_epoch_samples(prog) / wall),
-        "experiment": experiment, "steps": n_steps, "precision": cfg.precision, **machine(),
+        "experiment": experiment, "steps": n_steps, "precision": devices.precision_for(cfg.precision), **machine(),
     }
 
 
@@ -174,6 +178,8 @@ def format_profile(p: dict) -> str:
              f"{'part':24s} {'ms/step':>8s} {'share':>6s}"]
     lines += [f"{k:24s} {v:8.3f} {100 * v / total:5.0f}%" for k, v in p["ms_per_step"].items()]
     lines.append(f"{'sum of the ops':24s} {total:8.3f}")
+    lines.append("the largest instructions (ms per step): " + "; ".join(
+        f"{x['instruction']} ({x['part']}) {x['ms_per_step']:.3f}" for x in p.get("largest", [])[:6]))
     return "\n".join(lines)
 
 
@@ -186,21 +192,22 @@ def floor(repeats: int = 5, steps: int = 50) -> dict:
 
     On every device at once, as the sweep trains (one run per device, three modes): (1) the
     forward and both backward products of the paper's layers for batch 128 (the encoder on m_t and
-    m_t+1 together, no input gradients for m and the pixels), with bfloat16 operands already cast
-    and laid out row-major and float32 accumulation, nothing else; (2) one pass that reads the
+    m_t+1 together, no input gradients for m and the pixels), with operands already cast and laid
+    out row-major and float32 accumulation, nothing else, in bfloat16 and in float32; (2) one pass that reads the
     parameters, gradients and both Adam moments (float32) and writes one array: less than any Adam
     update moves, which writes three; (3) optax's Adam update and apply, as the sweep runs it.
-    Milliseconds per step and device, and the samples/s that (1) + (2) would leave at most.
+    Milliseconds per step and device, and the samples/s that (1) + (2) would leave at most at this
+    machine's default precision (`devices.precision_for`).
     """
     import jax.numpy as jnp
     import optax
 
     n_dev, batch, n_modes = jax.device_count(), 128, 3
     rng = np.random.default_rng(0)
-    bf = lambda *shape: jnp.asarray(rng.standard_normal(shape), jnp.bfloat16)
     layers = [(2 * batch, k, n) for k, n in ENCODER] + [(batch, k, n) for k, n in PREDICTOR]
     no_dx = {0, len(ENCODER), len(ENCODER) + 1}  # m's layer, and the first predictor layer's two inputs (h's part is tiny)
-    ops = [(bf(n_modes, b, k), bf(n_modes, k, n), bf(n_modes, b, n), bf(n_modes, k, b), bf(n_modes, n, k)) for b, k, n in layers]
+    operands = lambda dtype: [tuple(jnp.asarray(rng.standard_normal((n_modes, *shape)), dtype)
+                                    for shape in ((b, k), (k, n), (b, n), (k, b), (n, k))) for b, k, n in layers]
     dot = lambda a, b: jnp.matmul(a, b, preferred_element_type=jnp.float32)
 
     def products(ops, acc):
@@ -228,14 +235,16 @@ def floor(repeats: int = 5, steps: int = 50) -> dict:
 
     everywhere = lambda xs: jax.tree.map(lambda x: put_runs(np.broadcast_to(np.asarray(x), (n_dev, *x.shape))), xs)
     timings = {}
-    for name, step, carry in (("products", products, (ops, jnp.float32(0))),
+    for name, step, carry in (("products, bfloat16", products, (operands(jnp.bfloat16), jnp.float32(0))),
+                              ("products, float32", products, (operands(jnp.float32), jnp.float32(0))),
                               ("Adam's state, one pass", traffic, (tree, tree, tree, tree)),
                               ("optax Adam", adam, (tree, tree, jax.vmap(tx.init)(tree)))):
         f, a = over_runs(jax.vmap(repeated(step))), everywhere(carry)
         timings[name] = round(1e3 * median_seconds(lambda f=f, a=a: f(a), repeats) / steps, 3)
-    bound = timings["products"] + timings["Adam's state, one pass"]
+    default = devices.precision_for("auto")
+    bound = timings[f"products, {default}"] + timings["Adam's state, one pass"]
     return {"ms_per_step": timings, "parameters_per_device": int(sum(x.size for x in tree)),
-            "samples_per_s_at_most": round(n_dev * n_modes * batch / (bound / 1e3)), **machine()}
+            "samples_per_s_at_most": round(n_dev * n_modes * batch / (bound / 1e3)), "precision": default, **machine()}
 
 
 def format_floor(f: dict) -> str:
@@ -243,7 +252,7 @@ def format_floor(f: dict) -> str:
     lines = [f"one training step's floor, per device ({f['devices']} {f['platform']} device(s) at once, "
              f"{f['parameters_per_device']:,} parameters each):"]
     lines += [f"{k:24s} {v:8.3f} ms" for k, v in f["ms_per_step"].items()]
-    lines.append(f"products + one pass over Adam's state leave at most {f['samples_per_s_at_most']:,} samples/s")
+    lines.append(f"products in {f['precision']} + one pass over Adam's state leave at most {f['samples_per_s_at_most']:,} samples/s")
     return "\n".join(lines)
 
 
@@ -305,7 +314,7 @@ def project(experiment: str = "paper", log=print, precision: str | None = None) 
             "metric": round(n_groups * stages["metric"], 1),
             "total": round(compile_s + n_groups * per_group, 1),
         },
-        "precision": cfg.precision,
+        "precision": devices.precision_for(cfg.precision),
         **machine(),
     }
 
@@ -352,7 +361,7 @@ def run(repeats: int = 5, train_at: str = "paper", log=print) -> dict:
         out[f"train_samples_per_s_{precision}"] = round(bench_train(group, repeats=max(3, repeats // 2)))
         log(f"training in {precision} at {train_at}'s sizes: {out[f'train_samples_per_s_{precision}']:,} samples/s")
         del group
-    default = Config().precision
+    default = devices.precision_for(Config().precision)
     out["train_samples_per_s"] = out[f"train_samples_per_s_{default}"]
     return {**out, "precision": default, "train_at": train_at, "repeats": repeats, **machine()}
 

@@ -17,6 +17,7 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationEr
 MODES = ("nominal", "static", "dynamic")
 ACTIVATIONS = ("selu", "relu")
 PRECISIONS = ("float32", "bfloat16")
+PRECISION_CHOICES = ("auto", *PRECISIONS)  # auto: the faster of the two on this machine (devices.precision_for)
 INITS = ("torch", "lecun")
 MOTOR_INPUTS = ("reference", "paper", "unwrapped", "cos_sin")
 STATIC_BASES = ("room", "origin")
@@ -63,7 +64,8 @@ def _int(low: int, help_: str, default: int, high: int | None = None):
 
 
 class Config(BaseModel):
-    """One experiment. Defaults are the experiment the paper ran (docs/reference.md), with bfloat16 products (docs/precision.md)."""
+    """One experiment. Defaults are the experiment the paper ran (docs/reference.md), with products in the precision that
+    is faster on the machine (docs/precision.md)."""
 
     model_config = ConfigDict(frozen=True, extra="forbid", strict=True)
 
@@ -76,7 +78,8 @@ class Config(BaseModel):
     lr_final_ratio: Number = Field(1e-2, gt=0, le=1, description="a number in (0, 1] (the rate after n_epochs, relative to lr)")
     dim_h: int = _int(1, "an integer >= 1 (dimension of the motor representation h)", 3)
     activation: Literal[ACTIVATIONS] = Field("selu", description="one of selu, relu")
-    precision: Literal[PRECISIONS] = Field("bfloat16", description="one of float32, bfloat16")
+    precision: Literal[PRECISION_CHOICES] = Field(
+        "auto", description="one of auto, float32, bfloat16 (auto: bfloat16 on CPUs with AMX and on GPUs, float32 on other CPUs)")
     init: Literal[INITS] = Field(
         "torch", description="one of torch, lecun (torch: uniform weights and biases as PyTorch's nn.Linear; lecun: Flax's default)")
     motor_input: Literal[MOTOR_INPUTS] = Field(

@@ -57,6 +57,19 @@ def has_avx512() -> bool:
     return "avx512f" in cpu_info()["flags"]
 
 
+def precision_for(precision: str) -> str:
+    """The products' precision a Config's `precision` means here: "auto" is the faster one as measured, else itself.
+
+    bfloat16 where the products are native: CPUs with AMX (an AMX Xeon trains about 1.9x faster in it)
+    and GPUs; float32 on other CPUs, which emulate bfloat16 (an AVX2 EPYC trains about 1.2x faster in
+    float32 at the paper's sizes). docs/performance.md has the measurements.
+    """
+    if precision != "auto":
+        return precision
+    native = jax.default_backend() != "cpu" or "amx_bf16" in cpu_info()["flags"]
+    return "bfloat16" if native else "float32"
+
+
 def compilation_cache_dir() -> Path | None:
     """Where compiled programs are kept: one folder per CPU and jaxlib, under MJX_SPACE_COMPILATION_CACHE or the user's cache.
 

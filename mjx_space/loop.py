@@ -152,8 +152,11 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
     """Run (or resume) a sweep and write its results into out; returns results.json's content.
 
     out is locked while the sweep runs: a second sweep on the same folder is refused (ConfigError).
+    precision "auto" becomes this machine's (`devices.precision_for`) before anything is recorded, so
+    results.json and the checkpoints name the precision that ran.
     """
     out = Path(out)
+    cfg = cfg.replace(precision=devices.precision_for(cfg.precision))
     try:
         devices.group_size(cfg.runs_per_step)  # a config that cannot run writes nothing, not even the lock
     except ValueError as e:

@@ -21,6 +21,7 @@ from flax import struct
 
 from mjx_space.body import Body, pose_embedding
 from mjx_space.config import Config
+from mjx_space.devices import precision_for
 from mjx_space.explore import Exploration, Transitions, explore_program, grid_poses, grid_positions
 from mjx_space.metric import dissimilarity, explained, project_positions, singular_values
 from mjx_space.model import Predictor, first_layer_on_h, scale_sensation
@@ -108,10 +109,10 @@ def make_evaluate(cfg: Config, model: Predictor) -> Callable:
 
 
 def make_train(cfg: Config) -> Train:
-    """Build the model, optimiser and the pure training functions for cfg."""
+    """Build the model, optimiser and the pure training functions for cfg (precision "auto": this machine's, `precision_for`)."""
     body = Body.of(cfg)
     model = Predictor(dim_h=cfg.dim_h, dim_s=3 * cfg.resolution**2, activation=cfg.activation,
-                      precision=cfg.precision, param_init=cfg.init, motor_input=cfg.motor_input, body=body)
+                      precision=precision_for(cfg.precision), param_init=cfg.init, motor_input=cfg.motor_input, body=body)
     n_samples = cfg.n_rooms * cfg.n_transitions
     steps = n_samples // cfg.batch_size
     if steps < 1:

@@ -7,6 +7,7 @@ import pytest
 from mjx_space.bench import main
 
 
+@pytest.mark.slow
 def test_projection_of_smoke_counts_what_the_config_says(capsys):
     """Groups and samples per epoch follow from smoke's sizes in the config; every stage is timed."""
     from mjx_space.config import load_config
@@ -18,6 +19,19 @@ def test_projection_of_smoke_counts_what_the_config_says(capsys):
     assert all(p["seconds"][k] > 0 for k in ("data", "epoch", "metric"))
     samples = p["runs_per_group"] * len(cfg.modes) * (cfg.n_rooms * cfg.n_transitions // cfg.batch_size) * cfg.batch_size
     assert p["train_samples_per_s"] == pytest.approx(samples / p["seconds"]["epoch"], rel=0.05)
+    assert_records_the_machine(p)
+
+
+def assert_records_the_machine(p: dict) -> None:
+    """A figure says what it was measured on: this CPU's model and flags, XLA's flags, the devices."""
+    import os
+
+    import jax
+
+    from mjx_space import devices
+
+    assert p["cpu"] == devices.cpu_info()["model"] and p["cpu_flags"] == devices.cpu_info()["flags"]
+    assert p["xla_flags"] == os.environ.get("XLA_FLAGS", "") and p["devices"] == jax.device_count()
 
 
 def test_projection_of_unknown_experiment_is_refused(capsys):
@@ -45,6 +59,7 @@ def test_profile_sorts_instructions_by_the_jax_operation_they_came_from():
     assert all(_part(*ops[n], n) == "products" for n, (opcode, _, product) in ops.items() if opcode == "dot")
 
 
+@pytest.mark.slow
 def test_floor_has_the_models_layers_and_its_bound_follows_from_its_timings():
     """The floor's layer shapes and parameter count are the paper model's; the bound is devices x 384 / (products + pass)."""
     import jax

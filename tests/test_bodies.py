@@ -42,6 +42,7 @@ def wrap(a):
     return np.angle(np.exp(1j * np.asarray(a)))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("n_joints", [1, 2, 5])
 def test_n_joint_arms_follow_the_closed_form_and_keep_the_reach(n_joints):
     body = Body(n_joints=n_joints)
@@ -83,6 +84,7 @@ def test_a_motor_driven_wrist_turns_the_camera_as_mujoco_says():
     np.testing.assert_allclose(sensor_pose(m[:, [0, 1, 2, 4]], np.zeros(2)).T[2], 0.0, atol=1e-6)
 
 
+@pytest.mark.slow
 def test_exploring_with_a_turning_camera_renders_from_the_turned_pose():
     body = Body(camera_yaw="motor")
     rooms, data = explore(jax.random.key(3), n_rooms=2, n_transitions=40, body=body, static_base="room")
@@ -109,6 +111,7 @@ def test_exploring_with_a_turning_camera_renders_from_the_turned_pose():
     np.testing.assert_array_equal(still.yaw_t, data.yaw_t)  # the same motor draws: only the base's turns are gone
 
 
+@pytest.mark.slow
 def test_ether_is_smooth_differs_between_rooms_and_sees_the_turn():
     e1, e2 = sample_ether(jax.random.key(0)), sample_ether(jax.random.key(1))
     rng = np.random.default_rng(0)
@@ -132,6 +135,7 @@ def test_ether_is_smooth_differs_between_rooms_and_sees_the_turn():
     np.testing.assert_allclose(np.asarray(data.s_t[2, 16:], float), want, atol=1.0)
 
 
+@pytest.mark.slow
 def test_a_sweep_with_every_new_knob_reports_the_pose_metric(tmp_path):
     """A turning camera on a 2-joint arm in the ether: the sweep runs and reports D against the configuration too."""
     out = tmp_path / "o"

@@ -52,6 +52,7 @@ def test_camera_keeps_base_orientation_and_height():
     np.testing.assert_allclose(np.array(mats), np.broadcast_to(mats[0], (20, 9)), atol=1e-6)
 
 
+@pytest.mark.slow
 def test_batch_shapes_jit_and_vmap():
     m = jnp.zeros((3, 5, 4))
     assert ms.sensor_position(m, jnp.zeros(2)).shape == (3, 5, 2)

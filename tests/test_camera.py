@@ -102,6 +102,7 @@ def test_every_object_kind_is_seen_and_matches(comparisons):
     assert seen == {0, 1, 2, 3, 4}
 
 
+@pytest.mark.slow
 def test_objects_drawn_with_replacement_agree_with_mujoco():
     """Rooms whose 16 shapes are drawn with replacement: the branching camera against MuJoCo's renderer."""
     key = jax.random.key(11)
@@ -121,6 +122,7 @@ def test_objects_drawn_with_replacement_agree_with_mujoco():
     np.testing.assert_array_equal(batched[0], ms.render(room, eyes))  # under vmap every branch is computed: same images
 
 
+@pytest.mark.slow
 def test_turned_camera_agrees_with_mujoco():
     """Eyes with yaws: depth and segmentation against MuJoCo's camera turned by the same yaw about z."""
     key = jax.random.key(7)
@@ -160,6 +162,7 @@ def test_image_orientation_rows_and_columns():
     assert cols.size > 0 and cols.mean() < 8
 
 
+@pytest.mark.slow
 def test_render_batches_and_vmaps_over_rooms():
     rooms = jax.vmap(ms.sample_room)(jax.random.split(jax.random.key(1), 3))
     eyes = jnp.array([[[0.0, 0.0], [1.0, -1.0]]] * 3)
@@ -204,6 +207,7 @@ def test_reference_shading_is_the_closed_form():
     assert np.all(np.abs(unshadowed[floor] - lit) <= 1)  # view-independent: one colour for the whole floor
 
 
+@pytest.mark.slow
 def test_phong_shading_keeps_only_ambient_in_shadow_and_depends_on_the_view():
     room = _room_with_one_box(ms.Style(texture_detail=0.0, shading="phong"))
     eyes = np.array([[0.0, 0.0], [-0.5, 0.7]])
@@ -242,6 +246,7 @@ def test_bad_input_raises_value_error(kwargs, match):
             fn(room, **kwargs)
 
 
+@pytest.mark.slow
 def test_batched_room_is_rejected():
     rooms = jax.vmap(ms.sample_room)(jax.random.split(jax.random.key(1), 2))
     with pytest.raises(ValueError, match="room"):

@@ -16,6 +16,7 @@ from mjx_space import devices
 PACKAGE = Path(ms.__file__).parent
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("n", [1, 7, 64])
 def test_over_batch_renders_the_plain_calls_pixels(n):
     """Any batch size (padded to the device count, the padding dropped): the same uint8 images, the same shape."""
@@ -25,6 +26,7 @@ def test_over_batch_renders_the_plain_calls_pixels(n):
     np.testing.assert_array_equal(split, ms.render(room, eyes, resolution=8))
 
 
+@pytest.mark.slow
 def test_over_batch_kinematics_and_broadcast_arguments():
     """Two batch arguments split alike: MJX's positions to float32 rounding of a different batch layout."""
     rng = np.random.default_rng(0)
@@ -117,3 +119,17 @@ def test_a_second_process_reads_its_programs_from_the_cache(tmp_path):
     if "Loading XLA:CPU AOT result" in second.stderr:
         pytest.skip("XLA:CPU refuses this CPU's own cached programs (jax-ml/jax#38445): the cache only costs disk here")
     assert int(hits_second) >= 1 and entries() == written
+
+
+@pytest.mark.parametrize("flags, backend, want", [
+    (["avx2", "fma", "avx512f", "avx512_bf16", "amx_tile", "amx_bf16"], "cpu", "bfloat16"),
+    (["avx2", "fma"], "cpu", "float32"),
+    (["avx2", "fma", "avx512f", "avx512_bf16"], "cpu", "float32"),
+    (["avx2", "fma"], "gpu", "bfloat16"),
+])
+def test_auto_precision_is_bfloat16_only_where_products_are_native(monkeypatch, flags, backend, want):
+    """auto: bfloat16 with AMX or on a GPU, float32 on CPUs that emulate it; a named precision is kept."""
+    monkeypatch.setattr(devices, "cpu_info", lambda: {"model": "x", "flags": flags, "key": "k"})
+    monkeypatch.setattr(devices.jax, "default_backend", lambda: backend)
+    assert devices.precision_for("auto") == want
+    assert devices.precision_for("float32") == "float32" and devices.precision_for("bfloat16") == "bfloat16"

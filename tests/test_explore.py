@@ -14,6 +14,7 @@ def run():
     return explore(jax.random.key(0), n_rooms=2, n_transitions=50, static_base="room")
 
 
+@pytest.mark.slow
 def test_shapes_and_types(run):
     rooms, data = run
     assert rooms.centre.shape[0] == 2
@@ -22,6 +23,7 @@ def test_shapes_and_types(run):
     assert np.all(np.abs(np.asarray(data.m_t)) <= 1)
 
 
+@pytest.mark.slow
 def test_static_base_one_hop_per_room(run):
     """Static: one base per room, within the hop's square, held for all the room's transitions, new in each room."""
     _, data = run
@@ -32,6 +34,7 @@ def test_static_base_one_hop_per_room(run):
     assert np.all(np.abs(b0) <= 1.5) and not np.allclose(b0[0, 0], b0[1, 0])
 
 
+@pytest.mark.slow
 def test_static_bases_spread_like_hops():
     """Over many rooms the static bases cover [-1.5, 1.5]^2 evenly (mean 0, variance 3^2 / 12)."""
     _, data = explore(jax.random.key(1), n_rooms=400, n_transitions=1, modes=("static",), resolution=1, static_base="room")
@@ -41,6 +44,7 @@ def test_static_bases_spread_like_hops():
     np.testing.assert_allclose(b.var(0), 0.75, rtol=0.2)
 
 
+@pytest.mark.slow
 def test_static_base_origin_and_the_other_modes_unchanged(run):
     """static_base "origin" keeps the base at 0; nominal, dynamic, m and s of those modes don't depend on it."""
     _, data = run
@@ -54,6 +58,7 @@ def test_static_base_origin_and_the_other_modes_unchanged(run):
     np.testing.assert_array_equal(data.m_t[i], origin.m_t[i])
 
 
+@pytest.mark.slow
 def test_static_images_seen_from_the_room_base(run):
     """Static sensations are rendered from the room's base plus the egocentric sensor position."""
     rooms, data = run
@@ -63,6 +68,7 @@ def test_static_images_seen_from_the_room_base(run):
     np.testing.assert_array_equal(np.asarray(ms.render(room, eye)).reshape(3, -1), np.asarray(data.s_t[i][50:53]))
 
 
+@pytest.mark.slow
 def test_rooms_with_objects_drawn_with_replacement_are_explored_one_by_one_to_the_same_images():
     """The sequential path (the camera branches on kinds) renders what ms.render renders, in every room and mode.
 
@@ -81,6 +87,7 @@ def test_rooms_with_objects_drawn_with_replacement_are_explored_one_by_one_to_th
             assert np.mean(diff == 0) > 0.99
 
 
+@pytest.mark.slow
 def test_nominal_same_base_at_t_and_t1(run):
     _, data = run
     i = MODES.index("nominal")
@@ -89,6 +96,7 @@ def test_nominal_same_base_at_t_and_t1(run):
     assert np.all(np.abs(b0) <= 1.5) and b0.std() > 0.5
 
 
+@pytest.mark.slow
 def test_dynamic_independent_bases(run):
     _, data = run
     i = MODES.index("dynamic")
@@ -97,6 +105,7 @@ def test_dynamic_independent_bases(run):
     assert abs(np.corrcoef(b0[:, 0], b1[:, 0])[0, 1]) < 0.35
 
 
+@pytest.mark.slow
 def test_sensations_are_renders_of_the_true_positions(run):
     rooms, data = run
     room = jax.tree.map(lambda x: x[1], rooms)
@@ -106,6 +115,7 @@ def test_sensations_are_renders_of_the_true_positions(run):
         np.testing.assert_allclose(data.p_t[mode], ms.sensor_position(data.m_t[mode]), atol=1e-6)
 
 
+@pytest.mark.slow
 def test_modes_share_rooms_and_motor_draws():
     rooms, data = explore(jax.random.key(0), n_rooms=2, n_transitions=50, modes=("dynamic",))
     rooms3, data3 = explore(jax.random.key(0), n_rooms=2, n_transitions=50)
@@ -114,6 +124,7 @@ def test_modes_share_rooms_and_motor_draws():
     np.testing.assert_array_equal(data3.m_t[0], data3.m_t[1])
 
 
+@pytest.mark.slow
 def test_seeds_matter():
     _, a = explore(jax.random.key(1), n_rooms=1, n_transitions=10)
     _, b = explore(jax.random.key(2), n_rooms=1, n_transitions=10)

@@ -33,6 +33,7 @@ def test_measures_of_a_closed_form_world():
         assert got[f"dy{d}"] == 0.0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", [0, 1])
 def test_reference_look_is_within_the_reference_statistics(seed):
     stats = ms.image_statistics(ms.Style(), seed=seed)["summary"]
@@ -44,6 +45,7 @@ def test_reference_look_is_within_the_reference_statistics(seed):
             assert ref / FACTOR < ours < ref * FACTOR, (m, ours, ref)
 
 
+@pytest.mark.slow
 def test_the_plain_look_is_not():
     """The earlier look: twice the reference's contrast inside an image and swing of brightness with position."""
     stats = ms.image_statistics(ms.Style(look="plain", texture_detail=0.0, shading="phong"), seed=0)["summary"]
@@ -51,6 +53,7 @@ def test_the_plain_look_is_not():
     assert stats["lum_std_within_room"][0] > FACTOR * REFERENCE["lum_std_within_room"][0]
 
 
+@pytest.mark.slow
 def test_stats_command_writes_every_measure(tmp_path):
     cmd = [sys.executable, "-m", "mjx_space.world", "--stats", "--rooms", "2", "--positions", "20", "--out", str(tmp_path),
            "--look", "checker"]

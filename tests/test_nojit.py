@@ -5,6 +5,7 @@ So a user can debug any of them with print or pdb on small batches, and nothing 
 
 import jax
 import numpy as np
+import pytest
 from test_train import synthetic
 
 import mjx_space as ms
@@ -23,12 +24,14 @@ def both(fn):
     return compiled, eager
 
 
+@pytest.mark.slow
 def test_sensor_position_without_jit():
     m = np.array([[0.1, -0.5, 0.9, 0.0], [-1.0, 1.0, 0.3, 0.7]], np.float32)
     compiled, eager = both(lambda: ms.sensor_position(m, (0.5, -0.25)))
     np.testing.assert_allclose(eager, compiled, atol=1e-5)
 
 
+@pytest.mark.slow
 def test_explore_and_its_rendering_without_jit():
     """The exploration renders every image it returns: its pixels under disable_jit are the compiled ones (to one level)."""
     compiled, eager = both(lambda: explore(KEY, n_rooms=1, n_transitions=3, resolution=8)[1])
@@ -39,6 +42,7 @@ def test_explore_and_its_rendering_without_jit():
             np.testing.assert_allclose(b, a, atol=1e-5)
 
 
+@pytest.mark.slow
 def test_a_training_chunk_and_the_metric_without_jit():
     cfg = make_config({"n_rooms": 1, "n_transitions": 128, "n_epochs": 1, "batch_size": 128, "grid_n": 3, "n_alphas": 3,
                        "precision": "float32"})  # bfloat16 rounds differently when products are fused

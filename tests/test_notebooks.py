@@ -29,6 +29,7 @@ def test_committed_outputs(path):
     assert all(_images(c) for c in code if _drawing(c))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
 def test_notebook_runs(path, tmp_path, monkeypatch):
     """Executed afresh, every cell runs and shows as many pictures as its committed output does (else it is stale)."""

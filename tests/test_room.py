@@ -11,6 +11,7 @@ from mjx_space.camera import FLOOR_ID, WALL_IDS, Hit, _albedo
 from mjx_space.room import GRID, KIND_SIZE, KINDS, N_SLOTS, SLOT_KIND, object_geom_name
 
 
+@pytest.mark.slow
 def test_rooms_have_fixed_shapes_and_vmap():
     rooms = jax.vmap(ms.sample_room)(jax.random.split(jax.random.key(0), 7))
     assert rooms.centre.shape == (7, N_SLOTS, 3) and rooms.active.shape == (7, N_SLOTS)
@@ -54,6 +55,7 @@ PLAIN_LOOK = ms.Style(look="plain", texture_detail=0.0)
 CHECKER_LOOK = ms.Style(look="checker", texture_detail=0.0)
 
 
+@pytest.mark.slow
 def test_objects_drawn_with_replacement_count_as_binomials():
     """Each room's 16 kinds drawn uniformly: a kind's count is Binomial(16, 1/5) (mean 3.2, variance 2.56) over rooms."""
     rooms = jax.vmap(lambda k: ms.sample_room(k, ms.Style(objects="replacement")))(jax.random.split(jax.random.key(0), 400))
@@ -121,6 +123,7 @@ def test_plain_walls_have_a_circle_in_each_panel():
         assert np.asarray(room.wall_colours).mean(1).max() < 0.35  # dark walls
 
 
+@pytest.mark.slow
 def test_reference_look_spans_the_reference_brightness_ranges():
     """Over 300 rooms: floor brightness (mean of R, G, B) within 0.09-0.86 and spread over it, walls within 0.30-0.72.
 

@@ -13,6 +13,7 @@ import pytest
 
 from mjx_space.checkpoints import Checkpoints
 from mjx_space.config import load_config, make_config
+from mjx_space.devices import cpu_info
 from mjx_space.loop import Diverged, run_sweep
 from mjx_space.sweep import main
 
@@ -36,6 +37,7 @@ def numbers(results):
     return [(r["run"], r["mode"], r["D0"], r["D10"], r["losses"]) for r in results["runs"]]
 
 
+@pytest.mark.slow
 def test_outputs(smoke):
     out, res = smoke
     for name in ("results.json", "results.csv", "dissimilarity.png", "embedding.png", "embedding_2d.png", "profiles.png", "spectra.png",
@@ -44,7 +46,9 @@ def test_outputs(smoke):
     on_disk = json.loads((out / "results.json").read_text())
     for key in ("experiment", "config", "seed", "versions", "timings_s", "runs", "summary", "tests", "devices"):
         assert key in on_disk
-    assert on_disk["xla_flags"] == os.environ["XLA_FLAGS"]  # the flags use_cpu_cores wrote, for the record
+    assert on_disk["xla_flags"] == os.environ.get("XLA_FLAGS", "")  # the flags use_cpu_cores wrote, for the record
+    assert on_disk["cpu"] == cpu_info()["model"] and on_disk["cpu_flags"] == cpu_info()["flags"]
+    assert on_disk["precision"] == SMOKE.precision
     assert {(r["run"], r["mode"]) for r in on_disk["runs"]} == {(i, m) for i in range(2) for m in SMOKE.modes}
     assert set(on_disk["summary"]) == set(SMOKE.modes)
     assert len((out / "results.csv").read_text().splitlines()) == 1 + 2 * 3
@@ -61,6 +65,7 @@ CPUS = ("xeon_amx", "epyc_zen3")  # the CPUs whose smoke numbers are recorded in
 TRAINED_REL = {"D0": 0.015, "D10": 0.06, "final_loss": 1e-3}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("setting", ["smoke_seed0", "smoke_seed0_reference_look"])
 def test_smoke_gives_the_numbers_recorded_on_every_cpu(smoke, tmp_path, setting):
     """A smoke sweep's D0, D10 and final loss are within TRAINED_REL of those recorded on each CPU we know (a refactoring
@@ -117,6 +122,7 @@ def test_smoke_is_made_of_what_was_recorded():
     assert max(d["s_t_share"], d["s_tp1_share"]) < 1e-3 and d["first_loss"] < 1e-4
 
 
+@pytest.mark.slow
 def test_one_definition_of_a_run_the_whole_program_gives_the_sweeps_numbers(smoke_f32):
     """`experiment(key)` (data, training, metric as one jit-compiled program) = the sweep's chunked, sharded run."""
     import jax
@@ -136,6 +142,7 @@ def test_one_definition_of_a_run_the_whole_program_gives_the_sweeps_numbers(smok
         np.testing.assert_allclose(np.asarray(losses[j]), rec["losses"], rtol=1e-4)
 
 
+@pytest.mark.slow
 def test_same_seed_same_numbers_other_seed_other(smoke, tmp_path):
     _, res = smoke
     again = run_sweep(SMOKE, tmp_path / "a", "smoke", seed=0, progress=False, log=lambda *_: None)
@@ -144,6 +151,7 @@ def test_same_seed_same_numbers_other_seed_other(smoke, tmp_path):
     assert [r["D0"] for r in other["runs"]] != [r["D0"] for r in res["runs"]]
 
 
+@pytest.mark.slow
 def test_results_do_not_depend_on_grouping(smoke_f32, tmp_path):
     """Groups of 4 (two runs and two copies, two runs vmapped per device) give the numbers of groups of 2."""
     _, res = smoke_f32
@@ -173,6 +181,7 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
+@pytest.mark.slow
 def test_two_devices_and_two_processes_give_the_numbers_of_one_device(tmp_path):
     """The runs axis sharded over 2 XLA devices, or over 2 processes joined by jax.distributed, changes no number beyond rounding.
 
@@ -202,6 +211,7 @@ def test_two_devices_and_two_processes_give_the_numbers_of_one_device(tmp_path):
             assert a[4] == pytest.approx(b[4], rel=3e-4)
 
 
+@pytest.mark.slow
 def test_a_second_sweep_on_the_same_out_is_refused_and_the_first_finishes(tmp_path, capsys):
     out = tmp_path / "shared"
     first = _smoke_in_subprocess(out, {})
@@ -217,6 +227,7 @@ def test_a_second_sweep_on_the_same_out_is_refused_and_the_first_finishes(tmp_pa
     assert (out / "results.json").exists() and not (out / ".sweep.lock").exists()
 
 
+@pytest.mark.slow
 def test_a_dead_sweeps_lock_is_taken_over(tmp_path):
     dead = subprocess.Popen([sys.executable, "-c", "pass"])
     dead.wait()
@@ -233,6 +244,7 @@ def test_incomplete_distributed_flags_are_refused(tmp_path, capsys):
     assert not (tmp_path / "x").exists()
 
 
+@pytest.mark.slow
 def test_resume_after_sigkill_gives_identical_results(tmp_path):
     cfg_file = tmp_path / "exp.yaml"
     cfg_file.write_text(
@@ -260,6 +272,7 @@ def test_resume_after_sigkill_gives_identical_results(tmp_path):
     assert numbers(a) == numbers(b)
 
 
+@pytest.mark.slow
 def test_diverging_loss_stops_with_run_and_mode(tmp_path):
     cfg = make_config({**SMOKE.to_dict(), "lr": 1e30, "n_epochs": 3})
     with pytest.raises(Diverged, match=r"run \d+, mode (nominal|static|dynamic)"):
@@ -312,6 +325,7 @@ def _damage(step_dir: Path) -> None:
             f.write_bytes(f.read_bytes()[: f.stat().st_size // 2])
 
 
+@pytest.mark.slow
 def test_resume_falls_back_past_a_damaged_checkpoint(tmp_path, monkeypatch, tiny_ref):
     ref = tiny_ref
     out = _stopped_after_epoch(tmp_path, monkeypatch, stop=3)
@@ -353,6 +367,7 @@ def test_checkpoints_from_before_a_key_existed_resume_at_its_default(tmp_path):
         Checkpoints(root, identity).check_identity()
 
 
+@pytest.mark.slow
 def test_a_full_disk_during_a_save_is_one_line_and_the_sweep_resumes_to_the_same_numbers(tmp_path, monkeypatch, capsys, tiny_ref):
     """OSError(ENOSPC) at the second save: one line, exit 4, the first checkpoint whole; --resume gives the uninterrupted numbers."""
     import errno
@@ -395,6 +410,7 @@ def test_a_checkpoint_of_another_structure_is_an_error_and_nothing_is_deleted(tm
     assert sorted(p.relative_to(out) for p in (out / "checkpoints").rglob("*")) == before
 
 
+@pytest.mark.slow
 def test_checkpoints_of_the_earlier_layout_are_adopted(tmp_path, monkeypatch, tiny_ref):
     """An earlier version's steps (group * 1,000,000 + epoch in one folder) resume as group_G/epoch, to the same numbers."""
     ref = tiny_ref

@@ -192,6 +192,7 @@ def _dot_operand_types(hlo: str) -> list[set[str]]:
     return out
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(jax.default_backend() != "cpu", reason="XLA's CPU backend")
 def test_bf16_step_multiplies_in_bfloat16_forward_and_backward():
     """No product of a bfloat16 training step falls back to float32 (XLA does that for transposed operands)."""
@@ -279,6 +280,7 @@ def synthetic(n=300, seed=0):
     return Transitions(jnp.asarray(m_t), jnp.asarray(img(m_t)), jnp.asarray(m_tp1), jnp.asarray(img(m_tp1)), z, z, z, z, a, a, a, a)
 
 
+@pytest.mark.slow
 def test_training_lowers_the_loss_and_is_pure():
     t = make_train(CFG)
     data = synthetic()
@@ -339,6 +341,7 @@ def test_evaluate_gives_metrics_of_the_grid():
     np.testing.assert_allclose(out["D10"], paper_D(h, p, 10.0), rtol=2e-4)
 
 
+@pytest.mark.slow
 def test_experiment_is_one_pure_program():
     cfg = make_config(dict(n_rooms=1, n_transitions=64, n_epochs=1, batch_size=32, grid_n=3, n_alphas=2))
     run = jax.jit(make_train(cfg).experiment)
@@ -353,6 +356,7 @@ def test_batch_larger_than_data_is_refused():
         make_train(CFG.__class__(n_rooms=1, n_transitions=10, batch_size=64))
 
 
+@pytest.mark.slow
 def test_noise_has_the_requested_std_and_leaves_the_world_clean():
     cfg = make_config({**CFG.to_dict(), "noise_motor": 0.2, "noise_sensor": 0.5})
     t, clean_t = make_train(cfg), make_train(CFG)

@@ -3,11 +3,13 @@
 import matplotlib
 import mujoco
 import numpy as np
+import pytest
 from matplotlib.image import imread
 
 from mjx_space.world import main
 
 
+@pytest.mark.slow
 def test_world_writes_pictures_and_a_room_mujoco_loads(tmp_path):
     backend = matplotlib.get_backend()
     assert main(["--out", str(tmp_path), "--seed", "1"]) == 0
@@ -20,6 +22,7 @@ def test_world_writes_pictures_and_a_room_mujoco_loads(tmp_path):
     assert not list(tmp_path.glob(".*tmp*"))
 
 
+@pytest.mark.slow
 def test_world_pictures_of_the_ether_and_a_turning_camera(tmp_path):
     assert main(["--out", str(tmp_path), "--world", "ether", "--camera-yaw", "motor", "--n-joints", "2"]) == 0
     ether = imread(tmp_path / "overview.png")
