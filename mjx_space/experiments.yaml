@@ -2,8 +2,9 @@
 # Every key of mjx_space.config.Config may be set; `defaults` apply to all experiments.
 # The Config defaults are the experiment the paper ran (its reference code: docs/reference.md):
 # the 5-D motor input, PyTorch's initialisation, static's base at the origin, the reference's look
-# (per-room floor and wall colours, world-fixed fine detail, its shading); products in bfloat16 with
-# float32 accumulation (`precision: float32` for the reference's).
+# (per-room floor and wall colours, world-fixed fine detail, its shading); products in the faster
+# precision here (`precision: auto`: bfloat16 with float32 accumulation on AMX CPUs and GPUs, float32,
+# the reference's, on other CPUs; set `precision: float32` or `bfloat16` to choose).
 defaults:
   n_alphas: 21
 

@@ -47,9 +47,14 @@ TICKS = {"defaults": "defaults", "before": "before\n(none)", "no_look": "without
 FLAT = 0.1
 
 
+PRECISION = "bfloat16"  # the committed settings' and results/paper's, so that reruns on any CPU pair with them
+
+
 def setting_config(name: str, n_runs: int, experiment: str = "paper"):
-    """The config of one setting: the experiment (the paper's by default) with the setting's overrides."""
+    """The config of one setting: the experiment (the paper's by default) with the setting's overrides, in PRECISION
+    where the experiment leaves the precision to the machine (`precision: auto`)."""
     base = load_config(experiment).to_dict()
+    base["precision"] = PRECISION if base["precision"] == "auto" else base["precision"]
     return make_config({**base, **{**SETTINGS, **VARIANTS}[name], "n_runs": n_runs}, where=f"ablation setting '{name}'")
 
 

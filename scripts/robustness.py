@@ -30,7 +30,14 @@ from mjx_space.devices import use_cpu_cores
 from mjx_space.stats import ALPHA, claim_label, claim_tests, holds, verdict
 
 BASELINE = "paper"
+BASELINE_PRECISION = "bfloat16"  # results/paper's: variants train in it too, so that their runs pair with the baseline's on any CPU
 SIZES = ("n_runs", "n_rooms", "n_transitions", "n_epochs", "grid_n")
+
+
+def variant_config(name: str) -> Config:
+    """A variant's config: its experiment at the baseline's precision (`precision: auto` would differ between CPUs)."""
+    cfg = load_config(name)
+    return cfg.replace(precision=BASELINE_PRECISION) if cfg.precision == "auto" else cfg
 
 
 def variants() -> list[str]:
@@ -44,7 +51,7 @@ def finished(out: Path, name: str, seed: int, as_recorded: bool = False) -> dict
     if not path.exists():
         return None
     res = json.loads(path.read_text())
-    same = as_recorded or make_config(upgrade_recorded(res["config"])).to_dict() == load_config(name).to_dict()
+    same = as_recorded or make_config(upgrade_recorded(res["config"])).to_dict() == variant_config(name).to_dict()
     return {**res, "tests": claim_tests(res["runs"])} if same and res["seed"] == seed else None
 
 
@@ -55,7 +62,7 @@ def run(out: Path, name: str, seed: int) -> dict:
     folder = out / name
     resume = (folder / "checkpoints" / "meta.json").exists() and not (folder / "results.json").exists()
     print(f"{name}: {'resuming' if resume else 'running'} into {folder}", file=sys.stderr, flush=True)
-    return run_sweep(load_config(name), folder, name, seed=seed, resume=resume, progress=True,
+    return run_sweep(variant_config(name), folder, name, seed=seed, resume=resume, progress=True,
                      log=lambda line: print(line, file=sys.stderr))
 
 

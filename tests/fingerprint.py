@@ -4,6 +4,12 @@ The motor draws, hops, rooms and evaluation grid are integer PRNG draws turned i
 or elementwise arithmetic; the positions, pixels and first loss go through trigonometry, ray casting
 and products. `python tests/fingerprint.py OUT.npz [--set KEY=VALUE ...]` records one (the CPU's model goes
 into the file); `compare` says how far two are apart, and `--against FILE` prints that instead of recording.
+
+On one CPU, `XLA_FLAGS=--xla_cpu_max_isa=AVX python tests/fingerprint.py x --against FILE` shows what a
+change of arithmetic (no FMA) moves; it measured the tolerances of tests/test_sweep.py on the EPYC. Whether
+`--xla_cpu_max_isa=AVX2` on an AVX-512 Xeon reproduces the EPYC's numbers is untested (it needs the Xeon:
+this command against tests/data/fingerprint_smoke_seed0.epyc_zen3.npz, and a smoke sweep against
+tests/data/smoke_seed0*.epyc_zen3.json); no test relies on it.
 """
 
 from __future__ import annotations
