@@ -17,8 +17,9 @@ def test_settings_change_one_part_each_at_the_papers_size():
     paper = load_config("paper").to_dict()
     for name, overrides in {**ablation.SETTINGS, **ablation.VARIANTS}.items():
         cfg = ablation.setting_config(name, 8).to_dict()
-        changed = {k for k in cfg if cfg[k] != paper[k]} - {"n_runs"}
+        changed = {k for k in cfg if cfg[k] != paper[k]} - {"n_runs", "precision"}
         assert changed == set(overrides), name
+        assert cfg["precision"] == ablation.PRECISION  # the committed settings', on any CPU
         assert (cfg["n_rooms"], cfg["n_transitions"], cfg["n_epochs"], cfg["n_runs"]) == (10, 10_000, 50, 8)
     assert ablation.SETTINGS["before"] == {"look": "plain", "texture_detail": 0.0, "shading": "phong", "static_base": "room"}
 

@@ -13,7 +13,7 @@ import pytest
 
 from mjx_space.checkpoints import Checkpoints
 from mjx_space.config import load_config, make_config
-from mjx_space.devices import cpu_info
+from mjx_space.devices import cpu_info, precision_for
 from mjx_space.loop import Diverged, run_sweep
 from mjx_space.sweep import main
 
@@ -48,7 +48,7 @@ def test_outputs(smoke):
         assert key in on_disk
     assert on_disk["xla_flags"] == os.environ.get("XLA_FLAGS", "")  # the flags use_cpu_cores wrote, for the record
     assert on_disk["cpu"] == cpu_info()["model"] and on_disk["cpu_flags"] == cpu_info()["flags"]
-    assert on_disk["precision"] == SMOKE.precision
+    assert on_disk["precision"] == on_disk["config"]["precision"] == precision_for(SMOKE.precision)  # auto, resolved here
     assert {(r["run"], r["mode"]) for r in on_disk["runs"]} == {(i, m) for i in range(2) for m in SMOKE.modes}
     assert set(on_disk["summary"]) == set(SMOKE.modes)
     assert len((out / "results.csv").read_text().splitlines()) == 1 + 2 * 3
@@ -78,7 +78,8 @@ def test_smoke_gives_the_numbers_recorded_on_every_cpu(smoke, tmp_path, setting)
     configs = {json.dumps(r["config"], sort_keys=True) for r in recorded.values()}
     assert len(configs) == 1, "the CPUs' records are of different settings"
     cfg = make_config({**SMOKE.to_dict(), **recorded[CPUS[0]]["config"]})
-    res = smoke[1] if cfg == SMOKE else run_sweep(cfg, tmp_path, "smoke", seed=0, progress=False, log=lambda *_: None)
+    ran = SMOKE.replace(precision=precision_for(SMOKE.precision))
+    res = smoke[1] if cfg == ran else run_sweep(cfg, tmp_path, "smoke", seed=0, progress=False, log=lambda *_: None)
     got = {(r["run"], r["mode"]): r for r in res["runs"]}
     for cpu, rec in recorded.items():
         for want in rec["runs"]:
