@@ -73,8 +73,7 @@ def training_group(experiment: str = "paper", precision: str | None = None, data
 def bench_train(group: Group, repeats: int = 3) -> float:
     """Training samples/s of a group, aggregated over its runs and modes: the median of `repeats` epochs after one that compiles.
 
-    One epoch per timed call of the sweep's own compiled chunk; a chunk of several epochs is the same
-    loop run longer (the per-epoch time of a 5-epoch chunk is within the noise of it, docs/performance.md).
+    One epoch per timed call of the sweep's own compiled chunk (the sweep runs chunk_epochs of them per call).
     """
     chunk = group.prog.chunk(1)
     return _epoch_samples(group.prog) / median_seconds(lambda: chunk((group.state, group.data)), repeats)
@@ -355,7 +354,7 @@ def run(repeats: int = 5, train_at: str = "paper", log=print) -> dict:
     out["metric_ms_2401"] = round(bench_metric(repeats=repeats + 2), 2)
     log(f"metric: {out['metric_ms_2401']} ms")
     data = None
-    for precision in PRECISIONS_TIMED:
+    for precision in PRECISIONS:
         group = training_group(train_at, precision, data)
         data = group.data
         out[f"train_samples_per_s_{precision}"] = round(bench_train(group, repeats=max(3, repeats // 2)))
@@ -364,9 +363,6 @@ def run(repeats: int = 5, train_at: str = "paper", log=print) -> dict:
     default = devices.precision_for(Config().precision)
     out["train_samples_per_s"] = out[f"train_samples_per_s_{default}"]
     return {**out, "precision": default, "train_at": train_at, "repeats": repeats, **machine()}
-
-
-PRECISIONS_TIMED = ("bfloat16", "float32")
 
 
 def main(argv: list[str] | None = None) -> int:
