@@ -26,9 +26,12 @@ from mjx_space.checkpoints import Checkpoints
 from mjx_space.config import MODES, Config, ConfigError
 from mjx_space.results import (
     EMBEDDING,
+    MEDIAN,
     atomic_write,
     embedding_arrays,
     load_embedding,
+    median_embedding,
+    median_runs,
     npz_bytes,
     run_records,
     summarise,
@@ -113,6 +116,19 @@ def prepare_out(out: Path, resume: bool) -> None:
     except OSError as e:
         raise ConfigError(f"--out {out}: cannot write there ({e.strerror or type(e).__name__})") from None
     devices.sync("mjx_space.loop: folder ready")
+
+
+def embedding_path(root: Path, run: int) -> Path:
+    """Where a finished run's embedding waits in the checkpoints until the sweep chooses which runs the figures draw."""
+    return root / "embeddings" / f"run_{run}.npz"
+
+
+def final_embeddings(root: Path, chosen: dict[str, int]) -> dict[str, dict]:
+    """Run 0's embedding and the median runs' ({} for a file whose runs' arrays are missing, as in checkpoints of older versions)."""
+    per_run = {r: load_embedding(embedding_path(root, r)) for r in {0, *chosen.values()}}
+    per_run[0] = per_run[0] or load_embedding(root / EMBEDDING)
+    median = median_embedding(per_run, chosen) if chosen and all(per_run[r] for r in chosen.values()) else {}
+    return {EMBEDDING: per_run[0], MEDIAN: median}
 
 
 def train_group(prog: Program, ckpt: Checkpoints, g: int, runs: list[int], seed: int, bar, log) -> tuple[dict, np.ndarray, dict]:
@@ -203,8 +219,10 @@ def _run_sweep(cfg: Config, out: Path, experiment: str, seed: int, resume: bool,
             fresh = [runs[i] for i in new]
             finished += run_records(fresh, cfg.modes, {k: v[new] for k, v in metrics.items()}, curve[new])
             done.update(fresh)
-            if 0 in fresh and devices.is_main():
-                atomic_write(ckpt.root / EMBEDDING, npz_bytes(embedding_arrays(cfg.modes, metrics, runs.index(0))))
+            if devices.is_main():
+                embedding_path(ckpt.root, 0).parent.mkdir(exist_ok=True)
+                for i in new:
+                    atomic_write(embedding_path(ckpt.root, runs[i]), npz_bytes(embedding_arrays(cfg.modes, metrics, i)))
             ckpt.save_finished(finished)
     finally:
         bar.close()
@@ -224,13 +242,15 @@ def _run_sweep(cfg: Config, out: Path, experiment: str, seed: int, resume: bool,
         "timings_s": {k: round(v, 3) for k, v in timings.items()},
         "alphas": [float(a) for a in np.asarray(alphas_profile(cfg))],
         "runs": finished,
+        "median_runs": median_runs(finished, cfg.modes),
         "summary": summarise(finished, cfg.modes),
         "tests": claim_tests(finished),
     }
     if devices.is_main():
         from mjx_space import plots
 
-        embedding = load_embedding(ckpt.root / EMBEDDING)
-        log(f"results: {', '.join(str(p) for p in write_outputs(out, results, embedding))}")
-        log(f"figures: {', '.join(str(p) for p in plots.save_all(out, results, embedding))}")
+        embeddings = final_embeddings(ckpt.root, results["median_runs"])
+        log(f"results: {', '.join(str(p) for p in write_outputs(out, results, embeddings))}")
+        drawn = embeddings[MEDIAN] or embeddings[EMBEDDING]
+        log(f"figures: {', '.join(str(p) for p in plots.save_all(out, results, drawn))}")
     return results

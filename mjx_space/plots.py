@@ -1,8 +1,8 @@
 """Figures from a sweep's files: the paper's Figure 2a and 2b, the D(alpha) profiles, spectra.
 
-Every figure is a function of results.json and the run-0 embedding file (h, the grid's positions p
-and the projected positions A p + b per mode), so `python -m mjx_space.plots FOLDER` redraws them
-without JAX.
+Every figure is a function of results.json and one embedding file (h, the grid's positions p and
+the projected positions A p + b per mode): each mode's median run by D0 where the sweep kept it,
+else run 0. `python -m mjx_space.plots FOLDER` redraws them without JAX.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from mjx_space.files import atomic_write
-from mjx_space.results import load
+from mjx_space.results import FLAT, is_flat, load
 
 COLOURS = {"nominal": "#1b9e77", "static": "#7570b3", "dynamic": "#d95f02"}
 
@@ -31,6 +31,30 @@ def _save(fig, path: Path) -> Path:
 def _modes(results: dict, embedding: dict) -> list[str]:
     """The modes whose h, and projected positions, the embedding file holds."""
     return [m for m in results["config"]["modes"] if m in embedding and f"q_{m}" in embedding]
+
+
+def _drawn(results: dict, embedding: dict, mode: str) -> dict:
+    """The record of the run the embedding file holds for mode (run_MODE, else run 0)."""
+    run = int(embedding.get(f"run_{mode}", 0))
+    return next(r for r in results["runs"] if r["run"] == run and r["mode"] == mode)
+
+
+def _whose(results: dict, embedding: dict) -> str:
+    """Who is drawn, for a figure's title: "Run 0's" or "Each mode's median run (by D0, of 30)"."""
+    modes = _modes(results, embedding)
+    if not all(f"run_{m}" in embedding for m in modes):
+        return "Run 0's"
+    n = sum(r["mode"] == modes[0] for r in results["runs"])
+    return f"Each mode's median run (by D0, of {n}):"
+
+
+def _panel_title(rec: dict, with_flat: bool = True) -> str:
+    """'nominal, run 14: D0 0.007, D10 0.0013' and, with h's singular values, whether h is flat."""
+    title = f"{rec['mode']}, run {rec['run']}: D0 {rec['D0']:.3f}, D10 {rec['D10']:.4f}"
+    sv = rec.get("sv_h")
+    if with_flat and sv is not None and len(sv) >= 3:
+        title += f"\nsv3 / sv2 = {sv[2] / sv[1]:.2f}: {'flat' if is_flat(sv) else 'not flat'} (flat: under {FLAT:g})"
+    return title
 
 
 def _by_mode(results: dict, key: str) -> dict[str, np.ndarray]:
@@ -62,7 +86,7 @@ def dissimilarity_figure(results: dict):
 
 
 def embedding_figure(results: dict, embedding: dict):
-    """Figure 2b: run 0's h on the motor grid (dots, coloured by the sensor's x) over the projected positions A p + b (rings)."""
+    """Figure 2b: the drawn run's h on the motor grid (dots, coloured by the sensor's x) over the projected positions A p + b (rings)."""
     p = embedding["p"]
     modes = _modes(results, embedding)
     fig = plt.figure(figsize=(3.9 * len(modes), 3.9), layout="constrained")
@@ -75,8 +99,7 @@ def embedding_figure(results: dict, embedding: dict):
         ax.scatter(*[q[:, i] for i in range(cols)], s=45, facecolors="none", edgecolors="0.35", linewidths=0.7,
                    label="A p + b")
         dots = ax.scatter(*[h[:, i] for i in range(cols)], s=3, c=np.asarray(p[:, 0]), cmap="viridis", label="h")
-        rec = next(r for r in results["runs"] if r["run"] == 0 and r["mode"] == mode)
-        ax.set_title(f"{mode}: D0 {rec['D0']:.3f}, D10 {rec['D10']:.3f}", fontsize=10)
+        ax.set_title(_panel_title(_drawn(results, embedding, mode)), fontsize=9)
         ax.set_xlabel("h1", fontsize=8, labelpad=-4)
         ax.set_ylabel("h2", fontsize=8, labelpad=-4)
         if cols == 3:
@@ -86,7 +109,7 @@ def embedding_figure(results: dict, embedding: dict):
         if k == 0:
             ax.legend(loc="upper left", fontsize=8)
     fig.colorbar(dots, ax=fig.axes, shrink=0.6, label="sensor's x (m)")
-    fig.suptitle(f"Run 0's h on the {len(p):,}-state grid over the projected positions", fontsize=10)
+    fig.suptitle(f"{_whose(results, embedding)} h on the {len(p):,}-state grid over the projected positions", fontsize=10)
     return fig
 
 
@@ -98,9 +121,9 @@ def principal_axes(h: np.ndarray, k: int = 2) -> tuple[np.ndarray, np.ndarray]:
 
 
 def embedding_2d_figure(results: dict, embedding: dict):
-    """Figure 2b flat: run 0's h on its two main axes (dots) over the projected positions A p + b (rings), same frame.
+    """Figure 2b flat: the drawn run's h on its two main axes (dots) over the projected positions A p + b (rings), same frame.
 
-    Each panel is scaled so that its projected positions span one unit (their largest distance),
+    A panel says whether its h is flat (results.FLAT): only then do the two axes show all of h. Each panel is scaled so that its projected positions span one unit (their largest distance),
     so the panels share axes whatever the units of each mode's h.
     """
     p = embedding["p"]
@@ -114,8 +137,7 @@ def embedding_2d_figure(results: dict, embedding: dict):
         hh, qq = (h - centre) @ axes2.T / unit, (q - centre) @ axes2.T / unit
         ax.scatter(qq[:, 0], qq[:, 1], s=60, facecolors="none", edgecolors="red", linewidths=0.9, zorder=1)
         dots = ax.scatter(hh[:, 0], hh[:, 1], s=3, c=np.asarray(p[:, 0]), cmap="viridis", alpha=0.6, zorder=2)
-        rec = next(r for r in results["runs"] if r["run"] == 0 and r["mode"] == mode)
-        ax.set_title(f"{mode}: D0 {rec['D0']:.3f}, D10 {rec['D10']:.3f}", fontsize=8)
+        ax.set_title(_panel_title(_drawn(results, embedding, mode)), fontsize=8)
         ax.set_aspect("equal", adjustable="box")
         ax.tick_params(labelsize=6)
         ax.set_xlabel("h, first main axis", fontsize=7)
@@ -123,13 +145,13 @@ def embedding_2d_figure(results: dict, embedding: dict):
     bar = fig.colorbar(dots, ax=axes[0].tolist(), shrink=0.8, pad=0.01)
     bar.set_label("sensor's true x (m)", fontsize=7)
     bar.ax.tick_params(labelsize=6)
-    fig.suptitle("Run 0's h on its two main axes (dots) and the positions mapped into h (red rings);\n"
+    fig.suptitle(f"{_whose(results, embedding)} h on its two main axes (dots) and the positions mapped into h (red rings);\n"
                  "scale: the positions' largest distance = 1", fontsize=8)
     return fig
 
 
 def yaw_figure(results: dict, embedding: dict):
-    """A turning camera: run 0's h on its main axes coloured by the camera's yaw; its third axis against the yaw."""
+    """A turning camera: the drawn run's h on its main axes coloured by the camera's yaw; its third axis against the yaw."""
     yaw = np.asarray(embedding["yaw"], float)
     modes = _modes(results, embedding)
     fig, axes = plt.subplots(2, len(modes), figsize=(3.4 * len(modes), 6.4), squeeze=False)
@@ -140,8 +162,8 @@ def yaw_figure(results: dict, embedding: dict):
         ax = axes[0, k]
         ax.scatter(hh[:, 0], hh[:, 1], s=3, c=yaw, cmap="twilight", vmin=-np.pi, vmax=np.pi, alpha=0.6)
         ax.set_aspect("equal", adjustable="datalim")
-        rec = next(r for r in results["runs"] if r["run"] == 0 and r["mode"] == mode)
-        ax.set_title(f"{mode}: R2 position {rec['r2_position']:.2f}, pose {rec['r2_pose']:.2f}", fontsize=8)
+        rec = _drawn(results, embedding, mode)
+        ax.set_title(f"{mode}, run {rec['run']}: R2 position {rec['r2_position']:.2f}, pose {rec['r2_pose']:.2f}", fontsize=8)
         ax.set_xlabel("h, first main axis", fontsize=7)
         ax.set_ylabel("h, second main axis", fontsize=7)
         ax = axes[1, k]
@@ -151,7 +173,8 @@ def yaw_figure(results: dict, embedding: dict):
         ax.set_ylabel("h, third main axis", fontsize=7)
         for a in axes[:, k]:
             a.tick_params(labelsize=6)
-    fig.suptitle("A turning camera, run 0: h coloured by yaw (top); h's third axis against yaw, coloured by x (bottom)",
+    fig.suptitle(f"A turning camera. {_whose(results, embedding)} h coloured by yaw (top); h's third axis against yaw, "
+                 "coloured by x (bottom)",
                  fontsize=8)
     fig.tight_layout()
     return fig
@@ -192,7 +215,7 @@ def spectra_figure(results: dict):
 
 
 def distances_figure(results: dict, embedding: dict, n_pairs: int = 20_000):
-    """Run 0: distances between h's against distances between the projected positions, each over its max.
+    """The drawn runs: distances between h's against distances between the projected positions, each over its max.
 
     D_0 is the mean distance of these points from the diagonal; D_10 weights the short p distances.
     """
@@ -215,9 +238,11 @@ def distances_figure(results: dict, embedding: dict, n_pairs: int = 20_000):
         ax.set_ylim(0, 1)
         ax.set_aspect("equal")
         ax.set_xlabel("d(p_i, p_j) (projected)", fontsize=8)
-        ax.set_title(mode, fontsize=9)
+        ax.set_title(_panel_title(_drawn(results, embedding, mode), with_flat=False), fontsize=8)
     axes[0, 0].set_ylabel("d(h_i, h_j)", fontsize=8)
-    fig.suptitle(f"Pairwise distances of run 0 ({len(i):,} random pairs of grid states), each over its max", fontsize=8)
+    whose = _whose(results, embedding).removesuffix(":").removesuffix("'s")
+    fig.suptitle(f"Pairwise distances, {whose[0].lower() + whose[1:]} ({len(i):,} random pairs of grid states), each over its max",
+                 fontsize=8)
     return fig
 
 

@@ -1,4 +1,4 @@
-"""A sweep's files: results.json, results.csv, the run-0 embedding; written atomically, read back for figures.
+"""A sweep's files: results.json, results.csv, the embeddings of run 0 and of each mode's median run; written atomically, read back for figures.
 
 Nothing here needs JAX: the figures (`mjx_space.plots`) are functions of these files alone.
 """
@@ -20,6 +20,8 @@ METRICS = ("D0", "D10")
 POSE_METRICS = ("D0_pose", "D10_pose")  # with a turning camera: against the configuration (x, y, r cos yaw, r sin yaw)
 SHARES = ("r2_position", "r2_pose")  # with a turning camera: h's variance linear in the position, in the configuration
 EMBEDDING = "embedding_run0.npz"
+MEDIAN = "embedding_median.npz"  # each mode's median run by D0: what Figure 2b draws
+FLAT = 0.1  # h is flat when its third centred singular value is under FLAT x its second
 
 
 def versions() -> dict[str, str]:
@@ -49,13 +51,38 @@ def run_records(runs: list[int], modes: tuple[str, ...], metrics: dict, curves: 
 
 
 def embedding_arrays(modes: tuple[str, ...], metrics: dict, i: int) -> dict[str, np.ndarray]:
-    """What the figures need of run i: h per mode (key: the mode), its projected positions (q_MODE), the grid's m and p (and yaw)."""
+    """What the figures need of a group's run i: h per mode (key: the mode), its projected positions (q_MODE), the grid's m and p (and yaw)."""
     out = {mode: np.asarray(metrics["h"][i, j]) for j, mode in enumerate(modes)}
     out |= {f"q_{mode}": np.asarray(metrics["q"][i, j]) for j, mode in enumerate(modes)}
     out["m"], out["p"] = np.asarray(metrics["grid_m"][i, 0]), np.asarray(metrics["grid_p"][i, 0])
     if "grid_yaw" in metrics:
         out["yaw"] = np.asarray(metrics["grid_yaw"][i, 0])
     return out
+
+
+def median_runs(runs: list[dict], modes: tuple[str, ...]) -> dict[str, int]:
+    """Each mode's median run by D0 (of an even count, the lower of the two middle runs; ties by run index)."""
+    out = {}
+    for mode in modes:
+        ranked = sorted((r["D0"], r["run"]) for r in runs if r["mode"] == mode)
+        if ranked:
+            out[mode] = ranked[(len(ranked) - 1) // 2][1]
+    return out
+
+
+def median_embedding(per_run: dict[int, dict[str, np.ndarray]], chosen: dict[str, int]) -> dict[str, np.ndarray]:
+    """One embedding file of each mode's chosen run: h and q per mode from that run, run_MODE its index, the grid's m, p (and yaw)."""
+    first = per_run[next(iter(chosen.values()))]
+    out = {k: first[k] for k in ("m", "p", "yaw") if k in first}
+    for mode, run in chosen.items():
+        out[mode], out[f"q_{mode}"] = per_run[run][mode], per_run[run][f"q_{mode}"]
+        out[f"run_{mode}"] = np.asarray(run)
+    return out
+
+
+def is_flat(sv: list[float] | np.ndarray) -> bool:
+    """Whether h is flat: its third centred singular value under FLAT x its second (True for h of 2 dimensions)."""
+    return len(sv) < 3 or bool(sv[2] < FLAT * sv[1])
 
 
 def summarise(runs: list[dict], modes: tuple[str, ...]) -> dict:
@@ -92,20 +119,22 @@ def csv_text(results: dict) -> str:
     return buf.getvalue()
 
 
-def write_outputs(out: Path, results: dict, embedding: dict) -> list[Path]:
-    """results.json, results.csv and the run-0 embedding, each written atomically."""
+def write_outputs(out: Path, results: dict, embeddings: dict[str, dict]) -> list[Path]:
+    """results.json, results.csv and the embedding files ({file name: arrays}), each written atomically."""
     written = [atomic_write(out / "results.json", json.dumps(results, indent=1)),
                atomic_write(out / "results.csv", csv_text(results))]
-    if embedding:
-        written.append(atomic_write(out / EMBEDDING, npz_bytes(embedding)))
+    for name, arrays in embeddings.items():
+        if arrays:
+            written.append(atomic_write(out / name, npz_bytes(arrays)))
     return written
 
 
 def load(folder: Path | str) -> tuple[dict, dict[str, np.ndarray]]:
-    """A sweep's results.json and run-0 embedding ({} if it has none), as written by `write_outputs`."""
+    """A sweep's results.json and the embedding its figures draw: the median runs' if the folder has them, else run 0's ({} if none)."""
     folder = Path(folder)
     results = json.loads((folder / "results.json").read_text())
-    return results, load_embedding(folder / EMBEDDING)
+    median = load_embedding(folder / MEDIAN)
+    return results, median or load_embedding(folder / EMBEDDING)
 
 
 def load_embedding(path: Path | str) -> dict[str, np.ndarray]:

@@ -1,28 +1,31 @@
 """The paper's claims as paired Wilcoxon signed-rank tests over runs (the runs of a sweep pair up), at one threshold.
 
-Two kinds of claim. "a < b": the one-sided test of a < b, holding when p < ALPHA. "a not above b"
-(the paper's "D10 in the nominal mode is as low as in the static mode"): the one-sided test of
-a > b, holding when that excess is not significant (p >= ALPHA); a non-significant difference is
-reported as such, with the medians and their ratio, never as equality.
+Two kinds of claim, both shown only when p < ALPHA. "a < b": the one-sided test of a < b. "a as
+low as b" (the paper's "D10 in the nominal mode is as low as in the static mode"): a
+non-inferiority test with a stated margin, the one-sided test that a / b is under MARGIN, i.e. of
+log(a / b) - log(MARGIN) < 0 run by run. A claim that is not shown is reported as "not shown at N
+runs", never as holding and never as equality.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from scipy.stats import wilcoxon
 
 ALPHA = 0.01
+MARGIN = 1.25  # "as low as": a's value at most this many times b's, run by run (the test's null: a / b >= MARGIN)
 
-# (measure, mode a, mode b, claim): "less" claims a < b; "not_greater" claims a is not above b.
+# (measure, mode a, mode b, claim): "less" claims a < b; "as_low_as" claims a < MARGIN x b (non-inferiority).
 CLAIMS = (
     ("D0", "nominal", "static", "less"),
     ("D0", "static", "dynamic", "less"),
     ("D10", "nominal", "dynamic", "less"),
     ("D10", "static", "dynamic", "less"),
-    ("D10", "nominal", "static", "not_greater"),
+    ("D10", "nominal", "static", "as_low_as"),
 )
-ALTERNATIVE = {"less": "less", "not_greater": "greater"}  # the scipy test behind each kind of claim
-RELATION = {"less": "<", "not_greater": "not >"}
+RELATION = {"less": "<", "as_low_as": f"<= {MARGIN:g} x"}
 
 
 def paired(runs: list[dict], measure: str, a: str, b: str) -> tuple[np.ndarray, np.ndarray]:
@@ -33,19 +36,26 @@ def paired(runs: list[dict], measure: str, a: str, b: str) -> tuple[np.ndarray, 
 
 
 def holds(test: dict) -> bool:
-    """Whether a tested claim holds at ALPHA (a < b significant; or no significant excess of a over b)."""
-    if test["claim"] == "less":
-        return bool(test["p"] < ALPHA)
-    return not bool(test["p"] < ALPHA)
+    """Whether a tested claim is shown at ALPHA (for either kind, the one-sided p under ALPHA)."""
+    return bool(test["p"] < ALPHA)
 
 
 def claim_label(test: dict) -> str:
-    """'D0 nominal < static', 'D10 nominal not > static'."""
+    """'D0 nominal < static', 'D10 nominal <= 1.25 x static'."""
+    if test["claim"] == "as_low_as":
+        return f"{test['measure']} {test['a']} <= {test.get('margin', MARGIN):g} x {test['b']}"
     return f"{test['measure']} {test['a']} {RELATION[test['claim']]} {test['b']}"
 
 
+def _differences(x: np.ndarray, y: np.ndarray, claim: str) -> np.ndarray:
+    """What the signed-rank test is run on: x - y for "<"; log(x / y) - log(MARGIN) for "as low as"."""
+    if claim == "as_low_as":
+        return np.log(x) - np.log(y) - math.log(MARGIN)
+    return x - y
+
+
 def claim_tests(runs: list[dict]) -> list[dict]:
-    """Every claim whose two modes are present: medians, their ratio, the median paired difference, p, whether it holds.
+    """Every claim whose two modes are present: medians, their ratio, the count of runs that go the claim's way, p, whether it holds.
 
     Runs with a turning camera also have D0_pose and D10_pose: the claims are tested on them too.
     """
@@ -56,29 +66,41 @@ def claim_tests(runs: list[dict]) -> list[dict]:
         x, y = paired(runs, measure, a, b)
         if x.size == 0:
             continue
-        alternative = ALTERNATIVE[claim]
-        p = float(wilcoxon(x, y, alternative=alternative).pvalue) if x.size >= 2 and np.any(x != y) else float("nan")
-        test = {"measure": measure, "a": a, "b": b, "claim": claim, "alternative": alternative, "n": int(x.size),
+        d = _differences(x, y, claim)
+        p = float(wilcoxon(d, alternative="less").pvalue) if x.size >= 2 and np.any(d != 0) else float("nan")
+        test = {"measure": measure, "a": a, "b": b, "claim": claim, "alternative": "less", "n": int(x.size),
                 "median_a": float(np.median(x)), "median_b": float(np.median(y)),
-                "ratio": float(np.median(x) / np.median(y)), "median_diff": float(np.median(x - y)), "p": p}
+                "ratio": float(np.median(x) / np.median(y)), "median_diff": float(np.median(x - y)),
+                "n_way": int(np.sum(d < 0)), "p": p}
+        if claim == "as_low_as":
+            test["margin"] = MARGIN
+            test["median_run_ratio"] = float(np.median(x / y))
         test["holds"] = holds(test) if np.isfinite(p) else None
         out.append(test)
     return out
 
 
 def verdict(test: dict) -> str:
-    """The verdict in words: "yes"/"no" for a < b; for "a not > b", whether the excess is significant (never "equal")."""
+    """'yes' where the claim is shown at ALPHA, else 'not shown at N runs' (never 'no' or 'equal': absence of evidence)."""
     if test.get("holds") is None:
         return "-"
-    if test["claim"] == "not_greater":
-        return "no excess" if test["holds"] else "no: a > b"
-    return "yes" if test["holds"] else "no"
+    return "yes" if test["holds"] else f"not shown at {test['n']} runs"
+
+
+def way(test: dict) -> str:
+    """How many runs go the claim's way, in words: 'a < b in 27 of 30 runs', 'a < 1.25 x b in 11 of 12 runs'."""
+    rel = "<" if test["claim"] == "less" else f"< {test.get('margin', MARGIN):g} x"
+    return f"{test['a']} {rel} {test['b']} in {test['n_way']} of {test['n']} runs"
 
 
 def format_tests(tests: list[dict]) -> str:
-    """The tests as a small table, with the verdict at ALPHA ("a not > b": the one-sided test of a > b)."""
-    lines = [f"{'claim':34s} {'n':>3s} {'median a':>9s} {'median b':>9s} {'a / b':>6s} {'p':>9s}  verdict at p < {ALPHA}"]
+    """The tests as a small table: medians, their ratio, the runs that go the claim's way, one-sided p, the verdict at ALPHA."""
+    lines = [f"{'claim':34s} {'n':>3s} {'median a':>9s} {'median b':>9s} {'a / b':>6s} {'runs':>5s} {'p':>9s}  "
+             f"verdict at p < {ALPHA}"]
     for t in tests:
         lines.append(f"{claim_label(t):34s} {t['n']:3d} {t['median_a']:9.4f} {t['median_b']:9.4f} "
-                     f"{t['ratio']:6.2f} {t['p']:9.2g}  {verdict(t)}")
+                     f"{t['ratio']:6.2f} {t['n_way']:5d} {t['p']:9.2g}  {verdict(t)}")
+    if any(t["claim"] == "as_low_as" for t in tests):
+        lines.append(f"('a <= {MARGIN:g} x b': non-inferiority, the one-sided test of log(a / b) < log({MARGIN:g}); "
+                     "'runs': how many go the claim's way)")
     return "\n".join(lines)

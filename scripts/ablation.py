@@ -152,8 +152,8 @@ def table(results: dict[str, dict]) -> tuple[list[dict], str]:
     lines += ["", "p: two-sided paired Wilcoxon signed-rank test against the defaults, pairing runs by index (same seeds);",
               "`same runs`: the setting does not touch this mode, and its numbers equal the defaults'. h flat: third",
               f"centred singular value of h on the grid under {FLAT} x the second.", "",
-              "The paper's claims within each setting (one-sided paired Wilcoxon p; `not >`: the test of an excess, which the",
-              "claim passes when it is not significant; **bold**: the claim fails at p < 0.01):", "",
+              "The paper's claims within each setting (one-sided paired Wilcoxon p; `<= 1.25 x`: non-inferiority with that",
+              "margin, the test of log(a / b) < log(1.25); **bold**: the claim is not shown at p < 0.01):", "",
               "| setting | " + " | ".join(claim_label(t) for t in first) + " |", "|---|" + "---|" * len(first)]
     for name, ts in tests.items():
         lines.append(f"| {LABELS[name]} | " + " | ".join(f"{t['p']:.2g}" if t["holds"] else f"**{t['p']:.2g}**" for t in ts) + " |")

@@ -22,7 +22,7 @@ import numpy as np
 from scipy.stats import wilcoxon
 
 from mjx_space.config import MODES
-from mjx_space.stats import claim_label, claim_tests, verdict
+from mjx_space.stats import MARGIN, claim_label, claim_tests, verdict, way
 
 REFERENCE = {"nominal": {"D0": 0.0067, "D10": 0.0013, "flat": (4, 4)},
              "static": {"D0": 0.0168, "D10": 0.0016, "flat": (3, 4)},
@@ -81,13 +81,6 @@ def paired(now: list[dict], before: list[dict]) -> list[dict]:
     return rows
 
 
-def agreeing(runs: list[dict], t: dict) -> tuple[int, int]:
-    """(runs that go the claim's way, paired runs): a below b for "<", a not above b for "not >"."""
-    x, y = per_mode(runs, t["a"], t["measure"]), per_mode(runs, t["b"], t["measure"])
-    ids = sorted(set(x) & set(y))
-    return sum((x[i] < y[i]) if t["claim"] == "less" else (x[i] <= y[i]) for i in ids), len(ids)
-
-
 def markdown(s: dict, tests: list[dict], pairs: list[dict] | None, runs: list[dict]) -> str:
     q = lambda v: f"{v[0]:.4f} [{v[1]:.4f}, {v[2]:.4f}]"
     lines = ["| mode | runs | D0 | D0 / reference's | D10 | D10 / reference's | final loss | h: centred singular values | h flat (reference's) |",
@@ -97,12 +90,12 @@ def markdown(s: dict, tests: list[dict], pairs: list[dict] | None, runs: list[di
         lines.append(f"| {mode} | {r['n']} | {q(r['D0'])} | {r['D0_ratio']:.2f} (target within {TARGET_D0[mode]}x: "
                      f"{'yes' if r['D0_within_target'] else '**no**'}) | {q(r['D10'])} | {r['D10_ratio']:.2f} | {r['final_loss']:.3f} | "
                      f"{', '.join(f'{x:.0f}' for x in r['sv_h'])} | {r['flat']} of {r['n']} ({ref['flat'][0]} of {ref['flat'][1]}) |")
-    lines += ["", "| claim of the paper | median a | median b | a / b | p | verdict (p < 0.01) |", "|---|---|---|---|---|---|"]
+    lines += ["", f"One-sided paired Wilcoxon tests; `<= {MARGIN:g} x`: non-inferiority with that margin (the test of "
+              f"log(a / b) < log({MARGIN:g})).", "",
+              "| claim of the paper | median a | median b | a / b | p | verdict (p < 0.01) |", "|---|---|---|---|---|---|"]
     for t in tests:
-        k, n = agreeing(runs, t)
-        way = "below" if t["claim"] == "less" else "not above"
         lines.append(f"| {claim_label(t)} | {t['median_a']:.4f} | {t['median_b']:.4f} | {t['ratio']:.2f} | {t['p']:.2g} | "
-                     f"{verdict(t) if t['holds'] else '**' + verdict(t) + '**'} ({t['a']} {way} {t['b']} in {k} of {n} runs) |")
+                     f"{verdict(t) if t['holds'] else '**' + verdict(t) + '**'} ({way(t)}) |")
     if pairs:
         lines += ["", "| mode | measure | before | now | median paired change | lower now in | p (two-sided) |", "|---|---|---|---|---|---|---|"]
         for r in pairs:

@@ -9,7 +9,7 @@ Every experiment of the package's experiments file whose name starts with `robus
 OUT/<name>/: a finished one (results.json of the same config and seed) is skipped, an unfinished
 one resumes from its checkpoints. The baseline is the first runs of the `paper` sweep
 (results/paper; a run's numbers depend only on the seed, its index and the config). The report is
-OUT/table.md (medians per mode, the five claims' p-values, whether each holds at p < 0.01),
+OUT/table.md (medians per mode, the five claims' one-sided p-values, whether each is shown at p < 0.01),
 OUT/verdicts.md (the README's table: whether each claim holds, per variant), OUT/robustness.json
 and OUT/robustness.png (per variant and claim: its p, the ratio of medians, the verdict). A variant with a turning camera gets a
 second row, "NAME (pose)": D measured against the configuration (x, y, r cos yaw, r sin yaw)
@@ -27,7 +27,7 @@ import numpy as np
 
 from mjx_space.config import MODES, Config, load_config, load_experiments, make_config, upgrade_recorded
 from mjx_space.devices import use_cpu_cores
-from mjx_space.stats import ALPHA, claim_label, claim_tests, holds, verdict
+from mjx_space.stats import ALPHA, MARGIN, claim_label, claim_tests, holds, verdict
 
 BASELINE = "paper"
 BASELINE_PRECISION = "bfloat16"  # results/paper's: variants train in it too, so that their runs pair with the baseline's on any CPU
@@ -169,8 +169,8 @@ def figure(rows: dict[str, dict], path: Path) -> None:
     ax.tick_params(length=0)
     for side in ax.spines.values():
         side.set_visible(False)
-    ax.legend(handles=[Patch(color=colour[True], label=f"the claim holds (a < b: p < {ALPHA}; not >: no significant excess)"),
-                       Patch(color=colour[False], label="it does not")],
+    ax.legend(handles=[Patch(color=colour[True], label=f"the claim is shown (one-sided p < {ALPHA}; <= {MARGIN:g} x: non-inferiority)"),
+                       Patch(color=colour[False], label="it is not shown at this run count")],
               loc="upper center", bbox_to_anchor=(0.5, 0), ncol=2, fontsize=9, frameon=False)
     fig.savefig(path, dpi=130)
     plt.close(fig)

@@ -31,11 +31,11 @@ def test_verdicts_and_table_from_synthetic_runs():
                          "D10": d10 * (1 + 0.05 * rng.standard_normal())})
     tests = {claim_label(t): holds(t) for t in claim_tests(runs)}
     assert tests == {"D0 nominal < static": True, "D0 static < dynamic": True, "D10 nominal < dynamic": True,
-                     "D10 static < dynamic": True, "D10 nominal not > static": True}
+                     "D10 static < dynamic": True, "D10 nominal <= 1.25 x static": True}
     flipped = [{**r, "D0": 0.1} if r["mode"] == "nominal" else r for r in runs]
     assert not holds(claim_tests(flipped)[0])
     md = robustness.table({"v": {"runs": runs, "tests": claim_tests(runs)}})
-    assert md.count("\n") == 2 and "| v | 10 |" in md and "**no**" not in md
+    assert md.count("\n") == 2 and "| v | 10 |" in md and "**not shown" not in md
 
 
 def test_a_turning_cameras_pose_measures_make_a_second_row():
@@ -45,7 +45,7 @@ def test_a_turning_cameras_pose_measures_make_a_second_row():
     pose = robustness.against_pose(res)
     assert [r["D0"] for r in pose["runs"]] == [r["D0_pose"] for r in runs]
     assert {claim_label(t) for t in pose["tests"]} == {
-        "D0 nominal < static", "D0 static < dynamic", "D10 nominal < dynamic", "D10 static < dynamic", "D10 nominal not > static"}
+        "D0 nominal < static", "D0 static < dynamic", "D10 nominal < dynamic", "D10 static < dynamic", "D10 nominal <= 1.25 x static"}
     assert robustness.against_pose({"runs": [{k: v for k, v in r.items() if "pose" not in k} for r in runs]}) is None
     md = robustness.table({"robust_x": res, "robust_x (pose)": pose})
     assert md.splitlines()[0].count("|") == 2 + 3 + 5 + 1
@@ -60,6 +60,6 @@ def test_verdicts_name_the_changed_keys_and_say_which_claims_fail():
     other["tests"] = claim_tests(other["runs"])
     rows = robustness.verdicts({"defaults": {**res, "config": {}}, "robust_x": res, "robust_y": other}).splitlines()
     assert rows[0].startswith("| variant | D0 nom < stat | D0 stat < dyn |") and rows[0].endswith("| static D0 |")
-    assert rows[2].startswith("| defaults (`paper`, runs 0-9) | yes (0.00098) | **no** (1) |")
-    assert rows[3].startswith("| `n_joints` 5, `turn_base` false; `dim_h` 2 | yes (0.00098) | **no** (1) |")
+    assert rows[2].startswith("| defaults (`paper`, runs 0-9) | yes (0.00098) | **not shown at 10 runs** (1) |")
+    assert rows[3].startswith("| `n_joints` 5, `turn_base` false; `dim_h` 2 | yes (0.00098) | **not shown at 10 runs** (1) |")
     assert rows[3].endswith("| 0.065, 0.129 |") and len(rows) == 4

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.stats import wilcoxon
 
-from mjx_space.stats import ALPHA, CLAIMS, claim_tests, format_tests, paired, verdict
+from mjx_space.stats import CLAIMS, MARGIN, claim_tests, format_tests, paired, verdict
 
 
 def runs_from(values: dict[str, list[float]]) -> list[dict]:
@@ -24,24 +24,34 @@ def test_pairs_by_run_and_tests_each_claim():
     assert first["p"] == wilcoxon(base - 0.05, base, alternative="less").pvalue and first["p"] < 0.001
     assert first["median_diff"] == np.median(x - y)
     assert first["holds"] is True
-    not_above = tests[-1]  # D10 nominal not above static: the one-sided test of nominal > static
-    assert not_above["p"] == wilcoxon(x / 10, y / 10, alternative="greater").pvalue
-    assert not_above["p"] > 0.99 and not_above["holds"] is True
-    assert not_above["ratio"] == pytest.approx(np.median(x) / np.median(y))
+    as_low = tests[-1]  # D10 nominal <= 1.25 x static: every run's nominal / static is 0.5-0.75, so 12 of 12 go the claim's way
+    assert as_low["claim"] == "as_low_as" and as_low["margin"] == MARGIN == 1.25
+    assert as_low["n_way"] == 12 and as_low["p"] == pytest.approx(0.5 ** 12) and as_low["holds"] is True
+    assert as_low["ratio"] == pytest.approx(np.median(x) / np.median(y))
 
 
-def test_a_significant_excess_fails_not_above_and_a_tie_is_not_equality():
-    """'nominal not above static' fails when nominal is above in every run; a small, non-significant excess holds."""
+def test_as_low_as_is_a_non_inferiority_test_with_its_margin():
+    """A ratio just under the margin in every run is shown; a ratio of 1.2 in half the runs and 1.3 in the rest is not."""
     rng = np.random.default_rng(1)
     base = rng.uniform(0.1, 0.2, 10)
-    above = claim_tests(runs_from({"nominal": list(base + 0.01), "static": list(base)}))[-1]
-    assert above["claim"] == "not_greater" and above["p"] < ALPHA and above["holds"] is False
-    noise = rng.normal(0, 0.01, 10)
-    mixed = claim_tests(runs_from({"nominal": list(base + noise), "static": list(base)}))[-1]
-    assert mixed["p"] == wilcoxon(base + noise, base, alternative="greater").pvalue
-    assert mixed["holds"] is (mixed["p"] >= ALPHA)
-    assert "not >" in format_tests([mixed])
-    assert verdict(above) == "no: a > b" and verdict({**above, "holds": True}) == "no excess"
+    under = claim_tests(runs_from({"nominal": list(base * 1.2), "static": list(base)}))[-1]
+    assert under["p"] == pytest.approx(0.5 ** 10) and under["holds"] is True and verdict(under) == "yes"
+    ratio = np.where(np.arange(10) % 2 == 0, 1.2, 1.3) * np.exp(rng.normal(0, 0.001, 10))
+    mixed = claim_tests(runs_from({"nominal": list(base * ratio), "static": list(base)}))[-1]
+    assert mixed["p"] == pytest.approx(wilcoxon(np.log(ratio) - np.log(1.25), alternative="less").pvalue)
+    assert mixed["holds"] is False and verdict(mixed) == "not shown at 10 runs"
+    above = claim_tests(runs_from({"nominal": list(base * 1.5), "static": list(base)}))[-1]
+    assert above["p"] > 0.99 and above["n_way"] == 0
+    table = format_tests([under, mixed])
+    assert "D10 nominal <= 1.25 x static" in table and "not shown at 10 runs" in table and "equal" not in table
+
+
+def test_a_claim_not_shown_is_never_no_or_equal():
+    """A "<" claim with p above ALPHA is "not shown at N runs": too few runs is not evidence of the opposite."""
+    x, y = np.array([0.10, 0.22, 0.30, 0.37]), np.array([0.11, 0.2, 0.33, 0.41])
+    test = claim_tests(runs_from({"nominal": list(x), "static": list(y)}))[0]
+    assert test["p"] == pytest.approx(wilcoxon(x - y, alternative="less").pvalue) and test["p"] == pytest.approx(3 / 16)
+    assert test["holds"] is False and verdict(test) == "not shown at 4 runs"
 
 
 def test_missing_modes_are_skipped():

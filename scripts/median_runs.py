@@ -1,0 +1,80 @@
+"""Figure 2b of an earlier sweep from its median runs: retrain each mode's median run (by D0) and redraw the figures.
+
+    python scripts/median_runs.py results/paper
+
+Sweeps since 2026-12-17 keep every run's embedding and draw each mode's median run
+(`embedding_median.npz`). An earlier sweep kept run 0's only. This retrains the median runs of
+its results.json (the recorded config, seed and precision; a run's numbers depend on its seed and
+index alone), checks each retrained D0 and D10 against the recorded one, writes
+`embedding_median.npz`, records the comparison as `median_runs_retrained` in results.json and
+redraws the figures. Resumable: it checkpoints into FOLDER/median_checkpoints/, removed at the end.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import sys
+from pathlib import Path
+
+from mjx_space import devices
+from mjx_space.checkpoints import Checkpoints
+from mjx_space.config import make_config, upgrade_recorded
+from mjx_space.files import atomic_write
+from mjx_space.results import MEDIAN, embedding_arrays, load, median_embedding, median_runs, npz_bytes, run_records
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("folder", type=Path, help="a finished sweep (results.json)")
+    args = parser.parse_args(argv)
+    devices.use_cpu_cores()
+    from tqdm.auto import tqdm
+
+    from mjx_space import plots
+    from mjx_space.loop import train_group
+    from mjx_space.run import groups, program
+
+    results, _ = load(args.folder)
+    cfg = make_config(upgrade_recorded(results["config"]))
+    chosen = median_runs(results["runs"], cfg.modes)
+    todo = sorted(set(chosen.values()))
+    group = devices.group_size(cfg.runs_per_step)
+    prog = program(cfg, group)
+    plan = [(runs, real) for runs, real in groups(len(todo), group)]
+    ckpt = Checkpoints(args.folder / "median_checkpoints", {"folder": str(args.folder), "runs": todo,
+                                                           "config": cfg.to_dict(), "seed": results["seed"]})
+    ckpt.check_identity()
+    recorded = {(r["run"], r["mode"]): r for r in results["runs"]}
+    per_run, compared = {}, {}
+    bar = tqdm(total=len(plan) * cfg.n_epochs, unit="epoch", desc="median runs", file=sys.stderr)
+    for g, (slots, real) in enumerate(plan):
+        runs = [todo[i] for i in slots]
+        metrics, curve, _ = train_group(prog, ckpt, g, runs, results["seed"], bar, lambda line: print(line, file=sys.stderr))
+        for i in range(real):
+            per_run[runs[i]] = embedding_arrays(cfg.modes, metrics, i)
+            for rec in run_records([runs[i]], cfg.modes, {k: v[[i]] for k, v in metrics.items()}, curve[[i]]):
+                old = recorded[(rec["run"], rec["mode"])]
+                compared.setdefault(str(rec["run"]), {})[rec["mode"]] = {
+                    k: {"recorded": old[k], "retrained": rec[k], "ratio": rec[k] / old[k]} for k in ("D0", "D10")}
+    bar.close()
+    ckpt.close()
+    results["median_runs"] = chosen
+    results["median_runs_retrained"] = {"cpu": devices.cpu_info()["model"], "precision": cfg.precision,
+                                        "devices": group, "runs": compared}
+    embedding = median_embedding(per_run, chosen)
+    atomic_write(args.folder / "results.json", json.dumps(results, indent=1))
+    atomic_write(args.folder / MEDIAN, npz_bytes(embedding))
+    for path in plots.save_all(args.folder, results, embedding):
+        print(path)
+    for run, modes in compared.items():
+        for mode, d in modes.items():
+            print(f"run {run} {mode}: " + ", ".join(f"{k} recorded {v['recorded']:.5f}, retrained {v['retrained']:.5f} "
+                                                   f"({v['ratio']:.3f}x)" for k, v in d.items()))
+    shutil.rmtree(args.folder / "median_checkpoints")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
