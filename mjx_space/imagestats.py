@@ -16,6 +16,8 @@ summarised as [median, min, max] over rooms (docs/reference.md has the reference
 from __future__ import annotations
 
 import functools
+import json
+from pathlib import Path
 
 import jax
 import jax.numpy as jnp
@@ -33,18 +35,10 @@ MEASURES = ("var", "lum_mean", "lum_std_within_room", "pix_std_img",
             *(f"d{a}{d}" for d in MOVES for a in "xy"), "ratio_x1.0_0.05")
 
 
-# The reference simulator's rooms measured the same way (10 rooms, its code unchanged; docs/reference.md):
+# The reference simulator's rooms measured the same way (10 rooms, its code unchanged; reference.json, docs/reference.md):
 # [median, min, max] over rooms.
-REFERENCE = {
-    "var": (0.1337, 0.0983, 0.1865), "lum_mean": (-0.1342, -0.5628, 0.0055),
-    "lum_std_within_room": (0.0445, 0.0252, 0.0622), "pix_std_img": (0.1742, 0.1230, 0.3442),
-    "dx0.05": (0.0220, 0.0178, 0.1208), "dy0.05": (0.0260, 0.0214, 0.1127),
-    "dx0.1": (0.0374, 0.0332, 0.1388), "dy0.1": (0.0462, 0.0394, 0.1554),
-    "dx0.2": (0.0670, 0.0563, 0.1563), "dy0.2": (0.0864, 0.0689, 0.1980),
-    "dx0.5": (0.1433, 0.1157, 0.2779), "dy0.5": (0.1848, 0.1447, 0.3283),
-    "dx1.0": (0.2148, 0.1666, 0.3577), "dy1.0": (0.2595, 0.1822, 0.3755),
-    "ratio_x1.0_0.05": (0.2148 / 0.0220, None, None),
-}
+_REF = json.loads((Path(__file__).with_name("reference.json")).read_text())["image_stats"]["summary"]
+REFERENCE = {k: tuple(v) for k, v in _REF.items()} | {"ratio_x1.0_0.05": (_REF["dx1.0"][0] / _REF["dx0.05"][0], None, None)}
 
 
 def _scaled(images: jax.Array) -> jax.Array:

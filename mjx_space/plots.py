@@ -48,12 +48,15 @@ def _whose(results: dict, embedding: dict) -> str:
     return f"Each mode's median run (by D0, of {n}):"
 
 
+FLAT_NOTE = f"flat: h's third centred singular value under {FLAT:g} x its second"
+
+
 def _panel_title(rec: dict, with_flat: bool = True) -> str:
-    """'nominal, run 14: D0 0.007, D10 0.0013' and, with h's singular values, whether h is flat."""
-    title = f"{rec['mode']}, run {rec['run']}: D0 {rec['D0']:.3f}, D10 {rec['D10']:.4f}"
+    """'nominal, run 14' over 'D0 0.007, D10 0.0013' and, with h's singular values, whether h is flat (sv3 / sv2 under FLAT)."""
+    title = f"{rec['mode']}, run {rec['run']}\nD0 {rec['D0']:.3f}, D10 {rec['D10']:.4f}"
     sv = rec.get("sv_h")
     if with_flat and sv is not None and len(sv) >= 3:
-        title += f"\nsv3 / sv2 = {sv[2] / sv[1]:.2f}: {'flat' if is_flat(sv) else 'not flat'} (flat: under {FLAT:g})"
+        title += f"\n{'flat' if is_flat(sv) else 'not flat'}: sv3 / sv2 = {sv[2] / sv[1]:.2f}"
     return title
 
 
@@ -109,7 +112,8 @@ def embedding_figure(results: dict, embedding: dict):
         if k == 0:
             ax.legend(loc="upper left", fontsize=8)
     fig.colorbar(dots, ax=fig.axes, shrink=0.6, label="sensor's x (m)")
-    fig.suptitle(f"{_whose(results, embedding)} h on the {len(p):,}-state grid over the projected positions", fontsize=10)
+    fig.suptitle(f"{_whose(results, embedding)} h on the {len(p):,}-state grid over the projected positions\n{FLAT_NOTE}",
+                 fontsize=10)
     return fig
 
 
@@ -146,7 +150,7 @@ def embedding_2d_figure(results: dict, embedding: dict):
     bar.set_label("sensor's true x (m)", fontsize=7)
     bar.ax.tick_params(labelsize=6)
     fig.suptitle(f"{_whose(results, embedding)} h on its two main axes (dots) and the positions mapped into h (red rings);\n"
-                 "scale: the positions' largest distance = 1", fontsize=8)
+                 f"scale: the positions' largest distance = 1; {FLAT_NOTE}", fontsize=8)
     return fig
 
 

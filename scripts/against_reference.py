@@ -21,12 +21,13 @@ from pathlib import Path
 import numpy as np
 from scipy.stats import wilcoxon
 
+import mjx_space
+
 from mjx_space.config import MODES
 from mjx_space.stats import MARGIN, claim_label, claim_tests, verdict, way
 
-REFERENCE = {"nominal": {"D0": 0.0067, "D10": 0.0013, "flat": (4, 4)},
-             "static": {"D0": 0.0168, "D10": 0.0016, "flat": (3, 4)},
-             "dynamic": {"D0": 0.0376, "D10": 0.0058, "flat": (4, 4)}}
+_REF = json.loads((Path(mjx_space.__file__).with_name("reference.json")).read_text())["figure2_medians"]
+REFERENCE = {m: {**v, "flat": tuple(_REF["flat"][m])} for m, v in _REF["medians"].items()}  # its 4 trials' medians
 TARGET_D0 = {"nominal": 1.2, "static": 1.5, "dynamic": 1.2}  # within this factor of the reference's median
 FLAT = 0.1
 
