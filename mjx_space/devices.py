@@ -61,7 +61,7 @@ def precision_for(precision: str) -> str:
     """The products' precision a Config's `precision` means here: "auto" is the faster one as measured, else itself.
 
     bfloat16 where the products are native: CPUs with AMX (an AMX Xeon trains about 1.9x faster in it)
-    and GPUs; float32 on other CPUs, which emulate bfloat16 (an AVX2 EPYC trains about 1.2x faster in
+    and GPUs (unmeasured there); float32 on other CPUs, which emulate bfloat16 (an AVX2 EPYC trains about 1.2x faster in
     float32 at the paper's sizes). docs/performance.md has the measurements.
     """
     if precision != "auto":

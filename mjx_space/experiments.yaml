@@ -1,7 +1,7 @@
 # Named experiments for `python -m mjx_space.sweep --experiment NAME`.
 # Every key of mjx_space.config.Config may be set; `defaults` apply to all experiments.
-# The Config defaults are the experiment the paper ran (its reference code: docs/reference.md):
-# the 5-D motor input, PyTorch's initialisation, static's base at the origin, the reference's look
+# The Config defaults are the experiment the paper's reference code ran, which differs from the
+# paper's text in places (docs/reference.md; `paper_4d` is the text's motor input): the 5-D motor input, PyTorch's initialisation, static's base at the origin, the reference's look
 # (per-room floor and wall colours, world-fixed fine detail, its shading); products in the faster
 # precision here (`precision: auto`: bfloat16 with float32 accumulation on AMX CPUs and GPUs, float32,
 # the reference's, on other CPUs; set `precision: float32` or `bfloat16` to choose).
@@ -26,8 +26,8 @@ experiments:
     batch_size: 128
     motor_input: paper
 
-  # 12 runs on half of the paper's data, 10 epochs; under 5 minutes on two cores: a first look at
-  # the paper's orderings (docs/quick.md says which hold at this size).
+  # 12 runs on half of the paper's data, 10 epochs: a first look at the paper's orderings
+  # (docs/quick.md gives its time on each CPU and which claims are shown at this size).
   quick:
     n_runs: 12
     n_rooms: 10
@@ -35,7 +35,7 @@ experiments:
     n_epochs: 10
     chunk_epochs: 5
 
-  # The paper's data for 10 of its 50 epochs, 4 runs: about 4 minutes.
+  # The paper's data for 10 of its 50 epochs, 4 runs.
   medium:
     n_runs: 4
     n_rooms: 10

@@ -36,11 +36,11 @@ SETTINGS: dict[str, dict] = {"defaults": {}, **{name: {key: BEFORE[key]} for key
 # Beyond the ablation proper (run with --settings): a difference from the reference that the defaults keep.
 VARIANTS: dict[str, dict] = {"objects_replacement": {"objects": "replacement"}}
 REFERENCE = "defaults"
-LABELS = {"defaults": "defaults (all parts)", "before": "before (none: the earlier defaults)",
+LABELS = {"defaults": "defaults (all parts)", "before": "before: the earlier defaults, every part set back",
           **{name: f"without {what}" for name, what in PARTS.values()}}
 LABELS["static_base_room"] = "static base per room"
 LABELS["objects_replacement"] = "defaults, objects drawn with replacement"
-TICKS = {"defaults": "defaults", "before": "before\n(none)", "no_look": "without\nlook", "no_detail": "without\ndetail",
+TICKS = {"defaults": "defaults", "before": "earlier\ndefaults", "no_look": "without\nlook", "no_detail": "without\ndetail",
          "no_shading": "without\nshading", "static_base_room": "static base\nper room",
          "objects_replacement": "objects with\nreplacement"}
 # A run's h is flat when the third centred singular value of h on the grid is under this share of the second.
@@ -212,7 +212,11 @@ def figure(results: dict[str, dict], path: Path) -> None:
             ax.set_title(f"{mode}: {measure}")
             ax.set_yscale("log")
             ax.grid(axis="y", alpha=0.3)
-    fig.suptitle("Ablation of the reference look: each part taken out in turn (paper size; lines join a run across settings)")
+            if j == 0:
+                ax.set_ylabel(f"{measure} of each run (log scale; lower: h closer to p)", fontsize=9)
+    n = len(by_run(results[names[0]], MODES[0], "D0"))
+    fig.suptitle(f"Ablation of the reference look: each part taken out in turn ({n} runs at the paper's size; "
+                 "dots: runs, lines join a run across settings, bars: medians)", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)

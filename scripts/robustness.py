@@ -139,7 +139,7 @@ def verdicts(rows: dict[str, dict]) -> str:
     return "\n".join(lines)
 
 
-def figure(rows: dict[str, dict], path: Path) -> None:
+def figure(rows: dict[str, dict], path: Path, title: str) -> None:
     """The claims between modes per variant: one cell per (variant, claim), its p and the ratio of medians a / b, coloured by verdict."""
     import matplotlib
 
@@ -172,6 +172,7 @@ def figure(rows: dict[str, dict], path: Path) -> None:
     ax.legend(handles=[Patch(color=colour[True], label=f"the claim is shown (one-sided p < {ALPHA}; <= {MARGIN:g} x: non-inferiority)"),
                        Patch(color=colour[False], label="it is not shown at this run count")],
               loc="upper center", bbox_to_anchor=(0.5, 0), ncol=2, fontsize=9, frameon=False)
+    ax.set_title(title, fontsize=9, pad=34)
     fig.savefig(path, dpi=130)
     plt.close(fig)
 
@@ -215,7 +216,9 @@ def main(argv: list[str] | None = None) -> int:
     (args.out / "robustness.json").write_text(json.dumps(
         {name: {"experiment": res["experiment"], "config": res["config"], "medians": medians(res), "tests": res["tests"],
                 "holds": {claim_label(t): holds(t) for t in res["tests"]}} for name, res in rows.items()}, indent=1))
-    figure(rows, args.out / "robustness.png")
+    when = (f"as recorded, at the defaults each variant ran with; baseline {args.baseline}" if args.as_recorded
+            else "at today's defaults")
+    figure(rows, args.out / "robustness.png", f"The paper's claims per variant, 10 runs each ({when})")
     print(md)
     return 0
 
