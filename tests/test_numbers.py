@@ -1,0 +1,149 @@
+"""The README's and docs/results.md's numbers are read back from the files they name, and no page states a difference not shown as equality.
+
+Each expected row or phrase is computed here from the committed results (medians with numpy, flat
+counts from the singular values, the claims from `mjx_space.stats`, timings from the sweeps'
+`/usr/bin/time -v` logs, the reference's numbers from `mjx_space/reference.json`), so a page fails
+as soon as its numbers drift from its files.
+"""
+
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mjx_space.config import MODES
+from mjx_space.stats import claim_label, claim_tests
+
+ROOT = Path(__file__).parents[1]
+README = (ROOT / "README.md").read_text()
+PAPER = json.loads((ROOT / "results" / "paper" / "results.json").read_text())
+REFERENCE = json.loads((ROOT / "mjx_space" / "reference.json").read_text())
+PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
+
+# How pages once stated a difference that was not shown as if there were none; none of them may come back.
+AS_EQUALITY = ("no effect", "change no ", "changes nothing", "change nothing", "nothing significant", "no excess",
+               "not > ", "no difference", "nothing measurable", "nothing else moves", ": none (`", "| none", "is unchanged (")
+
+
+def fmt_p(p: float) -> str:
+    """p as the README writes it: 9.3e-10, 1.0e-4 below 0.001, else two significant digits."""
+    if p < 1e-3:
+        mantissa, exponent = f"{p:.1e}".split("e")
+        return f"{mantissa}e{int(exponent)}"
+    return f"{p:.2g}"
+
+
+def by_mode(runs: list[dict], key: str) -> dict[str, np.ndarray]:
+    return {m: np.array([r[key] for r in runs if r["mode"] == m]) for m in MODES}
+
+
+def flat_count(runs: list[dict], mode: str) -> int:
+    sv = np.array([r["sv_h"] for r in runs if r["mode"] == mode])
+    return int(np.sum(sv[:, 2] < 0.1 * sv[:, 1]))
+
+
+def wall_and_peak(log: Path) -> tuple[str, float]:
+    """'1 h 40 min' and the peak RSS in GB from a `/usr/bin/time -v` log."""
+    text = log.read_text()
+    h, m, s = (int(float(x)) for x in re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (\S+)", text)
+               .group(1).split(":"))
+    minutes = round(h * 60 + m + s / 60)
+    kb = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", text).group(1))
+    return f"{minutes // 60} h {minutes % 60} min", kb * 1024 / 1e9
+
+
+def test_figure_2_table_is_results_paper():
+    d0, d10 = by_mode(PAPER["runs"], "D0"), by_mode(PAPER["runs"], "D10")
+    ref = REFERENCE["figure2_medians"]
+    for mode in MODES:
+        r = ref["medians"][mode]
+        flat_ref = ref["flat"][mode]
+        row = (f"| {mode} | {np.median(d0[mode]):.4f} ({r['D0']:.4f}) | {np.median(d10[mode]):.4f} ({r['D10']:.4f}) | "
+               f"{flat_count(PAPER['runs'], mode)} of {d0[mode].size} ({flat_ref[0]} of {flat_ref[1]}) |")
+        assert row in README, row
+    worst = max(max(np.median(v[m]) / ref["medians"][m][k], ref["medians"][m][k] / np.median(v[m]))
+                for k, v in (("D0", d0), ("D10", d10)) for m in MODES)
+    assert f"within {np.ceil(worst * 100) / 100:.2f}x of the reference's" in README
+
+
+def test_claims_table_is_results_paper():
+    for t in claim_tests(PAPER["runs"]):
+        verdict = "yes" if t["p"] < 0.01 else f"not shown at {t['n']} runs"
+        extra = f"; ratio of medians {t['ratio']:.2f}" if t["claim"] == "as_low_as" else ""
+        row = (f"| {claim_label(t)} | {t['median_a']:.4f}, {t['median_b']:.4f} | {verdict}, p = {fmt_p(t['p'])} "
+               f"({t['n_way']} of {t['n']} runs{extra}) |")
+        assert row in README, row
+
+
+def test_the_readmes_times_and_sizes_are_their_logs():
+    wall, peak = wall_and_peak(ROOT / "results" / "paper" / "sweep.log")
+    assert f"{wall} on two shared AMX Xeon cores, bfloat16, {peak:.1f} GB peak" in README
+    wall, _ = wall_and_peak(ROOT / "docs" / "vector_width" / "paper_width512" / "sweep.log")
+    assert f"ran the paper's experiment in {wall} on two AMX Xeon cores (`docs/vector_width/paper_width512/`)" in README
+    speed = REFERENCE["speed"]
+    assert f"({speed['render_paper_h']:g} h rendering, {speed['train_paper_h_90_trainings']:g} h training" in README
+    assert round(speed["render_paper_h"] + speed["train_paper_h_90_trainings"]) == 12 and "about 12 hours" in README
+
+
+def test_figure_2b_names_the_median_runs_it_draws():
+    chosen = PAPER["median_runs"]
+    for mode in MODES:
+        ranked = sorted((r["D0"], r["run"]) for r in PAPER["runs"] if r["mode"] == mode)
+        assert chosen[mode] == ranked[(len(ranked) - 1) // 2][1]
+    assert f"(runs {chosen['nominal']}, {chosen['static']}, {chosen['dynamic']}, retrained from their seeds)" in README
+    with np.load(ROOT / "results" / "paper" / "embedding_median.npz") as z:
+        assert {m: int(z[f"run_{m}"]) for m in MODES} == chosen
+    for run, modes in PAPER["median_runs_retrained"]["runs"].items():  # the retrained runs are the recorded ones
+        for mode, measures in modes.items():
+            for d in measures.values():
+                assert d["ratio"] == pytest.approx(1, abs=0.06), (run, mode, d)
+
+
+def _paired(a: Path, b: Path, mode: str, key: str) -> tuple[np.ndarray, np.ndarray]:
+    ra, rb = (json.loads((ROOT / f / "results.json").read_text())["runs"] for f in (a, b))
+    x = {r["run"]: r[key] for r in ra if r["mode"] == mode}
+    y = {r["run"]: r[key] for r in rb if r["mode"] == mode}
+    ids = sorted(set(x) & set(y))
+    return np.array([x[i] for i in ids]), np.array([y[i] for i in ids])
+
+
+def test_the_defaults_tables_effects_are_the_ablations_and_sweeps():
+    from scipy.stats import wilcoxon
+
+    four_d = json.loads((ROOT / "results" / "paper_4d" / "results.json").read_text())
+    s4, s5 = np.median(by_mode(four_d["runs"], "D0")["static"]), np.median(by_mode(PAPER["runs"], "D0")["static"])
+    assert f"4-D: static D0 {s4:.4f} against {s5:.4f}" in README
+    abl = Path("docs/ablation")
+    x, y = _paired(abl / "no_look", abl / "defaults", "dynamic", "D0")
+    assert f"without the colours dynamic's D0 is {np.median(x) / np.median(y):.2f}x (medians; p = " \
+           f"{wilcoxon(x, y).pvalue:.2g})" in README
+    x, y = _paired(abl / "no_detail", abl / "defaults", "static", "D10")
+    assert f"static's D10 is lower in {np.sum(x < y)} of {x.size} ({np.median(x):.4f} against {np.median(y):.4f}, " \
+           f"p = {wilcoxon(x, y).pvalue:.2g})" in README
+    ps = [wilcoxon(*_paired(abl / "no_shading", abl / "defaults", m, k)).pvalue for m in MODES for k in ("D0", "D10")]
+    assert f"no change shown in 8 paired runs (every p >= {np.floor(min(ps) * 100) / 100:.2f}" in README
+    x, y = _paired(abl / "static_base_room", abl / "defaults", "static", "D0")
+    assert f"static D0 {np.median(x):.4f} against {np.median(y):.4f}, not shown at {x.size} runs " \
+           f"(p = {wilcoxon(x, y).pvalue:.2g}" in README
+
+
+def test_results_md_tables_are_what_against_reference_prints():
+    """docs/results.md: its tables are the script's output on the committed sweeps, row for row."""
+    page = (ROOT / "docs" / "results.md").read_text()
+    out = subprocess.run([sys.executable, str(ROOT / "scripts" / "against_reference.py"), "results/paper", "--before",
+                          "docs/paper_plain_look"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    rows = [line for line in out.splitlines() if line.startswith("| ") and not line.startswith(("| mode |", "| claim"))]
+    assert len(rows) >= 3 + 5 + 6
+    missing = [row for row in rows if row not in page]
+    assert not missing, f"docs/results.md differs from scripts/against_reference.py in: {missing}"
+
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: str(p.relative_to(ROOT)))
+def test_no_page_states_a_difference_not_shown_as_none(page):
+    text = page.read_text().lower()
+    found = [phrase for phrase in AS_EQUALITY if phrase in text]
+    assert not found, f"{page.relative_to(ROOT)} says {found}: write 'no change shown (p = ...)' or the numbers"
