@@ -55,6 +55,24 @@ def test_outputs(smoke):
     assert not list(out.glob(".*tmp*"))
 
 
+@pytest.mark.slow
+def test_figure_2b_draws_each_modes_median_run(smoke):
+    """embedding_median.npz holds, per mode, the run whose D0 is the (lower) median, as every run's own file has it."""
+    out, res = smoke
+    with np.load(out / "embedding_median.npz") as z:
+        median = {k: z[k] for k in z.files}
+    for mode in SMOKE.modes:
+        d0 = {r["run"]: r["D0"] for r in res["runs"] if r["mode"] == mode}
+        expected = sorted(d0, key=lambda run: (d0[run], run))[(len(d0) - 1) // 2]
+        assert int(median[f"run_{mode}"]) == res["median_runs"][mode] == expected
+        with np.load(out / "checkpoints" / "embeddings" / f"run_{expected}.npz") as z:
+            np.testing.assert_array_equal(median[mode], z[mode])
+            np.testing.assert_array_equal(median[f"q_{mode}"], z[f"q_{mode}"])
+            np.testing.assert_array_equal(median["p"], z["p"])
+    with np.load(out / "embedding_run0.npz") as a, np.load(out / "checkpoints" / "embeddings" / "run_0.npz") as b:
+        assert a.files == b.files and all(np.array_equal(a[k], b[k]) for k in a.files)
+
+
 DATA = Path(__file__).parent / "data"
 CPUS = ("xeon_amx", "epyc_zen3")  # the CPUs whose smoke numbers are recorded in tests/data
 
@@ -271,6 +289,9 @@ def test_resume_after_sigkill_gives_identical_results(tmp_path):
     a = json.loads((tmp_path / "ref" / "results.json").read_text())
     b = json.loads((out / "results.json").read_text())
     assert numbers(a) == numbers(b)
+    assert a["median_runs"] == b["median_runs"]
+    with np.load(tmp_path / "ref" / "embedding_median.npz") as x, np.load(out / "embedding_median.npz") as y:
+        assert x.files == y.files and all(np.array_equal(x[k], y[k]) for k in x.files)
 
 
 @pytest.mark.slow
