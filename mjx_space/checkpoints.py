@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import errno
 import json
+import os
 import shutil
 from pathlib import Path
 from typing import Any, Callable
@@ -12,9 +14,10 @@ import orbax.checkpoint as ocp
 
 from mjx_space.config import ConfigError, make_config, upgrade_recorded
 from mjx_space.devices import is_main
-from mjx_space.files import atomic_write
+from mjx_space.files import atomic_write, held_stderr, os_error
 
 LEGACY_STEP = 1_000_000  # earlier versions kept every group in one folder, step = group * LEGACY_STEP + epochs
+SAVE_MARGIN = 1.2  # room asked for a checkpoint over its arrays' bytes (on disk it took 0.91 of them for smoke)
 DAMAGED = (OSError, ValueError, KeyError)  # what Orbax and tensorstore raise for a truncated, missing or garbled file
 
 
@@ -92,10 +95,39 @@ class Checkpoints:
             atomic_write(self.root / "runs.json", json.dumps(runs))
 
     def save(self, group: int, epoch: int, state: Any) -> None:
-        """The group's state after `epoch` epochs; Orbax writes a new folder and renames it, so the previous one stays whole."""
-        manager = self._manager(group)
-        manager.save(epoch, args=ocp.args.StandardSave(state))
-        manager.wait_until_finished()
+        """The group's state after `epoch` epochs; Orbax writes a new folder and renames it, so the previous one stays whole.
+
+        A disk without room for it is an OSError (ENOSPC) before anything is written; a save that fails
+        anyway (the disk filled meanwhile, the folder became read-only or vanished) is the OSError behind
+        it, with Orbax's threads stopped and their messages dropped, and the unfinished folder left as
+        Orbax's temporary one, which a resume ignores.
+        """
+        need = SAVE_MARGIN * sum(x.nbytes for x in jax.tree.leaves(state) if hasattr(x, "nbytes"))
+        free = shutil.disk_usage(self.root).free
+        if free < need:
+            raise OSError(errno.ENOSPC, f"{os.strerror(errno.ENOSPC)}: a checkpoint needs about {need / 1e6:.0f} MB, "
+                          f"{free / 1e6:.0f} MB are free")
+        with held_stderr() as held:
+            try:
+                manager = self._manager(group)
+                manager.save(epoch, args=ocp.args.StandardSave(state))
+                manager.wait_until_finished()
+            except Exception as e:
+                cause = os_error(e)
+                if cause is None:
+                    raise
+                held.keep = False
+                self._drop(group)
+                raise cause from None
+
+    def _drop(self, group: int) -> None:
+        """Stop a group's manager after a failed save, quietly: its threads end, nothing more is written."""
+        manager = self._managers.pop(group, None)
+        if manager is not None:
+            try:
+                manager.close()
+            except Exception:  # noqa: BLE001 - the save's own error is the one reported
+                pass
 
     def _set_aside(self, group: int, epoch: int, error: Exception, older: str, log: Callable[[str], None]) -> None:
         aside = self.root / "damaged" / f"group_{group}_epoch_{epoch}"

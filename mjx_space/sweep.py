@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import errno
 import os
 import sys
 from pathlib import Path
@@ -16,6 +17,18 @@ from mjx_space.results import format_summary
 from mjx_space.stats import format_tests
 
 EXIT_CONFIG, EXIT_DIVERGED, EXIT_WRITE = 2, 3, 4
+
+
+def write_failure(out: Path, error: OSError) -> str:
+    """One line for a sweep that could not write: what happened to out, and how to go on."""
+    what = error.strerror or type(error).__name__
+    if error.errno == errno.ENOSPC:
+        return f"{out}: the disk is full ({what}); every checkpoint written before is whole: make room, then add --resume"
+    if error.errno in (errno.EROFS, errno.EACCES, errno.EPERM):
+        return f"{out}: cannot write there any more ({what}); the checkpoints written before are whole: make it writable, then add --resume"
+    if error.errno == errno.ENOENT or not out.exists():
+        return f"{out}: the folder vanished during the sweep ({what}); nothing of it is left to resume: run the sweep again"
+    return f"{out}: cannot write there ({what}); the checkpoints written before are whole: fix it, then add --resume"
 
 
 def parser() -> argparse.ArgumentParser:
@@ -66,9 +79,8 @@ def main(argv: list[str] | None = None) -> int:
     except Diverged as e:
         print(f"error: {e}; finished runs are kept in {out / 'checkpoints'}", file=sys.stderr)
         return EXIT_DIVERGED
-    except OSError as e:  # a full disk or a folder that became unwritable: the last checkpoint is whole
-        print(f"error: cannot write in {out} ({e.strerror or type(e).__name__}); the checkpoints written before "
-              f"are kept: make room and add --resume", file=sys.stderr)
+    except OSError as e:  # a full disk, a folder made read-only or removed: the checkpoints written before are whole
+        print(f"error: {write_failure(out, e)}", file=sys.stderr)
         return EXIT_WRITE
     if devices.is_main():
         print(format_summary(results))
