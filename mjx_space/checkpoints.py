@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import errno
+import gc
 import json
+import logging
 import os
 import shutil
 from pathlib import Path
@@ -19,6 +21,19 @@ from mjx_space.files import atomic_write, held_stderr, os_error
 LEGACY_STEP = 1_000_000  # earlier versions kept every group in one folder, step = group * LEGACY_STEP + epochs
 SAVE_MARGIN = 1.2  # room asked for a checkpoint over its arrays' bytes (on disk it took 0.91 of them for smoke)
 DAMAGED = (OSError, ValueError, KeyError)  # what Orbax and tensorstore raise for a truncated, missing or garbled file
+
+
+class _Abandoned(logging.Filter):
+    """Drops asyncio's "exception was never retrieved" records of a failed save, which the sweep has reported in one line."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        return "never retrieved" not in record.getMessage()
+
+
+def _quiet_asyncio() -> None:
+    log = logging.getLogger("asyncio")
+    if not any(isinstance(f, _Abandoned) for f in log.filters):
+        log.addFilter(_Abandoned())
 
 
 class CheckpointMismatch(ConfigError):
@@ -118,6 +133,8 @@ class Checkpoints:
                     raise
                 held.keep = False
                 self._drop(group)
+                _quiet_asyncio()
+                gc.collect()  # Orbax's abandoned futures report their errors when collected: here, while stderr is held
                 raise cause from None
 
     def _drop(self, group: int) -> None:

@@ -21,7 +21,7 @@ from typing import Callable
 import jax
 import numpy as np
 
-from mjx_space import devices
+from mjx_space import devices, memory
 from mjx_space.checkpoints import Checkpoints
 from mjx_space.config import MODES, Config, ConfigError
 from mjx_space.results import (
@@ -79,8 +79,12 @@ def acquire_lock(out: Path) -> Path | None:
                                   "or use another --out") from None
             path.write_text(str(os.getpid()))
             return path
-        with os.fdopen(fd, "w") as f:
-            f.write(str(os.getpid()))
+        try:
+            with os.fdopen(fd, "w") as f:
+                f.write(str(os.getpid()))
+        except OSError:
+            path.unlink(missing_ok=True)
+            raise
     except OSError as e:
         raise ConfigError(f"--out {out}: cannot write there ({e.strerror or type(e).__name__})") from None
     return path
@@ -173,10 +177,11 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
     """
     out = Path(out)
     cfg = cfg.replace(precision=devices.precision_for(cfg.precision))
-    try:
-        devices.group_size(cfg.runs_per_step)  # a config that cannot run writes nothing, not even the lock
+    try:  # a config that cannot run writes nothing, not even the lock
+        group = devices.group_size(cfg.runs_per_step)
     except ValueError as e:
         raise ConfigError(str(e)) from None
+    memory.check(cfg, group // jax.process_count())
     if out.exists() and not out.is_dir():
         raise ConfigError(f"--out {out}: exists and is not a folder")
     lock = acquire_lock(out)
@@ -239,6 +244,7 @@ def _run_sweep(cfg: Config, out: Path, experiment: str, seed: int, resume: bool,
         "cpu": devices.cpu_info()["model"],
         "cpu_flags": devices.cpu_info()["flags"],
         "precision": cfg.precision,
+        "memory_estimate_gb": round(memory.estimate(cfg, group // jax.process_count())["total"] / 1e9, 2),
         "timings_s": {k: round(v, 3) for k, v in timings.items()},
         "alphas": [float(a) for a in np.asarray(alphas_profile(cfg))],
         "runs": finished,

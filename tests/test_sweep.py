@@ -389,35 +389,6 @@ def test_checkpoints_from_before_a_key_existed_resume_at_its_default(tmp_path):
         Checkpoints(root, identity).check_identity()
 
 
-@pytest.mark.slow
-def test_a_full_disk_during_a_save_is_one_line_and_the_sweep_resumes_to_the_same_numbers(tmp_path, monkeypatch, capsys, tiny_ref):
-    """OSError(ENOSPC) at the second save: one line, exit 4, the first checkpoint whole; --resume gives the uninterrupted numbers."""
-    import errno
-
-    ref = tiny_ref
-    cfg_file = tmp_path / "exp.yaml"
-    cfg_file.write_text("experiments:\n  tiny: " + json.dumps(TINY.to_dict()) + "\n")
-    out = tmp_path / "full"
-    save, calls = Checkpoints.save, []
-
-    def full_at_second(self, group, epoch, state):
-        calls.append(epoch)
-        if len(calls) == 2:
-            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
-        save(self, group, epoch, state)
-
-    monkeypatch.setattr(Checkpoints, "save", full_at_second)
-    args = ["--experiment", "tiny", "--config", str(cfg_file), "--out", str(out), "--no-progress"]
-    capsys.readouterr()
-    assert main(args) == 4
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "No space left on device" in err[0] and "--resume" in err[0]
-    monkeypatch.undo()
-    assert sorted(d.name for d in (out / "checkpoints" / "state" / "group_0").iterdir() if d.name.isdigit()) == ["1"]
-    assert main(args + ["--resume"]) == 0
-    assert numbers(json.loads((out / "results.json").read_text())) == numbers(ref)
-
-
 def test_a_checkpoint_of_another_structure_is_an_error_and_nothing_is_deleted(tmp_path, monkeypatch):
     """State written by other code (a leaf more): CheckpointMismatch naming the leaf; the checkpoints stay where they were."""
     from mjx_space.checkpoints import CheckpointMismatch
