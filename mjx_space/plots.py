@@ -34,9 +34,19 @@ def _modes(results: dict, embedding: dict) -> list[str]:
 
 
 def _drawn(results: dict, embedding: dict, mode: str) -> dict:
-    """The record of the run the embedding file holds for mode (run_MODE, else run 0)."""
+    """What the figure draws for mode: its run (run_MODE, else 0), D0 and D10, and h's centred singular values.
+
+    D0 and D10 are the recorded run's, or, for runs retrained to draw them (`scripts/median_runs.py`),
+    the retrained run's; the singular values are those of the h drawn.
+    """
     run = int(embedding.get(f"run_{mode}", 0))
-    return next(r for r in results["runs"] if r["run"] == run and r["mode"] == mode)
+    rec = dict(next(r for r in results["runs"] if r["run"] == run and r["mode"] == mode))
+    retrained = results.get("median_runs_retrained", {}).get("runs", {}).get(str(run), {}).get(mode)
+    if retrained is not None and f"run_{mode}" in embedding:
+        rec |= {k: v["retrained"] for k, v in retrained.items()} | {"retrained": True}
+    h = np.asarray(embedding[mode], float)
+    rec["sv_h"] = list(np.linalg.svd(h - h.mean(0), compute_uv=False))
+    return rec
 
 
 def _whose(results: dict, embedding: dict) -> str:
@@ -53,7 +63,7 @@ FLAT_NOTE = f"flat: h's third centred singular value under {FLAT:g} x its second
 
 def _panel_title(rec: dict, with_flat: bool = True) -> str:
     """'nominal, run 14' over 'D0 0.007, D10 0.0013' and, with h's singular values, whether h is flat (sv3 / sv2 under FLAT)."""
-    title = f"{rec['mode']}, run {rec['run']}\nD0 {rec['D0']:.3f}, D10 {rec['D10']:.4f}"
+    title = f"{rec['mode']}, run {rec['run']}{' (retrained)' if rec.get('retrained') else ''}\nD0 {rec['D0']:.3f}, D10 {rec['D10']:.4f}"
     sv = rec.get("sv_h")
     if with_flat and sv is not None and len(sv) >= 3:
         title += f"\n{'flat' if is_flat(sv) else 'not flat'}: sv3 / sv2 = {sv[2] / sv[1]:.2f}"

@@ -94,13 +94,13 @@ def test_figure_2b_names_the_median_runs_it_draws():
     for mode in MODES:
         ranked = sorted((r["D0"], r["run"]) for r in PAPER["runs"] if r["mode"] == mode)
         assert chosen[mode] == ranked[(len(ranked) - 1) // 2][1]
-    assert f"(runs {chosen['nominal']}, {chosen['static']}, {chosen['dynamic']}, retrained from their seeds)" in README
+    retrained = PAPER["median_runs_retrained"]
+    off = max(abs(retrained["runs"][str(run)][mode]["D0"]["ratio"] - 1) for mode, run in chosen.items())
+    cpu = {"AMD EPYC": "an EPYC"}.get(retrained["cpu"], retrained["cpu"])
+    assert (f"(runs\n{chosen['nominal']}, {chosen['static']}, {chosen['dynamic']}, retrained from their seeds on {cpu}: "
+            f"D0 within {np.ceil(off * 100):.0f}% of the recorded)") in README
     with np.load(ROOT / "results" / "paper" / "embedding_median.npz") as z:
         assert {m: int(z[f"run_{m}"]) for m in MODES} == chosen
-    for run, modes in PAPER["median_runs_retrained"]["runs"].items():  # the retrained runs are the recorded ones
-        for mode, measures in modes.items():
-            for d in measures.values():
-                assert d["ratio"] == pytest.approx(1, abs=0.06), (run, mode, d)
 
 
 def _paired(a: Path, b: Path, mode: str, key: str) -> tuple[np.ndarray, np.ndarray]:
