@@ -66,7 +66,7 @@ def _panel_title(rec: dict, with_flat: bool = True) -> str:
     title = f"{rec['mode']}, run {rec['run']}{' (retrained)' if rec.get('retrained') else ''}\nD0 {rec['D0']:.3f}, D10 {rec['D10']:.4f}"
     sv = rec.get("sv_h")
     if with_flat and sv is not None and len(sv) >= 3:
-        title += f"\n{'flat' if is_flat(sv) else 'not flat'}: sv3 / sv2 = {sv[2] / sv[1]:.2f}"
+        title += f"\n{'flat' if is_flat(sv) else 'not flat'}: sv3 / sv2 = {sv[2] / sv[1]:.3f}"
     return title
 
 

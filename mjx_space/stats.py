@@ -44,6 +44,8 @@ def claim_label(test: dict) -> str:
     """'D0 nominal < static', 'D10 nominal <= 1.25 x static'."""
     if test["claim"] == "as_low_as":
         return f"{test['measure']} {test['a']} <= {test.get('margin', MARGIN):g} x {test['b']}"
+    if test["claim"] not in RELATION:  # a results.json of before 2026-12-17: recompute with claim_tests(results["runs"])
+        return f"{test['measure']} {test['a']} {test['claim']} {test['b']} (an earlier version's test)"
     return f"{test['measure']} {test['a']} {RELATION[test['claim']]} {test['b']}"
 
 
@@ -99,7 +101,7 @@ def format_tests(tests: list[dict]) -> str:
              f"verdict at p < {ALPHA}"]
     for t in tests:
         lines.append(f"{claim_label(t):34s} {t['n']:3d} {t['median_a']:9.4f} {t['median_b']:9.4f} "
-                     f"{t['ratio']:6.2f} {t['n_way']:5d} {t['p']:9.2g}  {verdict(t)}")
+                     f"{t['ratio']:6.2f} {t.get('n_way', ''):>5} {t['p']:9.2g}  {verdict(t)}")
     if any(t["claim"] == "as_low_as" for t in tests):
         lines.append(f"('a <= {MARGIN:g} x b': non-inferiority, the one-sided test of log(a / b) < log({MARGIN:g}); "
                      "'runs': how many go the claim's way)")

@@ -84,6 +84,10 @@ def test_the_readmes_times_and_sizes_are_their_logs():
     assert f"{wall} on two shared AMX Xeon cores, bfloat16, {peak:.1f} GB peak" in README
     wall, _ = wall_and_peak(ROOT / "docs" / "vector_width" / "paper_width512" / "sweep.log")
     assert f"ran the paper's experiment in {wall} on two AMX Xeon cores (`docs/vector_width/paper_width512/`)" in README
+    quick = (ROOT / "docs" / "quick" / "sweep.log").read_text()
+    m, sec = re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (\d+):(\d+)", quick).groups()
+    assert f"{int(m)} min {int(sec)} s on two AVX2 EPYC cores" in README and "AMD EPYC" in json.loads(
+        (ROOT / "docs" / "quick" / "results.json").read_text())["cpu"]
     speed = REFERENCE["speed"]
     assert f"({speed['render_paper_h']:g} h rendering, {speed['train_paper_h_90_trainings']:g} h training" in README
     assert round(speed["render_paper_h"] + speed["train_paper_h_90_trainings"]) == 12 and "about 12 hours" in README
