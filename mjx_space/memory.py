@@ -13,8 +13,8 @@ from pathlib import Path
 
 from mjx_space.config import Config, ConfigError
 
-BASE = 0.9e9  # bytes: Python, JAX, XLA and the compiled programs, with no data (measured: smoke's peak)
-PER_DATA = 4.3  # peak bytes per byte of a group's transitions (measured: paper and quick's peaks against smoke's)
+BASE = 0.86e9  # bytes: Python, JAX, XLA and the compiled programs, next to no data (smoke's peak on the EPYC, 0.857 GB)
+PER_DATA = 4.4  # peak bytes per byte of a group's transitions: the four paper sweeps' peaks (5.07-5.21 GB) over smoke's
 FLOAT = 4
 
 
