@@ -216,8 +216,9 @@ def main(argv: list[str] | None = None) -> int:
     (args.out / "robustness.json").write_text(json.dumps(
         {name: {"experiment": res["experiment"], "config": res["config"], "medians": medians(res), "tests": res["tests"],
                 "holds": {claim_label(t): holds(t) for t in res["tests"]}} for name, res in rows.items()}, indent=1))
-    when = (f"as recorded, at the defaults each variant ran with; baseline {args.baseline}" if args.as_recorded
-            else "at today's defaults")
+    looks = sorted({make_config(upgrade_recorded(res["config"])).look for res in rows.values()})
+    when = (f"as recorded: look {', '.join(looks)}{' (the previous look)' if looks == ['plain'] else ''}; "
+            f"baseline {args.baseline}" if args.as_recorded else "at today's defaults")
     figure(rows, args.out / "robustness.png", f"The paper's claims per variant, 10 runs each ({when})")
     print(md)
     return 0
