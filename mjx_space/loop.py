@@ -11,6 +11,7 @@ The command line (`python -m mjx_space.sweep`) is `mjx_space.sweep`; scripts and
 
 from __future__ import annotations
 
+import errno
 import os
 import shutil
 import sys
@@ -86,6 +87,8 @@ def acquire_lock(out: Path) -> Path | None:
             path.unlink(missing_ok=True)
             raise
     except OSError as e:
+        if e.errno == errno.ENOSPC:
+            raise  # a full disk is told as such (mjx_space.sweep: exit 4)
         raise ConfigError(f"--out {out}: cannot write there ({e.strerror or type(e).__name__})") from None
     return path
 
@@ -118,6 +121,8 @@ def prepare_out(out: Path, resume: bool) -> None:
             if not resume:
                 (out / "results.json").unlink(missing_ok=True)
     except OSError as e:
+        if e.errno == errno.ENOSPC:
+            raise
         raise ConfigError(f"--out {out}: cannot write there ({e.strerror or type(e).__name__})") from None
     devices.sync("mjx_space.loop: folder ready")
 

@@ -23,6 +23,8 @@ def write_failure(out: Path, error: OSError) -> str:
     """One line for a sweep that could not write: what happened to out, and how to go on."""
     what = error.strerror or type(error).__name__
     if error.errno == errno.ENOSPC:
+        if not (out / "checkpoints" / "meta.json").exists():
+            return f"{out}: the disk is full ({what}); nothing was written: make room, then run the sweep again"
         return f"{out}: the disk is full ({what}); every checkpoint written before is whole: make room, then add --resume"
     if error.errno in (errno.EROFS, errno.EACCES, errno.EPERM):
         return f"{out}: cannot write there any more ({what}); the checkpoints written before are whole: make it writable, then add --resume"

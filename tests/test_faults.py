@@ -139,7 +139,7 @@ def test_a_disk_that_fills_at_the_end_of_a_sweep_is_one_line_and_resume_gives_th
             d.name.startswith(str(TINY["n_epochs"])) for d in (last.iterdir() if last.exists() else ())):
         time.sleep(0.001)
     filler = disk / "filler"
-    with open(filler, "wb") as f:
+    with open(filler, "wb", buffering=0) as f:
         try:
             while True:
                 f.write(b"\0" * (1 << 20))
@@ -198,9 +198,9 @@ def test_a_sweep_that_cannot_fit_in_memory_is_refused_before_it_starts(tmp_path,
     assert not out.exists() and time.time() - t0 < 60
 
 
-def test_a_full_disk_at_the_start_is_one_line_and_exit_2(tmpfs, experiments):
+def test_a_full_disk_at_the_start_is_one_line_and_nothing_is_written(tmpfs, experiments):
     disk = tmpfs(1 << 20)
-    with open(disk / "filler", "wb") as f:
+    with open(disk / "filler", "wb", buffering=0) as f:
         try:
             while True:
                 f.write(b"\0" * 4096)
@@ -208,6 +208,6 @@ def test_a_full_disk_at_the_start_is_one_line_and_exit_2(tmpfs, experiments):
             pass
     out = disk / "out"
     rc, _, err = sweep(experiments, out)
-    assert rc == 2
-    one_line(err, str(out), "No space left on device")
-    assert not (out / "checkpoints").exists()
+    assert rc == 4
+    one_line(err, str(out), "the disk is full", "No space left on device", "run the sweep again")
+    assert not (out / "checkpoints").exists() and not (out / ".sweep.lock").exists()
