@@ -6,6 +6,7 @@ import contextlib
 import io
 import os
 import re
+import sys
 import threading
 import time
 from pathlib import Path
@@ -67,8 +68,6 @@ def held_stderr() -> Iterator[_Held]:
     Orbax's background threads print hundreds of lines when a save fails; a caller that turns the
     failure into one line clears `keep`. Output of a block that succeeds reaches stderr unchanged, after it.
     """
-    import sys
-
     held = _Held()
     sys.stderr.flush()
     saved = os.dup(2)

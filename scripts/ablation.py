@@ -27,6 +27,7 @@ from scipy.stats import wilcoxon
 
 from mjx_space.config import MODES, load_config, make_config, upgrade_recorded
 from mjx_space.devices import use_cpu_cores
+from mjx_space.results import FLAT, is_flat
 from mjx_space.stats import claim_label, claim_tests
 
 BEFORE = {"look": "plain", "texture_detail": 0.0, "shading": "phong", "static_base": "room"}
@@ -43,8 +44,6 @@ LABELS["objects_replacement"] = "defaults, objects drawn with replacement"
 TICKS = {"defaults": "defaults", "before": "earlier\ndefaults", "no_look": "without\nlook", "no_detail": "without\ndetail",
          "no_shading": "without\nshading", "static_base_room": "static base\nper room",
          "objects_replacement": "objects with\nreplacement"}
-# A run's h is flat when the third centred singular value of h on the grid is under this share of the second.
-FLAT = 0.1
 
 
 PRECISION = "bfloat16"  # the committed settings' and results/paper's, so that reruns on any CPU pair with them
@@ -111,9 +110,9 @@ def by_run(res: dict, mode: str, measure: str) -> dict[int, float]:
 
 
 def flat_share(res: dict, mode: str) -> tuple[int, int]:
-    """(runs whose h is flat, runs) in one mode: third centred singular value under FLAT x the second."""
+    """(runs whose h is flat, runs) in one mode (`results.is_flat`)."""
     sv = [r["sv_h"] for r in res["runs"] if r["mode"] == mode]
-    return sum(s[2] < FLAT * s[1] for s in sv), len(sv)
+    return sum(is_flat(s) for s in sv), len(sv)
 
 
 def table(results: dict[str, dict]) -> tuple[list[dict], str]:

@@ -24,12 +24,12 @@ from scipy.stats import wilcoxon
 import mjx_space
 
 from mjx_space.config import MODES
+from mjx_space.results import is_flat
 from mjx_space.stats import MARGIN, claim_label, claim_tests, verdict, way
 
 _REF = json.loads((Path(mjx_space.__file__).with_name("reference.json")).read_text())["figure2_medians"]
 REFERENCE = {m: {**v, "flat": tuple(_REF["flat"][m])} for m, v in _REF["medians"].items()}  # its 4 trials' medians
 TARGET_D0 = {"nominal": 1.2, "static": 1.5, "dynamic": 1.2}  # within this factor of the reference's median
-FLAT = 0.1
 
 
 def load_runs(folder: Path) -> list[dict]:
@@ -60,7 +60,7 @@ def summary(runs: list[dict]) -> dict:
         row["final_loss"] = float(np.median([r["final_loss"] for r in rs]))
         sv = np.array([r["sv_h"] for r in rs])
         row["sv_h"] = [float(x) for x in np.median(sv, 0)]
-        row["flat"] = int(np.sum(sv[:, 2] < FLAT * sv[:, 1]))
+        row["flat"] = sum(is_flat(s) for s in sv)
         row["D0_within_target"] = bool(1 / TARGET_D0[mode] <= row["D0_ratio"] <= TARGET_D0[mode])
         out[mode] = row
     return out

@@ -42,7 +42,7 @@ def main(argv: list[str] | None = None) -> int:
     todo = sorted(set(chosen.values()))
     group = devices.group_size(cfg.runs_per_step)
     prog = program(cfg, group)
-    plan = [(runs, real) for runs, real in groups(len(todo), group)]
+    plan = groups(len(todo), group)
     ckpt = Checkpoints(args.folder / "median_checkpoints", {"folder": str(args.folder), "runs": todo,
                                                            "config": cfg.to_dict(), "seed": results["seed"]})
     ckpt.check_identity()

@@ -153,7 +153,7 @@ def test_a_full_disk_is_found_before_a_checkpoint_is_written_and_resume_gives_th
     assert numbers(out) == numbers(ref)
 
 
-def test_a_disk_full_inside_orbaxs_save_is_one_line_and_the_unfinished_checkpoint_is_set_aside(tmpfs, experiments,
+def test_a_disk_full_inside_orbaxs_save_is_one_line_and_leaves_the_unfinished_checkpoint_as_orbaxs_temporary(tmpfs, experiments,
                                                                                              reference, capfd, monkeypatch):
     """The save itself meets the full disk (our check before it is turned off: the fault is still the kernel's)."""
     import mjx_space.checkpoints
