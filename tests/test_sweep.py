@@ -106,6 +106,16 @@ def test_smoke_gives_the_numbers_recorded_on_every_cpu(smoke, tmp_path, setting)
                 assert r[key] == pytest.approx(want[key], rel=rel), (cpu, want["run"], want["mode"], key)
 
 
+@pytest.mark.slow
+def test_smoke_gives_this_cpus_recorded_numbers_bit_for_bit(smoke):
+    """On the CPU that recorded tests/data/golden (tests/golden.py), smoke's D0, D10 and final loss are the same bits."""
+    import golden
+
+    if not golden.path().is_file():
+        pytest.skip(f"no golden record for this CPU ({golden.path().name})")
+    assert golden.smoke_numbers(smoke[1]) == json.loads(golden.path().read_text())["smoke"]
+
+
 def test_the_cpus_records_are_as_close_as_the_tolerance_says():
     """The recorded CPUs' numbers are within half of TRAINED_REL of each other: the margin the tolerance claims."""
     for setting in ("smoke_seed0", "smoke_seed0_reference_look"):
