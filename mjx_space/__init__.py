@@ -13,6 +13,11 @@ from typing import Any
 
 _API = {
     "Body": "body",
+    "MjcfBody": "body",
+    "SensorPose": "scene",
+    "body_xml": "body",
+    "check_body": "body",
+    "sensor": "body",
     "Room": "room",
     "Style": "room",
     "image_statistics": "imagestats",

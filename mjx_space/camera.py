@@ -1,7 +1,8 @@
 """A jitted ray-cast camera: analytic ray-primitive intersections, Lambert + ambient shading, hard shadows.
 
-Rays are traced in each object's local frame. The agent's camera translates and, given yaws, turns
-about the vertical; without them its ray directions are constants. A first loop keeps one packed
+Rays are traced in each object's local frame. The agent's camera is placed by a `SensorPose`: it
+translates (at EYE_HEIGHT, or at the pose's heights) and, given yaws, turns about the vertical; without
+them its ray directions are constants. A first loop keeps one packed
 int32 per ray (distance and id of the nearest hit); a second derives normals, colours and shadow rays from it and packs each pixel's
 colour into one uint32 (see `_pack` and `shade` for why single outputs matter to XLA).
 """
@@ -17,7 +18,7 @@ import numpy as np
 
 from mjx_space.checks import check_last_dim, check_positive_int, check_range
 from mjx_space.room import DETAIL_CELL, HALF_SIZE, KINDS, N_SLOTS, SLOTS_PER_KIND, WALL_HEIGHT, Room
-from mjx_space.scene import AMBIENT, DIFFUSE, EYE_HEIGHT, FOVY_DEG, LIGHT_DIR, PITCH, SHININESS, SKY, SPECULAR  # noqa: F401
+from mjx_space.scene import AMBIENT, DIFFUSE, EYE_HEIGHT, FOVY_DEG, LIGHT_DIR, PITCH, SHININESS, SKY, SPECULAR, SensorPose  # noqa: F401
 
 FAR = 100.0
 EPS = 1e-4
@@ -372,45 +373,57 @@ def unpack_rgb(packed: jax.Array) -> jax.Array:
     return jax.lax.bitcast_convert_type(packed, jnp.uint8)[..., :3]
 
 
-def _check_eyes(room: Room, eye_xy, resolution) -> int:
+def _check_pose(room: Room, pose: SensorPose, resolution) -> int:
     resolution = check_positive_int("resolution", resolution)
-    check_last_dim("eye_xy", eye_xy, 2, "eye positions (x, y)")
+    check_last_dim("eye_xy", pose.xy, 2, "eye positions (x, y)")
     lim = HALF_SIZE - 1e-3
-    check_range("eye_xy", eye_xy, -lim, lim)
+    check_range("eye_xy", pose.xy, -lim, lim)
+    batch = jnp.shape(pose.xy)[:-1]
+    for name in ("z", "yaw"):
+        v = getattr(pose, name)
+        if v is not None and jnp.shape(v) != batch:
+            raise ValueError(f"{name}: expected one value per eye, shape {batch}, got {jnp.shape(v)}")
+    if pose.z is not None:
+        check_range("z", pose.z, 1e-3, WALL_HEIGHT - 1e-3)
+    if pose.yaw is not None:
+        check_range("yaw", pose.yaw, -1e3, 1e3)
     if room.active.ndim != 1:
         raise ValueError(f"room: expected one room (vmap over rooms for a batch), got active of shape {room.active.shape}")
     return resolution
 
 
-def _agent_view(room: Room, eyes: jax.Array, resolution: int, fn, chunk: int = 64):
-    """Apply fn(hit, ray_d) to the agent's view from every eye in eyes (..., 2) or, with yaws, (..., 3), in chunks.
+def _agent_view(room: Room, pose: SensorPose, resolution: int, fn, chunk: int = 64):
+    """Apply fn(hit, ray_d) to the agent's view from every eye of a flat pose (xy (n, 2), z and yaw (n,) or None), in chunks.
 
     Two loops: the first keeps only the packed nearest hit per ray, so the intersections are
-    materialised once before the second derives normals, colours and shadows from them. Eyes of
-    (x, y, yaw) turn the camera by yaw about the vertical: each eye gets its own ray directions.
+    materialised once before the second derives normals, colours and shadows from them. Without
+    heights the eyes are at EYE_HEIGHT (a constant XLA folds); with yaws each eye turns its rays.
     """
-    batch, width = eyes.shape[:-1], eyes.shape[-1]
-    eyes = jnp.asarray(eyes, jnp.float32).reshape(-1, width)
-    n = eyes.shape[0]
+    n = pose.xy.shape[0]
+    columns = [pose.xy] + [v[:, None] for v in (pose.z, pose.yaw) if v is not None]
+    eyes = jnp.concatenate([jnp.asarray(c, jnp.float32) for c in columns], axis=-1)
+    width = eyes.shape[-1]
     size = min(chunk, max(n, 1))
     pad = (-n) % size
     eyes = jnp.concatenate([eyes, jnp.zeros((pad, width), eyes.dtype)]) if pad else eyes
     eyes = eyes.reshape(-1, size, width)
     dirs = jnp.asarray(agent_dirs(resolution))
     fixed = (dirs[None, :, 0], dirs[None, :, 1], dirs[None, :, 2])
+    has_z, has_yaw = pose.z is not None, pose.yaw is not None
 
     def rays(e):
-        o = e[:, 0:1], e[:, 1:2], jnp.full((e.shape[0], 1), EYE_HEIGHT, jnp.float32)
-        if width == 2:
+        z = e[:, 2:3] if has_z else jnp.full((e.shape[0], 1), EYE_HEIGHT, jnp.float32)
+        o = e[:, 0:1], e[:, 1:2], z
+        if not has_yaw:
             return o, fixed
-        c, s = jnp.cos(e[:, 2:3]), jnp.sin(e[:, 2:3])
+        c, s = jnp.cos(e[:, -1:]), jnp.sin(e[:, -1:])
         dx, dy, dz = fixed
         return o, (c * dx - s * dy, s * dx + c * dy, jnp.broadcast_to(dz, (e.shape[0], dz.shape[1])))
 
     keys = jax.lax.map(lambda e: _nearest_key(room, *rays(e)), eyes)
     out = jax.lax.map(lambda a: fn(hit_from_key(room, *rays(a[0]), a[1]), rays(a[0])[1]), (eyes, keys))
     out = out.reshape((-1,) + out.shape[2:])[:n]
-    return out.reshape(batch + (resolution, resolution) + out.shape[2:])
+    return out.reshape((n, resolution, resolution) + out.shape[2:])
 
 
 @functools.cache
@@ -418,55 +431,59 @@ def _bound(kernel, resolution: int, static: tuple):
     return functools.partial(kernel, resolution=resolution, **dict(static))
 
 
-def _agent_call(kernel, room: Room, eye_xy, resolution: int, yaw=None, **static):
-    """Check, flatten the eyes (with their yaws, if any), run the jitted kernel, restore the batch shape."""
-    resolution = _check_eyes(room, eye_xy, resolution)
-    eye_xy = jnp.asarray(eye_xy, jnp.float32)
-    batch = eye_xy.shape[:-1]
-    if yaw is not None:
-        yaw = jnp.asarray(yaw, jnp.float32)
-        if yaw.shape != batch:
-            raise ValueError(f"yaw: expected one angle per eye, shape {batch}, got {yaw.shape}")
-        check_range("yaw", yaw, -1e3, 1e3)
-        eye_xy = jnp.concatenate([eye_xy, yaw[..., None]], axis=-1)
-    flat = eye_xy.reshape(-1, eye_xy.shape[-1])
+def as_pose(eye, yaw=None) -> SensorPose:
+    """A SensorPose of eyes given as one (an unchanged SensorPose) or as world (x, y) (..., 2) at EYE_HEIGHT, with optional yaws."""
+    if isinstance(eye, SensorPose):
+        if yaw is not None:
+            raise ValueError("yaw: give it in the SensorPose, not beside it")
+        return eye
+    return SensorPose(eye, None, yaw)
+
+
+def _agent_call(kernel, room: Room, eye, resolution: int, yaw=None, **static):
+    """Check the pose, flatten its eyes, run the jitted kernel, restore the batch shape."""
+    pose = as_pose(eye, yaw)
+    pose = SensorPose(*(None if v is None else jnp.asarray(v, jnp.float32) for v in pose))
+    resolution = _check_pose(room, pose, resolution)
+    batch = pose.xy.shape[:-1]
+    flat = SensorPose(pose.xy.reshape(-1, 2), *(None if v is None else v.reshape(-1) for v in pose[1:]))
     run = _bound(kernel, resolution, tuple(sorted(static.items())))
     out = run(room, flat)
     return out.reshape(batch + out.shape[1:])
 
 
-def render(room: Room, eye_xy, resolution: int = 16, shadows: bool = True, yaw=None) -> jax.Array:
-    """What the agent sees from eyes at world (x, y) (..., 2): uint8 RGB (..., R, R, 3).
+def render(room: Room, eye, resolution: int = 16, shadows: bool = True, yaw=None) -> jax.Array:
+    """What the agent sees from eyes (a SensorPose, or world (x, y) (..., 2) at EYE_HEIGHT): uint8 RGB (..., R, R, 3).
 
-    yaw (...,), radians: the camera turned from +x towards +y (default: every camera looks along +x).
-    One device; `devices.over_batch(render, (1,))(room, eyes)` splits the eyes over every core.
+    yaw (...,), radians, beside (x, y) eyes: the camera turned from +x towards +y (default: every camera
+    looks along +x). One device; `devices.over_batch(render, (1,))(room, eyes)` splits the eyes over every core.
     """
-    return _agent_call(_render_kernel, room, eye_xy, resolution, yaw, shadows=shadows)
+    return _agent_call(_render_kernel, room, eye, resolution, yaw, shadows=shadows)
 
 
 @functools.partial(jax.jit, static_argnames=("resolution", "shadows"))
-def _render_kernel(room, eye_xy, resolution, shadows=True):
-    return unpack_rgb(_agent_view(room, eye_xy, resolution, lambda hit, d: shade(room, hit, d, shadows)))
+def _render_kernel(room, pose, resolution, shadows=True):
+    return unpack_rgb(_agent_view(room, pose, resolution, lambda hit, d: shade(room, hit, d, shadows)))
 
 
-def render_depth(room: Room, eye_xy, resolution: int = 16, yaw=None) -> jax.Array:
-    """Metres along each of the agent's rays (..., R, R), FAR where nothing is hit."""
-    return _agent_call(_depth_kernel, room, eye_xy, resolution, yaw)
-
-
-@functools.partial(jax.jit, static_argnames=("resolution",))
-def _depth_kernel(room, eye_xy, resolution):
-    return _agent_view(room, eye_xy, resolution, lambda hit, d: hit.t)
-
-
-def render_ids(room: Room, eye_xy, resolution: int = 16, yaw=None) -> jax.Array:
-    """What each of the agent's rays hits (..., R, R): object slot, FLOOR_ID, WALL_IDS or SKY_ID."""
-    return _agent_call(_ids_kernel, room, eye_xy, resolution, yaw)
+def render_depth(room: Room, eye, resolution: int = 16, yaw=None) -> jax.Array:
+    """Metres along each of the agent's rays (..., R, R), FAR where nothing is hit (eyes as `render`)."""
+    return _agent_call(_depth_kernel, room, eye, resolution, yaw)
 
 
 @functools.partial(jax.jit, static_argnames=("resolution",))
-def _ids_kernel(room, eye_xy, resolution):
-    return _agent_view(room, eye_xy, resolution, lambda hit, d: hit.id)
+def _depth_kernel(room, pose, resolution):
+    return _agent_view(room, pose, resolution, lambda hit, d: hit.t)
+
+
+def render_ids(room: Room, eye, resolution: int = 16, yaw=None) -> jax.Array:
+    """What each of the agent's rays hits (..., R, R): object slot, FLOOR_ID, WALL_IDS or SKY_ID (eyes as `render`)."""
+    return _agent_call(_ids_kernel, room, eye, resolution, yaw)
+
+
+@functools.partial(jax.jit, static_argnames=("resolution",))
+def _ids_kernel(room, pose, resolution):
+    return _agent_view(room, pose, resolution, lambda hit, d: hit.id)
 
 
 @functools.partial(jax.jit, static_argnames=("resolution", "fovy_deg", "shadows"))

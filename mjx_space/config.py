@@ -26,8 +26,12 @@ SHADINGS = ("reference", "phong")
 OBJECTS = ("balanced", "replacement")
 CAMERA_YAWS = ("fixed", "motor")
 WORLDS = ("room", "ether")
+ARMS = ("planar", "vertical")
 
-MAX_GRID = 50_000  # evaluation grid states: the metric's pairs grow as the square
+MAX_GRID = 50_000  # evaluation grid states of a lattice: the metric's pairs grow as the square
+QMC_POINTS = 4096  # beyond MAX_GRID, the grid is this many scrambled Sobol' points (a power of 2)
+LIFT_MAX = 0.4  # metres (as mjx_space.motors): the sensor stays between the objects' tops and the walls'
+HOP_Z_MAX = 0.4
 
 PACKAGE_FILE = Path(str(resources.files("mjx_space") / "experiments.yaml"))
 
@@ -61,6 +65,28 @@ Number = Annotated[float, BeforeValidator(_number)]
 
 def _int(low: int, help_: str, default: int, high: int | None = None):
     return Field(default, ge=low, le=high, description=help_)
+
+
+class BodyFile(BaseModel):
+    """A body from an MJCF file (`body: {mjcf: FILE, sensor: SITE_OR_BODY, joints: [NAME, ...]}`); see motors.MjcfBody."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", strict=True)
+
+    mjcf: str = Field(description="the MJCF file (relative to the working directory)")
+    sensor: str = Field(description="the site or body that carries the sensor")
+    joints: Annotated[tuple[str, ...], BeforeValidator(_tuple)] = Field(min_length=1, description="the hinge or slide joints the motors drive")
+    ranges: Annotated[tuple[Annotated[tuple[Number, Number], BeforeValidator(_tuple)], ...] | None, BeforeValidator(_tuple)] = Field(
+        None, description="one [low, high] per joint, overriding the file's ranges")
+    height: Number = Field(0.0, description="metres: the model's world frame above the floor")
+
+
+def motor_count(d: dict[str, Any]) -> int:
+    """The motor state's dimension of a Config's keys (as motors.Body.n_motors): joints, wrist, lift, distractors."""
+    body = d.get("body")
+    if body is not None:
+        joints = body.joints if isinstance(body, BodyFile) else body.get("joints", ())
+        return len(joints) + d.get("n_distractors", 1)
+    return d.get("n_joints", 3) + (d.get("camera_yaw") == "motor") + (d.get("lift", 0.0) > 0) + d.get("n_distractors", 1)
 
 
 class Config(BaseModel):
@@ -102,14 +128,23 @@ class Config(BaseModel):
     n_distractors: int = _int(0, "an integer in 0..8 (motor components that change nothing)", 1, high=8)
     camera_yaw: Literal[CAMERA_YAWS] = Field(
         "fixed", description="one of fixed, motor (fixed: a wrist compensates the arm's turn; motor: one more motor turns the camera)")
+    arm: Literal[ARMS] = Field(
+        "planar", description="one of planar, vertical (planar: hinges about the vertical at 1.6 m; vertical: a yaw shoulder "
+                              "and pitch joints, the sensor moving in 3-D)")
+    lift: Number = Field(0.0, ge=0, lt=LIFT_MAX, description=f"metres in [0, {LIFT_MAX}) (planar arm: one more motor slides the "
+                                                             "sensor vertically by lift x m_lift; 0: no lift)")
+    hop_z: Number = Field(0.0, ge=0, lt=HOP_Z_MAX, description=f"metres in [0, {HOP_Z_MAX}) (a flying base: hops also move the base "
+                                                               "vertically, uniform in [-hop_z, hop_z]; 0: on the floor)")
+    body: BodyFile | None = Field(None, description="a mapping {mjcf: FILE, sensor: SITE_OR_BODY, joints: [NAME, ...]} with optional "
+                                                    "ranges: [[LOW, HIGH], ...] and height: METRES (a body from an MJCF file), or null")
     turn_base: bool = Field(True, description="true or false (with camera_yaw motor: whether a hop also turns the base)")
     world: Literal[WORLDS] = Field(
         "room", description="one of room, ether (room: rendered rooms; ether: a smooth random sensory field per room, no pictures)")
     modes: Annotated[tuple[Literal[MODES], ...], BeforeValidator(_tuple)] = Field(
         MODES, min_length=1, description=f"a non-empty list of distinct modes from {list(MODES)}")
     resolution: int = _int(1, "an integer in 1..64 (image side in pixels)", 16, high=64)
-    grid_n: int = Field(7, ge=2, validate_default=True, description=f"an integer >= 2 with grid_n ** n_motors <= {MAX_GRID:,} "
-                        "(values per motor component on the evaluation grid; n_motors = n_joints + n_distractors, +1 for camera_yaw motor)")
+    grid_n: int = Field(7, ge=2, validate_default=True, description=f"an integer >= 2 (values per motor component on the evaluation "
+                        f"grid while grid_n ** n_motors <= {MAX_GRID:,}; beyond, {QMC_POINTS:,} quasi-random states)")
     n_alphas: int = _int(2, "an integer >= 2 (points of the D(alpha) profile over [0, 10])", 21)
     noise_motor: Number = Field(0.0, ge=0, description="a number >= 0 (std of Gaussian noise on the motor states the network is given)")
     noise_sensor: Number = Field(0.0, ge=0, description="a number >= 0 (std of Gaussian noise on the scaled sensations the network is given)")
@@ -123,14 +158,41 @@ class Config(BaseModel):
             raise ValueError("modes repeat")
         return modes
 
-    @field_validator("grid_n")
+    @field_validator("arm")
     @classmethod
-    def _grid_fits(cls, grid_n: int, info: ValidationInfo) -> int:
+    def _arm_fits(cls, arm: str, info: ValidationInfo) -> str:
+        if arm != "planar" and info.data.get("camera_yaw") == "motor":
+            raise ValueError("camera_yaw motor turns the planar arm's camera only")
+        return arm
+
+    @field_validator("lift")
+    @classmethod
+    def _lift_fits(cls, lift: float, info: ValidationInfo) -> float:
+        if lift > 0 and info.data.get("arm") != "planar":
+            raise ValueError("a lift only on the planar arm")
+        return lift
+
+    @field_validator("body")
+    @classmethod
+    def _body_fits(cls, body: BodyFile | None, info: ValidationInfo) -> BodyFile | None:
         d = info.data
-        n_motors = d.get("n_joints", 3) + (d.get("camera_yaw") == "motor") + d.get("n_distractors", 1)
-        if grid_n**n_motors > MAX_GRID:
-            raise ValueError(f"{grid_n}^{n_motors} grid states")
-        return grid_n
+        if body is None:
+            return body
+        if d.get("arm") != "planar" or d.get("lift", 0) > 0 or d.get("camera_yaw") != "fixed":
+            raise ValueError("a body from a file takes neither arm, lift nor camera_yaw motor")
+        if body.ranges is not None and len(body.ranges) != len(body.joints):
+            raise ValueError(f"{len(body.ranges)} ranges for {len(body.joints)} joints")
+        if body.ranges is not None and any(lo >= hi for lo, hi in body.ranges):
+            raise ValueError("a range's low is not below its high")
+        return body
+
+    @field_validator("world")
+    @classmethod
+    def _world_fits(cls, world: str, info: ValidationInfo) -> str:
+        d = info.data
+        if world == "ether" and (d.get("arm") != "planar" or d.get("lift", 0) > 0 or d.get("hop_z", 0) > 0 or d.get("body") is not None):
+            raise ValueError("the ether is a field over (x, y): a sensor that moves in 3-D needs world room")
+        return world
 
     @field_validator("batch_size")
     @classmethod
@@ -173,11 +235,16 @@ def make_config(overrides: dict[str, Any], where: str = "config", set_keys: froz
         err = e.errors()[0]
         key = str(err["loc"][0]) if err["loc"] else "?"
         at = "--set" if key in set_keys else where
+        if err["type"] == "extra_forbidden" and len(err["loc"]) == 2 and key == "body":
+            raise ConfigError(f"{at}: unknown key 'body.{err['loc'][1]}' (accepted: {', '.join(BodyFile.model_fields)})") from None
         if err["type"] == "extra_forbidden":
             raise ConfigError(f"{at}: unknown key '{key}' (accepted: {', '.join(sorted(Config.model_fields))})") from None
         help_ = Config.model_fields[key].description if key in Config.model_fields else err["msg"]
         got = overrides.get(key, Config.model_fields[key].default if key in Config.model_fields else None)
-        raise ConfigError(f"{at}: key '{key}' must be {help_}, got {got!r}") from None
+        why = f" ({err['msg'].removeprefix('Value error, ')})" if err["type"] == "value_error" and key in ("arm", "lift", "body", "world") else ""
+        if len(err["loc"]) > 1:
+            why = f" ({'.'.join(str(x) for x in err['loc'])}: {err['msg']})"
+        raise ConfigError(f"{at}: key '{key}' must be {help_}, got {got!r}{why}") from None
 
 
 def upgrade_recorded(config: dict[str, Any]) -> dict[str, Any]:

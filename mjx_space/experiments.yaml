@@ -75,3 +75,14 @@ experiments:
   robust_noise_motor_0.2: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, noise_motor: 0.2}
   robust_noise_sensor_0.1: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, noise_sensor: 0.1}
   robust_noise_sensor_0.5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, noise_sensor: 0.5}
+
+  # The dimension study (docs/dimension.md, docs/dimension/): the sensor in a plane or in 3-D, full size, 10 runs each,
+  # every body with 4 motors so that one seed gives paired runs (the planar arm's 4th motor is a distractor).
+  dim_planar: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50}
+  dim_lift: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, lift: 0.2, n_distractors: 0}
+  dim_vertical: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, arm: vertical}
+  dim_flying: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, lift: 0.2, n_distractors: 0, hop_z: 0.15}
+  dim_planar_h5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 5}
+  dim_lift_h5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, lift: 0.2, n_distractors: 0, dim_h: 5}
+  dim_vertical_h5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, arm: vertical, dim_h: 5}
+  dim_flying_h5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, lift: 0.2, n_distractors: 0, hop_z: 0.15, dim_h: 5}

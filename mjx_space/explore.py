@@ -11,8 +11,10 @@ from flax import struct
 
 from mjx_space.body import DEFAULT, N_MOTORS, Body, sensor_pose, sensor_position
 from mjx_space.camera import render
+from mjx_space.config import MAX_GRID, QMC_POINTS
 from mjx_space.checks import check_positive_int
 from mjx_space.config import MODES, STATIC_BASES, WORLDS
+from mjx_space.scene import EYE_HEIGHT, SensorPose
 from mjx_space.ether import sample_ether, sense
 from mjx_space.room import Style, sample_room
 
@@ -33,19 +35,21 @@ class Transitions:
     """Sensorimotor transitions (m_t, s_t, m_t+1, s_t+1) and, for evaluation only, the truth.
 
     Sensations s are uint8 images flattened to R*R*3 values (the network scales them to [-1, 1]);
-    p are the sensor's egocentric positions (relative to the base at that time step, in its frame),
-    yaw the camera's egocentric yaw (0 for the fixed camera), turn the base's world yaw (0 unless
-    the camera turns). The eye is at base + rot(turn) p, looking along turn + yaw.
+    p are the sensor's egocentric positions (relative to the base at that time step, in its frame;
+    (x, y) for the planar arm, (x, y, z) for a body that moves the sensor in 3-D), yaw the camera's
+    egocentric yaw (0 for the fixed camera), turn the base's world yaw (0 unless the camera turns),
+    base (x, y), and its height (x, y, z) for a flying base. The eye is at base + rot(turn) p, looking
+    along turn + yaw.
     """
 
     m_t: jax.Array  # (N, n_motors)
     s_t: jax.Array  # (N, 768) uint8
     m_tp1: jax.Array  # (N, n_motors)
     s_tp1: jax.Array  # (N, 768) uint8
-    p_t: jax.Array  # (N, 2) egocentric
-    p_tp1: jax.Array  # (N, 2) egocentric
-    base_t: jax.Array  # (N, 2) world
-    base_tp1: jax.Array  # (N, 2) world
+    p_t: jax.Array  # (N, 2 or 3) egocentric
+    p_tp1: jax.Array  # (N, 2 or 3) egocentric
+    base_t: jax.Array  # (N, 2 or 3) world
+    base_tp1: jax.Array  # (N, 2 or 3) world
     yaw_t: jax.Array  # (N,) egocentric
     yaw_tp1: jax.Array  # (N,) egocentric
     turn_t: jax.Array  # (N,) world
@@ -89,11 +93,23 @@ def turns(key: jax.Array, mode: jax.Array | int, n: int, static_base: str = "ori
     return turn_t, jnp.where(mode == MODES.index("dynamic"), turn_tp1, turn_t)
 
 
+def heights(key: jax.Array, mode: jax.Array | int, n: int, hop_z: float) -> tuple[jax.Array, jax.Array]:
+    """A flying base's heights at t and t+1, uniform in [-hop_z, hop_z]: the rule of `bases` (static's at 0, the origin's)."""
+    k1, k2 = jax.random.split(key)
+    z_t = jax.random.uniform(k1, (n,), minval=-hop_z, maxval=hop_z)
+    z_tp1 = jax.random.uniform(k2, (n,), minval=-hop_z, maxval=hop_z)
+    mode = jnp.asarray(mode)
+    z_t = jnp.where(mode == MODES.index("static"), 0.0, z_t)
+    return z_t, jnp.where(mode == MODES.index("dynamic"), z_tp1, z_t)
+
+
 def explore_room(key: jax.Array, room, mode: jax.Array | int, n_transitions: int, resolution: int = 16,
-                 static_base: str = "origin", body: Body = DEFAULT, world: str = "room", turn_base: bool = True) -> Transitions:
+                 static_base: str = "origin", body: Body = DEFAULT, world: str = "room", turn_base: bool = True,
+                 hop_z: float = 0.0) -> Transitions:
     """n_transitions random transitions in one room (a Room, or an Ether field) under one mode (same key: same m and hops).
 
-    With a turning camera, hops also turn the base (`turns`) unless turn_base is false.
+    With a turning camera, hops also turn the base (`turns`) unless turn_base is false; with hop_z > 0
+    they also move it vertically (`heights`, its own key: the other draws stay as they are).
     """
     k_m, k_base = jax.random.split(key)
     m = jax.random.uniform(k_m, (2, n_transitions, body.n_motors), minval=-1.0, maxval=1.0)
@@ -105,17 +121,20 @@ def explore_room(key: jax.Array, room, mode: jax.Array | int, n_transitions: int
         turn = jnp.stack(turns(jax.random.fold_in(k_base, 2), mode, n_transitions, static_base))
         turn = turn if turn_base else jnp.zeros_like(turn)
         c, s = jnp.cos(turn), jnp.sin(turn)
-        eye = base + jnp.stack([c * p[..., 0] - s * p[..., 1], s * p[..., 0] + c * p[..., 1]], -1)
-        eye_yaw = turn + yaw
+        eye = SensorPose(base + jnp.stack([c * p[..., 0] - s * p[..., 1], s * p[..., 0] + c * p[..., 1]], -1), None, turn + yaw)
     else:
         p = sensor_position(m, jnp.zeros(2), body)
         yaw = turn = jnp.zeros(m.shape[:2])
-        eye, eye_yaw = p + base, None
+        eye = SensorPose(p[..., :2] + base, p[..., 2] if body.dim_p == 3 else None, None)
+    if hop_z > 0:
+        z = jnp.stack(heights(jax.random.fold_in(k_base, 3), mode, n_transitions, hop_z))
+        eye = eye._replace(z=(EYE_HEIGHT if eye.z is None else eye.z) + z)
+        base = jnp.concatenate([base, z[..., None]], -1)
     if world == "ether":
-        s = sense(room, eye, eye_yaw, resolution).reshape(2, n_transitions, -1)
+        s = sense(room, eye, resolution=resolution).reshape(2, n_transitions, -1)
     else:
-        s = render(room, eye, resolution=resolution, yaw=eye_yaw).reshape(2, n_transitions, -1)
-    return Transitions(m[0], s[0], m[1], s[1], p[0], p[1], base_t, base_tp1, yaw[0], yaw[1], turn[0], turn[1])
+        s = render(room, eye, resolution=resolution).reshape(2, n_transitions, -1)
+    return Transitions(m[0], s[0], m[1], s[1], p[0], p[1], base[0], base[1], yaw[0], yaw[1], turn[0], turn[1])
 
 
 @dataclasses.dataclass(frozen=True)
@@ -135,12 +154,13 @@ class Exploration:
     body: Body = DEFAULT
     world: str = "room"
     turn_base: bool = True
+    hop_z: float = 0.0
 
     @classmethod
     def of(cls, cfg) -> "Exploration":
         """The exploration of a (validated) Config."""
         return cls(cfg.n_rooms, cfg.n_transitions, cfg.mode_indices, cfg.resolution, cfg.static_base, Style.of(cfg),
-                   Body.of(cfg), cfg.world, bool(cfg.turn_base))
+                   Body.of(cfg), cfg.world, bool(cfg.turn_base), float(cfg.hop_z))
 
     def check(self) -> "Exploration":
         """This spec, if every choice is one that exists (ValueError naming the first that is not)."""
@@ -154,19 +174,21 @@ class Exploration:
             raise ValueError(f"world: expected one of {WORLDS}, got {self.world!r}")
         if not isinstance(self.body, Body):
             raise ValueError(f"body: expected a mjx_space.body.Body, got {self.body!r}")
+        if not 0.0 <= self.hop_z < 0.4:
+            raise ValueError(f"hop_z: expected metres in [0, 0.4), got {self.hop_z!r}")
         return self
 
 
 def explore(key: jax.Array, n_rooms: int = 10, n_transitions: int = 10_000, modes=MODES, resolution: int = 16,
             static_base: str = "origin", style: Style = Style(), body: Body = DEFAULT, world: str = "room",
-            turn_base: bool = True):
+            turn_base: bool = True, hop_z: float = 0.0):
     """One run's data: the same n_rooms rooms and motor draws for every mode (names or indices).
 
     Returns (rooms, transitions) with transitions of shape (n_modes, n_rooms * n_transitions, ...);
     rooms are Ether fields for world "ether". Pure in key; jit-compiled (the `Exploration` is static).
     """
     spec = Exploration(n_rooms, n_transitions, check_explore_args(n_rooms, n_transitions, modes), resolution, static_base,
-                       style, body, world, bool(turn_base))
+                       style, body, world, bool(turn_base), float(hop_z))
     return explore_program(key, spec.check())
 
 
@@ -180,7 +202,8 @@ def explore_program(key: jax.Array, spec: Exploration):
         rooms = jax.vmap(functools.partial(sample_room, style=spec.style))(jax.random.split(k_rooms, spec.n_rooms))
     room_keys = jax.random.split(k_explore, spec.n_rooms)
     one = functools.partial(explore_room, n_transitions=spec.n_transitions, resolution=spec.resolution,
-                            static_base=spec.static_base, body=spec.body, world=spec.world, turn_base=spec.turn_base)
+                            static_base=spec.static_base, body=spec.body, world=spec.world, turn_base=spec.turn_base,
+                            hop_z=spec.hop_z)
     if spec.world == "room" and spec.style.objects == "replacement":  # one room at a time, so that the camera can branch on kinds
         per_room = lambda keys, rs, mode: jax.lax.map(lambda kr: one(kr[0], kr[1], mode), (keys, rs))
     else:
@@ -198,14 +221,20 @@ def check_explore_args(n_rooms: int, n_transitions: int, modes) -> tuple[int, ..
 
 
 def motor_grid(n: int = 7, n_motors: int = N_MOTORS) -> jax.Array:
-    """The evaluation grid: n values per motor component in [-1, 1], n^n_motors states (2401 for 7 and 4)."""
+    """The evaluation grid: n values per motor component in [-1, 1] (n^n_motors states, 2401 for 7 and 4) while that is at
+    most MAX_GRID; beyond, QMC_POINTS scrambled Sobol' states in [-1, 1]^n_motors (seed 0: the same for every run)."""
     n = check_positive_int("n", n)
+    if n**n_motors > MAX_GRID:
+        from scipy.stats import qmc
+
+        points = qmc.Sobol(n_motors, scramble=True, seed=0).random(QMC_POINTS)
+        return jnp.asarray(2.0 * points - 1.0, jnp.float32)
     axis = jnp.linspace(-1.0, 1.0, n)
     return jnp.stack(jnp.meshgrid(*([axis] * n_motors), indexing="ij"), -1).reshape(-1, n_motors)
 
 
 def grid_positions(n: int = 7, body: Body = DEFAULT) -> tuple[jax.Array, jax.Array]:
-    """The evaluation grid and its sensor positions, base at the origin."""
+    """The evaluation grid and its sensor positions, base at the origin ((x, y), or (x, y, z) for a body in 3-D)."""
     m = motor_grid(n, body.n_motors)
     return m, sensor_position(m, jnp.zeros(2), body)
 

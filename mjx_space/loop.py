@@ -23,6 +23,7 @@ import jax
 import numpy as np
 
 from mjx_space import devices, memory
+from mjx_space.body import Body, check_body
 from mjx_space.checkpoints import Checkpoints
 from mjx_space.config import MODES, Config, ConfigError
 from mjx_space.results import (
@@ -39,6 +40,7 @@ from mjx_space.results import (
     versions,
     write_outputs,
 )
+from mjx_space.explore import HOP, motor_grid
 from mjx_space.run import Program, groups, program
 from mjx_space.stats import claim_tests
 from mjx_space.train import alphas_profile
@@ -187,6 +189,8 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
     except ValueError as e:
         raise ConfigError(str(e)) from None
     memory.check(cfg, group // jax.process_count())
+    body = Body.of(cfg)
+    check_body(body, motor_grid(cfg.grid_n, body.n_motors), HOP, cfg.hop_z)
     if out.exists() and not out.is_dir():
         raise ConfigError(f"--out {out}: exists and is not a folder")
     lock = acquire_lock(out)

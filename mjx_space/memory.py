@@ -11,7 +11,7 @@ from __future__ import annotations
 import resource
 from pathlib import Path
 
-from mjx_space.config import Config, ConfigError
+from mjx_space.config import Config, ConfigError, motor_count
 
 BASE = 0.86e9  # bytes: Python, JAX, XLA and the compiled programs, next to no data (smoke's peak on the EPYC, 0.857 GB)
 PER_DATA = 4.4  # peak bytes per byte of a group's transitions: the four paper sweeps' peaks (5.07-5.21 GB) over smoke's
@@ -20,8 +20,9 @@ FLOAT = 4
 
 def data_bytes(cfg: Config) -> int:
     """The bytes of one run's transitions, every mode: two motor states, two images, the truth (positions, bases, yaws, turns)."""
-    n_motors = cfg.n_joints + cfg.n_distractors + (cfg.camera_yaw == "motor")
-    per_transition = 2 * n_motors * FLOAT + 2 * cfg.resolution**2 * 3 + 2 * (2 + 2 + 1 + 1) * FLOAT
+    n_motors = motor_count(dict(cfg))
+    dim_p = 2 if cfg.arm == "planar" and cfg.lift == 0 and cfg.body is None else 3
+    per_transition = 2 * n_motors * FLOAT + 2 * cfg.resolution**2 * 3 + 2 * (dim_p + 2 + (cfg.hop_z > 0) + 1 + 1) * FLOAT
     return len(cfg.modes) * cfg.n_rooms * cfg.n_transitions * per_transition
 
 

@@ -22,6 +22,8 @@ SHARES = ("r2_position", "r2_pose")  # with a turning camera: h's variance linea
 EMBEDDING = "embedding_run0.npz"
 MEDIAN = "embedding_median.npz"  # each mode's median run by D0: what Figure 2b draws
 FLAT = 0.1  # h is flat when its third centred singular value is under FLAT x its second
+DIM_SHARE = 0.1  # a dimension counts when its centred singular value is over DIM_SHARE x the first
+DIMS = ("dim_h_count", "dim_h_pr", "dim_p_count", "dim_p_pr")  # per run: h's and p's estimated dimensions
 
 
 def versions() -> dict[str, str]:
@@ -43,10 +45,10 @@ def run_records(runs: list[int], modes: tuple[str, ...], metrics: dict, curves: 
             rec = {"run": run, "mode": mode, "D0": float(metrics["D0"][i, j]), "D10": float(metrics["D10"][i, j]),
                    "final_loss": float(curves[i, j, -1]), "losses": [float(x) for x in curves[i, j]]}
             rec |= {key: float(metrics[key][i, j]) for key in POSE_METRICS + SHARES if key in metrics}
-            for key in ("profile", "sv_h", "sv_w_t", "sv_w_tp1", "profile_pose"):
+            for key in ("profile", "sv_h", "sv_p", "sv_w_t", "sv_w_tp1", "profile_pose"):
                 if key in metrics:
                     rec[key] = [float(x) for x in metrics[key][i, j]]
-            out.append(rec)
+            out.append(rec | dimensions(rec))
     return out
 
 
@@ -80,6 +82,28 @@ def median_embedding(per_run: dict[int, dict[str, np.ndarray]], chosen: dict[str
     return out
 
 
+def dimension_count(sv: list[float] | np.ndarray, share: float = DIM_SHARE) -> int:
+    """How many centred singular values are over `share` x the first: the dimensions an embedding visibly spans."""
+    sv = np.asarray(sv, float)
+    return int(np.sum(sv > share * sv[0])) if sv.size and sv[0] > 0 else 0
+
+
+def participation_ratio(sv: list[float] | np.ndarray) -> float:
+    """(sum of variances)^2 / sum of squared variances, variances = sv^2: 1 for a line, d for d equal directions."""
+    var = np.asarray(sv, float) ** 2
+    return float(var.sum() ** 2 / np.sum(var**2)) if var.sum() > 0 else 0.0
+
+
+def dimensions(rec: dict) -> dict:
+    """A run's estimated dimensions of h and p from its singular values (`sv_h`, `sv_p`): the count and the participation ratio."""
+    out = {}
+    for name in ("h", "p"):
+        if f"sv_{name}" in rec:
+            out[f"dim_{name}_count"] = dimension_count(rec[f"sv_{name}"])
+            out[f"dim_{name}_pr"] = participation_ratio(rec[f"sv_{name}"])
+    return out
+
+
 def is_flat(sv: list[float] | np.ndarray) -> bool:
     """Whether h is flat: its third centred singular value under FLAT x its second (True for h of 2 dimensions)."""
     return len(sv) < 3 or bool(sv[2] < FLAT * sv[1])
@@ -90,7 +114,7 @@ def summarise(runs: list[dict], modes: tuple[str, ...]) -> dict:
     out = {}
     for mode in modes:
         out[mode] = {}
-        for key in METRICS + tuple(k for k in POSE_METRICS if runs and k in runs[0]) + ("final_loss",):
+        for key in METRICS + tuple(k for k in POSE_METRICS + DIMS if runs and k in runs[0]) + ("final_loss",):
             v = np.array([r[key] for r in runs if r["mode"] == mode], float)
             out[mode][key] = {"median": float(np.median(v)), "q25": float(np.quantile(v, 0.25)),
                               "q75": float(np.quantile(v, 0.75)), "n": int(v.size)}
@@ -105,6 +129,12 @@ def format_summary(results: dict) -> str:
         lines.append(f"{mode:8s} {cell('D0'):>28s} {cell('D10'):>28s}")
         if "D0_pose" in s:
             lines.append(f"{'  pose':8s} {cell('D0_pose'):>28s} {cell('D10_pose'):>28s}")
+    first = next(iter(results["summary"].values()), {})
+    if "dim_h_pr" in first:
+        lines.append(f"{'mode':8s} {'dim h: count, PR':>28s} {'dim p: count, PR':>28s}  (medians)")
+        for mode, s in results["summary"].items():
+            dims = lambda x: f"{s[f'dim_{x}_count']['median']:.0f}, {s[f'dim_{x}_pr']['median']:.2f}"
+            lines.append(f"{mode:8s} {dims('h'):>28s} {dims('p'):>28s}")
     return "\n".join(lines)
 
 
@@ -112,10 +142,10 @@ def csv_text(results: dict) -> str:
     """results.csv: one row per (run, mode)."""
     buf = io.StringIO()
     w = csv.writer(buf)
-    pose = [k for k in POSE_METRICS if results["runs"] and k in results["runs"][0]]
+    pose = [k for k in POSE_METRICS + DIMS if results["runs"] and k in results["runs"][0]]
     w.writerow(["run", "mode", "D0", "D10", "final_loss"] + pose)
     for r in results["runs"]:
-        w.writerow([r["run"], r["mode"], f"{r['D0']:.6f}", f"{r['D10']:.6f}", f"{r['final_loss']:.6f}"] + [f"{r[k]:.6f}" for k in pose])
+        w.writerow([r["run"], r["mode"], f"{r['D0']:.6f}", f"{r['D10']:.6f}", f"{r['final_loss']:.6f}"] + [f"{r[k]:.6f}" if isinstance(r[k], float) else str(r[k]) for k in pose])
     return buf.getvalue()
 
 

@@ -11,10 +11,10 @@ import numpy as np
 from flax import struct
 
 from mjx_space.config import LOOKS, OBJECTS, SHADINGS
-from mjx_space.scene import AMBIENT, DIFFUSE, EYE_HEIGHT, FOVY_DEG, LIGHT_DIR, SPECULAR, camera_xyaxes
+from mjx_space.scene import AMBIENT, DIFFUSE, EYE_HEIGHT, FOVY_DEG, LIGHT_DIR, SPECULAR, WALL_TOP, camera_xyaxes
 
 HALF_SIZE = 3.5
-WALL_HEIGHT = 2.0
+WALL_HEIGHT = WALL_TOP
 GRID = (-2.49, -0.83, 0.83, 2.49)
 JITTER = 0.3
 N_OBJECTS = 16

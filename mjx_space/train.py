@@ -78,7 +78,8 @@ def make_evaluate(cfg: Config, model: Predictor) -> Callable:
     alphas = alphas_profile(cfg)
 
     def evaluate(params) -> dict[str, jax.Array]:
-        """h on the motor grid against the true positions: D0, D10, the profile, singular values; h, A p + b and the grid.
+        """h on the motor grid against the true positions: D0, D10, the profile, singular values (of h, p, the first layer's
+        weights on h); h, A p + b and the grid.
 
         With a turning camera also against the egocentric configuration (x, y, r cos yaw, r sin yaw):
         D0_pose, D10_pose, profile_pose; the share of h's variance linear in the position and in the
@@ -97,6 +98,7 @@ def make_evaluate(cfg: Config, model: Predictor) -> Callable:
             "D10": profile[-1],
             "profile": profile,
             "sv_h": singular_values(h),
+            "sv_p": singular_values(grid_p),
             "sv_w_t": jnp.linalg.svd(w_t, compute_uv=False),
             "sv_w_tp1": jnp.linalg.svd(w_tp1, compute_uv=False),
             "h": h,

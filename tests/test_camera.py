@@ -16,16 +16,19 @@ N_ROOMS = 8
 POSES_PER_ROOM = 6
 
 
-def mujoco_views(room, eyes, res=RES, yaws=None):
-    """Depth along each ray and segmentation from MuJoCo's renderer, camera `eye` moved to each pose (and turned by yaw)."""
+def mujoco_views(room, eyes, res=RES, yaws=None, znear=None):
+    """Depth along each ray and segmentation from MuJoCo's renderer, camera `eye` moved to each pose ((x, y) or (x, y, z)),
+    turned by yaw; znear (metres) moves MuJoCo's near clipping plane (by default 1% of the model's extent)."""
     model = mujoco.MjModel.from_xml_string(ms.room_to_mjcf(room))
+    if znear is not None:
+        model.vis.map.znear = znear / model.stat.extent
     data = mujoco.MjData(model)
     cam = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, "eye")
     renderer = mujoco.Renderer(model, res, res)
     depths, segs = [], []
     q0 = model.cam_quat[cam].copy()
     for i, eye in enumerate(eyes):
-        model.cam_pos[cam, :2] = eye
+        model.cam_pos[cam, : len(eye)] = eye
         if yaws is not None:
             mujoco.mju_mulQuat(model.cam_quat[cam], np.array([np.cos(yaws[i] / 2), 0, 0, np.sin(yaws[i] / 2)]), q0)
         mujoco.mj_forward(model, data)
@@ -228,15 +231,50 @@ def test_phong_shading_keeps_only_ambient_in_shadow_and_depends_on_the_view():
     assert len(np.unique(unshadowed[floor], axis=0)) > 1  # the specular highlight depends on the view
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("z", [1.0, 1.45, 1.95])
+def test_eyes_at_any_height_agree_with_mujoco(z):
+    """A SensorPose with heights between the objects' tops (0.9 m) and the walls' (2 m): depth and segmentation against
+    MuJoCo's camera at the same height, with the thresholds of the eyes at 1.6 m. An eye 10 cm above an object sees its top
+    closer than MuJoCo's default near plane (15 cm here: 1% of the model's extent), so MuJoCo's is moved to 1 cm."""
+    key = jax.random.key(int(z * 100))
+    rel, agree = [], []
+    for _ in range(2):
+        k_room, k_eye, key = jax.random.split(key, 3)
+        room = ms.sample_room(k_room)
+        xy = np.asarray(jax.random.uniform(k_eye, (POSES_PER_ROOM, 2), minval=-3.0, maxval=3.0))
+        pose = ms.SensorPose(xy, np.full(POSES_PER_ROOM, z))
+        theirs_t, theirs_seg, names = mujoco_views(room, np.concatenate([xy, np.full((POSES_PER_ROOM, 1), z)], 1), znear=0.01)
+        ours_t = np.asarray(ms.render_depth(room, pose, resolution=RES))
+        ours_id = np.asarray(ms.render_ids(room, pose, resolution=RES))
+        rel.append((np.abs(ours_t - theirs_t) / theirs_t).ravel())
+        agree.append((our_ids_as_geoms(ours_id, names) == theirs_seg).ravel())
+    assert np.mean(np.concatenate(rel) < 0.02) >= 0.999
+    assert np.concatenate(agree).mean() >= 0.998
+
+
+def test_a_pose_without_heights_is_the_planar_eye():
+    """SensorPose(xy) is the eye at 1.6 m, bit for bit; its heights at 1.6 m give the same pictures."""
+    room = ms.sample_room(jax.random.key(3))
+    xy = np.array([[0.5, -0.5], [1.0, 1.0], [-2.0, 0.3]], np.float32)
+    flat = ms.render(room, xy)
+    np.testing.assert_array_equal(ms.render(room, ms.SensorPose(xy)), flat)
+    np.testing.assert_array_equal(ms.render(room, ms.SensorPose(xy, np.full(3, 1.6, np.float32))), flat)
+    assert not np.array_equal(ms.render(room, ms.SensorPose(xy, np.full(3, 1.2, np.float32))), flat)
+
+
 @pytest.mark.parametrize(
     "kwargs, match",
     [
-        (dict(eye_xy=np.zeros((3, 3))), "eye_xy"),
-        (dict(eye_xy=np.array([[4.0, 0.0]])), "eye_xy"),
-        (dict(eye_xy=np.array([[np.nan, 0.0]])), "eye_xy"),
-        (dict(eye_xy=np.zeros(2), resolution=0), "resolution"),
-        (dict(eye_xy=np.zeros(2), resolution=-3), "resolution"),
-        (dict(eye_xy=np.zeros(2), resolution=2.5), "resolution"),
+        (dict(eye=np.zeros((3, 3))), "eye_xy"),
+        (dict(eye=np.array([[4.0, 0.0]])), "eye_xy"),
+        (dict(eye=np.array([[np.nan, 0.0]])), "eye_xy"),
+        (dict(eye=np.zeros(2), resolution=0), "resolution"),
+        (dict(eye=np.zeros(2), resolution=-3), "resolution"),
+        (dict(eye=np.zeros(2), resolution=2.5), "resolution"),
+        (dict(eye=ms.SensorPose(np.zeros((2, 2)), np.array([1.0, 2.5]))), "z"),
+        (dict(eye=ms.SensorPose(np.zeros((2, 2)), np.array([1.0, 1.2, 1.3]))), "z"),
+        (dict(eye=ms.SensorPose(np.zeros((2, 2))), yaw=np.zeros(2)), "yaw"),
     ],
 )
 def test_bad_input_raises_value_error(kwargs, match):
