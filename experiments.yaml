@@ -1,1 +1,89 @@
-mjx_space/experiments.yaml
+# Named experiments for `python -m mjx_space.sweep --experiment NAME`.
+# Every key of mjx_space.config.Config may be set; `defaults` apply to all experiments.
+# The Config defaults are the experiment the paper's reference code ran, which differs from the
+# paper's text in places (docs/reference.md; `paper_4d` is the text's motor input): the 5-D motor input, PyTorch's initialisation, static's base at the origin, the reference's look
+# (per-room floor and wall colours, world-fixed fine detail, its shading); products in the faster
+# precision here (`precision: auto`: bfloat16 with float32 accumulation on AMX CPUs and GPUs, float32,
+# the reference's, on other CPUs; set `precision: float32` or `bfloat16` to choose).
+defaults:
+  n_alphas: 21
+
+experiments:
+  # The paper, faithfully: 30 runs x 3 modes, 10 rooms x 10,000 transitions, 50 epochs, batch 128.
+  paper:
+    n_runs: 30
+    n_rooms: 10
+    n_transitions: 10000
+    n_epochs: 50
+    batch_size: 128
+
+  # The paper's sweep with the 4-D motor state its text describes instead of the reference's 5-D vector.
+  paper_4d:
+    n_runs: 30
+    n_rooms: 10
+    n_transitions: 10000
+    n_epochs: 50
+    batch_size: 128
+    motor_input: paper
+
+  # 12 runs on half of the paper's data, 10 epochs: a first look at the paper's orderings
+  # (docs/quick.md gives its time on each CPU and which claims are shown at this size).
+  quick:
+    n_runs: 12
+    n_rooms: 10
+    n_transitions: 5000
+    n_epochs: 10
+    chunk_epochs: 5
+
+  # The paper's data for 10 of its 50 epochs, 4 runs.
+  medium:
+    n_runs: 4
+    n_rooms: 10
+    n_transitions: 10000
+    n_epochs: 10
+    chunk_epochs: 2
+
+  # Seconds: for tests and a first look.
+  smoke:
+    n_runs: 2
+    n_rooms: 2
+    n_transitions: 256
+    n_epochs: 2
+    batch_size: 64
+    chunk_epochs: 1
+    grid_n: 4
+    n_alphas: 5
+
+  # The robustness study (scripts/robustness.py, docs/robustness/): one knob changed from the
+  # defaults at the paper's data size, 10 runs each; the baseline is the first 10 runs of `paper`.
+  robust_dim_h2: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 2}
+  robust_dim_h4: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 4}
+  robust_dim_h6: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 6}
+  robust_dim_h10: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 10}
+  # More or fewer joints and distractors: the grid keeps 7 values per component up to 4 motors,
+  # 5 values for 6 motors (15,625 states; 7 would give 117,649).
+  robust_n_joints_2: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, n_joints: 2}
+  robust_n_joints_5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, n_joints: 5, grid_n: 5}
+  robust_n_distractors_0: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, n_distractors: 0}
+  robust_n_distractors_3: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, n_distractors: 3, grid_n: 5}
+  # A camera that turns with the arm (5 motors: 16,807 grid states); D also against (x, y, r cos yaw, r sin yaw).
+  robust_camera_yaw_motor: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, camera_yaw: motor}
+  robust_camera_yaw_motor_dim_h4: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, camera_yaw: motor, dim_h: 4}
+  robust_camera_yaw_motor_still_base: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, camera_yaw: motor, turn_base: false}
+  robust_world_ether: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, world: ether}
+  robust_noise_motor_0.05: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, noise_motor: 0.05}
+  robust_noise_motor_0.2: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, noise_motor: 0.2}
+  robust_noise_sensor_0.1: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, noise_sensor: 0.1}
+  robust_noise_sensor_0.5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, noise_sensor: 0.5}
+
+  # The dimension study (docs/dimension.md, docs/dimension/): the sensor in a plane or in 3-D, full size, 10 runs each,
+  # every body with 4 motors so that one seed gives paired runs (the planar arm's 4th motor is a distractor).
+  # float32 whatever the CPU, so that runs made on another machine still pair.
+  dim_planar: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, precision: float32}
+  dim_lift: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, lift: 0.2, n_distractors: 0, precision: float32}
+  dim_vertical: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, arm: vertical, precision: float32}
+  dim_flying: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, lift: 0.2, n_distractors: 0, hop_z: 0.15, precision: float32}
+  dim_planar_h5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 5, precision: float32}
+  dim_lift_h5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, lift: 0.2, n_distractors: 0, dim_h: 5, precision: float32}
+  dim_vertical_h5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, arm: vertical, dim_h: 5, precision: float32}
+  dim_flying_h5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, lift: 0.2, n_distractors: 0, hop_z: 0.15, dim_h: 5, precision: float32}

@@ -1,0 +1,138 @@
+"""The dimension study: does h take the dimension of the sensor's space when the sensor moves in 3-D?
+
+    python scripts/dimension.py [--out docs/dimension] [--only NAME ...]   # runs what is unfinished, then reports
+    python scripts/dimension.py --report-only
+
+Every `dim_*` experiment of the package's experiments file is one setting (a body, dim_h 3 or 5, full
+size, 10 runs, float32). Each is a sweep into OUT/<name>/ (results.json, results.csv, the figures);
+a finished one is skipped, an unfinished one resumes from its checkpoints. The report (OUT/table.md,
+OUT/dimension.json) pairs the runs of a 3-D setting with the planar one of the same dim_h (same seed,
+same motor draws): the third centred singular value of nominal's h over its second, the estimated
+dimensions (the count of singular values over a tenth of the first, the participation ratio), and the
+paper's orderings per setting, each a one-sided paired Wilcoxon test at p < 0.01.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+from scipy.stats import wilcoxon
+
+from mjx_space.config import MODES, load_config, load_experiments
+from mjx_space.devices import use_cpu_cores
+from mjx_space.stats import ALPHA, claim_tests, format_tests
+
+PREFIX = "dim_"
+
+
+def settings() -> list[str]:
+    """The study's experiments, in the file's order."""
+    return [name for name in load_experiments() if name.startswith(PREFIX)]
+
+
+def finished(out: Path, name: str) -> dict | None:
+    """A finished sweep's results if its config is today's experiment's."""
+    path = out / name / "results.json"
+    if not path.exists():
+        return None
+    res = json.loads(path.read_text())
+    return res if res["config"] == load_config(name).to_dict() else None
+
+
+def run(out: Path, name: str, seed: int = 0) -> dict:
+    """Run (or resume) one setting's sweep."""
+    from mjx_space.loop import run_sweep
+
+    folder = out / name
+    resume = (folder / "checkpoints" / "meta.json").exists() and not (folder / "results.json").exists()
+    print(f"{name}: {'resuming' if resume else 'running'} into {folder}", file=sys.stderr, flush=True)
+    return run_sweep(load_config(name), folder, name, seed=seed, resume=resume, progress=True,
+                     log=lambda line: print(line, file=sys.stderr))
+
+
+def per_run(res: dict, mode: str, key) -> dict[int, float]:
+    """{run: value} of one mode, value = key(record)."""
+    return {r["run"]: float(key(r)) for r in res["runs"] if r["mode"] == mode}
+
+
+def third_over_second(rec: dict) -> float:
+    """h's third centred singular value over its second (0 for h of two dimensions)."""
+    sv = rec["sv_h"]
+    return sv[2] / sv[1] if len(sv) > 2 else 0.0
+
+
+def paired(a: dict[int, float], b: dict[int, float]) -> dict:
+    """One-sided paired Wilcoxon test of a > b over the runs both have: medians, their ratio, p, the runs a's way."""
+    runs = sorted(set(a) & set(b))
+    x, y = np.array([a[r] for r in runs]), np.array([b[r] for r in runs])
+    p = float(wilcoxon(x, y, alternative="greater").pvalue) if len(runs) > 1 and np.any(x != y) else 1.0
+    ma, mb = float(np.median(x)), float(np.median(y))
+    return {"n": len(runs), "median_a": ma, "median_b": mb, "ratio": ma / mb if mb else float("inf"), "p": p,
+            "n_way": int(np.sum(x > y)), "shown": p < ALPHA}
+
+
+def report(out: Path) -> dict:
+    """The study's table (OUT/table.md) and numbers (OUT/dimension.json) from the finished and partial settings."""
+    rows = {}
+    for name in settings():
+        path = out / name / "results.json"
+        if path.exists():
+            rows[name] = json.loads(path.read_text())
+    out_json, lines = {"settings": {}, "third_dimension": {}}, []
+    lines.append("| setting | runs | mode | D0 | D10 | sv3 / sv2 of h | dim h (count, PR) | dim p (count, PR) |")
+    lines.append("|---|---|---|---|---|---|---|---|")
+    for name, res in rows.items():
+        n = len({r["run"] for r in res["runs"]})
+        entry = {}
+        for mode in MODES:
+            med = lambda key: float(np.median(list(per_run(res, mode, key).values())))
+            entry[mode] = {"D0": med(lambda r: r["D0"]), "D10": med(lambda r: r["D10"]), "sv3_sv2": med(third_over_second),
+                           "dim_h_count": med(lambda r: r["dim_h_count"]), "dim_h_pr": med(lambda r: r["dim_h_pr"]),
+                           "dim_p_count": med(lambda r: r["dim_p_count"]), "dim_p_pr": med(lambda r: r["dim_p_pr"])}
+            e = entry[mode]
+            lines.append(f"| {name} | {n} | {mode} | {e['D0']:.4f} | {e['D10']:.4f} | {e['sv3_sv2']:.3f} | "
+                         f"{e['dim_h_count']:.0f}, {e['dim_h_pr']:.2f} | {e['dim_p_count']:.0f}, {e['dim_p_pr']:.2f} |")
+        out_json["settings"][name] = {"runs": n, "medians": entry, "claims": claim_tests(res["runs"])}
+    lines += ["", "Nominal's h against the planar body's of the same dim_h, paired by run (one-sided Wilcoxon, p < 0.01):", "",
+              "| setting | against | runs | measure | median | planar's | ratio | runs its way | p | shown |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for name, res in rows.items():
+        base = "dim_planar_h5" if name.endswith("_h5") else "dim_planar"
+        if name == base or base not in rows:
+            continue
+        for label, key in (("sv3 / sv2", third_over_second), ("dim h (count)", lambda r: r["dim_h_count"]),
+                           ("dim h (PR)", lambda r: r["dim_h_pr"])):
+            t = paired(per_run(res, "nominal", key), per_run(rows[base], "nominal", key))
+            out_json["third_dimension"][f"{name} > {base}: {label}"] = t
+            lines.append(f"| {name} | {base} | {t['n']} | {label} | {t['median_a']:.3f} | {t['median_b']:.3f} | {t['ratio']:.2f} | "
+                         f"{t['n_way']} of {t['n']} | {t['p']:.2g} | {'yes' if t['shown'] else 'not shown'} |")
+    lines += ["", "The paper's orderings per setting:", ""]
+    for name, res in rows.items():
+        lines += [f"{name}:", "", "```", format_tests(claim_tests(res["runs"])), "```", ""]
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "table.md").write_text("\n".join(lines) + "\n")
+    (out / "dimension.json").write_text(json.dumps(out_json, indent=1) + "\n")
+    return out_json
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", type=Path, default=Path("docs/dimension"))
+    parser.add_argument("--only", nargs="*", help="these settings only (in the file's order otherwise)")
+    parser.add_argument("--report-only", action="store_true")
+    args = parser.parse_args(argv)
+    if not args.report_only:
+        use_cpu_cores()
+        for name in args.only or settings():
+            if finished(args.out, name) is None:
+                run(args.out, name)
+    report(args.out)
+    print((args.out / "table.md").read_text())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
