@@ -1,0 +1,137 @@
+"""The sensor in 3-D: the lift, the vertical arm and a flying base against closed forms, bodies from MJCF files,
+the quasi-random grid, and the dimension estimates."""
+
+import jax
+import numpy as np
+import pytest
+
+import mjx_space as ms
+from mjx_space.body import PITCH_RANGE, SHOULDER, body_xml, check_body
+from mjx_space.config import QMC_POINTS, ConfigError
+from mjx_space.explore import explore, motor_grid
+from mjx_space.motors import Body, MjcfBody
+from mjx_space.results import dimension_count, participation_ratio
+from mjx_space.sweep import main
+
+RNG = np.random.default_rng(0)
+M = RNG.uniform(-1, 1, (300, 4))
+BASE = RNG.uniform(-1.5, 1.5, (300, 2))
+
+
+def planar_xy(m, base):
+    angles = np.cumsum(np.pi * np.asarray(m, np.float64)[..., :3], axis=-1)
+    return np.stack([0.5 * np.cos(angles).sum(-1), 0.5 * np.sin(angles).sum(-1)], -1) + base
+
+
+def vertical_xyz(m, base):
+    """A yaw pi m_1 turns a 1 m horizontal link; two 0.25 m links pitch down by PITCH_RANGE m_2 and then m_3 more."""
+    m = np.asarray(m, np.float64)
+    yaw, a2, a3 = np.pi * m[:, 0], PITCH_RANGE * m[:, 1], PITCH_RANGE * (m[:, 1] + m[:, 2])
+    r = 1.0 + 0.25 * np.cos(a2) + 0.25 * np.cos(a3)
+    z = SHOULDER - 0.25 * np.sin(a2) - 0.25 * np.sin(a3)
+    return np.stack([r * np.cos(yaw) + base[:, 0], r * np.sin(yaw) + base[:, 1], z], -1)
+
+
+def test_the_lift_slides_the_planar_arms_sensor_vertically():
+    body = Body(n_distractors=0, lift=0.2)
+    p = np.asarray(ms.sensor_position(M, BASE, body))
+    np.testing.assert_allclose(p[:, :2], planar_xy(M, BASE), atol=2e-5)
+    np.testing.assert_allclose(p[:, 2], 1.6 + 0.2 * M[:, 3], atol=2e-6)
+
+
+def test_the_vertical_arm_follows_its_closed_form_and_its_distractor_moves_nothing():
+    body = Body(arm="vertical")
+    np.testing.assert_allclose(ms.sensor_position(M, BASE, body), vertical_xyz(M, BASE), atol=2e-5)
+    other = M.copy()
+    other[:, 3] = -other[:, 3]
+    np.testing.assert_array_equal(ms.sensor_position(M, BASE, body), ms.sensor_position(other, BASE, body))
+    with pytest.raises(ValueError, match="sensor_position"):
+        ms.sensor_pose(M, BASE, body)
+
+
+@pytest.mark.parametrize("body, joints", [(Body(), ("theta1", "theta2", "theta3")),
+                                          (Body(arm="vertical"), ("theta1", "theta2", "theta3")),
+                                          (Body(n_distractors=0, lift=0.3), ("theta1", "theta2", "theta3", "lift"))])
+def test_a_body_written_as_mjcf_and_read_back_gives_its_positions(tmp_path, body, joints):
+    """body_xml's file as `body: {mjcf, sensor, joints}`: the same positions to float32 rounding (the file's ranges: the
+    hinges unlimited (+-pi), the pitches' and the lift's as written)."""
+    path = tmp_path / "agent.xml"
+    path.write_text(body_xml(body))
+    read = Body(n_distractors=body.n_distractors, mjcf=MjcfBody(str(path), "sensor", joints))
+    want = np.asarray(ms.sensor_position(M, BASE, body))
+    got = np.asarray(ms.sensor_position(M, BASE, read))
+    np.testing.assert_allclose(got[:, : want.shape[1]], want, atol=3e-6)
+    if want.shape[1] == 2:
+        np.testing.assert_allclose(got[:, 2], 1.6, atol=1e-6)
+
+
+def test_an_exploration_in_3d_renders_from_the_bodys_pose_and_a_flying_base_from_its_height():
+    body = Body(n_distractors=0, lift=0.2)
+    rooms, data = explore(jax.random.PRNGKey(3), 1, 24, body=body, hop_z=0.15)
+    room = jax.tree.map(lambda x: x[0], rooms)
+    assert data.p_t.shape == (3, 24, 3) and data.base_t.shape == (3, 24, 3)
+    z_base = np.asarray(data.base_t[..., 2])
+    assert np.all(z_base[1] == 0) and np.abs(z_base[0]).max() > 0.05 and np.abs(z_base).max() <= 0.15  # static on the floor
+    np.testing.assert_array_equal(data.base_t[0], data.base_tp1[0])  # nominal: one hop for both
+    assert np.all(data.base_t[2, :, 2] != data.base_tp1[2, :, 2])  # dynamic: another height at t+1
+    for mode in range(3):
+        pose = ms.SensorPose(data.p_t[mode, :, :2] + data.base_t[mode, :, :2], data.p_t[mode, :, 2] + data.base_t[mode, :, 2])
+        np.testing.assert_array_equal(np.asarray(ms.render(room, pose)).reshape(24, -1), data.s_t[mode])
+    _, flat = explore(jax.random.PRNGKey(3), 1, 24, body=body)
+    np.testing.assert_array_equal(flat.m_t, data.m_t)  # the heights have their own key: the motor draws stay
+    np.testing.assert_array_equal(flat.base_t, data.base_t[..., :2])
+
+
+def test_beyond_50000_states_the_grid_is_a_balanced_sobol_set():
+    """7^6 states would be 117,649: 4096 scrambled Sobol' points instead, each coordinate's 8 equal bins holding 512 exactly."""
+    g = np.asarray(motor_grid(7, 6))
+    assert g.shape == (QMC_POINTS, 6) and np.all(np.abs(g) <= 1)
+    for k in range(6):
+        assert np.all(np.histogram(g[:, k], bins=8, range=(-1, 1))[0] == QMC_POINTS // 8)
+    np.testing.assert_array_equal(g, motor_grid(7, 6))
+    assert motor_grid(7, 5).shape == (16807, 5)
+
+
+def test_the_dimension_estimates_follow_their_closed_forms():
+    assert participation_ratio([1, 1, 1]) == pytest.approx(3) and participation_ratio([1, 0, 0]) == pytest.approx(1)
+    assert participation_ratio([1, 1, 0.5]) == pytest.approx(2.25**2 / 2.0625)
+    assert dimension_count([1, 0.5, 0.05]) == 2 and dimension_count([2, 0.3, 0.21]) == 3
+    for body, want in ((Body(), 2), (Body(n_distractors=0, lift=0.2), 3), (Body(arm="vertical"), 3)):
+        p = np.asarray(ms.sensor_position(motor_grid(7, 4), np.zeros(2), body))
+        assert dimension_count(np.linalg.svd(p - p.mean(0), compute_uv=False)) == want
+
+
+def test_a_workspace_that_leaves_the_room_is_refused_with_its_share(tmp_path):
+    path = tmp_path / "agent.xml"
+    path.write_text(body_xml(Body(n_distractors=0, lift=0.3)))
+    high = Body(n_distractors=0, mjcf=MjcfBody(str(path), "sensor", ("theta1", "theta2", "theta3", "lift"), height=0.2))
+    with pytest.raises(ConfigError, match=r"body: 25\.0% of the evaluation grid"):
+        check_body(high, motor_grid(4, 4), 1.5)
+    check_body(Body(n_distractors=0, lift=0.3), motor_grid(4, 4), 1.5)
+    with pytest.raises(ConfigError, match="leave the room"):
+        check_body(Body(n_distractors=0, lift=0.3), motor_grid(4, 4), 1.5, hop_z=0.2)
+
+
+BAD = '<mujoco><worldbody><body name="b" pos="0 0 1.5"><joint name="ball" type="ball"/><joint name="slide" type="slide"/>' \
+      '<geom size="0.1"/><site name="s"/></body></worldbody></mujoco>'
+
+
+@pytest.mark.parametrize("body, needle", [
+    ("{mjcf: missing.xml, sensor: s, joints: [j]}", "missing.xml: no such file"),
+    ("{mjcf: bad.xml, sensor: nowhere, joints: [slide]}", "sensor 'nowhere' is neither a site nor a body"),
+    ("{mjcf: bad.xml, sensor: s, joints: [elbow]}", "joint 'elbow' is not in"),
+    ("{mjcf: bad.xml, sensor: s, joints: [ball]}", "joint 'ball' is a ball joint"),
+    ("{mjcf: bad.xml, sensor: s, joints: [slide]}", "slide joint 'slide' has no range"),
+    ("{mjcf: broken.xml, sensor: s, joints: [slide]}", "MuJoCo cannot read it"),
+    ("{mjcf: bad.xml, sensor: s, joints: [slide], ranges: [[-0.1, 0.1]], height: 1.0}", "100.0% of the evaluation grid"),
+])
+def test_bad_mjcf_bodies_one_line_exit_2_nothing_written(tmp_path, capsys, monkeypatch, body, needle):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "bad.xml").write_text(BAD)
+    (tmp_path / "broken.xml").write_text("<mujoco><worldbody><body>")
+    (tmp_path / "e.yaml").write_text(f"experiments:\n  tiny:\n    n_runs: 1\n    n_rooms: 1\n    n_transitions: 64\n    n_epochs: 1\n"
+                                     f"    batch_size: 32\n    grid_n: 3\n    body: {body}\n")
+    code = main(["--experiment", "tiny", "--config", "e.yaml", "--out", "out", "--no-progress"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1 and needle in err, err
+    assert not (tmp_path / "out").exists()
