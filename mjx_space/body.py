@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import importlib.resources
 import io
 from pathlib import Path
 
@@ -83,9 +84,24 @@ def body_spec(body: Body = DEFAULT) -> mujoco.MjSpec:
     return spec
 
 
+PACKAGE = "package:"
+
+
+def mjcf_path(name: str) -> Path:
+    """The file an MJCF name means: a path, or `package:PKG/PATH` inside an installed Python package (a robot model a wheel ships)."""
+    if not name.startswith(PACKAGE):
+        return Path(name)
+    package, _, inner = name.removeprefix(PACKAGE).partition("/")
+    try:
+        return Path(str(importlib.resources.files(package) / inner))
+    except ModuleNotFoundError:
+        hint = " (pip install 'mjx_space[robots]')" if package == "dm_control" else ""
+        raise ConfigError(f"body: mjcf {name}: the package {package} is not installed{hint}") from None
+
+
 def _file_spec(mjcf: MjcfBody) -> mujoco.MjSpec:
     """A file's spec, with its named sensor and joints checked (ConfigError naming what is missing or unsupported)."""
-    path = Path(mjcf.mjcf)
+    path = mjcf_path(mjcf.mjcf)
     if not path.is_file():
         raise ConfigError(f"body: mjcf {mjcf.mjcf}: no such file")
     try:
@@ -100,6 +116,10 @@ def _file_spec(mjcf: MjcfBody) -> mujoco.MjSpec:
             raise ConfigError(f"body: joint '{name}' is not in {mjcf.mjcf} (joints: {', '.join(j.name for j in spec.joints)})")
         if joint.type not in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE):
             raise ConfigError(f"body: joint '{name}' is a {joint.type.name.removeprefix('mjJNT_').lower()} joint (hinge and slide only)")
+    for geom in spec.geoms:  # kinematics only: no contacts, so that MJX takes any pair of geom types
+        geom.contype, geom.conaffinity = 0, 0
+    for pair in list(spec.pairs):
+        spec.delete(pair)
     return spec
 
 

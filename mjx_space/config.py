@@ -72,7 +72,7 @@ class BodyFile(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid", strict=True)
 
-    mjcf: str = Field(description="the MJCF file (relative to the working directory)")
+    mjcf: str = Field(description="the MJCF file (relative to the working directory), or package:PKG/PATH inside an installed package")
     sensor: str = Field(description="the site or body that carries the sensor")
     joints: Annotated[tuple[str, ...], BeforeValidator(_tuple)] = Field(min_length=1, description="the hinge or slide joints the motors drive")
     ranges: Annotated[tuple[Annotated[tuple[Number, Number], BeforeValidator(_tuple)], ...] | None, BeforeValidator(_tuple)] = Field(
