@@ -99,8 +99,10 @@ def dissimilarity_figure(results: dict):
 
 
 def embedding_figure(results: dict, embedding: dict):
-    """Figure 2b: the drawn run's h on the motor grid (dots, coloured by the sensor's x) over the projected positions A p + b (rings)."""
+    """Figure 2b: the drawn run's h on the motor grid (dots, coloured by the sensor's x, or its height where it moves in 3-D)
+    over the projected positions A p + b (rings)."""
     p = embedding["p"]
+    colour, colour_label = (p[:, 2], "sensor's height z (m)") if p.shape[1] == 3 else (p[:, 0], "sensor's x (m)")
     modes = _modes(results, embedding)
     fig = plt.figure(figsize=(3.9 * len(modes), 3.9), layout="constrained")
     dots = None
@@ -111,7 +113,7 @@ def embedding_figure(results: dict, embedding: dict):
         ax = fig.add_subplot(1, len(modes), k + 1, projection="3d" if cols == 3 else None)
         ax.scatter(*[q[:, i] for i in range(cols)], s=45, facecolors="none", edgecolors="0.35", linewidths=0.7,
                    label="A p + b")
-        dots = ax.scatter(*[h[:, i] for i in range(cols)], s=3, c=np.asarray(p[:, 0]), cmap="viridis", label="h")
+        dots = ax.scatter(*[h[:, i] for i in range(cols)], s=3, c=np.asarray(colour), cmap="viridis", label="h")
         ax.set_title(_panel_title(_drawn(results, embedding, mode)), fontsize=9)
         ax.set_xlabel("h1", fontsize=8, labelpad=-4)
         ax.set_ylabel("h2", fontsize=8, labelpad=-4)
@@ -121,7 +123,7 @@ def embedding_figure(results: dict, embedding: dict):
         ax.tick_params(labelsize=6, pad=0)
         if k == 0:
             ax.legend(loc="upper left", fontsize=8)
-    fig.colorbar(dots, ax=fig.axes, shrink=0.6, label="sensor's x (m)")
+    fig.colorbar(dots, ax=fig.axes, shrink=0.6, label=colour_label)
     fig.suptitle(f"{_whose(results, embedding)} h on the {len(p):,}-state grid over the projected positions\n{FLAT_NOTE}",
                  fontsize=10)
     return fig
@@ -211,20 +213,31 @@ def profiles_figure(results: dict):
 
 
 def spectra_figure(results: dict):
-    """Singular values of the embeddings h and of the predictor's first-layer weights on h_t, h_t+1."""
+    """Singular values of the embeddings h (beside the positions p's) and of the predictor's first-layer weights on h_t, h_t+1;
+    the legend gives each mode's median estimated dimension of h (the count over a tenth of the first, the participation ratio)."""
     fig, axes = plt.subplots(1, 3, figsize=(9, 2.8))
+    dims = {m: (np.median([r["dim_h_count"] for r in results["runs"] if r["mode"] == m]),
+                np.median([r["dim_h_pr"] for r in results["runs"] if r["mode"] == m]))
+            for m in _by_mode(results, "sv_h") if results["runs"] and "dim_h_pr" in results["runs"][0]}
     for ax, key, title in zip(axes, ("sv_h", "sv_w_t", "sv_w_tp1"), ("embedding h", "weights on h_t", "weights on h_t+1")):
         for mode, sv in _by_mode(results, key).items():
             sv = sv / np.maximum(sv[:, :1], 1e-30)
             x = np.arange(1, sv.shape[1] + 1)
-            ax.plot(x, np.median(sv, 0), "o-", color=COLOURS.get(mode), label=mode, ms=3)
+            label = f"{mode}: dim {dims[mode][0]:.0f}, PR {dims[mode][1]:.2f}" if key == "sv_h" and mode in dims else mode
+            ax.plot(x, np.median(sv, 0), "o-", color=COLOURS.get(mode), label=label, ms=3)
             ax.fill_between(x, np.quantile(sv, 0.25, 0), np.quantile(sv, 0.75, 0), color=COLOURS.get(mode), alpha=0.2)
+        sv_p = _by_mode(results, "sv_p") if key == "sv_h" else {}
+        if sv_p:
+            rec = next(r for r in results["runs"] if "sv_p" in r)
+            sv = np.asarray(rec["sv_p"]) / max(rec["sv_p"][0], 1e-30)
+            ax.plot(np.arange(1, sv.size + 1), sv, "k--", lw=1, ms=3, marker="s",
+                    label=f"p: dim {rec['dim_p_count']}, PR {rec['dim_p_pr']:.2f}")
         ax.set_xticks(x)
         ax.set_title(f"singular values: {title}", fontsize=9)
         ax.set_ylim(0, 1.05)
         ax.set_xlabel("index", fontsize=8)
     axes[0].set_ylabel("over the largest (median, quartiles)", fontsize=8)
-    axes[0].legend(fontsize=8)
+    axes[0].legend(fontsize=6 if "sv_p" in (results["runs"] or [{}])[0] else 8)
     return fig
 
 
