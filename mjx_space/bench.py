@@ -40,6 +40,15 @@ def bench_render(n: int = 16384, repeats: int = 5) -> float:
     return n / median_seconds(lambda: render(room, eyes), repeats)
 
 
+def bench_render_3d(n: int = 16384, repeats: int = 5) -> float:
+    """Images/s of `render` as `bench_render`, the eyes at heights drawn between the objects' tops and the walls' (a SensorPose)."""
+    room = ms.sample_room(jax.random.key(0))
+    rng = np.random.default_rng(0)
+    eyes = ms.SensorPose(rng.uniform(-3.0, 3.0, (n, 2)).astype(np.float32), rng.uniform(1.0, 1.95, n).astype(np.float32))
+    render = devices.over_batch(ms.render, (1,))
+    return n / median_seconds(lambda: render(room, eyes), repeats)
+
+
 def bench_kinematics(n: int = 262144, repeats: int = 5) -> float:
     """States/s of `sensor_position` (MJX kinematics), split over every device."""
     rng = np.random.default_rng(0)
@@ -349,6 +358,8 @@ def run(repeats: int = 5, train_at: str = "paper", log=print) -> dict:
     """
     out = {"render_images_per_s": round(bench_render(repeats=repeats))}
     log(f"render: {out['render_images_per_s']:,} images/s")
+    out["render_3d_images_per_s"] = round(bench_render_3d(repeats=repeats))
+    log(f"render, eyes at any height: {out['render_3d_images_per_s']:,} images/s")
     out["kinematics_states_per_s"] = round(bench_kinematics(repeats=repeats))
     log(f"kinematics: {out['kinematics_states_per_s']:,} states/s")
     out["metric_ms_2401"] = round(bench_metric(repeats=repeats + 2), 2)

@@ -246,8 +246,8 @@ def _sharded(fn, n_args: int, batch_argnums: tuple[int, ...], static: tuple):
 def over_batch(fn, batch_argnums: tuple[int, ...] = (0,)):
     """fn with the leading axis of its batch arguments split over this process's devices: every core at once.
 
-    `devices.over_batch(ms.render, (1,))(room, eyes)` renders the eyes (N, 2) half on each of two
-    cores. The other positional arguments are replicated; keyword arguments are static (hashable).
+    `devices.over_batch(ms.render, (1,))(room, eyes)` renders the eyes (N, 2), or a SensorPose of N eyes, half on each of two
+    cores (a batch argument may be a pytree of arrays sharing their leading axis). The other positional arguments are replicated; keyword arguments are static (hashable).
     The batch is padded to a multiple of the device count and the padding dropped again; with one
     device, a batch smaller than the device count, or jit disabled, it is a plain call. The compiled
     programs are cached per (fn, arguments' layout, keywords), the 64 most recent; fn should be a
@@ -256,12 +256,12 @@ def over_batch(fn, batch_argnums: tuple[int, ...] = (0,)):
 
     def split(*args, **kwargs):
         n_dev = jax.local_device_count()
-        n = np.shape(args[batch_argnums[0]])[0]
+        n = np.shape(jax.tree.leaves(args[batch_argnums[0]])[0])[0]
         if n_dev == 1 or n < n_dev or jit_disabled():
             return fn(*args, **kwargs)
         pad = (-n) % n_dev
-        padded = [jnp.concatenate([jnp.asarray(a), jnp.repeat(jnp.asarray(a)[-1:], pad, 0)]) if i in batch_argnums and pad
-                  else a for i, a in enumerate(args)]
+        grow = lambda a: jnp.concatenate([jnp.asarray(a), jnp.repeat(jnp.asarray(a)[-1:], pad, 0)])
+        padded = [jax.tree.map(grow, a) if i in batch_argnums and pad else a for i, a in enumerate(args)]
         out = _sharded(fn, len(args), tuple(batch_argnums), tuple(sorted(kwargs.items())))(*padded)
         return jax.tree.map(lambda x: x[:n], out)
 
