@@ -1,7 +1,9 @@
 """Experiment configuration: a frozen pydantic model, loaded from YAML (and `--set KEY=VALUE`) and validated.
 
-This module imports neither JAX nor the rest of the package: it is the root of the layout, and the
-other modules take their choices (modes, looks, ...) from it.
+This module imports neither JAX nor the rest of the package but the plugin registry (`mjx_space.plugins`,
+which imports no JAX either): it is the root of the layout, and the other modules take their choices
+(modes, looks, ...) from it. A config's `plugins` are imported when it is validated, so that the names
+they register are valid in it.
 """
 
 from __future__ import annotations
@@ -13,6 +15,9 @@ from typing import Annotated, Any, Literal
 
 import yaml
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, ValidationInfo, field_validator
+
+from mjx_space.plugins import load as load_plugin
+from mjx_space.plugins import names as plugin_names
 
 MODES = ("nominal", "static", "dynamic")
 ACTIVATIONS = ("selu", "relu")
@@ -80,6 +85,14 @@ class BodyFile(BaseModel):
     height: Number = Field(0.0, description="metres: the model's world frame above the floor")
 
 
+def _known(kind: str, chosen: tuple[str, ...]) -> None:
+    """ValueError naming the first of `chosen` that no built-in or plugin registers as a `kind`."""
+    for name in chosen:
+        if name not in plugin_names(kind):
+            raise ValueError(f"no {kind} named '{name}' (registered: {', '.join(plugin_names(kind)) or 'none'}; "
+                             "a plugin registers more)")
+
+
 def motor_count(d: dict[str, Any]) -> int:
     """The motor state's dimension of a Config's keys (as motors.Body.n_motors): joints, wrist, lift, distractors."""
     body = d.get("body")
@@ -95,6 +108,8 @@ class Config(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid", strict=True)
 
+    plugins: Annotated[tuple[str, ...], BeforeValidator(_tuple)] = Field(
+        (), description="a list of Python files (.py) or module names that register components (docs/extending.md)")
     n_runs: int = _int(1, "an integer >= 1 (independent runs)", 30)
     n_rooms: int = _int(1, "an integer >= 1 (rooms per run)", 10)
     n_transitions: int = _int(1, "an integer >= 1 (transitions per room)", 10_000)
@@ -138,10 +153,14 @@ class Config(BaseModel):
     body: BodyFile | None = Field(None, description="a mapping {mjcf: FILE, sensor: SITE_OR_BODY, joints: [NAME, ...]} with optional "
                                                     "ranges: [[LOW, HIGH], ...] and height: METRES (a body from an MJCF file), or null")
     turn_base: bool = Field(True, description="true or false (with camera_yaw motor: whether a hop also turns the base)")
-    world: Literal[WORLDS] = Field(
-        "room", description="one of room, ether (room: rendered rooms; ether: a smooth random sensory field per room, no pictures)")
-    modes: Annotated[tuple[Literal[MODES], ...], BeforeValidator(_tuple)] = Field(
-        MODES, min_length=1, description=f"a non-empty list of distinct modes from {list(MODES)}")
+    world: str = Field(
+        "room", description="room, ether or a registered world (room: rendered rooms; ether: a smooth random sensory field per "
+                            "room, no pictures)")
+    network: str = Field("predictor", description="predictor or a registered network (the model that learns h and predicts s_t+1)")
+    modes: Annotated[tuple[str, ...], BeforeValidator(_tuple)] = Field(
+        MODES, min_length=1, description=f"a non-empty list of distinct explorations: {', '.join(MODES)} or registered ones")
+    measures: Annotated[tuple[str, ...], BeforeValidator(_tuple)] = Field(
+        (), description="a list of registered measures of h, recorded per run beside D0 and D10")
     resolution: int = _int(1, "an integer in 1..64 (image side in pixels)", 16, high=64)
     grid_n: int = Field(7, ge=2, validate_default=True, description=f"an integer >= 2 (values per motor component on the evaluation "
                         f"grid while grid_n ** n_motors <= {MAX_GRID:,}; beyond, {QMC_POINTS:,} quasi-random states)")
@@ -151,12 +170,34 @@ class Config(BaseModel):
     chunk_epochs: int = _int(1, "an integer >= 1 (epochs between progress updates and checkpoints)", 5)
     runs_per_step: int = _int(0, "an integer >= 0 (runs trained together, a multiple of the device count; 0: one per device)", 0)
 
+    @field_validator("plugins")
+    @classmethod
+    def _load(cls, plugins: tuple[str, ...]) -> tuple[str, ...]:
+        for plugin in plugins:
+            load_plugin(plugin)
+        return plugins
+
     @field_validator("modes")
     @classmethod
     def _distinct(cls, modes: tuple[str, ...]) -> tuple[str, ...]:
         if len(set(modes)) != len(modes):
             raise ValueError("modes repeat")
+        _known("exploration", modes)
         return modes
+
+    @field_validator("network")
+    @classmethod
+    def _network(cls, network: str) -> str:
+        _known("network", (network,))
+        return network
+
+    @field_validator("measures")
+    @classmethod
+    def _measures(cls, measures: tuple[str, ...]) -> tuple[str, ...]:
+        if len(set(measures)) != len(measures):
+            raise ValueError("measures repeat")
+        _known("measure", measures)
+        return measures
 
     @field_validator("arm")
     @classmethod
@@ -189,6 +230,7 @@ class Config(BaseModel):
     @field_validator("world")
     @classmethod
     def _world_fits(cls, world: str, info: ValidationInfo) -> str:
+        _known("world", (world,))
         d = info.data
         if world == "ether" and (d.get("arm") != "planar" or d.get("lift", 0) > 0 or d.get("hop_z", 0) > 0 or d.get("body") is not None):
             raise ValueError("the ether is a field over (x, y): a sensor that moves in 3-D needs world room")
@@ -201,11 +243,6 @@ class Config(BaseModel):
         if batch_size > n:
             raise ValueError("batch larger than the data")
         return batch_size
-
-    @property
-    def mode_indices(self) -> tuple[int, ...]:
-        """The modes as indices into MODES."""
-        return tuple(MODES.index(m) for m in self.modes)
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data (for results.json)."""
@@ -241,7 +278,10 @@ def make_config(overrides: dict[str, Any], where: str = "config", set_keys: froz
             raise ConfigError(f"{at}: unknown key '{key}' (accepted: {', '.join(sorted(Config.model_fields))})") from None
         help_ = Config.model_fields[key].description if key in Config.model_fields else err["msg"]
         got = overrides.get(key, Config.model_fields[key].default if key in Config.model_fields else None)
-        why = f" ({err['msg'].removeprefix('Value error, ')})" if err["type"] == "value_error" and key in ("arm", "lift", "body", "world") else ""
+        why = f" ({err['msg'].removeprefix('Value error, ')})" if err["type"] == "value_error" and key in (
+            "arm", "lift", "body", "world", "modes", "network", "measures") else ""
+        if err["type"] == "value_error" and key == "plugins":
+            raise ConfigError(f"{at}: {err['msg'].removeprefix('Value error, ')}") from None
         if len(err["loc"]) > 1:
             why = f" ({'.'.join(str(x) for x in err['loc'])}: {err['msg']})"
         raise ConfigError(f"{at}: key '{key}' must be {help_}, got {got!r}{why}") from None

@@ -10,24 +10,35 @@ import jax.numpy as jnp
 from flax import struct
 
 from mjx_space.body import DEFAULT, N_MOTORS, Body, sensor_pose, sensor_position
-from mjx_space.camera import render
 from mjx_space.config import MAX_GRID, QMC_POINTS
 from mjx_space.checks import check_positive_int
-from mjx_space.config import MODES, STATIC_BASES, WORLDS
+from mjx_space.config import MODES, STATIC_BASES
+from mjx_space.plugins import get as get_component
+from mjx_space.plugins import names as plugin_names
+from mjx_space.plugins import register
 from mjx_space.scene import EYE_HEIGHT, SensorPose
-from mjx_space.ether import sample_ether, sense
-from mjx_space.room import Style, sample_room
+from mjx_space.room import Style
+from mjx_space.worlds import world
 
 HOP = 1.5  # base hops uniform in [-HOP, HOP]^2: the arm's reach
 
 
 def mode_index(mode: str | int) -> int:
-    """The index of an exploration mode, by name or index; ValueError for anything else."""
+    """The index of a built-in exploration mode, by name or index; ValueError for anything else."""
     if isinstance(mode, str) and mode in MODES:
         return MODES.index(mode)
     if isinstance(mode, int) and not isinstance(mode, bool) and 0 <= mode < len(MODES):
         return mode
     raise ValueError(f"mode: expected one of {MODES} (or 0..{len(MODES) - 1}), got {mode!r}")
+
+
+def mode_name(mode: str | int) -> str:
+    """An exploration's registered name, from a name or a built-in mode's index; ValueError for anything else."""
+    if isinstance(mode, str) and mode in plugin_names("exploration"):
+        return mode
+    if isinstance(mode, int) and not isinstance(mode, bool):
+        return MODES[mode_index(mode)]
+    raise ValueError(f"mode: expected one of {plugin_names('exploration')} (or 0..{len(MODES) - 1}), got {mode!r}")
 
 
 @struct.dataclass
@@ -103,38 +114,71 @@ def heights(key: jax.Array, mode: jax.Array | int, n: int, hop_z: float) -> tupl
     return z_t, jnp.where(mode == MODES.index("dynamic"), z_tp1, z_t)
 
 
-def explore_room(key: jax.Array, room, mode: jax.Array | int, n_transitions: int, resolution: int = 16,
-                 static_base: str = "origin", body: Body = DEFAULT, world: str = "room", turn_base: bool = True,
-                 hop_z: float = 0.0) -> Transitions:
-    """n_transitions random transitions in one room (a Room, or an Ether field) under one mode (same key: same m and hops).
+@struct.dataclass
+class Moves:
+    """What an exploration decides for n transitions in one room: the motor states and the base, at t and t+1.
 
-    With a turning camera, hops also turn the base (`turns`) unless turn_base is false; with hop_z > 0
-    they also move it vertically (`heights`, its own key: the other draws stay as they are).
+    m (2, n, n_motors) in [-1, 1]; base (2, n, 2) world (x, y), (2, n, 3) with the flying base's height
+    when the spec's hop_z > 0; turn (2, n) the base's yaw when the camera turns (else None).
     """
+
+    m: jax.Array
+    base: jax.Array
+    turn: jax.Array | None = None
+
+
+def hops(key: jax.Array, mode: int, n: int, spec: "Exploration") -> Moves:
+    """A built-in mode's moves: motor states uniform in [-1, 1], the base by the mode's rule (`bases`, `turns`, `heights`)."""
     k_m, k_base = jax.random.split(key)
-    m = jax.random.uniform(k_m, (2, n_transitions, body.n_motors), minval=-1.0, maxval=1.0)
-    base_t, base_tp1 = bases(k_base, mode, n_transitions, static_base)
-    base = jnp.stack([base_t, base_tp1])
+    m = jax.random.uniform(k_m, (2, n, spec.body.n_motors), minval=-1.0, maxval=1.0)
+    base = jnp.stack(bases(k_base, mode, n, spec.static_base))
+    turn = None
+    if spec.body.turns:
+        turn = jnp.stack(turns(jax.random.fold_in(k_base, 2), mode, n, spec.static_base))
+        turn = turn if spec.turn_base else jnp.zeros_like(turn)
+    if spec.hop_z > 0:
+        z = jnp.stack(heights(jax.random.fold_in(k_base, 3), mode, n, spec.hop_z))
+        base = jnp.concatenate([base, z[..., None]], -1)
+    return Moves(m, base, turn)
+
+
+for _index, _name in enumerate(MODES):
+    register("exploration", _name)(functools.partial(hops, mode=_index))
+
+
+def sense_moves(moves: Moves, env, spec: "Exploration") -> Transitions:
+    """The transitions of one room's moves: the body's sensor poses (MJX), what the world senses from them, the truth.
+
+    With a turning camera, the base's turn rotates the arm's pose; with a flying base its height lifts the eye.
+    """
+    body, n = spec.body, moves.m.shape[1]
+    m, base = moves.m, moves.base
     if body.turns:
         pose = sensor_pose(m, jnp.zeros(2), body)
         p, yaw = pose[..., :2], pose[..., 2]
-        turn = jnp.stack(turns(jax.random.fold_in(k_base, 2), mode, n_transitions, static_base))
-        turn = turn if turn_base else jnp.zeros_like(turn)
+        turn = moves.turn
         c, s = jnp.cos(turn), jnp.sin(turn)
-        eye = SensorPose(base + jnp.stack([c * p[..., 0] - s * p[..., 1], s * p[..., 0] + c * p[..., 1]], -1), None, turn + yaw)
+        eye = SensorPose(base[..., :2] + jnp.stack([c * p[..., 0] - s * p[..., 1], s * p[..., 0] + c * p[..., 1]], -1), None, turn + yaw)
     else:
         p = sensor_position(m, jnp.zeros(2), body)
         yaw = turn = jnp.zeros(m.shape[:2])
-        eye = SensorPose(p[..., :2] + base, p[..., 2] if body.dim_p == 3 else None, None)
-    if hop_z > 0:
-        z = jnp.stack(heights(jax.random.fold_in(k_base, 3), mode, n_transitions, hop_z))
-        eye = eye._replace(z=(EYE_HEIGHT if eye.z is None else eye.z) + z)
-        base = jnp.concatenate([base, z[..., None]], -1)
-    if world == "ether":
-        s = sense(room, eye, resolution=resolution).reshape(2, n_transitions, -1)
-    else:
-        s = render(room, eye, resolution=resolution).reshape(2, n_transitions, -1)
+        eye = SensorPose(p[..., :2] + base[..., :2], p[..., 2] if body.dim_p == 3 else None, None)
+    if base.shape[-1] == 3:
+        eye = eye._replace(z=(EYE_HEIGHT if eye.z is None else eye.z) + base[..., 2])
+    s = world(spec.world).sense(env, eye, spec.resolution).reshape(2, n, -1)
     return Transitions(m[0], s[0], m[1], s[1], p[0], p[1], base[0], base[1], yaw[0], yaw[1], turn[0], turn[1])
+
+
+def explore_room(key: jax.Array, env, spec: "Exploration") -> Transitions:
+    """The transitions of every mode of spec in one room, (n_modes, n_transitions, ...): each exploration's moves from the
+    same key (so the built-in modes share their motor draws and hops), sensed together.
+
+    An exploration is a function (key, n, spec) -> Moves registered by name (`plugins.register("exploration", NAME)`);
+    nominal, static and dynamic are `hops` with their mode's rule.
+    """
+    moves = [get_component("exploration", name)(key, n=spec.n_transitions, spec=spec) for name in spec.modes]
+    stacked = jax.tree.map(lambda *x: jnp.stack(x), *moves)
+    return jax.vmap(lambda mv: sense_moves(mv, env, spec))(stacked)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -147,7 +191,7 @@ class Exploration:
 
     n_rooms: int = 10
     n_transitions: int = 10_000
-    modes: tuple[int, ...] = (0, 1, 2)
+    modes: tuple[str, ...] = MODES
     resolution: int = 16
     static_base: str = "origin"
     style: Style = Style()
@@ -159,7 +203,7 @@ class Exploration:
     @classmethod
     def of(cls, cfg) -> "Exploration":
         """The exploration of a (validated) Config."""
-        return cls(cfg.n_rooms, cfg.n_transitions, cfg.mode_indices, cfg.resolution, cfg.static_base, Style.of(cfg),
+        return cls(cfg.n_rooms, cfg.n_transitions, tuple(cfg.modes), cfg.resolution, cfg.static_base, Style.of(cfg),
                    Body.of(cfg), cfg.world, bool(cfg.turn_base), float(cfg.hop_z))
 
     def check(self) -> "Exploration":
@@ -170,8 +214,8 @@ class Exploration:
             raise ValueError(f"static_base: expected one of {STATIC_BASES}, got {self.static_base!r}")
         if not isinstance(self.style, Style):
             raise ValueError(f"style: expected a mjx_space.room.Style, got {self.style!r}")
-        if self.world not in WORLDS:
-            raise ValueError(f"world: expected one of {WORLDS}, got {self.world!r}")
+        if self.world not in plugin_names("world"):
+            raise ValueError(f"world: expected one of {plugin_names('world')}, got {self.world!r}")
         if not isinstance(self.body, Body):
             raise ValueError(f"body: expected a mjx_space.body.Body, got {self.body!r}")
         if not 0.0 <= self.hop_z < 0.4:
@@ -196,28 +240,22 @@ def explore(key: jax.Array, n_rooms: int = 10, n_transitions: int = 10_000, mode
 def explore_program(key: jax.Array, spec: Exploration):
     """`explore` of a spec taken as valid (the training program's, from its Config)."""
     k_rooms, k_explore = jax.random.split(key)
-    if spec.world == "ether":
-        rooms = jax.vmap(functools.partial(sample_ether, dim_s=3 * spec.resolution**2))(jax.random.split(k_rooms, spec.n_rooms))
-    else:
-        rooms = jax.vmap(functools.partial(sample_room, style=spec.style))(jax.random.split(k_rooms, spec.n_rooms))
+    w = world(spec.world)
+    rooms = jax.vmap(lambda k: w.sample(k, spec))(jax.random.split(k_rooms, spec.n_rooms))
     room_keys = jax.random.split(k_explore, spec.n_rooms)
-    one = functools.partial(explore_room, n_transitions=spec.n_transitions, resolution=spec.resolution,
-                            static_base=spec.static_base, body=spec.body, world=spec.world, turn_base=spec.turn_base,
-                            hop_z=spec.hop_z)
-    if spec.world == "room" and spec.style.objects == "replacement":  # one room at a time, so that the camera can branch on kinds
-        per_room = lambda keys, rs, mode: jax.lax.map(lambda kr: one(kr[0], kr[1], mode), (keys, rs))
+    one = functools.partial(explore_room, spec=spec)
+    if w.batched(spec):
+        data = jax.vmap(one)(room_keys, rooms)
     else:
-        per_room = jax.vmap(one, in_axes=(0, 0, None))
-    per_mode = jax.vmap(per_room, in_axes=(None, None, 0))
-    data = per_mode(room_keys, rooms, jnp.asarray(spec.modes))
-    return rooms, jax.tree.map(lambda x: x.reshape((x.shape[0], -1) + x.shape[3:]), data)
+        data = jax.lax.map(lambda kr: one(kr[0], kr[1]), (room_keys, rooms))
+    return rooms, jax.tree.map(lambda x: jnp.swapaxes(x, 0, 1).reshape((x.shape[1], -1) + x.shape[3:]), data)
 
 
 def check_explore_args(n_rooms: int, n_transitions: int, modes) -> tuple[int, ...]:
     """Validate exploration sizes and modes; return the mode indices."""
     check_positive_int("n_rooms", n_rooms)
     check_positive_int("n_transitions", n_transitions)
-    return tuple(mode_index(m) for m in modes)
+    return tuple(mode_name(m) for m in modes)
 
 
 def motor_grid(n: int = 7, n_motors: int = N_MOTORS) -> jax.Array:

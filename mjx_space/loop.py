@@ -22,10 +22,10 @@ from typing import Callable
 import jax
 import numpy as np
 
-from mjx_space import devices, memory
+from mjx_space import devices, memory, protocols
 from mjx_space.body import Body, check_body
 from mjx_space.checkpoints import Checkpoints
-from mjx_space.config import MODES, Config, ConfigError
+from mjx_space.config import Config, ConfigError
 from mjx_space.results import (
     EMBEDDING,
     MEDIAN,
@@ -41,6 +41,7 @@ from mjx_space.results import (
     write_outputs,
 )
 from mjx_space.explore import HOP, motor_grid
+from mjx_space.plugins import records as plugin_records
 from mjx_space.run import Program, groups, program
 from mjx_space.stats import claim_tests
 from mjx_space.train import alphas_profile
@@ -189,6 +190,7 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
     except ValueError as e:
         raise ConfigError(str(e)) from None
     memory.check(cfg, group // jax.process_count())
+    protocols.check(cfg)
     body = Body.of(cfg)
     check_body(body, motor_grid(cfg.grid_n, body.n_motors), HOP, cfg.hop_z)
     if out.exists() and not out.is_dir():
@@ -241,11 +243,12 @@ def _run_sweep(cfg: Config, out: Path, experiment: str, seed: int, resume: bool,
     finally:
         bar.close()
         ckpt.close()
-    finished.sort(key=lambda r: (r["run"], MODES.index(r["mode"])))
+    finished.sort(key=lambda r: (r["run"], cfg.modes.index(r["mode"])))
     timings["total"] = time.perf_counter() - t_start
     results = {
         **identity,
         "versions": versions(),
+        "plugins": plugin_records(cfg.plugins),
         "devices": jax.device_count(),
         "processes": jax.process_count(),
         "platform": jax.default_backend(),

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Callable, Sequence
+from typing import Any, Callable, NamedTuple, Sequence
 
 import flax.linen as nn
 import jax
@@ -11,6 +11,7 @@ import numpy as np
 
 from mjx_space.config import INITS
 from mjx_space.motors import DEFAULT, Body, motor_features
+from mjx_space.plugins import register
 
 ACTIVATIONS: dict[str, Callable] = {"selu": nn.selu, "relu": nn.relu}
 ENCODER_HIDDEN = (150, 100, 50)
@@ -192,3 +193,27 @@ def first_layer_on_h(params, dim_h: int) -> tuple[jax.Array, jax.Array]:
     """The predictor's first-layer weights on h_t and on h_t+1, each (dim_h, 200)."""
     w = params["params"]["predictor"]["dense0"]["kernel_x"]
     return w[:dim_h], w[dim_h : 2 * dim_h]
+
+
+class Network(NamedTuple):
+    """The network extension point, registered by name (`plugins.register("network", NAME)`) and picked by a config's `network`.
+
+    make(cfg, body, dim_s, precision) -> a Flax module with `encode(m) -> h` ((N, n_motors) -> (N, cfg.dim_h)) and
+    `__call__(m_t, s_t, m_tp1) -> prediction of s_t+1` ((N, dim_s), sensations scaled to [-1, 1]); precision is
+    "float32" or "bfloat16" (the evaluation asks for float32). loss(prediction, s_tp1) -> scalar replaces the mean
+    squared error; weights_on_h(params, dim_h) -> (w_t, w_tp1), where the network has them, gives the spectra of
+    the weights that read h (`spectra.png`).
+    """
+
+    make: Callable[[Any, Body, int, str], nn.Module]
+    loss: Callable[[jax.Array, jax.Array], jax.Array] | None = None
+    weights_on_h: Callable[[Any, int], tuple[jax.Array, jax.Array]] | None = None
+
+
+def make_predictor(cfg, body: Body, dim_s: int, precision: str) -> Predictor:
+    """The paper's network for a Config (its dim_h, activation, init and motor input)."""
+    return Predictor(dim_h=cfg.dim_h, dim_s=dim_s, activation=cfg.activation, precision=precision, param_init=cfg.init,
+                     motor_input=cfg.motor_input, body=body)
+
+
+PREDICTOR = register("network", "predictor")(Network(make_predictor, weights_on_h=first_layer_on_h))

@@ -45,6 +45,7 @@ def run_records(runs: list[int], modes: tuple[str, ...], metrics: dict, curves: 
             rec = {"run": run, "mode": mode, "D0": float(metrics["D0"][i, j]), "D10": float(metrics["D10"][i, j]),
                    "final_loss": float(curves[i, j, -1]), "losses": [float(x) for x in curves[i, j]]}
             rec |= {key: float(metrics[key][i, j]) for key in POSE_METRICS + SHARES if key in metrics}
+            rec |= {key: float(v[i, j]) for key, v in metrics.get("measures", {}).items()}
             for key in ("profile", "sv_h", "sv_p", "sv_w_t", "sv_w_tp1", "profile_pose"):
                 if key in metrics:
                     rec[key] = [float(x) for x in metrics[key][i, j]]
@@ -109,12 +110,18 @@ def is_flat(sv: list[float] | np.ndarray) -> bool:
     return len(sv) < 3 or bool(sv[2] < FLAT * sv[1])
 
 
+def measure_keys(runs: list[dict]) -> tuple[str, ...]:
+    """The numbers of plugin measures in a sweep's records: every scalar a record has beyond the built-in ones."""
+    built_in = set(METRICS + POSE_METRICS + SHARES + DIMS) | {"run", "mode", "final_loss"}
+    return tuple(k for k, v in (runs[0] if runs else {}).items() if k not in built_in and isinstance(v, float))
+
+
 def summarise(runs: list[dict], modes: tuple[str, ...]) -> dict:
     """Median and quartiles per mode and measure."""
     out = {}
     for mode in modes:
         out[mode] = {}
-        for key in METRICS + tuple(k for k in POSE_METRICS + DIMS if runs and k in runs[0]) + ("final_loss",):
+        for key in METRICS + tuple(k for k in POSE_METRICS + DIMS if runs and k in runs[0]) + measure_keys(runs) + ("final_loss",):
             v = np.array([r[key] for r in runs if r["mode"] == mode], float)
             out[mode][key] = {"median": float(np.median(v)), "q25": float(np.quantile(v, 0.25)),
                               "q75": float(np.quantile(v, 0.75)), "n": int(v.size)}
@@ -129,6 +136,9 @@ def format_summary(results: dict) -> str:
         lines.append(f"{mode:8s} {cell('D0'):>28s} {cell('D10'):>28s}")
         if "D0_pose" in s:
             lines.append(f"{'  pose':8s} {cell('D0_pose'):>28s} {cell('D10_pose'):>28s}")
+    extra = measure_keys(results["runs"])
+    for key in extra:
+        lines.append(f"{key:28s} " + "  ".join(f"{mode} {s[key]['median']:.4g}" for mode, s in results["summary"].items()))
     first = next(iter(results["summary"].values()), {})
     if "dim_h_pr" in first:
         lines.append(f"{'mode':8s} {'dim h: count, PR':>28s} {'dim p: count, PR':>28s}  (medians)")
@@ -142,7 +152,7 @@ def csv_text(results: dict) -> str:
     """results.csv: one row per (run, mode)."""
     buf = io.StringIO()
     w = csv.writer(buf)
-    pose = [k for k in POSE_METRICS + DIMS if results["runs"] and k in results["runs"][0]]
+    pose = [k for k in POSE_METRICS + DIMS if results["runs"] and k in results["runs"][0]] + list(measure_keys(results["runs"]))
     w.writerow(["run", "mode", "D0", "D10", "final_loss"] + pose)
     for r in results["runs"]:
         w.writerow([r["run"], r["mode"], f"{r['D0']:.6f}", f"{r['D10']:.6f}", f"{r['final_loss']:.6f}"] + [f"{r[k]:.6f}" if isinstance(r[k], float) else str(r[k]) for k in pose])

@@ -56,30 +56,38 @@ def _differences(x: np.ndarray, y: np.ndarray, claim: str) -> np.ndarray:
     return x - y
 
 
+def paired_claim(runs: list[dict], measure: str, a: str, b: str, claim: str = "less") -> dict | None:
+    """One claim on any recorded measure (D0, a plugin measure's number...): medians, their ratio, the runs the claim's way, p.
+
+    claim "less": the one-sided paired test of a < b; "as_low_as": of a <= MARGIN x b. None where no run has both modes.
+    """
+    if claim not in RELATION:
+        raise ValueError(f"claim: expected one of {', '.join(RELATION)}, got {claim!r}")
+    x, y = paired(runs, measure, a, b)
+    if x.size == 0:
+        return None
+    d = _differences(x, y, claim)
+    p = float(wilcoxon(d, alternative="less").pvalue) if x.size >= 2 and np.any(d != 0) else float("nan")
+    test = {"measure": measure, "a": a, "b": b, "claim": claim, "alternative": "less", "n": int(x.size),
+            "median_a": float(np.median(x)), "median_b": float(np.median(y)),
+            "ratio": float(np.median(x) / np.median(y)), "median_diff": float(np.median(x - y)),
+            "n_way": int(np.sum(d < 0)), "p": p}
+    if claim == "as_low_as":
+        test["margin"] = MARGIN
+        test["median_run_ratio"] = float(np.median(x / y))
+    test["holds"] = holds(test) if np.isfinite(p) else None
+    return test
+
+
 def claim_tests(runs: list[dict]) -> list[dict]:
     """Every claim whose two modes are present: medians, their ratio, the count of runs that go the claim's way, p, whether it holds.
 
     Runs with a turning camera also have D0_pose and D10_pose: the claims are tested on them too.
     """
-    out = []
     pose = bool(runs) and "D0_pose" in runs[0]
     claims = CLAIMS + (tuple((f"{m}_pose", a, b, c) for m, a, b, c in CLAIMS) if pose else ())
-    for measure, a, b, claim in claims:
-        x, y = paired(runs, measure, a, b)
-        if x.size == 0:
-            continue
-        d = _differences(x, y, claim)
-        p = float(wilcoxon(d, alternative="less").pvalue) if x.size >= 2 and np.any(d != 0) else float("nan")
-        test = {"measure": measure, "a": a, "b": b, "claim": claim, "alternative": "less", "n": int(x.size),
-                "median_a": float(np.median(x)), "median_b": float(np.median(y)),
-                "ratio": float(np.median(x) / np.median(y)), "median_diff": float(np.median(x - y)),
-                "n_way": int(np.sum(d < 0)), "p": p}
-        if claim == "as_low_as":
-            test["margin"] = MARGIN
-            test["median_run_ratio"] = float(np.median(x / y))
-        test["holds"] = holds(test) if np.isfinite(p) else None
-        out.append(test)
-    return out
+    tests = (paired_claim(runs, measure, a, b, claim) for measure, a, b, claim in claims)
+    return [t for t in tests if t is not None]
 
 
 def verdict(test: dict) -> str:

@@ -5,7 +5,7 @@
   data(key) -> Transitions (every mode), start(key) -> TrainState (every mode),
   chunk(state, data, n_epochs) -> (state, losses), evaluate(params) -> metrics  (one mode; vmap over modes),
 and `experiment(key)` = data + start + all epochs + the metric as one program. The evaluation
-protocol is `make_evaluate(cfg, model)`; `Train.parts` holds the pieces (model, optimiser, batches)
+protocol is `make_evaluate(cfg)`; `Train.parts` holds the pieces (model, optimiser, batches)
 for tests and the bench. The sweep compiles the
 same pieces in chunks (`mjx_space.run`), so both give the same numbers.
 """
@@ -24,7 +24,10 @@ from mjx_space.config import Config
 from mjx_space.devices import precision_for
 from mjx_space.explore import Exploration, Transitions, explore_program, grid_poses, grid_positions
 from mjx_space.metric import dissimilarity, explained, project_positions, singular_values
-from mjx_space.model import Predictor, first_layer_on_h, scale_sensation
+from mjx_space.measures import measure
+from mjx_space.model import Network, scale_sensation
+from mjx_space.plugins import get as get_component
+from mjx_space.worlds import world
 
 
 @struct.dataclass
@@ -40,7 +43,7 @@ class TrainState:
 class Parts(NamedTuple):
     """The pieces a run is built from, for tests and the bench: not needed to run one."""
 
-    model: Predictor
+    model: Any
     init: Callable
     batches: Callable
     batch: Callable
@@ -66,10 +69,17 @@ def alphas_profile(cfg: Config) -> jax.Array:
     return jnp.linspace(0.0, 10.0, cfg.n_alphas)
 
 
-def make_evaluate(cfg: Config, model: Predictor) -> Callable:
+def network_of(cfg: Config) -> Network:
+    """The network a Config picks (registered by name)."""
+    return get_component("network", cfg.network)
+
+
+def make_evaluate(cfg: Config) -> Callable:
     """The evaluation protocol: h of the motor grid (float32 products, whatever trained it) against the true positions."""
     body = Body.of(cfg)
-    exact = model.clone(precision="float32")
+    network = network_of(cfg)
+    exact = network.make(cfg, body, world(cfg.world).dim_s(cfg.resolution), "float32")
+    measures = [measure(name) for name in cfg.measures]
     if body.turns:
         grid_m, grid_pose = grid_poses(cfg.grid_n, body)
         grid_p, grid_c = grid_pose[:, :2], pose_embedding(grid_pose[:, :2], grid_pose[:, 2])
@@ -85,22 +95,24 @@ def make_evaluate(cfg: Config, model: Predictor) -> Callable:
         D0_pose, D10_pose, profile_pose; the share of h's variance linear in the position and in the
         configuration (r2_position, r2_pose), and the grid's yaws.
         """
-        h = exact.apply(params, grid_m, method=Predictor.encode)
+        h = exact.apply(params, grid_m, method="encode")
         profile = dissimilarity(h, grid_p, alphas)  # alphas run from 0 to 10: D0 and D10 are its ends
-        w_t, w_tp1 = first_layer_on_h(params, cfg.dim_h)
-        pose = {}
+        pose, extra = {}, {}
+        if network.weights_on_h is not None:
+            w_t, w_tp1 = network.weights_on_h(params, cfg.dim_h)
+            extra = {"sv_w_t": jnp.linalg.svd(w_t, compute_uv=False), "sv_w_tp1": jnp.linalg.svd(w_tp1, compute_uv=False)}
+        if measures:
+            extra["measures"] = {k: jnp.asarray(v, jnp.float32) for f in measures for k, v in f(h, grid_p, grid_m).items()}
         if body.turns:
             profile_pose = dissimilarity(h, grid_c, alphas)
             pose = {"D0_pose": profile_pose[0], "D10_pose": profile_pose[-1], "profile_pose": profile_pose,
                     "r2_position": explained(h, grid_p), "r2_pose": explained(h, grid_c), "grid_yaw": grid_pose[:, 2]}
-        return pose | {
+        return pose | extra | {
             "D0": profile[0],
             "D10": profile[-1],
             "profile": profile,
             "sv_h": singular_values(h),
             "sv_p": singular_values(grid_p),
-            "sv_w_t": jnp.linalg.svd(w_t, compute_uv=False),
-            "sv_w_tp1": jnp.linalg.svd(w_tp1, compute_uv=False),
             "h": h,
             "q": project_positions(h, grid_p),
             "grid_m": grid_m,
@@ -113,8 +125,9 @@ def make_evaluate(cfg: Config, model: Predictor) -> Callable:
 def make_train(cfg: Config) -> Train:
     """Build the model, optimiser and the pure training functions for cfg (precision "auto": this machine's, `precision_for`)."""
     body = Body.of(cfg)
-    model = Predictor(dim_h=cfg.dim_h, dim_s=3 * cfg.resolution**2, activation=cfg.activation,
-                      precision=precision_for(cfg.precision), param_init=cfg.init, motor_input=cfg.motor_input, body=body)
+    network = network_of(cfg)
+    dim_s = world(cfg.world).dim_s(cfg.resolution)
+    model = network.make(cfg, body, dim_s, precision_for(cfg.precision))
     n_samples = cfg.n_rooms * cfg.n_transitions
     steps = n_samples // cfg.batch_size
     if steps < 1:
@@ -122,12 +135,11 @@ def make_train(cfg: Config) -> Train:
     schedule = optax.exponential_decay(cfg.lr, transition_steps=steps, decay_rate=cfg.lr_final_ratio ** (1 / cfg.n_epochs),
                                        staircase=True)
     tx = optax.adam(schedule)
-    evaluate = make_evaluate(cfg, model)
+    evaluate = make_evaluate(cfg)
     exploration = Exploration.of(cfg)
 
     def init(key: jax.Array) -> TrainState:
         k_init, k_train = jax.random.split(key)
-        dim_s = 3 * cfg.resolution**2
         m = jnp.zeros((1, body.n_motors))
         params = model.init(k_init, m, jnp.zeros((1, dim_s)), m)
         return TrainState(params, tx.init(params), jnp.int32(0), k_train)
@@ -138,9 +150,9 @@ def make_train(cfg: Config) -> Train:
         return jax.tree.map(lambda x: jnp.broadcast_to(x, (len(cfg.modes),) + x.shape), state)
 
     def loss_fn(params, m_t, s_t, m_tp1, s_tp1):
-        """The mean squared error of the predicted s_t+1 on one batch; sensations already scaled to [-1, 1]."""
+        """The network's loss (the mean squared error unless it brings its own) of the predicted s_t+1 on one batch, sensations scaled."""
         pred = model.apply(params, m_t, s_t, m_tp1)
-        return jnp.mean((pred - s_tp1) ** 2)
+        return network.loss(pred, s_tp1) if network.loss is not None else jnp.mean((pred - s_tp1) ** 2)
 
     noisy = cfg.noise_motor > 0 or cfg.noise_sensor > 0
 

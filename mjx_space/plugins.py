@@ -1,0 +1,104 @@
+"""Bring your own: the registries of networks, explorations, worlds and measures, and the loading of plugins.
+
+A plugin is a Python file or an importable module that registers components when it is imported:
+
+    from mjx_space.plugins import register
+
+    @register("measure", "spread")
+    def spread(h, p, grid_m):
+        return {"spread": h.std()}
+
+A config names its plugins under `plugins` and picks components by name (`network`, `modes`, `world`,
+`measures`). Today's components are registered the same way by the modules that define them
+(`model`, `explore`, `worlds`, `measures`); their names are known here without importing them, so
+that `mjx_space.config` can validate a config without JAX. The protocols are in docs/extending.md and
+in the docstrings of `network`, `explore.explore_room`, `worlds` and `measures`; `check` tries the
+chosen components on small inputs before a sweep does any work. This module imports no JAX.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import importlib.util
+import sys
+from pathlib import Path
+from typing import Any, Callable
+
+KINDS = ("network", "exploration", "world", "measure")
+BUILT_IN = {"network": ("predictor",), "exploration": ("nominal", "static", "dynamic"), "world": ("room", "ether"), "measure": ()}
+_HOME = {"network": "mjx_space.model", "exploration": "mjx_space.explore", "world": "mjx_space.worlds", "measure": "mjx_space.measures"}
+_REGISTRY: dict[str, dict[str, Any]] = {kind: {} for kind in KINDS}
+_LOADED: dict[str, dict[str, str]] = {}
+
+
+class PluginError(ValueError):
+    """A plugin that cannot be imported, a name that is not registered, or a component that breaks its protocol."""
+
+
+def register(kind: str, name: str) -> Callable[[Any], Any]:
+    """A decorator that registers a component of `kind` under `name` (a name already taken by another component is refused)."""
+    if kind not in KINDS:
+        raise PluginError(f"register: kind must be one of {', '.join(KINDS)}, got {kind!r}")
+    if not isinstance(name, str) or not name.isidentifier():
+        raise PluginError(f"register: a {kind}'s name must be an identifier, got {name!r}")
+
+    def add(component: Any) -> Any:
+        old = _REGISTRY[kind].get(name)
+        same = old is not None and getattr(old, "__qualname__", None) == getattr(component, "__qualname__", None) \
+            and getattr(old, "__module__", None) == getattr(component, "__module__", None)
+        if old is not None and not same:
+            raise PluginError(f"register: the {kind} name '{name}' is taken (by {getattr(old, '__module__', '?')})")
+        _REGISTRY[kind][name] = component
+        return component
+
+    return add
+
+
+def names(kind: str) -> tuple[str, ...]:
+    """Every name a config may pick for `kind`: the built-in ones, then those registered by plugins."""
+    return BUILT_IN[kind] + tuple(n for n in _REGISTRY[kind] if n not in BUILT_IN[kind])
+
+
+def get(kind: str, name: str) -> Any:
+    """The component registered as `name` (importing the module that holds the built-in ones)."""
+    if name in BUILT_IN[kind] and name not in _REGISTRY[kind]:
+        importlib.import_module(_HOME[kind])
+    if name not in _REGISTRY[kind]:
+        raise PluginError(f"no {kind} named '{name}' (registered: {', '.join(names(kind)) or 'none'})")
+    return _REGISTRY[kind][name]
+
+
+def _source(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def load(plugin: str) -> dict[str, str]:
+    """Import one plugin (a .py file's path, or a module's dotted name) once; its record: name, file, sha256 of its source."""
+    if plugin in _LOADED:
+        return _LOADED[plugin]
+    try:
+        if plugin.endswith(".py"):
+            path = Path(plugin).resolve()
+            if not path.is_file():
+                raise PluginError(f"plugins: {plugin}: no such file")
+            name = f"mjx_space_plugin_{path.stem}_{hashlib.sha256(str(path).encode()).hexdigest()[:8]}"
+            spec = importlib.util.spec_from_file_location(name, path)
+            module = importlib.util.module_from_spec(spec)
+            sys.modules[name] = module
+            spec.loader.exec_module(module)
+        else:
+            module = importlib.import_module(plugin)
+            path = Path(module.__file__)
+    except PluginError:
+        raise
+    except Exception as e:  # a plugin may fail in any way: say which and how, in one line
+        first = str(e).splitlines()[0] if str(e) else ""
+        raise PluginError(f"plugins: {plugin}: cannot import it ({type(e).__name__}: {first})") from None
+    _LOADED[plugin] = {"plugin": plugin, "file": str(path), "sha256": _source(path)}
+    return _LOADED[plugin]
+
+
+def records(plugins: tuple[str, ...]) -> list[dict[str, str]]:
+    """What results.json records of a config's plugins: each one's name, file and source hash (imported if need be)."""
+    return [load(p) for p in plugins]

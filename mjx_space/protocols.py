@@ -1,0 +1,86 @@
+"""The chosen components tried on small inputs before a sweep does any work: a plugin that breaks its protocol is one line, exit 2.
+
+Every check traces the component with `jax.eval_shape` (nothing is computed) and compares the shapes and
+dtypes it gives with what the pipeline reads; an exception raised while tracing it is reported the same
+way. The protocols: `model.Network`, `explore.Moves` (explorations), `worlds.World`, `measures`.
+"""
+
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+
+from mjx_space.body import Body
+from mjx_space.config import Config, ConfigError
+from mjx_space.explore import Exploration, Moves
+from mjx_space.measures import measure
+from mjx_space.plugins import get
+from mjx_space.results import DIMS, METRICS, POSE_METRICS, SHARES
+from mjx_space.scene import SensorPose
+from mjx_space.worlds import World
+
+N = 4
+SHAPE = jax.ShapeDtypeStruct
+
+
+def _shape(x) -> str:
+    return f"{tuple(x.shape)} {x.dtype}" if hasattr(x, "shape") else type(x).__name__
+
+
+def _trace(what: str, fn, *args):
+    try:
+        return jax.eval_shape(fn, *args)
+    except ConfigError:
+        raise
+    except Exception as e:  # the component's own failure, in one line
+        first = str(e).splitlines()[0] if str(e) else ""
+        raise ConfigError(f"{what}: fails on small inputs ({type(e).__name__}: {first})") from None
+
+
+def _expect(what: str, x, shape: tuple, kind: str) -> None:
+    ok = hasattr(x, "shape") and tuple(x.shape) == shape and (jnp.issubdtype(x.dtype, jnp.floating) if kind == "float"
+                                                               else x.dtype == jnp.dtype(kind))
+    if not ok:
+        raise ConfigError(f"{what}: gives {_shape(x)}, expected {shape} {kind}")
+
+
+def check(cfg: Config) -> None:
+    """ConfigError (one line) naming the first chosen component that breaks its protocol."""
+    body, spec = Body.of(cfg), Exploration.of(cfg)
+    key = SHAPE((2,), jnp.uint32)
+    w = get("world", cfg.world)
+    if not isinstance(w, World):
+        raise ConfigError(f"world '{cfg.world}': registered a {type(w).__name__}, expected a mjx_space.worlds.World")
+    dim_s = w.dim_s(cfg.resolution)
+    for name in cfg.modes:
+        moves = _trace(f"exploration '{name}'", lambda k: get("exploration", name)(jax.random.wrap_key_data(k), n=N, spec=spec), key)
+        if not isinstance(moves, Moves):
+            raise ConfigError(f"exploration '{name}': gives a {type(moves).__name__}, expected a mjx_space.explore.Moves")
+        _expect(f"exploration '{name}': m", moves.m, (2, N, body.n_motors), "float32")
+        _expect(f"exploration '{name}': base", moves.base, (2, N, 2 + (cfg.hop_z > 0)), "float32")
+        if body.turns:
+            _expect(f"exploration '{name}': turn", moves.turn, (2, N), "float32")
+    env = _trace(f"world '{cfg.world}': sample", lambda k: w.sample(jax.random.wrap_key_data(k), spec), key)
+    z = SHAPE((N,), jnp.float32) if body.dim_p == 3 or cfg.hop_z > 0 else None
+    yaw = SHAPE((N,), jnp.float32) if body.turns else None
+    s = _trace(f"world '{cfg.world}': sense", lambda e, pose: w.sense(e, pose, cfg.resolution), env,
+               SensorPose(SHAPE((N, 2), jnp.float32), z, yaw))
+    _expect(f"world '{cfg.world}': sense", s, (N, cfg.resolution, cfg.resolution, w.channels), "uint8")
+    network = get("network", cfg.network)
+    model = network.make(cfg, body, dim_s, "float32")
+    m, ss = SHAPE((N, body.n_motors), jnp.float32), SHAPE((N, dim_s), jnp.float32)
+    params = _trace(f"network '{cfg.network}': init", lambda k, a, b: model.init(jax.random.wrap_key_data(k), a, b, a), key, m, ss)
+    h = _trace(f"network '{cfg.network}': encode", lambda p, a: model.apply(p, a, method="encode"), params, m)
+    _expect(f"network '{cfg.network}': encode", h, (N, cfg.dim_h), "float")
+    pred = _trace(f"network '{cfg.network}'", lambda p, a, b: model.apply(p, a, b, a), params, m, ss)
+    _expect(f"network '{cfg.network}': its prediction of s_t+1", pred, (N, dim_s), "float")
+    taken = set(METRICS + POSE_METRICS + SHARES + DIMS) | {"final_loss", "run", "mode"}
+    for name in cfg.measures:
+        out = _trace(f"measure '{name}'", measure(name), SHAPE((N, cfg.dim_h), jnp.float32), SHAPE((N, body.dim_p), jnp.float32), m)
+        if not isinstance(out, dict) or not out:
+            raise ConfigError(f"measure '{name}': gives {type(out).__name__}, expected a dict of named scalars")
+        for k, v in out.items():
+            _expect(f"measure '{name}': '{k}'", v, (), "float")
+            if k in taken:
+                raise ConfigError(f"measure '{name}': the name '{k}' is taken (by a recorded number or another measure)")
+            taken.add(k)
