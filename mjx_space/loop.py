@@ -233,7 +233,7 @@ def _run_sweep(cfg: Config, out: Path, experiment: str, seed: int, resume: bool,
                 timings[k] += v
             new = [i for i in range(real) if runs[i] not in done]
             fresh = [runs[i] for i in new]
-            finished += run_records(fresh, cfg.modes, {k: v[new] for k, v in metrics.items()}, curve[new])
+            finished += run_records(fresh, cfg.modes, jax.tree.map(lambda v: v[new], metrics), curve[new])
             done.update(fresh)
             if devices.is_main():
                 embedding_path(ckpt.root, 0).parent.mkdir(exist_ok=True)

@@ -71,8 +71,9 @@ def _panel_title(rec: dict, with_flat: bool = True) -> str:
 
 
 def _by_mode(results: dict, key: str) -> dict[str, np.ndarray]:
-    modes = results["config"]["modes"]
-    return {m: np.array([r[key] for r in results["runs"] if r["mode"] == m], float) for m in modes}
+    """Each mode's values of key over its runs (modes whose runs lack it left out: a network without weights on h)."""
+    values = {m: [r[key] for r in results["runs"] if r["mode"] == m and key in r] for m in results["config"]["modes"]}
+    return {m: np.array(v, float) for m, v in values.items() if v}
 
 
 def dissimilarity_figure(results: dict):
@@ -220,6 +221,10 @@ def spectra_figure(results: dict):
                 np.median([r["dim_h_pr"] for r in results["runs"] if r["mode"] == m]))
             for m in _by_mode(results, "sv_h") if results["runs"] and "dim_h_pr" in results["runs"][0]}
     for ax, key, title in zip(axes, ("sv_h", "sv_w_t", "sv_w_tp1"), ("embedding h", "weights on h_t", "weights on h_t+1")):
+        if not _by_mode(results, key):
+            ax.text(0.5, 0.5, "not recorded: the network\ngives no weights on h", ha="center", va="center", fontsize=8,
+                    transform=ax.transAxes)
+            x = np.arange(1, 2)
         for mode, sv in _by_mode(results, key).items():
             sv = sv / np.maximum(sv[:, :1], 1e-30)
             x = np.arange(1, sv.shape[1] + 1)

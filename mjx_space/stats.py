@@ -105,6 +105,8 @@ def way(test: dict) -> str:
 
 def format_tests(tests: list[dict]) -> str:
     """The tests as a small table: medians, their ratio, the runs that go the claim's way, one-sided p, the verdict at ALPHA."""
+    if not tests:
+        return "(no claim of the paper compares these modes)"
     lines = [f"{'claim':34s} {'n':>3s} {'median a':>9s} {'median b':>9s} {'a / b':>6s} {'runs':>5s} {'p':>9s}  "
              f"verdict at p < {ALPHA}"]
     for t in tests:
