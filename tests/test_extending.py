@@ -104,3 +104,9 @@ def test_a_taken_name_is_refused_and_the_same_component_may_register_again():
         return {}
 
     assert twice(twice_registered) is twice_registered and register("measure", "twice_registered")(twice_registered)
+
+
+def test_the_notebooks_plugins_are_the_pages():
+    """docs/extending/ (the files notebooks/03_extending.ipynb's sweeps ran) holds the page's plugins, unchanged."""
+    for name in ("wide_net.py", "procrustes.py"):
+        assert (ROOT / "docs" / "extending" / name).read_text() == FILES[name]
