@@ -76,12 +76,16 @@ def paired(a: dict[int, float], b: dict[int, float]) -> dict:
 
 
 def report(out: Path) -> dict:
-    """The study's table (OUT/table.md) and numbers (OUT/dimension.json) from the finished and partial settings."""
-    rows = {}
+    """The study's table (OUT/table.md) and numbers (OUT/dimension.json) from the finished settings, and from an unfinished
+    one's checkpoints the runs it has finished (said so)."""
+    rows, partial = {}, []
     for name in settings():
-        path = out / name / "results.json"
+        path, unfinished = out / name / "results.json", out / name / "checkpoints" / "runs.json"
         if path.exists():
             rows[name] = json.loads(path.read_text())
+        elif unfinished.exists() and json.loads(unfinished.read_text()):
+            rows[name] = {"runs": json.loads(unfinished.read_text())}  # an unfinished sweep: the runs it has finished
+            partial.append(name)
     out_json, lines = {"settings": {}, "third_dimension": {}}, []
     lines.append("| setting | runs | mode | D0 | D10 | sv3 / sv2 of h | dim h (count, PR) | dim p (count, PR) |")
     lines.append("|---|---|---|---|---|---|---|---|")
@@ -97,6 +101,11 @@ def report(out: Path) -> dict:
             lines.append(f"| {name} | {n} | {mode} | {e['D0']:.4f} | {e['D10']:.4f} | {e['sv3_sv2']:.3f} | "
                          f"{e['dim_h_count']:.0f}, {e['dim_h_pr']:.2f} | {e['dim_p_count']:.0f}, {e['dim_p_pr']:.2f} |")
         out_json["settings"][name] = {"runs": n, "medians": entry, "claims": claim_tests(res["runs"])}
+    missing = [name for name in settings() if name not in rows]
+    if partial:
+        lines += ["", f"Unfinished, its finished runs only (from its checkpoints): {', '.join(partial)}."]
+    if missing:
+        lines += ["", f"Not run yet: {', '.join(missing)}."]
     lines += ["", "Nominal's h against the planar body's of the same dim_h, paired by run (one-sided Wilcoxon, p < 0.01):", "",
               "| setting | against | runs | measure | median | planar's | ratio | runs its way | p | shown |", "|---|---|---|---|---|---|---|---|---|---|"]
     for name, res in rows.items():
