@@ -15,7 +15,9 @@ import numpy as np
 
 from mjx_space import devices
 from mjx_space.config import Config
+from mjx_space.explore import Exploration
 from mjx_space.train import make_train
+from mjx_space.worlds import world
 
 
 def run_key(seed: int, run: int) -> jax.Array:
@@ -45,9 +47,9 @@ class Program:
     def __init__(self, cfg: Config, group: int):
         self.cfg, self.group = cfg, group
         self.train = t = make_train(cfg)
-        # With objects drawn with replacement the camera branches on each object's kind, which needs
-        # rooms that are not batched: a device's runs are then made one after the other.
-        sequential = cfg.world == "room" and cfg.objects == "replacement"
+        # A world whose rooms cannot be batched (the camera branching on each object's kind when objects are
+        # drawn with replacement) says so: a device's runs are then made one after the other.
+        sequential = not world(cfg.world).batched(Exploration.of(cfg))
         self.data = devices.over_runs(lambda keys: jax.lax.map(t.data, keys) if sequential else jax.vmap(t.data)(keys))
         self.start = devices.over_runs(jax.vmap(t.start))
         # The metric runs on one device: its LAPACK calls (lstsq, SVD) from two device threads at
