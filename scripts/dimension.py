@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 from scipy.stats import wilcoxon
 
-from mjx_space.config import MODES, load_config, load_experiments
+from mjx_space.config import MODES, load_config, load_experiments, make_config, upgrade_recorded
 from mjx_space.devices import use_cpu_cores
 from mjx_space.stats import ALPHA, claim_tests, format_tests
 
@@ -40,7 +40,8 @@ def finished(out: Path, name: str) -> dict | None:
     if not path.exists():
         return None
     res = json.loads(path.read_text())
-    return res if res["config"] == load_config(name).to_dict() else None
+    recorded = make_config(upgrade_recorded(res["config"])).to_dict()  # keys added since: the values they had then
+    return res if recorded == load_config(name).to_dict() else None
 
 
 def run(out: Path, name: str, seed: int = 0) -> dict:
