@@ -35,8 +35,8 @@ ARMS = ("planar", "vertical")
 
 MAX_GRID = 50_000  # evaluation grid states of a lattice: the metric's pairs grow as the square
 QMC_POINTS = 4096  # beyond MAX_GRID, the grid is this many scrambled Sobol' points (a power of 2)
-LIFT_MAX = 0.4  # metres (as mjx_space.motors): the sensor stays between the objects' tops and the walls'
-HOP_Z_MAX = 0.4
+LIFT_MAX = 0.4  # metres: a lift keeps the sensor between the objects' tops (0.9 m) and the walls' (2 m) around 1.6 m
+HOP_Z_MAX = 0.4  # metres: as the lift, for a flying base's heights
 
 PACKAGE_FILE = Path(str(resources.files("mjx_space") / "experiments.yaml"))
 

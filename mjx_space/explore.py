@@ -10,7 +10,7 @@ import jax.numpy as jnp
 from flax import struct
 
 from mjx_space.body import DEFAULT, N_MOTORS, Body, sensor_pose, sensor_position
-from mjx_space.config import MAX_GRID, QMC_POINTS
+from mjx_space.config import HOP_Z_MAX, MAX_GRID, QMC_POINTS
 from mjx_space.checks import check_positive_int
 from mjx_space.config import MODES, STATIC_BASES
 from mjx_space.plugins import get as get_component
@@ -218,8 +218,8 @@ class Exploration:
             raise ValueError(f"world: expected one of {plugin_names('world')}, got {self.world!r}")
         if not isinstance(self.body, Body):
             raise ValueError(f"body: expected a mjx_space.body.Body, got {self.body!r}")
-        if not 0.0 <= self.hop_z < 0.4:
-            raise ValueError(f"hop_z: expected metres in [0, 0.4), got {self.hop_z!r}")
+        if not 0.0 <= self.hop_z < HOP_Z_MAX:
+            raise ValueError(f"hop_z: expected metres in [0, {HOP_Z_MAX}), got {self.hop_z!r}")
         return self
 
 

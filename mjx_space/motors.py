@@ -11,7 +11,7 @@ import dataclasses
 import jax
 import jax.numpy as jnp
 
-from mjx_space.config import ARMS, CAMERA_YAWS, MOTOR_INPUTS
+from mjx_space.config import ARMS, CAMERA_YAWS, LIFT_MAX, MOTOR_INPUTS
 
 REACH = 1.5  # metres: the arm's length, whatever its number of segments
 YAW_RADIUS = 0.5  # metres: in a pose's embedding, a turn counts as a move on a circle of this radius
@@ -19,7 +19,6 @@ YAW_RADIUS = 0.5  # metres: in a pose's embedding, a turn counts as a move on a 
 
 SHOULDER = 1.45  # metres: the vertical arm's shoulder, midway between the objects' tops (0.9) and the walls' (2.0)
 PITCH_RANGE = 1.0  # radians: each pitch joint of the vertical arm moves in [-PITCH_RANGE, PITCH_RANGE]
-LIFT_MAX = 0.4  # metres: the lift keeps the sensor between the objects' tops and the walls' (1.6 +- 0.4)
 
 
 @dataclasses.dataclass(frozen=True)
