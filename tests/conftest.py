@@ -5,9 +5,16 @@ and a second run of the suite do not compile the same programs again."""
 
 import os
 
+import pytest
+
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 
 from mjx_space.devices import use_cpu_cores  # noqa: E402
 
 use_cpu_cores()
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """The tests marked slow first (in their files' order), so that `-n 2` never starts a two-minute sweep last."""
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
