@@ -2,6 +2,7 @@
 
     python scripts/dimension.py [--out docs/dimension] [--only NAME ...]   # runs what is unfinished, then reports
     python scripts/dimension.py --report-only
+    python scripts/dimension.py --out /work/study --publish docs/dimension   # a study run elsewhere, into the docs
 
 Every `dim_*` experiment of the package's experiments file is one setting (a body, dim_h 3 or 5, full
 size, 10 runs, float32). Each is a sweep into OUT/<name>/ (results.json, results.csv, the figures);
@@ -9,13 +10,16 @@ a finished one is skipped, an unfinished one resumes from its checkpoints. The r
 OUT/dimension.json) pairs the runs of a 3-D setting with the planar one of the same dim_h (same seed,
 same motor draws): the third centred singular value of nominal's h over its second, the estimated
 dimensions (the count of singular values over a tenth of the first, the participation ratio), and the
-paper's orderings per setting, each a one-sided paired Wilcoxon test at p < 0.01.
+paper's orderings per setting, each a one-sided paired Wilcoxon test at p < 0.01. `--publish DOCS` copies each
+finished setting's results and figures into DOCS/<name>/, an unfinished one's finished runs (its checkpoints'
+runs.json) as DOCS/<name>/unfinished_runs.json, and writes the report there from those files alone.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import sys
 from pathlib import Path
 
@@ -27,6 +31,8 @@ from mjx_space.devices import use_cpu_cores
 from mjx_space.stats import ALPHA, claim_tests, format_tests
 
 PREFIX = "dim_"
+UNFINISHED = "unfinished_runs.json"
+PUBLISHED = ("results.json", "results.csv", "embedding_median.npz", "*.png")
 
 
 def settings() -> list[str]:
@@ -76,16 +82,43 @@ def paired(a: dict[int, float], b: dict[int, float]) -> dict:
             "n_way": int(np.sum(x > y)), "shown": p < ALPHA}
 
 
+def unfinished_runs(folder: Path) -> list[dict]:
+    """An unfinished sweep's finished runs: from its checkpoints, or as published (empty if none)."""
+    for path in (folder / "checkpoints" / "runs.json", folder / UNFINISHED):
+        if path.exists():
+            return json.loads(path.read_text())
+    return []
+
+
+def publish(out: Path, docs: Path) -> dict:
+    """Copy what the study in OUT has made into DOCS (results and figures, or an unfinished setting's runs), then report there."""
+    for name in settings():
+        src, dst = out / name, docs / name
+        runs = unfinished_runs(src) if not (src / "results.json").exists() else []
+        if not (src / "results.json").exists() and not runs:
+            continue
+        if dst.exists():
+            shutil.rmtree(dst)
+        dst.mkdir(parents=True)
+        if runs:
+            (dst / UNFINISHED).write_text(json.dumps(runs) + "\n")
+            continue
+        for pattern in PUBLISHED:
+            for f in src.glob(pattern):
+                shutil.copy2(f, dst / f.name)
+    return report(docs)
+
+
 def report(out: Path) -> dict:
     """The study's table (OUT/table.md) and numbers (OUT/dimension.json) from the finished settings, and from an unfinished
     one's checkpoints the runs it has finished (said so)."""
     rows, partial = {}, []
     for name in settings():
-        path, unfinished = out / name / "results.json", out / name / "checkpoints" / "runs.json"
+        path, unfinished = out / name / "results.json", unfinished_runs(out / name)
         if path.exists():
             rows[name] = json.loads(path.read_text())
-        elif unfinished.exists() and json.loads(unfinished.read_text()):
-            rows[name] = {"runs": json.loads(unfinished.read_text())}  # an unfinished sweep: the runs it has finished
+        elif unfinished:
+            rows[name] = {"runs": unfinished}
             partial.append(name)
     out_json, lines = {"settings": {}, "third_dimension": {}}, []
     lines.append("| setting | runs | mode | D0 | D10 | sv3 / sv2 of h | dim h (count, PR) | dim p (count, PR) |")
@@ -104,7 +137,8 @@ def report(out: Path) -> dict:
         out_json["settings"][name] = {"runs": n, "medians": entry, "claims": claim_tests(res["runs"])}
     missing = [name for name in settings() if name not in rows]
     if partial:
-        lines += ["", f"Unfinished, its finished runs only (from its checkpoints): {', '.join(partial)}."]
+        lines += ["", f"Unfinished, the runs it has finished so far only (its checkpoints' runs.json, published as "
+                  f"NAME/{UNFINISHED}): {', '.join(partial)}."]
     if missing:
         lines += ["", f"Not run yet: {', '.join(missing)}."]
     lines += ["", "Nominal's h against the planar body's of the same dim_h, paired by run (one-sided Wilcoxon, p < 0.01):", "",
@@ -133,7 +167,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=Path("docs/dimension"))
     parser.add_argument("--only", nargs="*", help="these settings only (in the file's order otherwise)")
     parser.add_argument("--report-only", action="store_true")
+    parser.add_argument("--publish", type=Path, metavar="DOCS", help="copy OUT's results into DOCS and report there (runs nothing)")
     args = parser.parse_args(argv)
+    if args.publish:
+        publish(args.out, args.publish)
+        print((args.publish / "table.md").read_text())
+        return 0
     if not args.report_only:
         use_cpu_cores()
         for name in args.only or settings():
