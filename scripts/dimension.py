@@ -7,7 +7,7 @@
 Every `dim_*` experiment of the package's experiments file is one setting (a body, dim_h 3 or 5, full
 size, 10 runs, float32). Each is a sweep into OUT/<name>/ (results.json, results.csv, the figures);
 a finished one is skipped, an unfinished one resumes from its checkpoints. The report (OUT/table.md,
-OUT/dimension.json) pairs the runs of a 3-D setting with the planar one of the same dim_h (same seed,
+OUT/dimension.json, OUT/study.png) pairs the runs of a 3-D setting with the planar one of the same dim_h (same seed,
 same motor draws): the third centred singular value of nominal's h over its second, the estimated
 dimensions (the count of singular values over a tenth of the first, the participation ratio), and the
 paper's orderings per setting, each a one-sided paired Wilcoxon test at p < 0.01. `--publish DOCS` copies each
@@ -109,8 +109,50 @@ def publish(out: Path, docs: Path) -> dict:
     return report(docs)
 
 
+def figure(rows: dict[str, dict], path: Path) -> None:
+    """study.png: per setting, each run's third singular value of h over its second and h's estimated dimension, against p's."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from mjx_space.plots import COLOURS, _save
+
+    bodies = [name for name in settings() if not name.endswith("_h5")]
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6), constrained_layout=True)
+    for col, suffix in enumerate(("", "_h5")):
+        for row, (label, key) in enumerate((("sv3 / sv2", third_over_second), ("dimension (count)", lambda r: r["dim_h_count"]))):
+            ax = axes[row, col]
+            for i, body in enumerate(bodies):
+                res = rows.get(body + suffix)
+                if res is None:
+                    ax.text(i, 0.5, "not run\nyet", ha="center", va="center", transform=ax.get_xaxis_transform(), color="0.5", fontsize=8)
+                    continue
+                for j, mode in enumerate(MODES):
+                    y = np.array(list(per_run(res, mode, key).values()))
+                    x = i + 0.22 * (j - 1) + np.linspace(-0.05, 0.05, len(y))
+                    ax.scatter(x, y, s=12, color=COLOURS.get(mode, "k"), label=mode if i == 0 else None, zorder=3)
+                    ax.hlines(np.median(y), x.min() - 0.04, x.max() + 0.04, color=COLOURS.get(mode, "k"), lw=1.5, zorder=2)
+                p_key = (lambda r: r["sv_p"][2] / r["sv_p"][1] if len(r["sv_p"]) > 2 else 0.0) if row == 0 else (lambda r: r["dim_p_count"])
+                ax.hlines(np.median(list(per_run(res, MODES[0], p_key).values())), i - 0.4, i + 0.4, color="k", ls="--", lw=1,
+                          label="p" if i == 0 else None, zorder=1)
+            ticks = [b.removeprefix(PREFIX) + (f"\n{len({r['run'] for r in rows[b + suffix]['runs']})} runs" if b + suffix in rows else "")
+                     for b in bodies]
+            ax.set_xticks(range(len(bodies)), ticks)
+            ax.set_xlim(-0.6, len(bodies) - 0.4)
+            ax.set_ylabel(label)
+            ax.set_title(f"dim_h {5 if suffix else 3}: {'third singular value of h over its second' if row == 0 else 'estimated dimension of h'}",
+                         fontsize=9)
+            ax.grid(axis="y", alpha=0.3)
+    axes[1, 0].set_ylim(0.5, 5.5)
+    axes[1, 1].set_ylim(0.5, 5.5)
+    fig.legend(*axes[0, 0].get_legend_handles_labels(), loc="outside right upper", fontsize=8)
+    fig.suptitle("h on the evaluation grid, each run a dot, medians as bars; p's median dashed", fontsize=10)
+    _save(fig, path)
+
+
 def report(out: Path) -> dict:
-    """The study's table (OUT/table.md) and numbers (OUT/dimension.json) from the finished settings, and from an unfinished
+    """The study's table (OUT/table.md), numbers (OUT/dimension.json) and figure (OUT/study.png) from the finished settings, and from an unfinished
     one's checkpoints the runs it has finished (said so)."""
     rows, partial = {}, []
     for name in settings():
@@ -157,6 +199,7 @@ def report(out: Path) -> dict:
     for name, res in rows.items():
         lines += [f"{name}:", "", "```", format_tests(claim_tests(res["runs"])), "```", ""]
     out.mkdir(parents=True, exist_ok=True)
+    figure(rows, out / "study.png")
     (out / "table.md").write_text("\n".join(lines) + "\n")
     (out / "dimension.json").write_text(json.dumps(out_json, indent=1) + "\n")
     return out_json
