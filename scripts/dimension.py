@@ -2,7 +2,7 @@
 
     python scripts/dimension.py [--out docs/dimension] [--only NAME ...]   # runs what is unfinished, then reports
     python scripts/dimension.py --report-only
-    python scripts/dimension.py --out /work/study --publish docs/dimension   # a study run elsewhere, into the docs
+    python scripts/dimension.py --out ~/dimension_study --publish docs/dimension   # a study run elsewhere, into the docs
 
 Every `dim_*` experiment of the package's experiments file is one setting (a body, dim_h 3 or 5, full
 size, 10 runs, float32). Each is a sweep into OUT/<name>/ (results.json, results.csv, the figures);
