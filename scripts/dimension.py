@@ -163,8 +163,8 @@ def report(out: Path) -> dict:
             rows[name] = {"runs": unfinished}
             partial.append(name)
     out_json, lines = {"settings": {}, "third_dimension": {}}, []
-    lines.append("| setting | runs | mode | D0 | D10 | sv3 / sv2 of h | dim h (count, PR) | dim p (count, PR) |")
-    lines.append("|---|---|---|---|---|---|---|---|")
+    lines.append("| setting | runs | mode | D0 | D10 | sv3 / sv2 of h | dim h (count, PR) | dim p (count, PR) | runs with dim h = dim p (count) |")
+    lines.append("|---|---|---|---|---|---|---|---|---|")
     for name, res in rows.items():
         n = len({r["run"] for r in res["runs"]})
         entry = {}
@@ -174,8 +174,10 @@ def report(out: Path) -> dict:
                            "dim_h_count": med(lambda r: r["dim_h_count"]), "dim_h_pr": med(lambda r: r["dim_h_pr"]),
                            "dim_p_count": med(lambda r: r["dim_p_count"]), "dim_p_pr": med(lambda r: r["dim_p_pr"])}
             e = entry[mode]
+            e["dim_h_is_dim_p"] = sum(r["dim_h_count"] == r["dim_p_count"] for r in res["runs"] if r["mode"] == mode)
             lines.append(f"| {name} | {n} | {mode} | {e['D0']:.4f} | {e['D10']:.4f} | {e['sv3_sv2']:.3f} | "
-                         f"{e['dim_h_count']:.0f}, {e['dim_h_pr']:.2f} | {e['dim_p_count']:.0f}, {e['dim_p_pr']:.2f} |")
+                         f"{e['dim_h_count']:.0f}, {e['dim_h_pr']:.2f} | {e['dim_p_count']:.0f}, {e['dim_p_pr']:.2f} | "
+                         f"{e['dim_h_is_dim_p']} of {n} |")
         out_json["settings"][name] = {"runs": n, "medians": entry, "claims": claim_tests(res["runs"])}
     missing = [name for name in settings() if name not in rows]
     if partial:
