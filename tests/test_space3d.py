@@ -135,3 +135,19 @@ def test_bad_mjcf_bodies_one_line_exit_2_nothing_written(tmp_path, capsys, monke
     err = capsys.readouterr().err.strip()
     assert code == 2 and len(err.splitlines()) == 1 and needle in err, err
     assert not (tmp_path / "out").exists()
+
+
+def test_twonn_finds_the_dimension_of_uniform_points_and_none_on_a_lattice():
+    """scripts/twonn.py (the check behind docs/dimension.md's TwoNN paragraph): d of uniform points in a flat subspace, spread over 5 seeds."""
+    import importlib.util
+    from pathlib import Path
+
+    spec = importlib.util.spec_from_file_location("twonn", Path(__file__).parents[1] / "scripts" / "twonn.py")
+    twonn = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(twonn)
+    rng = np.random.default_rng(0)
+    for d, (lo, hi) in ((1, (0.95, 1.2)), (2, (1.8, 2.1)), (3, (2.7, 3.15))):
+        est = [twonn.twonn(np.c_[rng.uniform(size=(4000, d)), np.zeros((4000, 2))]) for _ in range(5)]
+        assert all(lo < e < hi for e in est), (d, est)
+    lattice = np.stack(np.meshgrid(np.arange(7.0), np.arange(7.0)), -1).reshape(-1, 2)
+    assert np.isnan(twonn.twonn(lattice))
