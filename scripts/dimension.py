@@ -151,6 +151,29 @@ def figure(rows: dict[str, dict], path: Path) -> None:
     _save(fig, path)
 
 
+def height_in_h(embedding: Path) -> dict[str, dict]:
+    """Per mode, how the median run's h holds the sensor's height: h regressed on p's (x, y) and on (x, y, z), and the
+    share of the height's direction in h (its column of the regression) that leaves the plane of the x and y columns."""
+    out = {}
+    with np.load(embedding) as z:
+        p = z["p"].astype(np.float64) - z["p"].mean(0)
+        for mode in MODES:
+            if mode not in z.files:
+                continue
+            h = z[mode].astype(np.float64) - z[mode].mean(0)
+            r2 = {}
+            for name, cols in (("xy", [0, 1]), ("xyz", [0, 1, 2])):
+                coef = np.linalg.lstsq(p[:, cols], h, rcond=None)[0]
+                r2[name] = float(1 - np.sum((h - p[:, cols] @ coef) ** 2) / np.sum(h ** 2))
+            a = np.linalg.lstsq(p, h, rcond=None)[0]
+            a_xy, a_z = a[:2].T, a[2]
+            off = a_z - a_xy @ np.linalg.lstsq(a_xy, a_z, rcond=None)[0]
+            out[mode] = {"run": int(z[f"run_{mode}"]), "r2_xy": r2["xy"], "r2_xyz": r2["xyz"],
+                         "z_gain_over_xy": float(np.linalg.norm(a_z) / np.linalg.norm(a_xy, axis=0).mean()),
+                         "z_off_plane": float(np.linalg.norm(off) / np.linalg.norm(a_z))}
+    return out
+
+
 def report(out: Path) -> dict:
     """The study's table (OUT/table.md), numbers (OUT/dimension.json) and figure (OUT/study.png) from the finished settings, and from an unfinished
     one's checkpoints the runs it has finished (said so)."""
@@ -197,6 +220,20 @@ def report(out: Path) -> dict:
             out_json["third_dimension"][f"{name} > {base}: {label}"] = t
             lines.append(f"| {name} | {base} | {t['n']} | {label} | {t['median_a']:.3f} | {t['median_b']:.3f} | {t['ratio']:.2f} | "
                          f"{t['n_way']} of {t['n']} | {t['p']:.2g} | {'yes' if t['shown'] else 'not shown'} |")
+    lines += ["", "How each mode's median run (by D0) holds the height, for the settings whose p is 3-D: R^2 of h regressed on p's "
+              "(x, y) and on (x, y, z); the height's gain in h (the norm of its column of the regression) over the mean of x's "
+              "and y's; the share of that column off the plane of the x and y columns (0: the height folded into h's plane):", "",
+              "| setting | mode | run | R^2 on (x, y) | R^2 on (x, y, z) | z's gain / x's and y's | z off the plane |",
+              "|---|---|---|---|---|---|---|"]
+    out_json["height"] = {}
+    for name, res in rows.items():
+        embedding = out / name / "embedding_median.npz"
+        if not embedding.exists() or len(res["runs"][0]["sv_p"]) < 3:
+            continue
+        out_json["height"][name] = height_in_h(embedding)
+        for mode, e in out_json["height"][name].items():
+            lines.append(f"| {name} | {mode} | {e['run']} | {e['r2_xy']:.3f} | {e['r2_xyz']:.3f} | {e['z_gain_over_xy']:.2f} | "
+                         f"{e['z_off_plane']:.2f} |")
     lines += ["", "The paper's orderings per setting:", ""]
     for name, res in rows.items():
         lines += [f"{name}:", "", "```", format_tests(claim_tests(res["runs"])), "```", ""]
