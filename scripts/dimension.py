@@ -66,9 +66,9 @@ def per_run(res: dict, mode: str, key) -> dict[int, float]:
     return {r["run"]: float(key(r)) for r in res["runs"] if r["mode"] == mode}
 
 
-def third_over_second(rec: dict) -> float:
-    """h's third centred singular value over its second (0 for h of two dimensions)."""
-    sv = rec["sv_h"]
+def third_over_second(rec: dict, of: str = "sv_h") -> float:
+    """h's (or with of="sv_p", p's) third centred singular value over its second (0 for two dimensions)."""
+    sv = rec[of]
     return sv[2] / sv[1] if len(sv) > 2 else 0.0
 
 
@@ -94,8 +94,9 @@ def publish(out: Path, docs: Path) -> dict:
     """Copy what the study in OUT has made into DOCS (results and figures, or an unfinished setting's runs), then report there."""
     for name in settings():
         src, dst = out / name, docs / name
-        runs = unfinished_runs(src) if not (src / "results.json").exists() else []
-        if not (src / "results.json").exists() and not runs:
+        done = (src / "results.json").exists()
+        runs = [] if done else unfinished_runs(src)
+        if not done and not runs:
             continue
         if dst.exists():
             shutil.rmtree(dst)
@@ -133,7 +134,7 @@ def figure(rows: dict[str, dict], path: Path) -> None:
                     x = i + 0.22 * (j - 1) + np.linspace(-0.05, 0.05, len(y))
                     ax.scatter(x, y, s=12, color=COLOURS.get(mode, "k"), label=mode if i == 0 else None, zorder=3)
                     ax.hlines(np.median(y), x.min() - 0.04, x.max() + 0.04, color=COLOURS.get(mode, "k"), lw=1.5, zorder=2)
-                p_key = (lambda r: r["sv_p"][2] / r["sv_p"][1] if len(r["sv_p"]) > 2 else 0.0) if row == 0 else (lambda r: r["dim_p_count"])
+                p_key = (lambda r: third_over_second(r, "sv_p")) if row == 0 else (lambda r: r["dim_p_count"])
                 ax.hlines(np.median(list(per_run(res, MODES[0], p_key).values())), i - 0.4, i + 0.4, color="k", ls="--", lw=1,
                           label="p" if i == 0 else None, zorder=1)
             ticks = [b.removeprefix(PREFIX) + (f"\n{len({r['run'] for r in rows[b + suffix]['runs']})} runs" if b + suffix in rows else "")
