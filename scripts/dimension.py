@@ -21,18 +21,22 @@ import argparse
 import json
 import shutil
 import sys
+from itertools import combinations_with_replacement
 from pathlib import Path
 
 import numpy as np
 from scipy.stats import wilcoxon
 
 from mjx_space.config import MODES, load_config, load_experiments, make_config, upgrade_recorded
+from mjx_space.results import DIM_SHARE
 from mjx_space.devices import use_cpu_cores
 from mjx_space.stats import ALPHA, claim_tests, format_tests
 
 PREFIX = "dim_"
 UNFINISHED = "unfinished_runs.json"
-PUBLISHED = ("results.json", "results.csv", "embedding_median.npz", "*.png")
+DIRECTIONS = "directions.json"
+DEGREE = 3
+PUBLISHED = ("results.json", "results.csv", "embedding_median.npz", "*.png")  # and DIRECTIONS, from every run's embedding
 
 
 def settings() -> list[str]:
@@ -90,6 +94,52 @@ def unfinished_runs(folder: Path) -> list[dict]:
     return []
 
 
+def polynomial(x: np.ndarray, degree: int) -> np.ndarray:
+    """Every monomial of x's columns up to degree, the constant included: the regressors of a polynomial fit."""
+    cols = [np.ones(len(x))]
+    for d in range(1, degree + 1):
+        cols += [np.prod(x[:, list(c)], axis=1) for c in combinations_with_replacement(range(x.shape[1]), d)]
+    return np.stack(cols, axis=1)
+
+
+def r2(x: np.ndarray, y: np.ndarray) -> float:
+    """The share of y's variance a least-squares fit on x's columns explains."""
+    fit = x @ np.linalg.lstsq(x, y, rcond=None)[0]
+    return float(1 - np.sum((y - fit) ** 2) / np.sum((y - y.mean()) ** 2))
+
+
+def directions(h: np.ndarray, p: np.ndarray) -> list[dict]:
+    """What each of h's principal directions holds: its singular value over the first, and the R^2 of its coordinate
+    on an affine function of p (a direction of space, at a metric), on a cubic of p (a bend of a sheet of p's dimension
+    too) and, where p is 3-D, on a cubic of p's (x, y) alone (low: the direction needs the height)."""
+    h, p = h - h.mean(0), p - p.mean(0)
+    p = p / np.abs(p).max()
+    _, sv, vt = np.linalg.svd(h, full_matrices=False)
+    out = []
+    for k, v in enumerate(vt):
+        c = h @ v
+        d = {"sv_over_first": float(sv[k] / sv[0]), "r2_affine": r2(polynomial(p, 1), c), "r2_cubic": r2(polynomial(p, DEGREE), c)}
+        if p.shape[1] == 3:
+            d["r2_cubic_xy"] = r2(polynomial(p[:, :2], DEGREE), c)
+        out.append(d)
+    return out
+
+
+def run_directions(folder: Path) -> dict[str, dict[str, list[dict]]] | None:
+    """{run: {mode: directions(h, p)}} of a finished setting: as published, or from its checkpoints' embeddings."""
+    if (folder / DIRECTIONS).exists():
+        return json.loads((folder / DIRECTIONS).read_text())
+    files = sorted((folder / "checkpoints" / "embeddings").glob("run_*.npz"), key=lambda f: int(f.stem[4:]))
+    if not files:
+        return None
+    out = {}
+    for f in files:
+        with np.load(f) as z:
+            p = z["p"].astype(np.float64)
+            out[f.stem[4:]] = {mode: directions(z[mode].astype(np.float64), p) for mode in MODES if mode in z.files}
+    return out
+
+
 def publish(out: Path, docs: Path) -> dict:
     """Copy what the study in OUT has made into DOCS (results and figures, or an unfinished setting's runs), then report there."""
     for name in settings():
@@ -107,6 +157,9 @@ def publish(out: Path, docs: Path) -> dict:
         for pattern in PUBLISHED:
             for f in src.glob(pattern):
                 shutil.copy2(f, dst / f.name)
+        found = run_directions(src)
+        if found is not None:
+            (dst / DIRECTIONS).write_text(json.dumps(found) + "\n")
     return report(docs)
 
 
@@ -221,6 +274,21 @@ def report(out: Path) -> dict:
             out_json["third_dimension"][f"{name} > {base}: {label}"] = t
             lines.append(f"| {name} | {base} | {t['n']} | {label} | {t['median_a']:.3f} | {t['median_b']:.3f} | {t['ratio']:.2f} | "
                          f"{t['n_way']} of {t['n']} | {t['p']:.2g} | {'yes' if t['shown'] else 'not shown'} |")
+    lines += ["", "Each dim_h 5 setting against its dim_h 3 one (same seed, same data), D higher with dim_h 5, paired by run "
+              "(one-sided Wilcoxon, p < 0.01; not one of the study's claims: a look whose direction was taken from dim_planar_h5, "
+              "the first setting with dim_h 5 to finish):", "",
+              "| setting | against | mode | measure | median | dim_h 3's | ratio | runs its way | p | shown |", "|---|---|---|---|---|---|---|---|---|---|"]
+    out_json["dim_h"] = {}
+    for name, res in rows.items():
+        base = name.removesuffix("_h5")
+        if name == base or base not in rows:
+            continue
+        for mode in MODES:
+            for measure in ("D0", "D10"):
+                t = paired(per_run(res, mode, lambda r: r[measure]), per_run(rows[base], mode, lambda r: r[measure]))
+                out_json["dim_h"][f"{name} > {base}: {mode} {measure}"] = t
+                lines.append(f"| {name} | {base} | {mode} | {measure} | {t['median_a']:.4f} | {t['median_b']:.4f} | {t['ratio']:.2f} | "
+                             f"{t['n_way']} of {t['n']} | {t['p']:.2g} | {'yes' if t['shown'] else 'not shown'} |")
     lines += ["", "How each mode's median run (by D0) holds the height, for the settings whose p is 3-D: R^2 of h regressed on p's "
               "(x, y) and on (x, y, z); the height's gain in h (the norm of its column of the regression) over the mean of x's "
               "and y's; the share of that column off the plane of the x and y columns (0: the height folded into h's plane):", "",
@@ -235,6 +303,29 @@ def report(out: Path) -> dict:
         for mode, e in out_json["height"][name].items():
             lines.append(f"| {name} | {mode} | {e['run']} | {e['r2_xy']:.3f} | {e['r2_xyz']:.3f} | {e['z_gain_over_xy']:.2f} | "
                          f"{e['z_off_plane']:.2f} |")
+    lines += ["", "What h's principal directions past the second hold, per run (medians over the runs): the direction's singular "
+              "value over the first; the R^2 of its coordinate on an affine function of p (high: a direction of space), on a "
+              f"polynomial of degree {DEGREE} in p (high where the affine is low: the sheet of p's positions bends into it), and for "
+              "a 3-D p on one in p's (x, y) alone (low: it needs the height); and in how many runs the direction counts in dim h "
+              "(over a tenth of the first) with an affine R^2 under a half:", "",
+              "| setting | mode | direction | sv / sv1 | R^2 affine | R^2 cubic | R^2 cubic in (x, y) | counted, not affine |",
+              "|---|---|---|---|---|---|---|---|"]
+    out_json["directions"] = {}
+    for name in rows:
+        found = run_directions(out / name) if name not in partial else None
+        if not found:
+            continue
+        summary = out_json["directions"][name] = {}
+        for mode in MODES:
+            per = [found[run][mode] for run in sorted(found, key=int) if mode in found[run]]
+            summary[mode] = []
+            for k in range(2, len(per[0])):
+                med = {key: float(np.median([d[k][key] for d in per])) for key in per[0][k]}
+                med["counted_not_affine"] = int(sum(d[k]["sv_over_first"] > DIM_SHARE and d[k]["r2_affine"] < 0.5 for d in per))
+                summary[mode].append(med)
+                xy = f"{med['r2_cubic_xy']:.2f}" if "r2_cubic_xy" in med else ""
+                lines.append(f"| {name} | {mode} | {k + 1} | {med['sv_over_first']:.3f} | {med['r2_affine']:.2f} | "
+                             f"{med['r2_cubic']:.2f} | {xy} | {med['counted_not_affine']} of {len(per)} |")
     lines += ["", "The paper's orderings per setting:", ""]
     for name, res in rows.items():
         lines += [f"{name}:", "", "```", format_tests(claim_tests(res["runs"])), "```", ""]

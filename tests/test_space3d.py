@@ -151,3 +151,28 @@ def test_twonn_finds_the_dimension_of_uniform_points_and_none_on_a_lattice():
         assert all(lo < e < hi for e in est), (d, est)
     lattice = np.stack(np.meshgrid(np.arange(7.0), np.arange(7.0)), -1).reshape(-1, 2)
     assert np.isnan(twonn.twonn(lattice))
+
+
+def test_hs_directions_past_the_second_are_told_apart_as_space_bend_or_neither():
+    """scripts/dimension.py's directions(): on closed-form h, a bowl over the plane is a bend (affine R^2 0, cubic 1,
+    sv ratio sqrt(0.25 var(x^2 + y^2) / var(x))), a scaled height a direction of space, independent noise neither (its bounds: 10x and 2x the largest of 50 seeds, 0.0021 and 0.028)."""
+    import importlib.util
+    from pathlib import Path
+
+    spec = importlib.util.spec_from_file_location("dimension", Path(__file__).parents[1] / "scripts" / "dimension.py")
+    dimension = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(dimension)
+    rng = np.random.default_rng(1)
+    rotate = np.linalg.qr(rng.normal(size=(5, 5)))[0]
+    axis = np.linspace(-1, 1, 21)
+    xy = np.stack(np.meshgrid(axis, axis), -1).reshape(-1, 2)
+    var_x, var_sq = np.var(axis), 2 * np.var(axis**2)
+    bowl = dimension.directions(np.c_[xy, 0.5 * (xy**2).sum(1), np.zeros((len(xy), 2))] @ rotate, xy)
+    assert bowl[2]["sv_over_first"] == pytest.approx(np.sqrt(0.25 * var_sq / var_x), rel=1e-6)
+    assert bowl[2]["r2_affine"] < 1e-9 and bowl[2]["r2_cubic"] > 1 - 1e-9
+    xyz = np.stack(np.meshgrid(axis[::2], axis[::2], axis[::2]), -1).reshape(-1, 3)
+    height = dimension.directions(np.c_[xyz[:, :2], 0.2 * xyz[:, 2], np.zeros((len(xyz), 2))] @ rotate, xyz)
+    assert height[2]["sv_over_first"] == pytest.approx(0.2, rel=1e-6)
+    assert height[2]["r2_affine"] > 1 - 1e-9 and height[2]["r2_cubic_xy"] < 1e-9
+    noise = dimension.directions(np.c_[xy, 0.3 * rng.normal(size=len(xy)), np.zeros((len(xy), 2))] @ rotate, xy)
+    assert noise[2]["r2_affine"] < 0.02 and noise[2]["r2_cubic"] < 0.06
