@@ -10,9 +10,12 @@ a finished one is skipped, an unfinished one resumes from its checkpoints. The r
 OUT/dimension.json, OUT/study.png) pairs the runs of a 3-D setting with the planar one of the same dim_h (same seed,
 same motor draws): the third centred singular value of nominal's h over its second, the estimated
 dimensions (the count of singular values over a tenth of the first, the participation ratio), and the
-paper's orderings per setting, each a one-sided paired Wilcoxon test at p < 0.01. `--publish DOCS` copies each
-finished setting's results and figures into DOCS/<name>/, an unfinished one's finished runs (its checkpoints'
-runs.json) as DOCS/<name>/unfinished_runs.json, and writes the report there from those files alone.
+paper's orderings per setting, each a one-sided paired Wilcoxon test at p < 0.01; and, from every run's
+embedding (OUT/<name>/directions.json), what each of h's principal directions past the second holds: a
+direction of space (affine in p), a bend of the positions' sheet (cubic in p, not affine) or neither.
+`--publish DOCS` copies each finished setting's results, figures and directions into DOCS/<name>/, an unfinished
+one's finished runs (its checkpoints' runs.json) as DOCS/<name>/unfinished_runs.json, and writes the report there
+from those files alone.
 """
 
 from __future__ import annotations
@@ -28,8 +31,8 @@ import numpy as np
 from scipy.stats import wilcoxon
 
 from mjx_space.config import MODES, load_config, load_experiments, make_config, upgrade_recorded
-from mjx_space.results import DIM_SHARE
 from mjx_space.devices import use_cpu_cores
+from mjx_space.results import DIM_SHARE
 from mjx_space.stats import ALPHA, claim_tests, format_tests
 
 PREFIX = "dim_"
