@@ -128,8 +128,23 @@ def directions(h: np.ndarray, p: np.ndarray) -> list[dict]:
     return out
 
 
-def run_directions(folder: Path) -> dict[str, dict[str, list[dict]]] | None:
-    """{run: {mode: directions(h, p)}} of a finished setting: as published, or from its checkpoints' embeddings."""
+def split(h: np.ndarray, p: np.ndarray) -> dict:
+    """h's part an affine function of p gives and the rest, each one's centred singular values over h's first, and how
+    many of each are over DIM_SHARE: the directions of space h holds (at most p's dimension), and the directions of
+    what else it holds (a bend, noise spread over all of h's directions)."""
+    h, p = h - h.mean(0), p - p.mean(0)
+    x = polynomial(p / np.abs(p).max(), 1)
+    affine = x @ np.linalg.lstsq(x, h, rcond=None)[0]
+    first = np.linalg.svd(h, compute_uv=False)[0]
+    sv_affine = np.linalg.svd(affine, compute_uv=False) / first
+    sv_rest = np.linalg.svd(h - affine, compute_uv=False) / first
+    return {"sv_affine": sv_affine.tolist(), "sv_rest": sv_rest.tolist(),
+            "dim_h_affine": int(np.sum(sv_affine > DIM_SHARE)), "dim_h_rest": int(np.sum(sv_rest > DIM_SHARE))}
+
+
+def run_directions(folder: Path) -> dict[str, dict[str, dict]] | None:
+    """{run: {mode: {"directions": directions(h, p), **split(h, p)}}} of a finished setting: as published, or from its
+    checkpoints' embeddings."""
     if (folder / DIRECTIONS).exists():
         return json.loads((folder / DIRECTIONS).read_text())
     files = sorted((folder / "checkpoints" / "embeddings").glob("run_*.npz"), key=lambda f: int(f.stem[4:]))
@@ -139,7 +154,8 @@ def run_directions(folder: Path) -> dict[str, dict[str, list[dict]]] | None:
     for f in files:
         with np.load(f) as z:
             p = z["p"].astype(np.float64)
-            out[f.stem[4:]] = {mode: directions(z[mode].astype(np.float64), p) for mode in MODES if mode in z.files}
+            out[f.stem[4:]] = {mode: {"directions": directions(h, p), **split(h, p)}
+                               for mode in MODES if mode in z.files for h in [z[mode].astype(np.float64)]}
     return out
 
 
@@ -176,14 +192,15 @@ def figure(rows: dict[str, dict], path: Path) -> None:
     from mjx_space.plots import COLOURS, _save
 
     bodies = [name for name in settings() if not name.endswith("_h5")]
-    fig, axes = plt.subplots(2, 2, figsize=(10, 6), constrained_layout=True)
+    fig, axes = plt.subplots(3, 2, figsize=(10, 8.6), constrained_layout=True)
     for col, suffix in enumerate(("", "_h5")):
-        for row, (label, key) in enumerate((("sv3 / sv2", third_over_second), ("dimension (count)", lambda r: r["dim_h_count"]))):
+        for row, (label, key) in enumerate((("sv3 / sv2", third_over_second), ("dimension (count)", lambda r: r["dim_h_count"]),
+                                            ("affine in p (count)", lambda r: r["dim_h_affine"]))):
             ax = axes[row, col]
             for i, body in enumerate(bodies):
                 res = rows.get(body + suffix)
-                if res is None:
-                    ax.text(i, 0.5, "not run\nyet", ha="center", va="center", transform=ax.get_xaxis_transform(), color="0.5", fontsize=8)
+                if res is None or (row == 2 and "dim_h_affine" not in res["runs"][0]):
+                    ax.text(i, 0.5, "not run\nyet" if res is None else "not\nfinished", ha="center", va="center", transform=ax.get_xaxis_transform(), color="0.5", fontsize=8)
                     continue
                 for j, mode in enumerate(MODES):
                     y = np.array(list(per_run(res, mode, key).values()))
@@ -198,11 +215,12 @@ def figure(rows: dict[str, dict], path: Path) -> None:
             ax.set_xticks(range(len(bodies)), ticks)
             ax.set_xlim(-0.6, len(bodies) - 0.4)
             ax.set_ylabel(label)
-            ax.set_title(f"dim_h {5 if suffix else 3}: {'third singular value of h over its second' if row == 0 else 'estimated dimension of h'}",
-                         fontsize=9)
+            title = ("third singular value of h over its second", "estimated dimension of h",
+                     "h's dimensions an affine function of p gives")[row]
+            ax.set_title(f"dim_h {5 if suffix else 3}: {title}", fontsize=9)
             ax.grid(axis="y", alpha=0.3)
-    axes[1, 0].set_ylim(0.5, 5.5)
-    axes[1, 1].set_ylim(0.5, 5.5)
+    for ax in axes[1:].ravel():
+        ax.set_ylim(0.5, 5.5)
     fig.legend(*axes[0, 0].get_legend_handles_labels(), loc="outside right upper", fontsize=8)
     fig.suptitle("h on the evaluation grid, each run a dot, medians as bars; p's median dashed", fontsize=10)
     _save(fig, path)
@@ -242,6 +260,11 @@ def report(out: Path) -> dict:
         elif unfinished:
             rows[name] = {"runs": unfinished}
             partial.append(name)
+    found = {name: run_directions(out / name) for name in rows if name not in partial}
+    found = {name: runs for name, runs in found.items() if runs}
+    for name, runs in found.items():
+        for r in rows[name]["runs"]:
+            r.update({key: runs[str(r["run"])][r["mode"]][key] for key in ("dim_h_affine", "dim_h_rest")})
     out_json, lines = {"settings": {}, "third_dimension": {}}, []
     lines.append("| setting | runs | mode | D0 | D10 | sv3 / sv2 of h | dim h (count, PR) | dim p (count, PR) | runs with dim h = dim p (count) |")
     lines.append("|---|---|---|---|---|---|---|---|---|")
@@ -272,7 +295,9 @@ def report(out: Path) -> dict:
         if name == base or base not in rows:
             continue
         for label, key in (("sv3 / sv2", third_over_second), ("dim h (count)", lambda r: r["dim_h_count"]),
-                           ("dim h (PR)", lambda r: r["dim_h_pr"])):
+                           ("dim h (PR)", lambda r: r["dim_h_pr"]), ("dim h (affine in p)", lambda r: r["dim_h_affine"])):
+            if label == "dim h (affine in p)" and not {name, base} <= set(found):
+                continue
             t = paired(per_run(res, "nominal", key), per_run(rows[base], "nominal", key))
             out_json["third_dimension"][f"{name} > {base}: {label}"] = t
             lines.append(f"| {name} | {base} | {t['n']} | {label} | {t['median_a']:.3f} | {t['median_b']:.3f} | {t['ratio']:.2f} | "
@@ -314,13 +339,10 @@ def report(out: Path) -> dict:
               "| setting | mode | direction | sv / sv1 | R^2 affine | R^2 cubic | R^2 cubic in (x, y) | counted, not affine |",
               "|---|---|---|---|---|---|---|---|"]
     out_json["directions"] = {}
-    for name in rows:
-        found = run_directions(out / name) if name not in partial else None
-        if not found:
-            continue
+    for name, runs in found.items():
         summary = out_json["directions"][name] = {}
         for mode in MODES:
-            per = [found[run][mode] for run in sorted(found, key=int) if mode in found[run]]
+            per = [runs[run][mode]["directions"] for run in sorted(runs, key=int) if mode in runs[run]]
             summary[mode] = []
             for k in range(2, len(per[0])):
                 med = {key: float(np.median([d[k][key] for d in per])) for key in per[0][k]}
@@ -329,6 +351,22 @@ def report(out: Path) -> dict:
                 xy = f"{med['r2_cubic_xy']:.2f}" if "r2_cubic_xy" in med else ""
                 lines.append(f"| {name} | {mode} | {k + 1} | {med['sv_over_first']:.3f} | {med['r2_affine']:.2f} | "
                              f"{med['r2_cubic']:.2f} | {xy} | {med['counted_not_affine']} of {len(per)} |")
+    lines += ["", "h's dimensions split (per run, medians over the runs): h's part that an affine function of p gives (the directions "
+              "of space it holds, at most p's dimension) and the rest (bends and anything else), each the count of its singular "
+              "values over a tenth of h's first:", "",
+              "| setting | mode | dim h (count) | affine in p | the rest | dim p | runs with affine = dim p |", "|---|---|---|---|---|---|---|"]
+    out_json["split"] = {}
+    for name in found:
+        res = rows[name]
+        for mode in MODES:
+            med = lambda key: float(np.median(list(per_run(res, mode, lambda r: r[key]).values())))
+            same = sum(r["dim_h_affine"] == r["dim_p_count"] for r in res["runs"] if r["mode"] == mode)
+            n = sum(r["mode"] == mode for r in res["runs"])
+            e = out_json["split"].setdefault(name, {})[mode] = {
+                "dim_h_count": med("dim_h_count"), "dim_h_affine": med("dim_h_affine"), "dim_h_rest": med("dim_h_rest"),
+                "dim_p_count": med("dim_p_count"), "affine_is_dim_p": same}
+            lines.append(f"| {name} | {mode} | {e['dim_h_count']:.0f} | {e['dim_h_affine']:.0f} | {e['dim_h_rest']:.0f} | "
+                         f"{e['dim_p_count']:.0f} | {same} of {n} |")
     lines += ["", "The paper's orderings per setting:", ""]
     for name, res in rows.items():
         lines += [f"{name}:", "", "```", format_tests(claim_tests(res["runs"])), "```", ""]

@@ -154,7 +154,7 @@ def test_twonn_finds_the_dimension_of_uniform_points_and_none_on_a_lattice():
 
 
 def test_hs_directions_past_the_second_are_told_apart_as_space_bend_or_neither():
-    """scripts/dimension.py's directions(): on closed-form h, a bowl over the plane is a bend (affine R^2 0, cubic 1,
+    """scripts/dimension.py's directions() and split(): on closed-form h, a bowl over the plane is a bend (affine R^2 0, cubic 1,
     sv ratio sqrt(0.25 var(x^2 + y^2) / var(x))), a scaled height a direction of space, independent noise neither (its bounds: 10x and 2x the largest of 50 seeds, 0.0021 and 0.028)."""
     import importlib.util
     from pathlib import Path
@@ -176,3 +176,9 @@ def test_hs_directions_past_the_second_are_told_apart_as_space_bend_or_neither()
     assert height[2]["r2_affine"] > 1 - 1e-9 and height[2]["r2_cubic_xy"] < 1e-9
     noise = dimension.directions(np.c_[xy, 0.3 * rng.normal(size=len(xy)), np.zeros((len(xy), 2))] @ rotate, xy)
     assert noise[2]["r2_affine"] < 0.02 and noise[2]["r2_cubic"] < 0.06
+    bowl_split = dimension.split(np.c_[xy, 0.5 * (xy**2).sum(1), np.zeros((len(xy), 2))] @ rotate, xy)
+    assert (bowl_split["dim_h_affine"], bowl_split["dim_h_rest"]) == (2, 1)
+    assert bowl_split["sv_rest"][0] == pytest.approx(bowl[2]["sv_over_first"], rel=1e-6)
+    height_split = dimension.split(np.c_[xyz[:, :2], 0.2 * xyz[:, 2], np.zeros((len(xyz), 2))] @ rotate, xyz)
+    assert (height_split["dim_h_affine"], height_split["dim_h_rest"]) == (3, 0)
+    assert height_split["sv_affine"][2] == pytest.approx(0.2, rel=1e-6)
