@@ -101,7 +101,7 @@ def dissimilarity_figure(results: dict):
 
 def embedding_figure(results: dict, embedding: dict):
     """Figure 2b: the drawn run's h on the motor grid (dots, coloured by the sensor's x, or its height where it moves in 3-D)
-    over the projected positions A p + b (rings)."""
+    over the projected positions A p + b (rings); an h of more than 3 dimensions on its first three principal axes."""
     p = embedding["p"]
     colour, colour_label = (p[:, 2], "sensor's height z (m)") if p.shape[1] == 3 else (p[:, 0], "sensor's x (m)")
     modes = _modes(results, embedding)
@@ -111,15 +111,20 @@ def embedding_figure(results: dict, embedding: dict):
         h = np.asarray(embedding[mode])
         q = np.asarray(embedding[f"q_{mode}"])
         cols = 3 if h.shape[1] >= 3 else 2
+        names = [f"h{i + 1}" for i in range(cols)]
+        if h.shape[1] > 3:
+            centre, main = principal_axes(h, 3)
+            h, q = (h - centre) @ main.T, (q - centre) @ main.T
+            names = [f"h's axis {i + 1}" for i in range(cols)]
         ax = fig.add_subplot(1, len(modes), k + 1, projection="3d" if cols == 3 else None)
         ax.scatter(*[q[:, i] for i in range(cols)], s=45, facecolors="none", edgecolors="0.35", linewidths=0.7,
                    label="A p + b")
         dots = ax.scatter(*[h[:, i] for i in range(cols)], s=3, c=np.asarray(colour), cmap="viridis", label="h")
         ax.set_title(_panel_title(_drawn(results, embedding, mode)), fontsize=9)
-        ax.set_xlabel("h1", fontsize=8, labelpad=-4)
-        ax.set_ylabel("h2", fontsize=8, labelpad=-4)
+        ax.set_xlabel(names[0], fontsize=8, labelpad=-4)
+        ax.set_ylabel(names[1], fontsize=8, labelpad=-4)
         if cols == 3:
-            ax.set_zlabel("h3", fontsize=8, labelpad=0)
+            ax.set_zlabel(names[2], fontsize=8, labelpad=0)
             ax.set_box_aspect(None, zoom=0.85)
         ax.tick_params(labelsize=6, pad=0)
         if k == 0:

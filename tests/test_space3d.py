@@ -182,3 +182,23 @@ def test_hs_directions_past_the_second_are_told_apart_as_space_bend_or_neither()
     height_split = dimension.split(np.c_[xyz[:, :2], 0.2 * xyz[:, 2], np.zeros((len(xyz), 2))] @ rotate, xyz)
     assert (height_split["dim_h_affine"], height_split["dim_h_rest"]) == (3, 0)
     assert height_split["sv_affine"][2] == pytest.approx(0.2, rel=1e-6)
+
+
+def test_an_h_of_five_dimensions_is_drawn_on_its_first_three_principal_axes():
+    """plots.embedding_figure: a 5-D h whose variance lies in coordinates 3-5 shows those, not its first three coordinates."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from mjx_space import plots
+
+    axis = np.linspace(-1, 1, 5)
+    p = np.stack(np.meshgrid(axis, axis, axis), -1).reshape(-1, 3)
+    h = np.c_[np.zeros((len(p), 2)), 3 * p[:, 0], 2 * p[:, 1], p[:, 2]]
+    results = {"experiment": "t", "config": {"modes": ["nominal"]},
+               "runs": [{"run": 0, "mode": "nominal", "D0": 0.1, "D10": 0.01, "sv_h": [3.0, 2.0, 1.0, 0.01, 0.01]}]}
+    fig = plots.embedding_figure(results, {"p": p, "nominal": h, "q_nominal": h, "run_nominal": np.asarray(0)})
+    drawn = np.stack(fig.axes[0].collections[1]._offsets3d, -1)
+    centred = h - h.mean(0)
+    for k, column in enumerate((2, 3, 4)):
+        assert abs(np.corrcoef(drawn[:, k], centred[:, column])[0, 1]) > 1 - 1e-9
+    assert fig.axes[0].get_xlabel() == "h's axis 1"
