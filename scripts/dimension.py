@@ -39,6 +39,7 @@ PREFIX = "dim_"
 UNFINISHED = "unfinished_runs.json"
 DIRECTIONS = "directions.json"
 DEGREE = 3
+FAITHFUL = 5  # the degree of the polynomial in p that tells whether h is a function of the sensor's position at all
 PUBLISHED = ("results.json", "results.csv", "embedding_median.npz", "*.png")  # and DIRECTIONS, from every run's embedding
 
 
@@ -131,15 +132,19 @@ def directions(h: np.ndarray, p: np.ndarray) -> list[dict]:
 def split(h: np.ndarray, p: np.ndarray) -> dict:
     """h's part an affine function of p gives and the rest, each one's centred singular values over h's first, and how
     many of each are over DIM_SHARE: the directions of space h holds (at most p's dimension), and the directions of
-    what else it holds (a bend, noise spread over all of h's directions)."""
+    what else it holds (a bend, noise spread over all of h's directions); and the R^2 of all of h on an affine function
+    of p and on a polynomial of degree FAITHFUL (high where the affine is low: h a bent function of the position)."""
     h, p = h - h.mean(0), p - p.mean(0)
     x = polynomial(p / np.abs(p).max(), 1)
     affine = x @ np.linalg.lstsq(x, h, rcond=None)[0]
     first = np.linalg.svd(h, compute_uv=False)[0]
     sv_affine = np.linalg.svd(affine, compute_uv=False) / first
     sv_rest = np.linalg.svd(h - affine, compute_uv=False) / first
+    poly = polynomial(p / np.abs(p).max(), FAITHFUL)
     return {"sv_affine": sv_affine.tolist(), "sv_rest": sv_rest.tolist(),
-            "dim_h_affine": int(np.sum(sv_affine > DIM_SHARE)), "dim_h_rest": int(np.sum(sv_rest > DIM_SHARE))}
+            "dim_h_affine": int(np.sum(sv_affine > DIM_SHARE)), "dim_h_rest": int(np.sum(sv_rest > DIM_SHARE)),
+            "r2_h_affine": 1 - float(np.sum((h - affine) ** 2) / np.sum(h**2)),
+            "r2_h_poly": 1 - float(np.sum((h - poly @ np.linalg.lstsq(poly, h, rcond=None)[0]) ** 2) / np.sum(h**2))}
 
 
 def run_directions(folder: Path) -> dict[str, dict[str, dict]] | None:
@@ -264,7 +269,7 @@ def report(out: Path) -> dict:
     found = {name: runs for name, runs in found.items() if runs}
     for name, runs in found.items():
         for r in rows[name]["runs"]:
-            r.update({key: runs[str(r["run"])][r["mode"]][key] for key in ("dim_h_affine", "dim_h_rest")})
+            r.update({key: runs[str(r["run"])][r["mode"]][key] for key in ("dim_h_affine", "dim_h_rest", "r2_h_affine", "r2_h_poly")})
     out_json, lines = {"settings": {}, "third_dimension": {}}, []
     lines.append("| setting | runs | mode | D0 | D10 | sv3 / sv2 of h | dim h (count, PR) | dim p (count, PR) | runs with dim h = dim p (count) |")
     lines.append("|---|---|---|---|---|---|---|---|---|")
@@ -353,8 +358,10 @@ def report(out: Path) -> dict:
                              f"{med['r2_cubic']:.2f} | {xy} | {med['counted_not_affine']} of {len(per)} |")
     lines += ["", "h's dimensions split (per run, medians over the runs): h's part that an affine function of p gives (the directions "
               "of space it holds, at most p's dimension) and the rest (bends and anything else), each the count of its singular "
-              "values over a tenth of h's first:", "",
-              "| setting | mode | dim h (count) | affine in p | the rest | dim p | runs with affine = dim p |", "|---|---|---|---|---|---|---|"]
+              f"values over a tenth of h's first; and the R^2 of all of h on an affine function of p and on a polynomial of degree {FAITHFUL} "
+              "(high where the affine is low: h a bent function of the sensor's position):", "",
+              f"| setting | mode | dim h (count) | affine in p | the rest | dim p | runs with affine = dim p | R^2 of h, affine in p | degree {FAITHFUL} in p |",
+              "|---|---|---|---|---|---|---|---|---|"]
     out_json["split"] = {}
     for name in found:
         res = rows[name]
@@ -364,9 +371,10 @@ def report(out: Path) -> dict:
             n = sum(r["mode"] == mode for r in res["runs"])
             e = out_json["split"].setdefault(name, {})[mode] = {
                 "dim_h_count": med("dim_h_count"), "dim_h_affine": med("dim_h_affine"), "dim_h_rest": med("dim_h_rest"),
-                "dim_p_count": med("dim_p_count"), "affine_is_dim_p": same}
+                "dim_p_count": med("dim_p_count"), "affine_is_dim_p": same, "r2_h_affine": med("r2_h_affine"),
+                "r2_h_poly": med("r2_h_poly")}
             lines.append(f"| {name} | {mode} | {e['dim_h_count']:.0f} | {e['dim_h_affine']:.0f} | {e['dim_h_rest']:.0f} | "
-                         f"{e['dim_p_count']:.0f} | {same} of {n} |")
+                         f"{e['dim_p_count']:.0f} | {same} of {n} | {e['r2_h_affine']:.3f} | {e['r2_h_poly']:.3f} |")
     lines += ["", "The paper's orderings per setting:", ""]
     for name, res in rows.items():
         lines += [f"{name}:", "", "```", format_tests(claim_tests(res["runs"])), "```", ""]

@@ -178,9 +178,12 @@ def test_hs_directions_past_the_second_are_told_apart_as_space_bend_or_neither()
     assert noise[2]["r2_affine"] < 0.02 and noise[2]["r2_cubic"] < 0.06
     bowl_split = dimension.split(np.c_[xy, 0.5 * (xy**2).sum(1), np.zeros((len(xy), 2))] @ rotate, xy)
     assert (bowl_split["dim_h_affine"], bowl_split["dim_h_rest"]) == (2, 1)
+    assert bowl_split["r2_h_affine"] == pytest.approx(2 * var_x / (2 * var_x + 0.25 * var_sq), rel=1e-6)
+    assert bowl_split["r2_h_poly"] > 1 - 1e-9
     assert bowl_split["sv_rest"][0] == pytest.approx(bowl[2]["sv_over_first"], rel=1e-6)
     height_split = dimension.split(np.c_[xyz[:, :2], 0.2 * xyz[:, 2], np.zeros((len(xyz), 2))] @ rotate, xyz)
     assert (height_split["dim_h_affine"], height_split["dim_h_rest"]) == (3, 0)
+    assert height_split["r2_h_affine"] > 1 - 1e-9
     assert height_split["sv_affine"][2] == pytest.approx(0.2, rel=1e-6)
 
 
