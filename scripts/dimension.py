@@ -90,6 +90,12 @@ def paired(a: dict[int, float], b: dict[int, float]) -> dict:
             "n_way": int(np.sum(x > y)), "shown": p < ALPHA}
 
 
+def paired_row(cells: list, t: dict, digits: int) -> str:
+    """One row of a paired table: the cells naming it, then the test's medians (to digits), ratio, runs, p and verdict."""
+    return (f"| {' | '.join(map(str, cells))} | {t['median_a']:.{digits}f} | {t['median_b']:.{digits}f} | {t['ratio']:.2f} | "
+            f"{t['n_way']} of {t['n']} | {t['p']:.2g} | {'yes' if t['shown'] else 'not shown'} |")
+
+
 def unfinished_runs(folder: Path) -> list[dict]:
     """An unfinished sweep's finished runs: from its checkpoints, or as published (empty if none)."""
     for path in (folder / "checkpoints" / "runs.json", folder / UNFINISHED):
@@ -107,9 +113,9 @@ def polynomial(x: np.ndarray, degree: int) -> np.ndarray:
 
 
 def r2(x: np.ndarray, y: np.ndarray) -> float:
-    """The share of y's variance a least-squares fit on x's columns explains."""
+    """The share of y's variance (all its columns together) a least-squares fit on x's columns explains."""
     fit = x @ np.linalg.lstsq(x, y, rcond=None)[0]
-    return float(1 - np.sum((y - fit) ** 2) / np.sum((y - y.mean()) ** 2))
+    return float(1 - np.sum((y - fit) ** 2) / np.sum((y - y.mean(0)) ** 2))
 
 
 def directions(h: np.ndarray, p: np.ndarray) -> list[dict]:
@@ -118,13 +124,15 @@ def directions(h: np.ndarray, p: np.ndarray) -> list[dict]:
     too) and, where p is 3-D, on a cubic of p's (x, y) alone (low: the direction needs the height)."""
     h, p = h - h.mean(0), p - p.mean(0)
     p = p / np.abs(p).max()
+    affine, cubic = polynomial(p, 1), polynomial(p, DEGREE)
+    cubic_xy = polynomial(p[:, :2], DEGREE) if p.shape[1] == 3 else None
     _, sv, vt = np.linalg.svd(h, full_matrices=False)
     out = []
     for k, v in enumerate(vt):
         c = h @ v
-        d = {"sv_over_first": float(sv[k] / sv[0]), "r2_affine": r2(polynomial(p, 1), c), "r2_cubic": r2(polynomial(p, DEGREE), c)}
-        if p.shape[1] == 3:
-            d["r2_cubic_xy"] = r2(polynomial(p[:, :2], DEGREE), c)
+        d = {"sv_over_first": float(sv[k] / sv[0]), "r2_affine": r2(affine, c), "r2_cubic": r2(cubic, c)}
+        if cubic_xy is not None:
+            d["r2_cubic_xy"] = r2(cubic_xy, c)
         out.append(d)
     return out
 
@@ -135,16 +143,15 @@ def split(h: np.ndarray, p: np.ndarray) -> dict:
     what else it holds (a bend, noise spread over all of h's directions); and the R^2 of all of h on an affine function
     of p and on a polynomial of degree FAITHFUL (high where the affine is low: h a bent function of the position)."""
     h, p = h - h.mean(0), p - p.mean(0)
-    x = polynomial(p / np.abs(p).max(), 1)
+    p = p / np.abs(p).max()
+    x = polynomial(p, 1)
     affine = x @ np.linalg.lstsq(x, h, rcond=None)[0]
     first = np.linalg.svd(h, compute_uv=False)[0]
     sv_affine = np.linalg.svd(affine, compute_uv=False) / first
     sv_rest = np.linalg.svd(h - affine, compute_uv=False) / first
-    poly = polynomial(p / np.abs(p).max(), FAITHFUL)
     return {"sv_affine": sv_affine.tolist(), "sv_rest": sv_rest.tolist(),
             "dim_h_affine": int(np.sum(sv_affine > DIM_SHARE)), "dim_h_rest": int(np.sum(sv_rest > DIM_SHARE)),
-            "r2_h_affine": 1 - float(np.sum((h - affine) ** 2) / np.sum(h**2)),
-            "r2_h_poly": 1 - float(np.sum((h - poly @ np.linalg.lstsq(poly, h, rcond=None)[0]) ** 2) / np.sum(h**2))}
+            "r2_h_affine": r2(x, h), "r2_h_poly": r2(polynomial(p, FAITHFUL), h)}
 
 
 def run_directions(folder: Path) -> dict[str, dict[str, dict]] | None:
@@ -241,14 +248,10 @@ def height_in_h(embedding: Path) -> dict[str, dict]:
             if mode not in z.files:
                 continue
             h = z[mode].astype(np.float64) - z[mode].mean(0)
-            r2 = {}
-            for name, cols in (("xy", [0, 1]), ("xyz", [0, 1, 2])):
-                coef = np.linalg.lstsq(p[:, cols], h, rcond=None)[0]
-                r2[name] = float(1 - np.sum((h - p[:, cols] @ coef) ** 2) / np.sum(h ** 2))
             a = np.linalg.lstsq(p, h, rcond=None)[0]
             a_xy, a_z = a[:2].T, a[2]
             off = a_z - a_xy @ np.linalg.lstsq(a_xy, a_z, rcond=None)[0]
-            out[mode] = {"run": int(z[f"run_{mode}"]), "r2_xy": r2["xy"], "r2_xyz": r2["xyz"],
+            out[mode] = {"run": int(z[f"run_{mode}"]), "r2_xy": r2(p[:, :2], h), "r2_xyz": r2(p, h),
                          "z_gain_over_xy": float(np.linalg.norm(a_z) / np.linalg.norm(a_xy, axis=0).mean()),
                          "z_off_plane": float(np.linalg.norm(off) / np.linalg.norm(a_z))}
     return out
@@ -305,8 +308,7 @@ def report(out: Path) -> dict:
                 continue
             t = paired(per_run(res, "nominal", key), per_run(rows[base], "nominal", key))
             out_json["third_dimension"][f"{name} > {base}: {label}"] = t
-            lines.append(f"| {name} | {base} | {t['n']} | {label} | {t['median_a']:.3f} | {t['median_b']:.3f} | {t['ratio']:.2f} | "
-                         f"{t['n_way']} of {t['n']} | {t['p']:.2g} | {'yes' if t['shown'] else 'not shown'} |")
+            lines.append(paired_row([name, base, t["n"], label], t, 3))
     lines += ["", "Each dim_h 5 setting against its dim_h 3 one (same seed, same data), D higher with dim_h 5, paired by run "
               "(one-sided Wilcoxon, p < 0.01; not one of the study's claims: a look whose direction was taken from dim_planar_h5, "
               "the first setting with dim_h 5 to finish):", "",
@@ -320,8 +322,7 @@ def report(out: Path) -> dict:
             for measure in ("D0", "D10"):
                 t = paired(per_run(res, mode, lambda r: r[measure]), per_run(rows[base], mode, lambda r: r[measure]))
                 out_json["dim_h"][f"{name} > {base}: {mode} {measure}"] = t
-                lines.append(f"| {name} | {base} | {mode} | {measure} | {t['median_a']:.4f} | {t['median_b']:.4f} | {t['ratio']:.2f} | "
-                             f"{t['n_way']} of {t['n']} | {t['p']:.2g} | {'yes' if t['shown'] else 'not shown'} |")
+                lines.append(paired_row([name, base, mode, measure], t, 4))
     lines += ["", "How each mode's median run (by D0) holds the height, for the settings whose p is 3-D: R^2 of h regressed on p's "
               "(x, y) and on (x, y, z); the height's gain in h (the norm of its column of the regression) over the mean of x's "
               "and y's; the share of that column off the plane of the x and y columns (0: the height folded into h's plane):", "",
