@@ -40,6 +40,7 @@ UNFINISHED = "unfinished_runs.json"
 DIRECTIONS = "directions.json"
 DEGREE = 3
 FAITHFUL = 5  # the degree of the polynomial in p that tells whether h is a function of the sensor's position at all
+AWAY = 1 / 3  # the grid's states away from the ends of the first motor's range: |m_1| <= AWAY
 PUBLISHED = ("results.json", "results.csv", "embedding_median.npz", "*.png")  # and DIRECTIONS, from every run's embedding
 
 
@@ -154,9 +155,28 @@ def split(h: np.ndarray, p: np.ndarray) -> dict:
             "r2_h_affine": r2(x, h), "r2_h_poly": r2(polynomial(p, FAITHFUL), h)}
 
 
+def wrap(h: np.ndarray, p: np.ndarray, m: np.ndarray) -> dict:
+    """Where the first motor turns the sensor a full circle (m_1 = -1 and +1 put it at one place): h's distance between
+    the grid's states that differ in m_1 alone, at -1 and +1, over the median distance between grid states (0: h closes
+    the circle, as p does); and D0 and D10 on the states away from those ends (|m_1| <= AWAY). Empty for another body."""
+    from scipy.spatial.distance import pdist
+
+    from mjx_space.metric import dissimilarity
+
+    ends = {tuple(np.round(row[1:], 4)): i for i, row in enumerate(m) if np.isclose(row[0], -1)}
+    pairs = [(ends[key], i) for i, row in enumerate(m) if np.isclose(row[0], 1) for key in [tuple(np.round(row[1:], 4))] if key in ends]
+    if not pairs or np.abs(p[[a for a, _ in pairs]] - p[[b for _, b in pairs]]).max() > 1e-4:
+        return {}
+    a, b = np.array(pairs).T
+    away = np.abs(m[:, 0]) <= AWAY + 1e-6
+    d0, d10 = np.asarray(dissimilarity(h[away], p[away], np.array([0.0, 10.0])), np.float64)
+    return {"wrap_gap": float(np.median(np.linalg.norm(h[a] - h[b], axis=1)) / np.median(pdist(h))),
+            "D0_away": float(d0), "D10_away": float(d10)}
+
+
 def run_directions(folder: Path) -> dict[str, dict[str, dict]] | None:
-    """{run: {mode: {"directions": directions(h, p), **split(h, p)}}} of a finished setting: as published, or from its
-    checkpoints' embeddings."""
+    """{run: {mode: {"directions": directions(h, p), **split(h, p), **wrap(h, p, m)}}} of a finished setting: as
+    published, or from its checkpoints' embeddings."""
     if (folder / DIRECTIONS).exists():
         return json.loads((folder / DIRECTIONS).read_text())
     files = sorted((folder / "checkpoints" / "embeddings").glob("run_*.npz"), key=lambda f: int(f.stem[4:]))
@@ -165,8 +185,8 @@ def run_directions(folder: Path) -> dict[str, dict[str, dict]] | None:
     out = {}
     for f in files:
         with np.load(f) as z:
-            p = z["p"].astype(np.float64)
-            out[f.stem[4:]] = {mode: {"directions": directions(h, p), **split(h, p)}
+            p, m = z["p"].astype(np.float64), z["m"].astype(np.float64)
+            out[f.stem[4:]] = {mode: {"directions": directions(h, p), **split(h, p), **wrap(h, p, m)}
                                for mode in MODES if mode in z.files for h in [z[mode].astype(np.float64)]}
     return out
 
@@ -376,9 +396,32 @@ def report(out: Path) -> dict:
                 "r2_h_poly": med("r2_h_poly")}
             lines.append(f"| {name} | {mode} | {e['dim_h_count']:.0f} | {e['dim_h_affine']:.0f} | {e['dim_h_rest']:.0f} | "
                          f"{e['dim_p_count']:.0f} | {same} of {n} | {e['r2_h_affine']:.3f} | {e['r2_h_poly']:.3f} |")
+    lines += ["", "The first motor's circle (its ends, -1 and +1, put the sensor at one place), per run, medians over the runs: h's "
+              "distance between the grid's states that differ in that motor's end alone, over h's median distance between grid "
+              "states (0: h closes the circle, as p does); and D0 and D10 on the whole grid and on its states away from the ends "
+              f"(|m_1| <= {AWAY:.2g}). A look taken after the vertical arm's orderings were seen to fail, not one of the study's claims:", "",
+              "| setting | mode | gap between the ends | D0 | D0 away from the ends | D10 | D10 away from the ends |",
+              "|---|---|---|---|---|---|---|"]
+    out_json["wrap"] = {}
+    for name, runs in found.items():
+        if not all("wrap_gap" in runs[run][mode] for run in runs for mode in runs[run]):
+            continue
+        away = [{"run": r["run"], "mode": r["mode"], "D0": w["D0_away"], "D10": w["D10_away"]}
+                for r in rows[name]["runs"] for w in [runs[str(r["run"])][r["mode"]]]]
+        entry = out_json["wrap"][name] = {"claims_away": claim_tests(away)}
+        for mode in MODES:
+            med = lambda key: float(np.median([runs[run][mode][key] for run in runs if mode in runs[run]]))
+            e = entry[mode] = {"wrap_gap": med("wrap_gap"), "D0_away": med("D0_away"), "D10_away": med("D10_away"),
+                               "D0": out_json["settings"][name]["medians"][mode]["D0"],
+                               "D10": out_json["settings"][name]["medians"][mode]["D10"]}
+            lines.append(f"| {name} | {mode} | {e['wrap_gap']:.3f} | {e['D0']:.4f} | {e['D0_away']:.4f} | {e['D10']:.4f} | "
+                         f"{e['D10_away']:.4f} |")
     lines += ["", "The paper's orderings per setting:", ""]
     for name, res in rows.items():
         lines += [f"{name}:", "", "```", format_tests(claim_tests(res["runs"])), "```", ""]
+        if name in out_json["wrap"]:
+            lines += [f"{name}, on the grid's states away from the first motor's ends (the look above):", "", "```",
+                      format_tests(out_json["wrap"][name]["claims_away"]), "```", ""]
     out.mkdir(parents=True, exist_ok=True)
     figure(rows, out / "study.png")
     (out / "table.md").write_text("\n".join(lines) + "\n")

@@ -187,6 +187,24 @@ def test_hs_directions_past_the_second_are_told_apart_as_space_bend_or_neither()
     assert height_split["sv_affine"][2] == pytest.approx(0.2, rel=1e-6)
 
 
+def test_the_first_motors_circle_is_measured_closed_open_or_absent():
+    """scripts/dimension.py's wrap(): h = p closes the circle (gap 0, D0 0); h the first motor's value unrolled opens it,
+    gap 2 over the median pair distance 2/3 of 7 x 2 states (pairs at 0..6 steps of 1/3: 7, 24, 20, 16, 12, 8, 4); a body
+    whose ends do not meet has no circle."""
+    import importlib.util
+    from pathlib import Path
+
+    spec = importlib.util.spec_from_file_location("dimension", Path(__file__).parents[1] / "scripts" / "dimension.py")
+    dimension = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(dimension)
+    m = np.stack(np.meshgrid(np.linspace(-1, 1, 7), [-1.0, 1.0], indexing="ij"), -1).reshape(-1, 2)
+    ring = np.c_[np.cos(np.pi * m[:, 0]), np.sin(np.pi * m[:, 0])]
+    closed = dimension.wrap(ring, ring, m)
+    assert closed["wrap_gap"] < 1e-9 and closed["D0_away"] < 1e-6 and closed["D10_away"] < 1e-6
+    assert dimension.wrap(np.c_[m[:, 0], np.zeros(len(m))], ring, m)["wrap_gap"] == pytest.approx(3.0, rel=1e-9)
+    assert dimension.wrap(m, m, m) == {}
+
+
 def test_an_h_of_five_dimensions_is_drawn_on_its_first_three_principal_axes():
     """plots.embedding_figure: a 5-D h whose variance lies in coordinates 3-5 shows those, not its first three coordinates."""
     import matplotlib
