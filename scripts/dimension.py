@@ -158,7 +158,8 @@ def split(h: np.ndarray, p: np.ndarray) -> dict:
 def wrap(h: np.ndarray, p: np.ndarray, m: np.ndarray) -> dict:
     """Where the first motor turns the sensor a full circle (m_1 = -1 and +1 put it at one place): h's distance between
     the grid's states that differ in m_1 alone, at -1 and +1, over the median distance between grid states (0: h closes
-    the circle, as p does); and D0 and D10 on the states away from those ends (|m_1| <= AWAY). Empty for another body."""
+    the circle, as p does); and D0, D10 and the R^2 of h on an affine function of p on the states away from those ends
+    (|m_1| <= AWAY). Empty for another body."""
     from scipy.spatial.distance import pdist
 
     from mjx_space.metric import dissimilarity
@@ -171,7 +172,7 @@ def wrap(h: np.ndarray, p: np.ndarray, m: np.ndarray) -> dict:
     away = np.abs(m[:, 0]) <= AWAY + 1e-6
     d0, d10 = np.asarray(dissimilarity(h[away], p[away], np.array([0.0, 10.0])), np.float64)
     return {"wrap_gap": float(np.median(np.linalg.norm(h[a] - h[b], axis=1)) / np.median(pdist(h))),
-            "D0_away": float(d0), "D10_away": float(d10)}
+            "D0_away": float(d0), "D10_away": float(d10), "r2_affine_away": r2(polynomial(p[away], 1), h[away])}
 
 
 def run_directions(folder: Path) -> dict[str, dict[str, dict]] | None:
@@ -399,9 +400,9 @@ def report(out: Path) -> dict:
     lines += ["", "The first motor's circle (its ends, -1 and +1, put the sensor at one place), per run, medians over the runs: h's "
               "distance between the grid's states that differ in that motor's end alone, over h's median distance between grid "
               "states (0: h closes the circle, as p does); and D0 and D10 on the whole grid and on its states away from the ends "
-              f"(|m_1| <= {AWAY:.2g}). A look taken after the vertical arm's orderings were seen to fail, not one of the study's claims:", "",
-              "| setting | mode | gap between the ends | D0 | D0 away from the ends | D10 | D10 away from the ends |",
-              "|---|---|---|---|---|---|---|"]
+              f"(|m_1| <= {AWAY:.2g}), with the R^2 of h on an affine function of p there. A look taken after the vertical arm's orderings were seen to fail, not one of the study's claims:", "",
+              "| setting | mode | gap between the ends | D0 | D0 away from the ends | D10 | D10 away from the ends | "
+              "R^2 of h, affine in p, away from the ends |", "|---|---|---|---|---|---|---|---|"]
     out_json["wrap"] = {}
     for name, runs in found.items():
         if not all("wrap_gap" in runs[run][mode] for run in runs for mode in runs[run]):
@@ -412,10 +413,11 @@ def report(out: Path) -> dict:
         for mode in MODES:
             med = lambda key: float(np.median([runs[run][mode][key] for run in runs if mode in runs[run]]))
             e = entry[mode] = {"wrap_gap": med("wrap_gap"), "D0_away": med("D0_away"), "D10_away": med("D10_away"),
+                               "r2_affine_away": med("r2_affine_away"),
                                "D0": out_json["settings"][name]["medians"][mode]["D0"],
                                "D10": out_json["settings"][name]["medians"][mode]["D10"]}
             lines.append(f"| {name} | {mode} | {e['wrap_gap']:.3f} | {e['D0']:.4f} | {e['D0_away']:.4f} | {e['D10']:.4f} | "
-                         f"{e['D10_away']:.4f} |")
+                         f"{e['D10_away']:.4f} | {e['r2_affine_away']:.3f} |")
     lines += ["", "The paper's orderings per setting:", ""]
     for name, res in rows.items():
         lines += [f"{name}:", "", "```", format_tests(claim_tests(res["runs"])), "```", ""]

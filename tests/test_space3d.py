@@ -201,6 +201,7 @@ def test_the_first_motors_circle_is_measured_closed_open_or_absent():
     ring = np.c_[np.cos(np.pi * m[:, 0]), np.sin(np.pi * m[:, 0])]
     closed = dimension.wrap(ring, ring, m)
     assert closed["wrap_gap"] < 1e-9 and closed["D0_away"] < 1e-6 and closed["D10_away"] < 1e-6
+    assert closed["r2_affine_away"] > 1 - 1e-9
     assert dimension.wrap(np.c_[m[:, 0], np.zeros(len(m))], ring, m)["wrap_gap"] == pytest.approx(3.0, rel=1e-9)
     assert dimension.wrap(m, m, m) == {}
 
