@@ -35,6 +35,23 @@ experiments:
     n_epochs: 10
     chunk_epochs: 5
 
+  # `quick` with a real robot's arm: dm-control's Kinova Jaco (`pip install "mjx_space[robots]"`), the sensor at its wrist,
+  # its six joints the motors (7^6 states: the grid is 4096 Sobol' states), hung 0.9 m above the floor, the shoulder and
+  # the elbow limited so that the wrist stays between the objects' tops and the walls' (docs/dimension.md).
+  quick_jaco:
+    n_runs: 12
+    n_rooms: 10
+    n_transitions: 5000
+    n_epochs: 10
+    chunk_epochs: 5
+    n_distractors: 0
+    body:
+      mjcf: package:dm_control/third_party/kinova/jaco_arm.xml
+      sensor: wristsite
+      joints: [joint_1, joint_2, joint_3, joint_4, joint_5, joint_6]
+      ranges: [[-3.14159265, 3.14159265], [2.0, 4.3], [1.0, 5.3], [-3.14159265, 3.14159265], [-3.14159265, 3.14159265], [-3.14159265, 3.14159265]]
+      height: 0.9
+
   # The paper's data for 10 of its 50 epochs, 4 runs.
   medium:
     n_runs: 4
@@ -78,11 +95,12 @@ experiments:
 
   # The dimension study (docs/dimension.md, docs/dimension/): the sensor in a plane or in 3-D, full size, 10 runs each,
   # every body with 4 motors so that one seed gives paired runs (the planar arm's 4th motor is a distractor).
-  dim_planar: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50}
-  dim_lift: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, lift: 0.2, n_distractors: 0}
-  dim_vertical: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, arm: vertical}
-  dim_flying: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, lift: 0.2, n_distractors: 0, hop_z: 0.15}
-  dim_planar_h5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 5}
-  dim_lift_h5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, lift: 0.2, n_distractors: 0, dim_h: 5}
-  dim_vertical_h5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, arm: vertical, dim_h: 5}
-  dim_flying_h5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, lift: 0.2, n_distractors: 0, hop_z: 0.15, dim_h: 5}
+  # float32 whatever the CPU, so that runs made on another machine still pair.
+  dim_planar: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, precision: float32}
+  dim_lift: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, lift: 0.2, n_distractors: 0, precision: float32}
+  dim_vertical: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, arm: vertical, precision: float32}
+  dim_flying: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, lift: 0.2, n_distractors: 0, hop_z: 0.15, precision: float32}
+  dim_planar_h5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 5, precision: float32}
+  dim_lift_h5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, lift: 0.2, n_distractors: 0, dim_h: 5, precision: float32}
+  dim_vertical_h5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, arm: vertical, dim_h: 5, precision: float32}
+  dim_flying_h5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, lift: 0.2, n_distractors: 0, hop_z: 0.15, dim_h: 5, precision: float32}

@@ -142,6 +142,15 @@ def test_the_experiments_ship_in_the_package_and_a_local_file_wins(tmp_path, mon
     assert load_config("smoke").n_runs == 5
 
 
+def test_the_top_level_experiments_file_is_the_packages():
+    """./experiments.yaml (what a run from the repository reads) and the package's (what an installed one reads) are one file:
+    two copies drifted once, and an installed dim_* experiment lost its precision and quick_jaco went missing."""
+    from mjx_space.config import PACKAGE_FILE
+
+    top = Path(__file__).parents[1] / "experiments.yaml"
+    assert top.read_bytes() == PACKAGE_FILE.read_bytes()
+
+
 def test_config_needs_no_jax():
     code = "import sys, mjx_space.config as c; c.load_config('paper'); assert 'jax' not in sys.modules, 'jax imported'"
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
