@@ -104,3 +104,17 @@ experiments:
   dim_lift_h5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, lift: 0.2, n_distractors: 0, dim_h: 5, precision: float32}
   dim_vertical_h5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, arm: vertical, dim_h: 5, precision: float32}
   dim_flying_h5: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, lift: 0.2, n_distractors: 0, hop_z: 0.15, dim_h: 5, precision: float32}
+  # The vertical arm with its yaw stopping short of a full turn (+-2.5 rad instead of +-pi), read from the arm's own MJCF
+  # file: paired with dim_vertical (same seed, the same motor draws), it tests whether that arm's h is bent by the yaw's
+  # circle alone, which its h leaves open (docs/dimension.md).
+  dim_vertical_arc:
+    n_runs: 10
+    n_rooms: 10
+    n_transitions: 10000
+    n_epochs: 50
+    precision: float32
+    body:
+      mjcf: package:mjx_space/bodies/vertical_arm.xml
+      sensor: sensor
+      joints: [theta1, theta2, theta3]
+      ranges: [[-2.5, 2.5], [-1, 1], [-1, 1]]

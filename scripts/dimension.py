@@ -344,6 +344,27 @@ def report(out: Path) -> dict:
                 t = paired(per_run(res, mode, lambda r: r[measure]), per_run(rows[base], mode, lambda r: r[measure]))
                 out_json["dim_h"][f"{name} > {base}: {mode} {measure}"] = t
                 lines.append(paired_row([name, base, mode, measure], t, 4))
+    out_json["arc"], arc_lines = {}, []
+    for arc, res in rows.items():
+        base = arc.removesuffix("_arc")
+        if arc == base or base not in rows or {arc, base} & set(partial):
+            continue
+        for mode in MODES:
+            for key in ("D0", "D10", "r2_h_affine"):
+                if key == "r2_h_affine" and not {arc, base} <= set(found):
+                    continue
+                high, low = (base, arc) if key != "r2_h_affine" else (arc, base)
+                t = paired(per_run(rows[high], mode, lambda r: r[key]), per_run(rows[low], mode, lambda r: r[key]))
+                out_json["arc"][f"{high} > {low}: {mode} {key}"] = t
+                arc_lines.append(paired_row([high, low, mode, key], t, 4 if key != "r2_h_affine" else 3))
+    if arc_lines:
+        lines += ["", "Each *_arc setting against the one without the suffix (same seed, the same motor draws; its first motor stops short "
+                  "of a full turn, so there is no circle for h to close), paired by run (one-sided Wilcoxon, p < 0.01, of the first "
+                  "column's setting higher; the prediction, written before dim_vertical_arc ran: without the circle D is lower and h "
+                  "closer to affine in p):", "",
+                  "| setting | against | mode | measure, higher in the setting | median | the other's | ratio | runs its way | p | shown |",
+                  "|---|---|---|---|---|---|---|---|---|---|"]
+        lines += arc_lines
     lines += ["", "How each mode's median run (by D0) holds the height, for the settings whose p is 3-D: R^2 of h regressed on p's "
               "(x, y) and on (x, y, z); the height's gain in h (the norm of its column of the regression) over the mean of x's "
               "and y's; the share of that column off the plane of the x and y columns (0: the height folded into h's plane):", "",

@@ -65,6 +65,20 @@ def test_a_body_written_as_mjcf_and_read_back_gives_its_positions(tmp_path, body
         np.testing.assert_allclose(got[:, 2], 1.6, atol=1e-6)
 
 
+def test_dim_vertical_arcs_body_is_the_vertical_arm_with_its_yaw_short_of_a_turn():
+    """The shipped MJCF of dim_vertical_arc (the package's bodies/vertical_arm.xml, read with the experiment's ranges) puts
+    the sensor where the vertical arm's closed form does with the yaw 2.5 m_1 instead of pi m_1, with the same 4 motors."""
+    from mjx_space.config import PACKAGE_FILE, load_config
+
+    cfg, paired = (load_config(name, path=PACKAGE_FILE).model_dump() for name in ("dim_vertical_arc", "dim_vertical"))
+    assert {k: v for k, v in cfg.items() if cfg[k] != paired[k]}.keys() == {"arm", "body"}
+    body = Body.of(load_config("dim_vertical_arc", path=PACKAGE_FILE))
+    assert body.n_motors == Body.of(load_config("dim_vertical", path=PACKAGE_FILE)).n_motors == 4
+    short = M.copy()
+    short[:, 0] *= 2.5 / np.pi
+    np.testing.assert_allclose(ms.sensor_position(M, BASE, body), vertical_xyz(short, BASE), atol=2e-5)
+
+
 def test_an_exploration_in_3d_renders_from_the_bodys_pose_and_a_flying_base_from_its_height():
     body = Body(n_distractors=0, lift=0.2)
     rooms, data = explore(jax.random.PRNGKey(3), 1, 24, body=body, hop_z=0.15)
@@ -204,6 +218,41 @@ def test_the_first_motors_circle_is_measured_closed_open_or_absent():
     assert closed["r2_affine_away"] > 1 - 1e-9
     assert dimension.wrap(np.c_[m[:, 0], np.zeros(len(m))], ring, m)["wrap_gap"] == pytest.approx(3.0, rel=1e-9)
     assert dimension.wrap(m, m, m) == {}
+
+
+def test_an_arc_setting_is_paired_with_its_full_turn_one(tmp_path):
+    """scripts/dimension.py's report pairs dim_vertical_arc with dim_vertical run by run: here the committed dim_vertical with
+    every D halved and every affine R^2 raised by 0.01 stands for the arc, so each D is twice the arc's in 10 of 10 runs."""
+    import importlib.util
+    import json
+    import shutil
+    from pathlib import Path
+
+    root = Path(__file__).parents[1]
+    spec = importlib.util.spec_from_file_location("dimension", root / "scripts" / "dimension.py")
+    dimension = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(dimension)
+    for name in ("dim_planar", "dim_vertical"):
+        shutil.copytree(root / "docs" / "dimension" / name, tmp_path / name)
+    arc = tmp_path / "dim_vertical_arc"
+    shutil.copytree(tmp_path / "dim_vertical", arc)
+    res = json.loads((arc / "results.json").read_text())
+    for r in res["runs"]:
+        r["D0"], r["D10"] = r["D0"] / 2, r["D10"] / 2
+    (arc / "results.json").write_text(json.dumps(res))
+    found = json.loads((arc / "directions.json").read_text())
+    for modes in found.values():
+        for d in modes.values():
+            d["r2_h_affine"] += 0.01
+    (arc / "directions.json").write_text(json.dumps(found))
+    out = dimension.report(tmp_path)["arc"]
+    for mode in ("nominal", "static", "dynamic"):
+        for measure in ("D0", "D10"):
+            t = out[f"dim_vertical > dim_vertical_arc: {mode} {measure}"]
+            assert t["ratio"] == pytest.approx(2.0) and t["n_way"] == 10 and t["shown"]
+        t = out[f"dim_vertical_arc > dim_vertical: {mode} r2_h_affine"]
+        assert t["n_way"] == 10 and t["shown"]
+    assert "Each *_arc setting" in (tmp_path / "table.md").read_text()
 
 
 def test_an_h_of_five_dimensions_is_drawn_on_its_first_three_principal_axes():
