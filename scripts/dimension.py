@@ -224,9 +224,9 @@ def figure(rows: dict[str, dict], path: Path) -> None:
 
     from mjx_space.plots import COLOURS, _save
 
-    bodies = [name for name in settings() if not name.endswith("_h5")]
     fig, axes = plt.subplots(3, 2, figsize=(10, 8.6), constrained_layout=True)
     for col, suffix in enumerate(("", "_h5")):
+        bodies = [name.removesuffix(suffix) for name in settings() if name.endswith("_h5") == bool(suffix)]
         for row, (label, key) in enumerate((("sv3 / sv2", third_over_second), ("dimension (count)", lambda r: r["dim_h_count"]),
                                             ("affine in p (count)", lambda r: r["dim_h_affine"]))):
             ax = axes[row, col]
