@@ -152,8 +152,6 @@ def body_xml(body: Body = DEFAULT) -> str:
     return body_spec(body).to_xml()
 
 
-
-
 @functools.cache
 def body_model(body: Body = DEFAULT) -> mujoco.MjModel:
     """The agent's MuJoCo model (cached per body), compiled from `body_spec`."""
