@@ -164,11 +164,12 @@ def wrap(h: np.ndarray, p: np.ndarray, m: np.ndarray) -> dict:
 
     from mjx_space.metric import dissimilarity
 
-    ends = {tuple(np.round(row[1:], 4)): i for i, row in enumerate(m) if np.isclose(row[0], -1)}
-    pairs = [(ends[key], i) for i, row in enumerate(m) if np.isclose(row[0], 1) for key in [tuple(np.round(row[1:], 4))] if key in ends]
-    if not pairs or np.abs(p[[a for a, _ in pairs]] - p[[b for _, b in pairs]]).max() > 1e-4:
+    rest = [tuple(np.round(row[1:], 4)) for row in m]
+    ends = {rest[i]: i for i in np.flatnonzero(np.isclose(m[:, 0], -1))}
+    pairs = np.array([(ends[rest[i]], i) for i in np.flatnonzero(np.isclose(m[:, 0], 1)) if rest[i] in ends], int).reshape(-1, 2)
+    a, b = pairs.T
+    if not len(pairs) or np.abs(p[a] - p[b]).max() > 1e-4:
         return {}
-    a, b = np.array(pairs).T
     away = np.abs(m[:, 0]) <= AWAY + 1e-6
     d0, d10 = np.asarray(dissimilarity(h[away], p[away], np.array([0.0, 10.0])), np.float64)
     return {"wrap_gap": float(np.median(np.linalg.norm(h[a] - h[b], axis=1)) / np.median(pdist(h))),
@@ -421,7 +422,8 @@ def report(out: Path) -> dict:
     lines += ["", "The first motor's circle (its ends, -1 and +1, put the sensor at one place), per run, medians over the runs: h's "
               "distance between the grid's states that differ in that motor's end alone, over h's median distance between grid "
               "states (0: h closes the circle, as p does); and D0 and D10 on the whole grid and on its states away from the ends "
-              f"(|m_1| <= {AWAY:.2g}), with the R^2 of h on an affine function of p there. A look taken after the vertical arm's orderings were seen to fail, not one of the study's claims:", "",
+              f"(|m_1| <= {AWAY:.2g}), with the R^2 of h on an affine function of p there. A look taken after the vertical arm's "
+              "orderings were seen to fail, not one of the study's claims:", "",
               "| setting | mode | gap between the ends | D0 | D0 away from the ends | D10 | D10 away from the ends | "
               "R^2 of h, affine in p, away from the ends |", "|---|---|---|---|---|---|---|---|"]
     out_json["wrap"] = {}
