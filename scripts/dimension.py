@@ -366,6 +366,26 @@ def report(out: Path) -> dict:
                   "| setting | against | mode | measure, higher in the setting | median | the other's | ratio | runs its way | p | shown |",
                   "|---|---|---|---|---|---|---|---|---|---|"]
         lines += arc_lines
+    out_json["flying"], fly_lines = {}, []
+    for fly, res in rows.items():
+        base = fly.replace("flying", "lift")
+        if fly == base or base not in rows or {fly, base} & set(partial):
+            continue
+        for mode in MODES:
+            for label, key, fly_high in (("sv3 / sv2", third_over_second, True), ("D0", lambda r: r["D0"], False),
+                                         ("D10", lambda r: r["D10"], False)):
+                high, low = (fly, base) if fly_high else (base, fly)
+                t = paired(per_run(rows[high], mode, key), per_run(rows[low], mode, key))
+                out_json["flying"][f"{high} > {low}: {mode} {label}"] = t
+                fly_lines.append(paired_row([high, low, mode, label], t, 3 if fly_high else 4))
+    if fly_lines:
+        lines += ["", "Each dim_flying setting against the lift's of the same dim_h (the same body and seed; the base also hops "
+                  "vertically, static's excepted, which stays on the floor and so is the same run), paired by run (one-sided "
+                  "Wilcoxon, p < 0.01, of the first column's setting higher; the question put before dim_flying ran: does the "
+                  "base's vertical hop give nominal's h the height, sv3 / sv2 higher and D lower with it?):", "",
+                  "| setting | against | mode | measure, higher in the setting | median | the other's | ratio | runs its way | p | shown |",
+                  "|---|---|---|---|---|---|---|---|---|---|"]
+        lines += fly_lines
     lines += ["", "How each mode's median run (by D0) holds the height, for the settings whose p is 3-D: R^2 of h regressed on p's "
               "(x, y) and on (x, y, z); the height's gain in h (the norm of its column of the regression) over the mean of x's "
               "and y's; the share of that column off the plane of the x and y columns (0: the height folded into h's plane):", "",
