@@ -255,6 +255,37 @@ def test_an_arc_setting_is_paired_with_its_full_turn_one(tmp_path):
     assert "Each *_arc setting" in (tmp_path / "table.md").read_text()
 
 
+def test_a_flying_setting_is_paired_with_the_lifts(tmp_path):
+    """scripts/dimension.py's report pairs dim_flying with dim_lift run by run: the committed dim_lift with nominal's third
+    singular value doubled and its D halved stands for the flying base, so each goes the flying base's way in 10 of 10 runs."""
+    import importlib.util
+    import json
+    import shutil
+    from pathlib import Path
+
+    root = Path(__file__).parents[1]
+    spec = importlib.util.spec_from_file_location("dimension", root / "scripts" / "dimension.py")
+    dimension = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(dimension)
+    for name in ("dim_planar", "dim_lift"):
+        shutil.copytree(root / "docs" / "dimension" / name, tmp_path / name)
+    fly = tmp_path / "dim_flying"
+    shutil.copytree(tmp_path / "dim_lift", fly)
+    res = json.loads((fly / "results.json").read_text())
+    for r in res["runs"]:
+        if r["mode"] == "nominal":
+            r["sv_h"][2] *= 2
+            r["D0"], r["D10"] = r["D0"] / 2, r["D10"] / 2
+    (fly / "results.json").write_text(json.dumps(res))
+    out = dimension.report(tmp_path)["flying"]
+    t = out["dim_flying > dim_lift: nominal sv3 / sv2"]
+    assert t["ratio"] == pytest.approx(2.0) and t["n_way"] == 10 and t["shown"]
+    for measure in ("D0", "D10"):
+        t = out[f"dim_lift > dim_flying: nominal {measure}"]
+        assert t["ratio"] == pytest.approx(2.0) and t["n_way"] == 10 and t["shown"]
+        assert out[f"dim_lift > dim_flying: static {measure}"]["n_way"] == 0
+
+
 def test_an_h_of_five_dimensions_is_drawn_on_its_first_three_principal_axes():
     """plots.embedding_figure: a 5-D h whose variance lies in coordinates 3-5 shows those, not its first three coordinates."""
     import matplotlib
