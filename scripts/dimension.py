@@ -12,7 +12,9 @@ same motor draws): the third centred singular value of nominal's h over its seco
 dimensions (the count of singular values over a tenth of the first, the participation ratio), and the
 paper's orderings per setting, each a one-sided paired Wilcoxon test at p < 0.01; and, from every run's
 embedding (OUT/<name>/directions.json), what each of h's principal directions past the second holds: a
-direction of space (affine in p), a bend of the positions' sheet (cubic in p, not affine) or neither.
+direction of space (affine in p), a bend of the positions' sheet (cubic in p, not affine) or neither, and
+whether h closes the first motor's circle; and it pairs each flying setting with the lift's, each *_arc one with
+the full turn's.
 `--publish DOCS` copies each finished setting's results, figures and directions into DOCS/<name>/, an unfinished
 one's finished runs (its checkpoints' runs.json) as DOCS/<name>/unfinished_runs.json, and writes the report there
 from those files alone.
