@@ -99,6 +99,19 @@ def paired_row(cells: list, t: dict, digits: int) -> str:
             f"{t['n_way']} of {t['n']} | {t['p']:.2g} | {'yes' if t['shown'] else 'not shown'} |")
 
 
+def against(rows: dict[str, dict], pairs: list[tuple[str, str]], measures: list[tuple]) -> tuple[dict, list[str]]:
+    """Each (setting, other) pair per mode and measure (label, key, whether the setting's is the higher, digits): the paired
+    test of the higher side's over the other's, as {"high > low: mode label": test} and the table's rows."""
+    out, lines = {}, []
+    for name, other in pairs:
+        for mode in MODES:
+            for label, key, mine_higher, digits in measures:
+                high, low = (name, other) if mine_higher else (other, name)
+                t = out[f"{high} > {low}: {mode} {label}"] = paired(per_run(rows[high], mode, key), per_run(rows[low], mode, key))
+                lines.append(paired_row([high, low, mode, label], t, digits))
+    return out, lines
+
+
 def unfinished_runs(folder: Path) -> list[dict]:
     """An unfinished sweep's finished runs: from its checkpoints, or as published (empty if none)."""
     for path in (folder / "checkpoints" / "runs.json", folder / UNFINISHED):
@@ -347,47 +360,26 @@ def report(out: Path) -> dict:
                 t = paired(per_run(res, mode, lambda r: r[measure]), per_run(rows[base], mode, lambda r: r[measure]))
                 out_json["dim_h"][f"{name} > {base}: {mode} {measure}"] = t
                 lines.append(paired_row([name, base, mode, measure], t, 4))
-    out_json["arc"], arc_lines = {}, []
-    for arc, res in rows.items():
-        base = arc.removesuffix("_arc")
-        if arc == base or base not in rows or {arc, base} & set(partial):
-            continue
-        for mode in MODES:
-            for key in ("D0", "D10", "r2_h_affine"):
-                if key == "r2_h_affine" and not {arc, base} <= set(found):
-                    continue
-                high, low = (base, arc) if key != "r2_h_affine" else (arc, base)
-                t = paired(per_run(rows[high], mode, lambda r: r[key]), per_run(rows[low], mode, lambda r: r[key]))
-                out_json["arc"][f"{high} > {low}: {mode} {key}"] = t
-                arc_lines.append(paired_row([high, low, mode, key], t, 4 if key != "r2_h_affine" else 3))
+    header = ["| setting | against | mode | measure, higher in the setting | median | the other's | ratio | runs its way | p | shown |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
+    d0, d10 = ("D0", lambda r: r["D0"], False, 4), ("D10", lambda r: r["D10"], False, 4)
+    pairs = [(name, name.removesuffix("_arc")) for name in rows if name.endswith("_arc")]
+    pairs = [(a, b) for a, b in pairs if b in rows and not {a, b} & set(partial)]
+    r2 = [("r2_h_affine", lambda r: r["r2_h_affine"], True, 3)] if all({a, b} <= set(found) for a, b in pairs) else []
+    out_json["arc"], arc_lines = against(rows, pairs, [d0, d10, *r2])
     if arc_lines:
         lines += ["", "Each *_arc setting against the one without the suffix (same seed, the same motor draws; its first motor stops short "
                   "of a full turn, so there is no circle for h to close), paired by run (one-sided Wilcoxon, p < 0.01, of the first "
                   "column's setting higher; the prediction, written before dim_vertical_arc ran: without the circle D is lower and h "
-                  "closer to affine in p):", "",
-                  "| setting | against | mode | measure, higher in the setting | median | the other's | ratio | runs its way | p | shown |",
-                  "|---|---|---|---|---|---|---|---|---|---|"]
-        lines += arc_lines
-    out_json["flying"], fly_lines = {}, []
-    for fly, res in rows.items():
-        base = fly.replace("flying", "lift")
-        if fly == base or base not in rows or {fly, base} & set(partial):
-            continue
-        for mode in MODES:
-            for label, key, fly_high in (("sv3 / sv2", third_over_second, True), ("D0", lambda r: r["D0"], False),
-                                         ("D10", lambda r: r["D10"], False)):
-                high, low = (fly, base) if fly_high else (base, fly)
-                t = paired(per_run(rows[high], mode, key), per_run(rows[low], mode, key))
-                out_json["flying"][f"{high} > {low}: {mode} {label}"] = t
-                fly_lines.append(paired_row([high, low, mode, label], t, 3 if fly_high else 4))
+                  "closer to affine in p):", "", *header, *arc_lines]
+    pairs = [(name, name.replace("flying", "lift")) for name in rows if "flying" in name]
+    pairs = [(a, b) for a, b in pairs if b in rows and not {a, b} & set(partial)]
+    out_json["flying"], fly_lines = against(rows, pairs, [("sv3 / sv2", third_over_second, True, 3), d0, d10])
     if fly_lines:
         lines += ["", "Each dim_flying setting against the lift's of the same dim_h (the same body and seed; the base also hops "
                   "vertically, static's excepted, which stays on the floor and so is the same run), paired by run (one-sided "
                   "Wilcoxon, p < 0.01, of the first column's setting higher; the question put before dim_flying ran: does the "
-                  "base's vertical hop give nominal's h the height, sv3 / sv2 higher and D lower with it?):", "",
-                  "| setting | against | mode | measure, higher in the setting | median | the other's | ratio | runs its way | p | shown |",
-                  "|---|---|---|---|---|---|---|---|---|---|"]
-        lines += fly_lines
+                  "base's vertical hop give nominal's h the height, sv3 / sv2 higher and D lower with it?):", "", *header, *fly_lines]
     lines += ["", "How each mode's median run (by D0) holds the height, for the settings whose p is 3-D: R^2 of h regressed on p's "
               "(x, y) and on (x, y, z); the height's gain in h (the norm of its column of the regression) over the mean of x's "
               "and y's; the share of that column off the plane of the x and y columns (0: the height folded into h's plane):", "",

@@ -1,6 +1,8 @@
 """The sensor in 3-D: the lift, the vertical arm and a flying base against closed forms, bodies from MJCF files,
 the quasi-random grid, and the dimension estimates."""
 
+from pathlib import Path
+
 import jax
 import numpy as np
 import pytest
@@ -13,9 +15,29 @@ from mjx_space.motors import Body, MjcfBody
 from mjx_space.results import dimension_count, participation_ratio
 from mjx_space.sweep import main
 
+ROOT = Path(__file__).parents[1]
 RNG = np.random.default_rng(0)
 M = RNG.uniform(-1, 1, (300, 4))
 BASE = RNG.uniform(-1.5, 1.5, (300, 2))
+
+
+def dimension_script():
+    """scripts/dimension.py as a module: the study's script, not part of the package."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("dimension", ROOT / "scripts" / "dimension.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def study_copy(tmp_path, base: str, name: str):
+    """The committed dim_planar and BASE (docs/dimension/) copied into tmp_path, and BASE once more as NAME, to doctor."""
+    import shutil
+
+    for setting in ("dim_planar", base):
+        shutil.copytree(ROOT / "docs" / "dimension" / setting, tmp_path / setting)
+    return Path(shutil.copytree(tmp_path / base, tmp_path / name))
 
 
 def planar_xy(m, base):
@@ -170,12 +192,7 @@ def test_twonn_finds_the_dimension_of_uniform_points_and_none_on_a_lattice():
 def test_hs_directions_past_the_second_are_told_apart_as_space_bend_or_neither():
     """scripts/dimension.py's directions() and split(): on closed-form h, a bowl over the plane is a bend (affine R^2 0, cubic 1,
     sv ratio sqrt(0.25 var(x^2 + y^2) / var(x))), a scaled height a direction of space, independent noise neither (its bounds: 10x and 2x the largest of 50 seeds, 0.0021 and 0.028)."""
-    import importlib.util
-    from pathlib import Path
-
-    spec = importlib.util.spec_from_file_location("dimension", Path(__file__).parents[1] / "scripts" / "dimension.py")
-    dimension = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(dimension)
+    dimension = dimension_script()
     rng = np.random.default_rng(1)
     rotate = np.linalg.qr(rng.normal(size=(5, 5)))[0]
     axis = np.linspace(-1, 1, 21)
@@ -205,12 +222,7 @@ def test_the_first_motors_circle_is_measured_closed_open_or_absent():
     """scripts/dimension.py's wrap(): h = p closes the circle (gap 0, D0 0); h the first motor's value unrolled opens it,
     gap 2 over the median pair distance 2/3 of 7 x 2 states (pairs at 0..6 steps of 1/3: 7, 24, 20, 16, 12, 8, 4); a body
     whose ends do not meet has no circle."""
-    import importlib.util
-    from pathlib import Path
-
-    spec = importlib.util.spec_from_file_location("dimension", Path(__file__).parents[1] / "scripts" / "dimension.py")
-    dimension = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(dimension)
+    dimension = dimension_script()
     m = np.stack(np.meshgrid(np.linspace(-1, 1, 7), [-1.0, 1.0], indexing="ij"), -1).reshape(-1, 2)
     ring = np.c_[np.cos(np.pi * m[:, 0]), np.sin(np.pi * m[:, 0])]
     closed = dimension.wrap(ring, ring, m)
@@ -223,19 +235,10 @@ def test_the_first_motors_circle_is_measured_closed_open_or_absent():
 def test_an_arc_setting_is_paired_with_its_full_turn_one(tmp_path):
     """scripts/dimension.py's report pairs dim_vertical_arc with dim_vertical run by run: here the committed dim_vertical with
     every D halved and every affine R^2 raised by 0.01 stands for the arc, so each D is twice the arc's in 10 of 10 runs."""
-    import importlib.util
     import json
-    import shutil
-    from pathlib import Path
 
-    root = Path(__file__).parents[1]
-    spec = importlib.util.spec_from_file_location("dimension", root / "scripts" / "dimension.py")
-    dimension = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(dimension)
-    for name in ("dim_planar", "dim_vertical"):
-        shutil.copytree(root / "docs" / "dimension" / name, tmp_path / name)
-    arc = tmp_path / "dim_vertical_arc"
-    shutil.copytree(tmp_path / "dim_vertical", arc)
+    dimension = dimension_script()
+    arc = study_copy(tmp_path, "dim_vertical", "dim_vertical_arc")
     res = json.loads((arc / "results.json").read_text())
     for r in res["runs"]:
         r["D0"], r["D10"] = r["D0"] / 2, r["D10"] / 2
@@ -258,19 +261,10 @@ def test_an_arc_setting_is_paired_with_its_full_turn_one(tmp_path):
 def test_a_flying_setting_is_paired_with_the_lifts(tmp_path):
     """scripts/dimension.py's report pairs dim_flying with dim_lift run by run: the committed dim_lift with nominal's third
     singular value doubled and its D halved stands for the flying base, so each goes the flying base's way in 10 of 10 runs."""
-    import importlib.util
     import json
-    import shutil
-    from pathlib import Path
 
-    root = Path(__file__).parents[1]
-    spec = importlib.util.spec_from_file_location("dimension", root / "scripts" / "dimension.py")
-    dimension = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(dimension)
-    for name in ("dim_planar", "dim_lift"):
-        shutil.copytree(root / "docs" / "dimension" / name, tmp_path / name)
-    fly = tmp_path / "dim_flying"
-    shutil.copytree(tmp_path / "dim_lift", fly)
+    dimension = dimension_script()
+    fly = study_copy(tmp_path, "dim_lift", "dim_flying")
     res = json.loads((fly / "results.json").read_text())
     for r in res["runs"]:
         if r["mode"] == "nominal":
