@@ -91,6 +91,21 @@ def when(path_test, action, timeout: float = 300):
     return run
 
 
+def remove(folder: Path) -> None:
+    """Take folder away at once, as `mv` then `rm -r` do: a rename (atomic), then delete what was moved.
+
+    `shutil.rmtree(folder)` alone races with Orbax's writer thread, which can make a new entry in a
+    folder between rmtree's listing and its rmdir ("Directory not empty"), leaving folder in place.
+    """
+    gone = folder.with_name(folder.name + ".removed")
+    os.rename(folder, gone)
+    for _ in range(100):
+        shutil.rmtree(gone, ignore_errors=True)
+        if not gone.exists():
+            return
+        time.sleep(0.05)
+
+
 def fill(disk: Path) -> None:
     """Take every free byte of disk, at once (posix_fallocate), then whatever is left, a block at a time."""
     with open(disk / "filler", "wb", buffering=0) as f:
@@ -206,8 +221,9 @@ def test_a_folder_made_read_only_is_one_line_and_resume_gives_the_same_numbers(t
 def test_an_out_folder_removed_during_the_sweep_is_one_line(tmp_path, experiments, capfd):
     out = tmp_path / "out"
     first = out / "checkpoints" / "state" / "group_0" / "1" / "commit_success.txt"
-    rc, err = sweep(experiments, out, capfd, fault=when(first.exists, lambda: shutil.rmtree(out)))
+    rc, err = sweep(experiments, out, capfd, fault=when(first.exists, lambda: remove(out)))
     assert rc == 4, err
+    assert not out.exists()
     one_line(err, str(out), "vanished", "run the sweep again")
 
 
