@@ -333,8 +333,8 @@ def load_experiments(path: Path | str | None = None) -> dict[str, dict[str, Any]
     if not isinstance(doc, dict) or not isinstance(doc.get("experiments"), dict):
         raise ConfigError(f"{path}: expected a mapping with a key 'experiments' (name -> settings)")
     for key in doc:
-        if key not in ("defaults", "experiments"):
-            raise ConfigError(f"{path}: unknown top-level key '{key}' (accepted: defaults, experiments)")
+        if key not in ("defaults", "experiments", "studies"):
+            raise ConfigError(f"{path}: unknown top-level key '{key}' (accepted: defaults, experiments, studies)")
     defaults = doc.get("defaults") or {}
     if not isinstance(defaults, dict):
         raise ConfigError(f"{path}: key 'defaults' must be a mapping of settings")

@@ -176,8 +176,10 @@ def train_group(prog: Program, ckpt: Checkpoints, g: int, runs: list[int], seed:
 
 
 def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0, resume: bool = False,
-              progress: bool = True, log: Callable[[str], None] = print) -> dict:
+              progress: bool = True, log: Callable[[str], None] = print, sharing: int = 1) -> dict:
     """Run (or resume) a sweep and write its results into out; returns results.json's content.
+
+    sharing: how many sweeps run at once on this machine (a study's workers), for the memory check.
 
     out is locked while the sweep runs: a second sweep on the same folder is refused (ConfigError).
     precision "auto" becomes this machine's (`devices.precision_for`) before anything is recorded, so
@@ -189,7 +191,7 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
         group = devices.group_size(cfg.runs_per_step)
     except ValueError as e:
         raise ConfigError(str(e)) from None
-    memory.check(cfg, group // jax.process_count())
+    memory.check(cfg, group // jax.process_count(), sharing)
     protocols.check(cfg)
     body = Body.of(cfg)
     check_body(body, motor_grid(cfg.grid_n, body.n_motors), HOP, cfg.hop_z)

@@ -60,13 +60,15 @@ def available() -> tuple[int, str]:
     return min(limits) if limits else (1 << 62, "no known limit")
 
 
-def check(cfg: Config, group: int) -> dict[str, float]:
-    """The estimate, or ConfigError in one line when it is over what this process may use."""
+def check(cfg: Config, group: int, sharing: int = 1) -> dict[str, float]:
+    """The estimate, or ConfigError in one line when it (times `sharing`, the sweeps that run at once on this machine, a
+    study's workers) is over what this process may use."""
     need = estimate(cfg, group)
     limit, where = available()
-    if need["total"] > limit:
+    if sharing * need["total"] > limit:
+        each = f", {sharing} sweeps at once" if sharing > 1 else ""
         raise ConfigError(
-            f"this sweep needs about {need['total'] / 1e9:.1f} GB of memory ({group} runs at a time, "
-            f"{need['data'] / 1e9:.2f} GB of transitions), over {where}, {limit / 1e9:.1f} GB: lower n_rooms, "
-            f"n_transitions or runs_per_step, or use fewer devices (--cpu-devices)")
+            f"this sweep needs about {sharing * need['total'] / 1e9:.1f} GB of memory ({group} runs at a time{each}, "
+            f"{need['data'] / 1e9:.2f} GB of transitions each), over {where}, {limit / 1e9:.1f} GB: lower n_rooms, "
+            f"n_transitions or runs_per_step, or use fewer devices (--cpu-devices)" + (" or fewer workers" if sharing > 1 else ""))
     return need

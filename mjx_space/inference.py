@@ -1,0 +1,126 @@
+"""A study's statistics: paired one-sided Wilcoxon tests, Holm's correction over a family, the smallest p a count of pairs
+can reach, and the Hodges-Lehmann estimate of a paired log-ratio with its confidence interval from the signed-rank
+distribution.
+
+A claim compares one measure on two sides, run by run, in one of three directions: `less` (a < b, the test of a - b < 0),
+`greater` (a > b, of b - a < 0) or `at_most` with a margin (a <= margin x b, non-inferiority: the test of
+log(a / b) - log(margin) < 0). Pairs whose difference is zero are dropped (Wilcoxon's own rule), so a claim's count is
+its non-tied pairs; one that cannot reach p < ALPHA at that count is "cannot be shown at N pairs", not tested.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+from scipy.stats import norm, wilcoxon
+
+ALPHA = 0.01
+LEVEL = 0.95  # the interval's confidence
+DIRECTIONS = ("less", "greater", "at_most")
+EXACT_MAX = 50  # pairs up to which the signed-rank distribution is counted exactly (scipy's own limit for "exact")
+
+
+def differences(a: np.ndarray, b: np.ndarray, direction: str, margin: float | None = None) -> np.ndarray:
+    """What the one-sided test of 'below zero' is run on: a - b (less), b - a (greater), log(a / b) - log(margin) (at_most)."""
+    if direction == "less":
+        return a - b
+    if direction == "greater":
+        return b - a
+    if direction == "at_most":
+        return np.log(a) - np.log(b) - math.log(margin)
+    raise ValueError(f"direction: expected one of {', '.join(DIRECTIONS)}, got {direction!r}")
+
+
+def smallest_p(n: int) -> float:
+    """The smallest one-sided p the signed-rank test can give at n non-tied pairs: every pair the claim's way, 2^-n."""
+    return 0.5 ** n
+
+
+def holm(p: list[float]) -> list[float]:
+    """Holm-Bonferroni adjusted p of one family, in the given order (NaN entries are left out of the family)."""
+    idx = [i for i, v in enumerate(p) if np.isfinite(v)]
+    order = sorted(idx, key=lambda i: p[i])
+    m, out, running = len(order), [float("nan")] * len(p), 0.0
+    for k, i in enumerate(order):
+        running = max(running, min(1.0, (m - k) * p[i]))
+        out[i] = running
+    return out
+
+
+@lru_cache(maxsize=None)
+def _signed_rank_counts(n: int) -> np.ndarray:
+    """How many of the 2^n sign patterns give each value 0..n(n+1)/2 of the signed-rank statistic T+."""
+    counts = np.zeros(n * (n + 1) // 2 + 1)
+    counts[0] = 1.0
+    for k in range(1, n + 1):
+        counts[k:] = counts[k:] + counts[:-k].copy()
+    return counts
+
+
+def lower_rank(n: int, level: float = LEVEL) -> int:
+    """The largest c with P(T+ < c) <= (1 - level) / 2 under the null: the interval runs from the c-th smallest Walsh
+    average to the c-th largest (0: no interval at this level, too few pairs)."""
+    tail = (1 - level) / 2
+    if n <= EXACT_MAX:
+        cdf = np.cumsum(_signed_rank_counts(n)) / 2.0 ** n
+        return int(np.searchsorted(cdf, tail + 1e-12, side="right"))
+    mean, sd = n * (n + 1) / 4, math.sqrt(n * (n + 1) * (2 * n + 1) / 24)
+    return max(0, int(math.floor(mean - norm.ppf(1 - tail) * sd + 0.5)))
+
+
+def hodges_lehmann(d: np.ndarray, level: float = LEVEL) -> tuple[float, float, float]:
+    """The Hodges-Lehmann estimate of d's centre (the median of its Walsh averages) and its confidence interval from the
+    signed-rank distribution (the shifts the two-sided signed-rank test at 1 - level does not reject); infinite ends
+    where there are too few values for the level."""
+    d = np.asarray(d, np.float64)
+    if d.size == 0:
+        return float("nan"), float("-inf"), float("inf")
+    i, j = np.triu_indices(d.size)
+    walsh = np.sort((d[i] + d[j]) / 2)
+    c = lower_rank(d.size, level)
+    if c < 1:
+        return float(np.median(walsh)), float("-inf"), float("inf")
+    return float(np.median(walsh)), float(walsh[c - 1]), float(walsh[walsh.size - c])
+
+
+def one_sided_p(d: np.ndarray) -> float:
+    """The one-sided signed-rank p of d below zero, zeros dropped (NaN with no non-zero value)."""
+    d = d[d != 0]
+    if d.size == 0:
+        return float("nan")
+    return float(wilcoxon(d, alternative="less").pvalue)
+
+
+def paired_test(a: np.ndarray, b: np.ndarray, direction: str, margin: float | None = None, alpha: float = ALPHA) -> dict:
+    """One claim on paired values: medians, their ratio, the pairs the claim's way, the non-tied count, whether that count
+    can reach alpha, the raw one-sided p (None where it cannot), and the Hodges-Lehmann estimate of the paired log-ratio
+    log(a / b) with its 95% interval (of a - b where a value is not positive)."""
+    a, b = np.asarray(a, np.float64), np.asarray(b, np.float64)
+    d = differences(a, b, direction, margin)
+    n = int(np.sum(d != 0))
+    ratio_scale = bool(np.all(a > 0) and np.all(b > 0))
+    centre, low, high = hodges_lehmann(np.log(a / b) if ratio_scale else a - b)
+    med_a, med_b = float(np.median(a)), float(np.median(b))
+    out = {"pairs": int(a.size), "n": n, "median_a": med_a, "median_b": med_b,
+           "ratio": med_a / med_b if med_b else float("inf"), "n_way": int(np.sum(d < 0)),
+           "smallest_p": smallest_p(n), "testable": smallest_p(n) < alpha,
+           "estimate": "log_ratio" if ratio_scale else "difference", "hl": centre, "hl_low": low, "hl_high": high}
+    out["p"] = one_sided_p(d) if out["testable"] else None
+    return out
+
+
+def correct(tests: list[dict], alpha: float = ALPHA) -> list[dict]:
+    """The family's tests with Holm-adjusted p (the testable ones form the family) and a verdict from the adjusted p:
+    'shown', 'not shown' or 'cannot be shown at N pairs'."""
+    adjusted = holm([t["p"] if t["p"] is not None else float("nan") for t in tests])
+    out = []
+    for t, adj in zip(tests, adjusted):
+        t = dict(t, p_adjusted=None if not np.isfinite(adj) else adj, family=sum(np.isfinite(adjusted)))
+        if not t["testable"]:
+            t["verdict"] = f"cannot be shown at {t['n']} pairs"
+        else:
+            t["verdict"] = "shown" if adj < alpha else "not shown"
+        out.append(t)
+    return out

@@ -1,0 +1,312 @@
+"""A study as data: the `studies:` section of an experiments file, validated, and its registration.
+
+    studies:
+      wide_h:
+        baseline: {experiment: quick, set: {precision: float32}}   # or just: baseline: quick
+        runs: 10
+        seed: 0
+        settings:
+          default: {}
+          h4: {dim_h: 4}                       # overrides; `experiment:` picks another base, `seed:` another seed
+        claims:                                # registered before the first run; one Holm family
+          - {measure: D0, a: h4/nominal, b: default/nominal, direction: at_most, margin: 1.25, text: "..."}
+          - {measure: D0, setting: [default, h4], a: nominal, b: static, direction: less}
+        explore:                               # looked at to learn, reported apart, never "shown"
+          - {measure: sv3_sv2, a: h4/nominal, b: default/nominal, direction: greater}
+
+A side is `SETTING/MODE`, or a mode alone with the claim's `setting:` (one setting, a list, or `all`, which makes one
+claim per setting). A measure is any number a run records (D0, D10, final_loss, the dimension estimates, a plugin
+measure's), one of DERIVED, `dim_h_count@T` (h's count of singular values over T x the first), or one of the shape
+measures computed from each run's embedding (`mjx_space.shape.MEASURES`).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+from dataclasses import dataclass, field
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from mjx_space.config import Config, ConfigError, default_file, load_config, load_experiments, motor_count
+from mjx_space.inference import DIRECTIONS
+from mjx_space.results import DIMS, METRICS, POSE_METRICS, SHARES
+
+REGISTRATION = "registration.json"
+RECORDED = METRICS + DIMS + ("final_loss",)
+DERIVED = {"sv3_sv2": "h's third centred singular value over its second (0 for h of 2 dimensions)",
+           "sv3_sv2_p": "p's third centred singular value over its second"}
+COUNT_AT = re.compile(r"^dim_(h|p)_count@(0?\.\d+)$")
+STUDY_KEYS = ("baseline", "runs", "seed", "settings", "claims", "explore", "description")
+CLAIM_KEYS = ("measure", "a", "b", "direction", "margin", "setting", "text")
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One paired comparison: measure on side a against side b (each (setting, mode)), in a direction."""
+
+    measure: str
+    a: tuple[str, str]
+    b: tuple[str, str]
+    direction: str
+    margin: float | None = None
+    text: str = ""
+
+    @property
+    def label(self) -> str:
+        """'D0 h4/nominal <= 1.25 x default/nominal'."""
+        rel = f"<= {self.margin:g} x" if self.direction == "at_most" else {"less": "<", "greater": ">"}[self.direction]
+        return f"{self.measure} {'/'.join(self.a)} {rel} {'/'.join(self.b)}"
+
+    def as_dict(self) -> dict:
+        """Plain data, the hash's input."""
+        return {"measure": self.measure, "a": "/".join(self.a), "b": "/".join(self.b), "direction": self.direction,
+                "margin": self.margin, "text": self.text}
+
+    @property
+    def sha256(self) -> str:
+        """The hash of what the claim says (any change to it is a new claim)."""
+        return hashlib.sha256(json.dumps(self.as_dict(), sort_keys=True).encode()).hexdigest()
+
+
+@dataclass(frozen=True)
+class Setting:
+    """One sweep of a study: an experiment of the file with overrides, its run count and seed."""
+
+    label: str
+    experiment: str
+    overrides: dict[str, Any]
+    runs: int
+    seed: int
+
+
+@dataclass(frozen=True)
+class Study:
+    """A study: its settings, its registered claims (one family) and its exploratory comparisons."""
+
+    name: str
+    file: Path
+    settings: dict[str, Setting]
+    claims: tuple[Claim, ...]
+    explore: tuple[Claim, ...]
+    description: str = ""
+    configs: dict[str, Config] = field(default_factory=dict, compare=False, repr=False)
+
+    def config(self, label: str) -> Config:
+        """The validated Config of one setting."""
+        if label not in self.configs:
+            s = self.settings[label]
+            self.configs[label] = load_config(s.experiment, self.file, {**s.overrides, "n_runs": s.runs})
+        return self.configs[label]
+
+
+def _doc(path: Path) -> dict:
+    load_experiments(path)  # the file's own errors, in one line
+    return yaml.safe_load(Path(path).read_text()) or {}
+
+
+def load_studies(path: Path | str | None = None) -> dict[str, dict]:
+    """The raw `studies:` section of an experiments file ({} when it has none)."""
+    path = Path(path) if path is not None else default_file()
+    studies = _doc(path).get("studies") or {}
+    if not isinstance(studies, dict):
+        raise ConfigError(f"{path}: key 'studies' must be a mapping of study names to studies")
+    return studies
+
+
+def _side(text: Any, setting: str | None, where: str) -> tuple[str, str]:
+    if not isinstance(text, str) or not text:
+        raise ConfigError(f"{where}: a side must be 'SETTING/MODE' or a mode with the claim's setting:, got {text!r}")
+    if "/" in text:
+        label, _, mode = text.rpartition("/")
+        return label, mode
+    if setting is None:
+        raise ConfigError(f"{where}: side {text!r} names no setting: write 'SETTING/{text}' or give the claim a setting:")
+    return setting, text
+
+
+def _claims(raw: Any, settings: dict[str, Setting], where: str) -> list[Claim]:
+    if raw is None:
+        return []
+    if not isinstance(raw, list):
+        raise ConfigError(f"{where}: expected a list of claims")
+    out = []
+    for i, c in enumerate(raw):
+        at = f"{where}[{i}]"
+        if not isinstance(c, dict):
+            raise ConfigError(f"{at}: expected a mapping (measure, a, b, direction, ...)")
+        if unknown := [k for k in c if k not in CLAIM_KEYS]:
+            raise ConfigError(f"{at}: unknown key '{unknown[0]}' (accepted: {', '.join(CLAIM_KEYS)})")
+        for key in ("measure", "a", "b", "direction"):
+            if key not in c:
+                raise ConfigError(f"{at}: missing key '{key}'")
+        direction = c["direction"]
+        if direction not in DIRECTIONS:
+            raise ConfigError(f"{at}: direction must be one of {', '.join(DIRECTIONS)}, got {direction!r}")
+        margin = c.get("margin")
+        if direction == "at_most" and (not isinstance(margin, (int, float)) or isinstance(margin, bool) or margin <= 0):
+            raise ConfigError(f"{at}: direction at_most needs margin: a ratio > 0 (e.g. 1.25), got {margin!r}")
+        if direction != "at_most" and margin is not None:
+            raise ConfigError(f"{at}: margin is for direction at_most only")
+        chosen = c.get("setting")
+        labels = list(settings) if chosen == "all" else chosen if isinstance(chosen, list) else [chosen]
+        for label in labels:
+            a, b = _side(c["a"], label, at), _side(c["b"], label, at)
+            out.append(Claim(str(c["measure"]), a, b, direction, None if margin is None else float(margin), str(c.get("text", ""))))
+    return out
+
+
+def parse_study(name: str, raw: Any, path: Path) -> Study:
+    """A validated Study, or ConfigError in one line naming what is wrong."""
+    where = f"{path}: study '{name}'"
+    if not isinstance(raw, dict):
+        raise ConfigError(f"{where}: expected a mapping ({', '.join(STUDY_KEYS)})")
+    if unknown := [k for k in raw if k not in STUDY_KEYS]:
+        raise ConfigError(f"{where}: unknown key '{unknown[0]}' (accepted: {', '.join(STUDY_KEYS)})")
+    base = raw.get("baseline")
+    if isinstance(base, str):
+        base = {"experiment": base}
+    if not isinstance(base, dict) or "experiment" not in base or set(base) - {"experiment", "set"}:
+        raise ConfigError(f"{where}: baseline must be an experiment's name or {{experiment: NAME, set: {{KEY: VALUE}}}}")
+    experiments = load_experiments(path)
+    runs, seed = raw.get("runs"), raw.get("seed", 0)
+    for key, value, low in (("runs", runs, 1), ("seed", seed, 0)):
+        if not isinstance(value, int) or isinstance(value, bool) or value < low:
+            raise ConfigError(f"{where}: {key} must be an integer >= {low}, got {value!r}")
+    raw_settings = raw.get("settings")
+    if not isinstance(raw_settings, dict) or not raw_settings:
+        raise ConfigError(f"{where}: settings must be a mapping of labels to overrides ({{}} for the baseline itself)")
+    settings = {}
+    for label, over in raw_settings.items():
+        label, over = str(label), dict(over or {})
+        if "/" in label:
+            raise ConfigError(f"{where}: setting label {label!r} may not contain '/'")
+        experiment = over.pop("experiment", base["experiment"])
+        if experiment not in experiments:
+            raise ConfigError(f"{where}: setting '{label}': no experiment '{experiment}' (available: {', '.join(experiments)})")
+        s_seed, s_runs = over.pop("seed", seed), over.pop("n_runs", runs)
+        settings[label] = Setting(label, experiment, {**(base.get("set") or {}), **over}, s_runs, s_seed)
+    claims = _claims(raw.get("claims"), settings, f"{where}: claims")
+    explore = _claims(raw.get("explore"), settings, f"{where}: explore")
+    if not claims and not explore:
+        raise ConfigError(f"{where}: no claims and nothing to explore")
+    study = Study(name, Path(path), settings, tuple(claims), tuple(explore), str(raw.get("description", "")))
+    for label in settings:
+        try:
+            study.config(label)
+        except ConfigError as e:
+            raise ConfigError(f"{where}: setting '{label}': {e}") from None
+    _check_claims(study, where)
+    return study
+
+
+def _check_claims(study: Study, where: str) -> None:
+    labels = {c.label for c in study.claims}
+    if len(labels) != len(study.claims):
+        raise ConfigError(f"{where}: a claim is listed twice")
+    for c in study.claims + study.explore:
+        for label, mode in (c.a, c.b):
+            if label not in study.settings:
+                raise ConfigError(f"{where}: claim '{c.label}': no setting '{label}' (settings: {', '.join(study.settings)})")
+            modes = study.config(label).modes
+            if mode not in modes:
+                raise ConfigError(f"{where}: claim '{c.label}': setting '{label}' has no mode '{mode}' (modes: {', '.join(modes)})")
+            known = measures_of(study.config(label))
+            if c.measure not in known and not COUNT_AT.match(c.measure):
+                raise ConfigError(f"{where}: claim '{c.label}': unknown measure '{c.measure}' (known: {', '.join(sorted(known))}, "
+                                  "dim_h_count@T)")
+        sa, sb = study.settings[c.a[0]], study.settings[c.b[0]]
+        if (sa.seed, sa.runs) != (sb.seed, sb.runs):
+            raise ConfigError(f"{where}: claim '{c.label}': settings '{sa.label}' and '{sb.label}' cannot pair: "
+                              f"seed {sa.seed} with {sa.runs} runs against seed {sb.seed} with {sb.runs}")
+        if c.a == c.b:
+            raise ConfigError(f"{where}: claim '{c.label}' compares a side with itself")
+
+
+def measures_of(cfg: Config) -> set[str]:
+    """The per-run measures a setting's runs will have: recorded, derived, shape and its plugin measures' names."""
+    from mjx_space.shape import MEASURES
+
+    known = set(RECORDED) | set(DERIVED) | set(MEASURES)
+    if cfg.camera_yaw == "motor":
+        known |= set(POSE_METRICS + SHARES)
+    if cfg.measures:
+        known |= plugin_measure_names(cfg)
+    return known
+
+
+def plugin_measure_names(cfg: Config) -> set[str]:
+    """The names a config's plugin measures return, from their shapes alone (jax.eval_shape, nothing computed)."""
+    import jax
+    import jax.numpy as jnp
+
+    from mjx_space.measures import measure
+
+    n_motors = motor_count(cfg.to_dict())
+    dim_p = 2 if cfg.arm == "planar" and cfg.lift == 0 and cfg.body is None else 3
+    names = set()
+    for name in cfg.measures:
+        shapes = jax.eval_shape(measure(name), jax.ShapeDtypeStruct((64, cfg.dim_h), jnp.float32),
+                                jax.ShapeDtypeStruct((64, dim_p), jnp.float32), jax.ShapeDtypeStruct((64, n_motors), jnp.float32))
+        names |= set(shapes)
+    return names
+
+
+def get_study(name: str, path: Path | str | None = None) -> Study:
+    """The named study of an experiments file, validated."""
+    path = Path(path) if path is not None else default_file()
+    studies = load_studies(path)
+    if name not in studies:
+        raise ConfigError(f"{path}: no study '{name}' (available: {', '.join(studies) or 'none'})")
+    return parse_study(name, studies[name], path)
+
+
+def now() -> str:
+    """UTC now, to the second, ISO 8601."""
+    return datetime.now(timezone.utc).replace(microsecond=0).isoformat()
+
+
+def read_registration(folder: Path) -> dict | None:
+    """A study folder's registration, or None before its first run."""
+    path = Path(folder) / REGISTRATION
+    return json.loads(path.read_text()) if path.exists() else None
+
+
+def register(study: Study, folder: Path) -> dict:
+    """Write the study's claims (text and hash) into its folder before its first run; a later call appends the claims added
+    or changed since, each with its time, so the report can tell them from the registered ones."""
+    from mjx_space.files import atomic_write
+
+    folder = Path(folder)
+    reg = read_registration(folder)
+    stamp = now()
+    if reg is None:
+        reg = {"study": study.name, "first_run_at": stamp, "claims": []}
+    hashes = {c["sha256"] for c in reg["claims"]}
+    added = [c for c in study.claims if c.sha256 not in hashes]
+    if added or not (folder / REGISTRATION).exists():
+        reg["claims"] += [{"label": c.label, **c.as_dict(), "sha256": c.sha256, "registered_at": stamp} for c in added]
+        folder.mkdir(parents=True, exist_ok=True)
+        atomic_write(folder / REGISTRATION, json.dumps(reg, indent=1) + "\n")
+    return reg
+
+
+def registration_status(claim: Claim, reg: dict | None) -> tuple[bool, str]:
+    """Whether a claim counts as registered (confirmatory), and the words the report gives: when, or why not."""
+    if reg is None:
+        return False, "exploratory: no registration in the study's folder"
+    entries = [e for e in reg["claims"] if e["sha256"] == claim.sha256]
+    if not entries:
+        same = [e for e in reg["claims"] if e["label"] == claim.label]
+        why = "changed since its registration" if same else "not in the registration"
+        return False, f"exploratory: {why}"
+    e = entries[0]
+    before = e.get("before_runs", e["registered_at"] <= reg["first_run_at"])
+    when = e["registered_at"] + (f" ({e['evidence']})" if e.get("evidence") else "")
+    if not before:
+        return False, f"exploratory: registered {when}, after the study's first run ({reg['first_run_at']})"
+    return True, f"registered {when}"

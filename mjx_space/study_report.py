@@ -1,0 +1,228 @@
+"""A study's report from its files alone: report.md, report.json and study.png in the study's folder.
+
+Each setting's runs come from its results.json (finished) or its checkpoints' runs.json (unfinished, said so); the shape
+measures from its shape.json (or its embeddings). The registered claims are one family, corrected with Holm; a claim not
+registered before the first run, and every `explore:` entry, is exploratory: its raw p is printed, never a verdict.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from mjx_space import inference, shape
+from mjx_space.results import dimension_count
+from mjx_space.studies import COUNT_AT, Claim, Study, read_registration, registration_status
+
+THRESHOLDS = (0.05, 0.1, 0.2)  # the count of h's singular values over each share of the first, side by side
+UNFINISHED = "unfinished_runs.json"
+
+
+def setting_runs(folder: Path) -> tuple[list[dict], bool]:
+    """A setting's run records and whether it is finished (results.json), from its checkpoints or as published otherwise."""
+    if (folder / "results.json").exists():
+        return json.loads((folder / "results.json").read_text())["runs"], True
+    for path in (folder / "checkpoints" / "runs.json", folder / UNFINISHED):
+        if path.exists():
+            return json.loads(path.read_text()), False
+    return [], False
+
+
+def value(rec: dict, measure: str, shapes: dict | None) -> float:
+    """One run and mode's value of a measure: recorded, derived, a count at a threshold or a shape measure (NaN if absent)."""
+    if measure in rec and isinstance(rec[measure], (int, float)):
+        return float(rec[measure])
+    if measure in ("sv3_sv2", "sv3_sv2_p"):
+        sv = rec["sv_p" if measure.endswith("_p") else "sv_h"]
+        return sv[2] / sv[1] if len(sv) > 2 else 0.0
+    if m := COUNT_AT.match(measure):
+        return float(dimension_count(rec[f"sv_{m[1]}"], float(m[2])))
+    if measure in shape.MEASURES and shapes is not None:
+        got = shapes.get(str(rec["run"]), {}).get(rec["mode"], {})
+        return float(got[measure]) if measure in got else float("nan")
+    return float("nan")
+
+
+def side_values(data: dict, side: tuple[str, str], measure: str) -> dict[int, float]:
+    """{run: value} of one (setting, mode)."""
+    label, mode = side
+    runs, shapes = data[label]["runs"], data[label]["shapes"]
+    return {r["run"]: value(r, measure, shapes) for r in runs if r["mode"] == mode}
+
+
+def test_claim(data: dict, c: Claim) -> dict:
+    """A claim's paired test over the runs both sides have (NaN values dropped), with its label and what it says."""
+    a, b = side_values(data, c.a, c.measure), side_values(data, c.b, c.measure)
+    runs = sorted(r for r in set(a) & set(b) if np.isfinite(a[r]) and np.isfinite(b[r]))
+    out = {"label": c.label, **c.as_dict(), "runs": runs}
+    if len(runs) < 1:
+        return out | {"pairs": 0, "n": 0, "p": None, "testable": False, "smallest_p": 1.0, "missing": True}
+    return out | inference.paired_test(np.array([a[r] for r in runs]), np.array([b[r] for r in runs]), c.direction, c.margin)
+
+
+def load_data(study: Study, folder: Path) -> dict:
+    """Every setting's runs, whether it is finished, and its shape measures (where its claims need them)."""
+    needs_shape = {s for c in study.claims + study.explore if c.measure in shape.MEASURES for s in (c.a[0], c.b[0])}
+    data = {}
+    for label in study.settings:
+        runs, done = setting_runs(folder / label)
+        data[label] = {"runs": runs, "finished": done, "n_runs": len({r["run"] for r in runs})}
+    for label in needs_shape:
+        if data[label]["runs"]:
+            data[label]["shapes"] = shape.of_sweep(folder / label, study.config(label).modes)
+    for d in data.values():
+        d.setdefault("shapes", None)
+    return data
+
+
+def analyse(study: Study, folder: Path) -> dict:
+    """report.json's content: per setting its state and dimension counts, the family's tests and the exploratory ones."""
+    folder = Path(folder)
+    reg = read_registration(folder)
+    data = load_data(study, folder)
+    confirm, explore = [], []
+    for c in study.claims:
+        registered, status = registration_status(c, reg)
+        t = test_claim(data, c) | {"registration": status}
+        (confirm if registered else explore).append(t)
+    explore += [test_claim(data, c) | {"registration": "exploratory: an explore: entry"} for c in study.explore]
+    complete = [t for t in confirm if not t.get("missing")]
+    corrected = inference.correct(complete)
+    confirm = corrected + [t | {"verdict": "not run yet"} for t in confirm if t.get("missing")]
+    for t in explore:
+        t["verdict"] = "exploratory" if not t.get("missing") else "not run yet"
+        t["p_adjusted"] = None
+        if t.get("testable") is False and not t.get("missing"):
+            t["verdict"] = f"exploratory; cannot be shown at {t['n']} pairs"
+    settings = {}
+    for label, d in data.items():
+        s = study.settings[label]
+        entry = {"experiment": s.experiment, "overrides": s.overrides, "seed": s.seed, "runs_planned": s.runs,
+                 "runs_done": d["n_runs"], "finished": d["finished"], "dimension_counts": {}}
+        for mode in study.config(label).modes:
+            recs = [r for r in d["runs"] if r["mode"] == mode and "sv_h" in r]
+            if recs:
+                entry["dimension_counts"][mode] = {
+                    f"{t:g}": float(np.median([dimension_count(r["sv_h"], t) for r in recs])) for t in THRESHOLDS}
+                entry["dimension_counts"][mode]["p"] = float(np.median([dimension_count(r["sv_p"], 0.1) for r in recs]))
+                entry["dimension_counts"][mode]["runs_each"] = {
+                    f"{t:g}": [dimension_count(r["sv_h"], t) for r in recs] for t in THRESHOLDS}
+        settings[label] = entry
+    return {"study": study.name, "description": study.description, "alpha": inference.ALPHA, "level": inference.LEVEL,
+            "registration": reg, "settings": settings, "claims": confirm, "explore": explore,
+            "family_size": sum(t.get("p") is not None for t in confirm)}
+
+
+def _num(x: float | None, fmt: str = ".2g") -> str:
+    return "-" if x is None or (isinstance(x, float) and not math.isfinite(x)) else format(x, fmt)
+
+
+def _interval(t: dict) -> str:
+    """The Hodges-Lehmann estimate and 95% interval, as a ratio exp(.) for a log-ratio (a - b otherwise)."""
+    if "hl" not in t:
+        return "-"
+    ratio = t["estimate"] == "log_ratio"
+    f = (lambda v: _num(math.exp(v), ".3g")) if ratio else (lambda v: _num(v, ".3g"))
+    tail = "" if ratio else " (a - b)"
+    if not (math.isfinite(t["hl_low"]) and math.isfinite(t["hl_high"])):
+        return f"{f(t['hl'])}{tail}, no 95% interval at {t['pairs']} pairs"
+    return f"{f(t['hl'])} [{f(t['hl_low'])}, {f(t['hl_high'])}]{tail}"
+
+
+def _row(t: dict, adjusted: bool) -> str:
+    if t.get("missing"):
+        return f"| {t['label']} | {t['registration']} | - | - | - | - | - | - | - |" + (" - |" if adjusted else "") + f" {t['verdict']} |"
+    cells = [t["label"], t["registration"], str(t["n"]), _num(t["median_a"], ".4g"), _num(t["median_b"], ".4g"),
+             _num(t["ratio"], ".3g"), f"{t['n_way']} of {t['pairs']}", _interval(t), _num(t["p"])]
+    if adjusted:
+        cells.append(_num(t.get("p_adjusted")))
+    return "| " + " | ".join(cells + [t["verdict"]]) + " |"
+
+
+def markdown(res: dict) -> str:
+    """report.md."""
+    a = res["alpha"]
+    lines = [f"# Study `{res['study']}`", ""]
+    if res["description"]:
+        lines += [res["description"].strip(), ""]
+    reg = res["registration"]
+    lines += [f"Registration: {'none in this folder' if reg is None else 'first run at ' + reg['first_run_at'] + ', ' + str(len(reg['claims'])) + ' claims'}.", "",
+              "| setting | experiment | overrides | seed | runs |", "|---|---|---|---|---|"]
+    for label, s in res["settings"].items():
+        state = f"{s['runs_done']} of {s['runs_planned']}" + ("" if s["finished"] else " (unfinished)" if s["runs_done"] else " (not run)")
+        over = ", ".join(f"{k}: {v}" for k, v in s["overrides"].items()) or "-"
+        lines.append(f"| {label} | {s['experiment']} | {over} | {s['seed']} | {state} |")
+    head = ("| claim | registration | pairs | median a | median b | a / b | runs its way | Hodges-Lehmann a / b [95% CI] | p |")
+    lines += ["", f"## Registered claims: one family of {res['family_size']}, Holm-Bonferroni, shown at adjusted p < {a:g}", "",
+              "One-sided paired Wilcoxon signed-rank tests, ties dropped ('pairs': the non-tied ones; 'cannot be shown at N pairs': "
+              f"2^-N, the smallest p N pairs can give, is not under {a:g}, so the claim is not tested). The interval is the "
+              "Hodges-Lehmann estimate of the paired ratio a / b (the exponential of the paired log-ratio's) with its 95% "
+              "interval from the signed-rank distribution: the effect sizes the data leave possible.", "",
+              head + " Holm p | verdict |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines += [_row(t, True) for t in res["claims"]] or ["| (none) |"]
+    lines += ["", "## Exploratory comparisons (raw p; never a verdict)", "", head + " |", "|---|---|---|---|---|---|---|---|---|---|"]
+    lines += [_row(t, False) for t in res["explore"]] or ["| (none) |"]
+    lines += ["", "## h's dimension at three thresholds", "",
+              "Medians over the runs of the count of h's centred singular values over 0.05, 0.1 and 0.2 of the first "
+              "(p's at 0.1 beside):", "", "| setting | mode | 0.05 | 0.1 | 0.2 | p |", "|---|---|---|---|---|---|"]
+    for label, s in res["settings"].items():
+        for mode, c in s["dimension_counts"].items():
+            lines.append(f"| {label} | {mode} | {c['0.05']:g} | {c['0.1']:g} | {c['0.2']:g} | {c['p']:g} |")
+    return "\n".join(lines) + "\n"
+
+
+def figure(res: dict, path: Path) -> None:
+    """study.png: every claim's Hodges-Lehmann ratio with its 95% interval on a log scale, the null's line, the verdict."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from mjx_space.plots import _save
+
+    rows = [t for t in res["claims"] + res["explore"] if "hl" in t and t["estimate"] == "log_ratio"]
+    fig, ax = plt.subplots(figsize=(9, 0.32 * max(len(rows), 4) + 1.2), constrained_layout=True)
+    colour = {"shown": "tab:green", "not shown": "tab:red"}
+    for i, t in enumerate(rows):
+        y = len(rows) - 1 - i
+        lo, hi = (math.exp(v) if math.isfinite(v) else None for v in (t["hl_low"], t["hl_high"]))
+        c = colour.get(t["verdict"], "0.55")
+        ax.plot([lo or 1e-3, hi or 1e3], [y, y], color=c, lw=2, solid_capstyle="butt")
+        ax.plot(math.exp(t["hl"]), y, "o", color=c, ms=5)
+        null = t["margin"] if t["direction"] == "at_most" else 1.0
+        ax.plot([null, null], [y - 0.4, y + 0.4], color="k", lw=1)
+    ax.set_yticks(range(len(rows)), [t["label"] for t in reversed(rows)], fontsize=7)
+    ax.set_xscale("log")
+    ax.set_xlabel("a / b, paired: Hodges-Lehmann estimate and 95% interval (black tick: the claim's bound)")
+    ax.set_title(f"{res['study']}: green shown, red not shown (Holm, p < {res['alpha']:g}), grey exploratory or not testable", fontsize=9)
+    ax.grid(axis="x", alpha=0.3, which="both")
+    _save(fig, path)
+
+
+def write(study: Study, folder: Path) -> dict:
+    """Analyse the study's folder and write report.md, report.json and study.png there."""
+    from mjx_space.files import atomic_write
+
+    folder = Path(folder)
+    res = analyse(study, folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    atomic_write(folder / "report.json", json.dumps(_finite(res), indent=1, allow_nan=False) + "\n")
+    atomic_write(folder / "report.md", markdown(res))
+    figure(res, folder / "study.png")
+    return res
+
+
+def _finite(x):
+    """x with every non-finite float as None (strict JSON has no NaN or infinity)."""
+    if isinstance(x, dict):
+        return {k: _finite(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_finite(v) for v in x]
+    if isinstance(x, np.generic):
+        x = x.item()
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
