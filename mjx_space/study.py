@@ -43,12 +43,15 @@ def state(study: Study, folder: Path, label: str) -> str:
     return "unfinished" if meta.exists() else "new"
 
 
-def run_setting(file: str, name: str, label: str, folder: str, sharing: int = 1, progress: bool = False) -> dict:
-    """Run (or resume) one setting's sweep; returns its label, whether it ran, and its time (the task a Dask worker runs)."""
+def run_setting(file: str, name: str, label: str, folder: str, sharing: int = 1, progress: bool = False,
+                worker: bool = True) -> dict:
+    """Run (or resume) one setting's sweep; returns its label, whether it ran, and its time (the task a Dask worker runs:
+    worker=True sets up its devices, MJX_SPACE_CPU_DEVICES of them)."""
     from mjx_space import devices
     from mjx_space.loop import run_sweep
 
-    devices.use_cpu_cores()
+    if worker:
+        devices.use_cpu_cores()
     study = get_study(name, file)
     sub = Path(folder) / label
     resume = (sub / "checkpoints" / "meta.json").exists() and not (sub / "results.json").exists()
@@ -66,7 +69,7 @@ def run_local(study: Study, folder: Path, labels: list[str], progress: bool) -> 
     out = []
     for i, label in enumerate(labels):
         print(f"[{i + 1}/{len(labels)}] {label}: running into {folder / label}", file=sys.stderr, flush=True)
-        out.append(run_setting(str(study.file), study.name, label, str(folder), 1, progress))
+        out.append(run_setting(str(study.file), study.name, label, str(folder), 1, progress, worker=False))
         print(f"[{i + 1}/{len(labels)}] {label}: done in {out[-1]['seconds']:.0f} s", file=sys.stderr, flush=True)
     return out
 
@@ -88,13 +91,13 @@ def workers_per_host(client) -> int:
     return max(hosts.values()) if hosts else 1
 
 
-def run_dask(study: Study, folder: Path, labels: list[str], scheduler: str | None) -> list[dict]:
+def run_dask(study: Study, folder: Path, labels: list[str], scheduler: str | None, n_workers: int | None = None) -> list[dict]:
     """Each setting as a task of Dask's distributed scheduler; a task whose worker dies is run again (from the checkpoints)."""
     try:
         from distributed import Client, as_completed
     except ImportError:
         raise ConfigError("--dask needs Dask's distributed: pip install \"mjx_space[cluster]\"") from None
-    cluster = None if scheduler else local_cluster()
+    cluster = None if scheduler else local_cluster(n_workers)
     try:
         with Client(scheduler or cluster) as client:
             sharing = workers_per_host(client)
@@ -133,6 +136,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--report-only", action="store_true", help="run nothing: write the report from the folder's files")
     p.add_argument("--dask", nargs="?", const="", metavar="SCHEDULER",
                    help="run the settings as Dask tasks: on the scheduler at this address, or on a local cluster (one worker per core)")
+    p.add_argument("--cpu-devices", type=int, metavar="N", help="local runs: CPU cores exposed as JAX devices (default: every core)")
+    p.add_argument("--workers", type=int, metavar="N", help="--dask without a scheduler: worker processes (default: one per core)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar (local runs)")
     return p
 
@@ -178,10 +183,14 @@ def main(argv: list[str] | None = None) -> int:
                 if args.dask is None:
                     from mjx_space import devices
 
-                    devices.use_cpu_cores()
+                    if args.cpu_devices is not None and args.cpu_devices < 1:
+                        raise ConfigError(f"--cpu-devices: expected N >= 1, got {args.cpu_devices}")
+                    devices.use_cpu_cores(args.cpu_devices)
                     run_local(study, folder, todo, not args.no_progress)
                 else:
-                    run_dask(study, folder, todo, args.dask or None)
+                    if args.workers is not None and (args.workers < 1 or args.dask):
+                        raise ConfigError("--workers: an integer >= 1, for a local cluster (--dask without an address)")
+                    run_dask(study, folder, todo, args.dask or None, args.workers)
         from mjx_space.study_report import write
 
         write(study, folder)
