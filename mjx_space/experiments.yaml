@@ -118,3 +118,67 @@ experiments:
       sensor: sensor
       joints: [theta1, theta2, theta3]
       ranges: [[-2.5, 2.5], [-1, 1], [-1, 1]]
+
+# Studies: `python -m mjx_space.study NAME` runs each setting as a sweep into runs/study_NAME/LABEL and tests the claims,
+# registered in the study's folder before its first run, as one Holm family (docs/studies.md).
+studies:
+  # The sensor in a plane or in 3-D (docs/dimension.md; its files in docs/dimension/). Claims 1-3 as docs/dimension.md
+  # stated them before any result (git 9257e22); the arc's prediction before dim_vertical_arc ran (git 71d5fbe).
+  dimension:
+    description: "Does h take the dimension of the sensor's space when the sensor moves in 3-D? Nine bodies x dim_h, 10 paired runs."
+    baseline: dim_planar
+    runs: 10
+    seed: 0
+    settings:
+      dim_planar: {}
+      dim_lift: {experiment: dim_lift}
+      dim_vertical: {experiment: dim_vertical}
+      dim_flying: {experiment: dim_flying}
+      dim_planar_h5: {experiment: dim_planar_h5}
+      dim_lift_h5: {experiment: dim_lift_h5}
+      dim_vertical_h5: {experiment: dim_vertical_h5}
+      dim_flying_h5: {experiment: dim_flying_h5}
+      dim_vertical_arc: {experiment: dim_vertical_arc}
+    claims:
+      # 1. With dim_h 3, nominal's h has a third dimension with a 3-D body and not with the planar one.
+      - {measure: sv3_sv2, a: dim_lift/nominal, b: dim_planar/nominal, direction: greater, text: "claim 1"}
+      - {measure: sv3_sv2, a: dim_vertical/nominal, b: dim_planar/nominal, direction: greater, text: "claim 1"}
+      - {measure: sv3_sv2, a: dim_flying/nominal, b: dim_planar/nominal, direction: greater, text: "claim 1"}
+      # 2. With dim_h 5, nominal's estimated dimension (the count) is higher for a 3-D body than for the planar one.
+      - {measure: dim_h_count, a: dim_lift_h5/nominal, b: dim_planar_h5/nominal, direction: greater, text: "claim 2"}
+      - {measure: dim_h_count, a: dim_vertical_h5/nominal, b: dim_planar_h5/nominal, direction: greater, text: "claim 2"}
+      - {measure: dim_h_count, a: dim_flying_h5/nominal, b: dim_planar_h5/nominal, direction: greater, text: "claim 2"}
+      # 3. The paper's orderings hold in 3-D.
+      - {measure: D0, setting: [dim_lift, dim_vertical, dim_flying, dim_lift_h5, dim_vertical_h5, dim_flying_h5], a: nominal, b: static, direction: less, text: "claim 3"}
+      - {measure: D0, setting: [dim_lift, dim_vertical, dim_flying, dim_lift_h5, dim_vertical_h5, dim_flying_h5], a: static, b: dynamic, direction: less, text: "claim 3"}
+      - {measure: D10, setting: [dim_lift, dim_vertical, dim_flying, dim_lift_h5, dim_vertical_h5, dim_flying_h5], a: nominal, b: dynamic, direction: less, text: "claim 3"}
+      - {measure: D10, setting: [dim_lift, dim_vertical, dim_flying, dim_lift_h5, dim_vertical_h5, dim_flying_h5], a: static, b: dynamic, direction: less, text: "claim 3"}
+      # The arc's prediction: without the yaw's circle D is lower and h closer to affine in p, in every mode.
+      - {measure: D0, a: dim_vertical_arc/nominal, b: dim_vertical/nominal, direction: less, text: "arc"}
+      - {measure: D0, a: dim_vertical_arc/static, b: dim_vertical/static, direction: less, text: "arc"}
+      - {measure: D0, a: dim_vertical_arc/dynamic, b: dim_vertical/dynamic, direction: less, text: "arc"}
+      - {measure: D10, a: dim_vertical_arc/nominal, b: dim_vertical/nominal, direction: less, text: "arc"}
+      - {measure: D10, a: dim_vertical_arc/static, b: dim_vertical/static, direction: less, text: "arc"}
+      - {measure: D10, a: dim_vertical_arc/dynamic, b: dim_vertical/dynamic, direction: less, text: "arc"}
+      - {measure: r2_h_affine, a: dim_vertical_arc/nominal, b: dim_vertical/nominal, direction: greater, text: "arc"}
+      - {measure: r2_h_affine, a: dim_vertical_arc/static, b: dim_vertical/static, direction: greater, text: "arc"}
+      - {measure: r2_h_affine, a: dim_vertical_arc/dynamic, b: dim_vertical/dynamic, direction: greater, text: "arc"}
+    explore:
+      # Claim 1 with dim_h 5, and the count at the other thresholds (the count's verdict flips with its threshold).
+      - {measure: sv3_sv2, setting: [dim_lift_h5, dim_vertical_h5, dim_flying_h5], a: nominal, b: dim_planar_h5/nominal, direction: greater}
+      - {measure: "dim_h_count@0.05", setting: [dim_lift_h5, dim_vertical_h5, dim_flying_h5], a: nominal, b: dim_planar_h5/nominal, direction: greater}
+      - {measure: "dim_h_count@0.2", setting: [dim_lift_h5, dim_vertical_h5, dim_flying_h5], a: nominal, b: dim_planar_h5/nominal, direction: greater}
+      # h's part affine in p (claim 2 by the directions of space h holds), looked at after the counts were seen.
+      - {measure: dim_h_affine, setting: [dim_lift_h5, dim_vertical_h5, dim_flying_h5], a: nominal, b: dim_planar_h5/nominal, direction: greater}
+      # The flying base against the lift: does the base's vertical hop give nominal's h the height?
+      - {measure: sv3_sv2, a: dim_flying/nominal, b: dim_lift/nominal, direction: greater}
+      - {measure: sv3_sv2, a: dim_flying_h5/nominal, b: dim_lift_h5/nominal, direction: greater}
+      - {measure: dim_h_count, a: dim_flying_h5/nominal, b: dim_lift_h5/nominal, direction: greater}
+      # The planar body's orderings (Figure 2's, at this study's size).
+      - {measure: D0, setting: [dim_planar, dim_planar_h5], a: nominal, b: static, direction: less}
+      - {measure: D0, setting: [dim_planar, dim_planar_h5], a: static, b: dynamic, direction: less}
+      - {measure: D10, setting: [dim_planar, dim_planar_h5], a: nominal, b: dynamic, direction: less}
+      - {measure: D10, setting: [dim_planar, dim_planar_h5], a: static, b: dynamic, direction: less}
+      # The vertical arm's circle: does h close it? (a look taken after its orderings failed)
+      - {measure: D0_away, setting: [dim_vertical, dim_vertical_h5], a: nominal, b: static, direction: less}
+      - {measure: D0_away, setting: [dim_vertical, dim_vertical_h5], a: static, b: dynamic, direction: less}

@@ -276,37 +276,41 @@ def read_registration(folder: Path) -> dict | None:
     return json.loads(path.read_text()) if path.exists() else None
 
 
-def register(study: Study, folder: Path) -> dict:
-    """Write the study's claims (text and hash) into its folder before its first run; a later call appends the claims added
-    or changed since, each with its time, so the report can tell them from the registered ones."""
+def register(study: Study, folder: Path, labels: list[str] | tuple[str, ...] = ()) -> dict:
+    """Write the study's claims (text and hash) into its folder before its first run, and the time each of labels starts;
+    a later call appends the claims added or changed since, each with its time, so the report can tell them apart."""
     from mjx_space.files import atomic_write
 
     folder = Path(folder)
     reg = read_registration(folder)
     stamp = now()
     if reg is None:
-        reg = {"study": study.name, "first_run_at": stamp, "claims": []}
+        reg = {"study": study.name, "first_run_at": stamp, "started": {}, "claims": []}
     hashes = {c["sha256"] for c in reg["claims"]}
     added = [c for c in study.claims if c.sha256 not in hashes]
-    if added or not (folder / REGISTRATION).exists():
-        reg["claims"] += [{"label": c.label, **c.as_dict(), "sha256": c.sha256, "registered_at": stamp} for c in added]
+    reg["claims"] += [{"label": c.label, **c.as_dict(), "sha256": c.sha256, "registered_at": stamp} for c in added]
+    new = [label for label in labels if label not in reg.setdefault("started", {})]
+    reg["started"].update({label: stamp for label in new})
+    if added or new or not (folder / REGISTRATION).exists():
         folder.mkdir(parents=True, exist_ok=True)
         atomic_write(folder / REGISTRATION, json.dumps(reg, indent=1) + "\n")
     return reg
 
 
 def registration_status(claim: Claim, reg: dict | None) -> tuple[bool, str]:
-    """Whether a claim counts as registered (confirmatory), and the words the report gives: when, or why not."""
+    """Whether a claim counts as registered (confirmatory): registered before the later of its two settings started (before
+    any data of that side existed); and the words the report gives: when, or why not."""
     if reg is None:
         return False, "exploratory: no registration in the study's folder"
     entries = [e for e in reg["claims"] if e["sha256"] == claim.sha256]
     if not entries:
         same = [e for e in reg["claims"] if e["label"] == claim.label]
-        why = "changed since its registration" if same else "not in the registration"
-        return False, f"exploratory: {why}"
+        return False, f"exploratory: {'changed since its registration' if same else 'not in the registration'}"
     e = entries[0]
-    before = e.get("before_runs", e["registered_at"] <= reg["first_run_at"])
-    when = e["registered_at"] + (f" ({e['evidence']})" if e.get("evidence") else "")
-    if not before:
-        return False, f"exploratory: registered {when}, after the study's first run ({reg['first_run_at']})"
+    started = reg.get("started", {})
+    starts = [started.get(label, reg["first_run_at"] if not started else None) for label in (claim.a[0], claim.b[0])]
+    start = None if None in starts else max(starts)
+    when = e["registered_at"][:10] + (f" ({e['evidence'].split(':')[0]})" if e.get("evidence") else "")
+    if start is not None and e["registered_at"] > start:
+        return False, f"exploratory: registered {when}, after its settings had started ({start})"
     return True, f"registered {when}"

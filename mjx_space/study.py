@@ -179,7 +179,7 @@ def main(argv: list[str] | None = None) -> int:
                 if states[label] == "finished":
                     print(f"{label}: finished before, skipped", file=sys.stderr)
             if todo:
-                register(study, folder)
+                register(study, folder, todo)
                 if args.dask is None:
                     from mjx_space import devices
 

@@ -162,6 +162,12 @@ def markdown(res: dict) -> str:
               "Hodges-Lehmann estimate of the paired ratio a / b (the exponential of the paired log-ratio's) with its 95% "
               "interval from the signed-rank distribution: the effect sizes the data leave possible.", "",
               head + " Holm p | verdict |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    if res["family_size"]:
+        n = max(t["n"] for t in res["claims"] if t.get("p") is not None)
+        reach = res["family_size"] * inference.smallest_p(n)
+        lines[-2:-2] = [f"In a family of {res['family_size']}, a claim at {n} pairs can reach an adjusted p of "
+                        f"{min(reach, 1):.2g} at best ({res['family_size']} x 2^-{n}): "
+                        + ("none can be shown at this count." if reach >= a else f"under {a:g} only with every pair its way."), ""]
     lines += [_row(t, True) for t in res["claims"]] or ["| (none) |"]
     lines += ["", "## Exploratory comparisons (raw p; never a verdict)", "", head + " |", "|---|---|---|---|---|---|---|---|---|---|"]
     lines += [_row(t, False) for t in res["explore"]] or ["| (none) |"]
@@ -194,6 +200,11 @@ def figure(res: dict, path: Path) -> None:
         ax.plot(math.exp(t["hl"]), y, "o", color=c, ms=5)
         null = t["margin"] if t["direction"] == "at_most" else 1.0
         ax.plot([null, null], [y - 0.4, y + 0.4], color="k", lw=1)
+    n_confirm = sum(t in res["claims"] for t in rows)
+    if 0 < n_confirm < len(rows):
+        ax.axhline(len(rows) - n_confirm - 0.5, color="0.3", ls="--", lw=0.8)
+        ax.text(0.99, len(rows) - n_confirm - 0.35, "registered above, exploratory below", ha="right", va="bottom",
+                fontsize=7, color="0.3", transform=ax.get_yaxis_transform())
     ax.set_yticks(range(len(rows)), [t["label"] for t in reversed(rows)], fontsize=7)
     ax.set_xscale("log")
     ax.set_xlabel("a / b, paired: Hodges-Lehmann estimate and 95% interval (black tick: the claim's bound)")

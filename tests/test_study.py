@@ -1,0 +1,213 @@
+"""`python -m mjx_space.study`: a bad study is one line and exit 2 before anything runs; claims are registered before the
+first run and a claim changed later is exploratory; a study on a local Dask cluster of two single-device worker processes
+gives bit for bit the local runner's numbers with one device, a worker killed (SIGKILL) mid-run included."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from mjx_space import studies
+from mjx_space.study import main as study_main
+
+TINY = {"n_runs": 2, "n_rooms": 2, "n_transitions": 128, "n_epochs": 2, "batch_size": 64, "chunk_epochs": 1,
+        "grid_n": 3, "n_alphas": 3, "precision": "float32"}
+CLAIMS = [{"measure": "D0", "a": "h4/nominal", "b": "default/nominal", "direction": "at_most", "margin": 1.25},
+          {"measure": "D0", "setting": "all", "a": "nominal", "b": "dynamic", "direction": "less"}]
+
+
+def study_file(tmp_path: Path, **changes) -> Path:
+    """A user's experiments file with one tiny study, `demo`, changed by `changes` (None removes a key)."""
+    demo = {"baseline": "tiny", "runs": 2, "settings": {"default": {}, "h4": {"dim_h": 4}}, "claims": CLAIMS,
+            "explore": [{"measure": "sv3_sv2", "a": "h4/nominal", "b": "default/nominal", "direction": "greater"}]}
+    for k, v in changes.items():
+        demo.pop(k) if v is None else demo.__setitem__(k, v)
+    path = tmp_path / "my.yaml"
+    path.write_text(yaml.safe_dump({"experiments": {"tiny": TINY}, "studies": {"demo": demo}}))
+    return path
+
+
+def run(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "mjx_space.study", *args], capture_output=True, text=True, timeout=600)
+
+
+BAD = [
+    ({"claims": [{"measure": "D7", "a": "h4/nominal", "b": "default/nominal", "direction": "less"}]}, "unknown measure 'D7'"),
+    ({"claims": [{"measure": "D0", "a": "h5/nominal", "b": "default/nominal", "direction": "less"}]}, "no setting 'h5'"),
+    ({"claims": [{"measure": "D0", "a": "h4/sideways", "b": "default/nominal", "direction": "less"}]}, "no mode 'sideways'"),
+    ({"claims": [{"measure": "D0", "a": "h4/nominal", "b": "default/nominal", "direction": "at_most"}]}, "needs margin"),
+    ({"claims": [{"measure": "D0", "a": "h4/nominal", "b": "default/nominal", "direction": "equal"}]}, "direction must be"),
+    ({"claims": [{"measure": "D0", "a": "nominal", "b": "default/nominal", "direction": "less"}]}, "names no setting"),
+    ({"settings": {"default": {}, "h4": {"dim_h": 4, "seed": 3}}}, "cannot pair: seed 3"),
+    ({"settings": {"default": {}, "h4": {"dim_h": 4, "n_runs": 3}}}, "cannot pair"),
+    ({"settings": {"default": {}, "h4": {"dim_hh": 4}}}, "unknown key 'dim_hh'"),
+    ({"baseline": "nothing"}, "no experiment 'nothing'"),
+    ({"runs": 0}, "runs must be an integer >= 1"),
+    ({"claims": None, "explore": None}, "no claims"),
+]
+
+
+@pytest.mark.parametrize("changes, needle", BAD, ids=[b[1] for b in BAD])
+def test_a_bad_study_is_one_line_and_nothing_is_written(tmp_path, capsys, changes, needle):
+    path = study_file(tmp_path, **changes)
+    assert study_main(["demo", "--config", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith("error: ") and needle in err, err
+    assert not (tmp_path / "out").exists()
+
+
+def test_unknown_study_and_setting_are_one_line(tmp_path, capsys):
+    path = study_file(tmp_path)
+    assert study_main(["nope", "--config", str(path)]) == 2
+    assert "no study 'nope' (available: demo)" in capsys.readouterr().err
+    assert study_main(["demo", "--config", str(path), "--only", "h9"]) == 2
+    assert "--only: no setting 'h9'" in capsys.readouterr().err
+
+
+def test_list_names_every_study_of_the_package():
+    out = run("--list")
+    assert out.returncode == 0, out.stderr
+    names = [line.split(":")[0] for line in out.stdout.splitlines()]
+    assert {"dimension", "demo"} - set(names) == {"demo"}  # the package's file has dimension, not the test's demo
+
+
+def test_setting_all_makes_one_claim_per_setting(tmp_path):
+    s = studies.get_study("demo", study_file(tmp_path))
+    assert [c.label for c in s.claims] == ["D0 h4/nominal <= 1.25 x default/nominal", "D0 default/nominal < default/dynamic",
+                                            "D0 h4/nominal < h4/dynamic"]
+
+
+def test_registration_is_written_once_and_a_changed_claim_is_exploratory(tmp_path):
+    path = study_file(tmp_path)
+    s = studies.get_study("demo", path)
+    reg = studies.register(s, tmp_path / "out", ["default", "h4"])
+    assert [c["label"] for c in reg["claims"]] == [c.label for c in s.claims]
+    assert all(studies.registration_status(c, reg)[0] for c in s.claims)
+    time.sleep(1.1)
+    changed = [dict(CLAIMS[0], margin=1.5), CLAIMS[1]]
+    s2 = studies.get_study("demo", study_file(tmp_path, claims=changed))
+    reg2 = studies.register(s2, tmp_path / "out", ["default"])
+    assert reg2["first_run_at"] == reg["first_run_at"] and len(reg2["claims"]) == 4
+    ok, why = studies.registration_status(s2.claims[0], reg2)
+    assert not ok and "after its settings had started" in why
+    ok, why = studies.registration_status(s2.claims[0], reg)
+    assert not ok and why == "exploratory: not in the registration"
+
+
+def test_a_folder_with_another_configs_results_is_refused(tmp_path, capsys):
+    path = study_file(tmp_path)
+    folder = tmp_path / "out" / "default"
+    folder.mkdir(parents=True)
+    from mjx_space.config import make_config
+
+    (folder / "results.json").write_text(json.dumps({"config": make_config({**TINY, "dim_h": 7}).to_dict(), "seed": 0, "runs": []}))
+    assert study_main(["demo", "--config", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "holds the results of another config (differs in dim_h)" in err and not (tmp_path / "out" / "registration.json").exists()
+
+
+def numbers(folder: Path) -> dict:
+    """Every number of every run a setting recorded."""
+    res = json.loads((folder / "results.json").read_text())
+    keep = ("D0", "D10", "losses", "sv_h", "sv_p", "profile")
+    return {(r["run"], r["mode"]): {k: r[k] for k in keep} for r in res["runs"]}
+
+
+@pytest.mark.slow
+def test_a_local_cluster_gives_the_local_runners_numbers_even_with_a_worker_killed(tmp_path):
+    """Two settings on a 127.0.0.1 LocalCluster of two single-device worker processes; the worker of one setting is killed
+    (SIGKILL) after its first checkpoint and its task resumes from the checkpoints on the replacement worker."""
+    from distributed import Client
+
+    from mjx_space.study import local_cluster
+
+    path = study_file(tmp_path)
+    local = run("demo", "--config", str(path), "--out", str(tmp_path / "local"), "--cpu-devices", "1", "--no-progress")
+    assert local.returncode == 0, local.stderr[-2000:]
+    cluster = local_cluster(2)
+    try:
+        assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
+        with Client(cluster) as client:
+            killed = {}
+
+            def kill_after_first_checkpoint():
+                ckpt = tmp_path / "dask" / "default" / "checkpoints"
+                deadline = time.time() + 300
+                while time.time() < deadline and not killed:
+                    steps = [p for p in ckpt.glob("state/group_*/*") if p.name.isdigit()] if ckpt.exists() else []
+                    busy = {w: keys for w, keys in client.processing().items() if any("default" in str(k) for k in keys)}
+                    if steps and busy:
+                        worker = next(iter(busy))
+                        pid = client.run(os.getpid, workers=[worker])[worker]
+                        os.kill(pid, signal.SIGKILL)
+                        killed["pid"] = pid
+                    time.sleep(0.2)
+
+            watcher = threading.Thread(target=kill_after_first_checkpoint, daemon=True)
+            watcher.start()
+            out = run("demo", "--config", str(path), "--out", str(tmp_path / "dask"), "--dask", cluster.scheduler_address)
+            watcher.join(5)
+            assert out.returncode == 0, out.stderr[-2000:]
+    finally:
+        cluster.close()
+    assert killed, "the worker was never killed: the run finished before its first checkpoint was seen"
+    for label in ("default", "h4"):
+        assert numbers(tmp_path / "dask" / label) == numbers(tmp_path / "local" / label), label
+    tests = lambda where: [{k: v for k, v in t.items() if k != "registration"}  # noqa: E731
+                           for t in json.loads((tmp_path / where / "report.json").read_text())["claims"]]
+    assert tests("dask") == tests("local")
+
+
+def committed(name: str) -> dict:
+    return json.loads((Path(__file__).parent.parent / "docs" / name).read_text())
+
+
+def test_the_dimension_study_regenerated_gives_the_committed_numbers(tmp_path):
+    """The study entry's report, from the committed files alone, gives the medians, ratios, runs its way and raw p that the
+    study's first report (dimension.json) gave for the same comparisons; every verdict now comes from Holm's adjusted p."""
+    import shutil
+
+    from mjx_space.study_report import analyse
+
+    shutil.copytree(Path(__file__).parent.parent / "docs" / "dimension", tmp_path / "dimension")
+    res = analyse(studies.get_study("dimension"), tmp_path / "dimension")
+    old = committed("dimension/dimension.json")
+    by = {t["label"]: t for t in res["claims"] + res["explore"]}
+    rel = {"less": "<", "greater": ">"}
+    checked = 0
+    for name, s in old["settings"].items():
+        for t in s["claims"]:
+            label = f"{t['measure']} {name}/{t['a']} {rel.get(t['claim'], '?')} {name}/{t['b']}"
+            if label in by:
+                new = by[label]
+                assert (new["median_a"], new["median_b"], new["n_way"]) == pytest.approx((t["median_a"], t["median_b"], t["n_way"]))
+                assert new["p"] == pytest.approx(t["p"]), label
+                checked += 1
+    for key, t in old["third_dimension"].items():
+        high, low = key.split(": ")[0].split(" > ")
+        measure = {"sv3 / sv2": "sv3_sv2", "dim h (count)": "dim_h_count"}.get(key.split(": ")[1])
+        label = f"{measure} {high}/nominal > {low}/nominal"
+        if label in by and by[label]["p"] is not None:
+            assert by[label]["p"] == pytest.approx(t["p"]) and by[label]["ratio"] == pytest.approx(t["ratio"]), label
+            checked += 1
+    for key, t in old["arc"].items():
+        pair, what = key.split(": ")
+        high, low = pair.split(" > ")
+        mode, measure = what.split(" ")
+        arc, full = (low, high) if measure in ("D0", "D10") else (high, low)
+        label = f"{measure} {arc}/{mode} {'<' if measure in ('D0', 'D10') else '>'} {full}/{mode}"
+        assert by[label]["p"] == pytest.approx(t["p"]), label
+        checked += 1
+    assert checked >= 45
+    assert res["family_size"] == 38 and {t["verdict"] for t in res["claims"]} == {"not shown", "cannot be shown at 6 pairs"}
+    smallest = min(t["p_adjusted"] for t in res["claims"] if t["p_adjusted"] is not None)
+    assert smallest == pytest.approx(38 * 2.0 ** -10)
+    assert all(t["registration"].startswith("registered 2026-12-1") for t in res["claims"])
