@@ -7,6 +7,7 @@ import functools
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 from flax import struct
 
 from mjx_space.body import DEFAULT, N_MOTORS, Body, sensor_pose, sensor_position
@@ -258,6 +259,9 @@ def check_explore_args(n_rooms: int, n_transitions: int, modes) -> tuple[int, ..
     return tuple(mode_name(m) for m in modes)
 
 
+SAMPLE_POINTS = 4096  # the motor sample's size (`motor_sample`)
+
+
 def motor_grid(n: int = 7, n_motors: int = N_MOTORS) -> jax.Array:
     """The evaluation grid: n values per motor component in [-1, 1] (n^n_motors states, 2401 for 7 and 4) while that is at
     most MAX_GRID; beyond, QMC_POINTS scrambled Sobol' states in [-1, 1]^n_motors (seed 0: the same for every run)."""
@@ -269,6 +273,15 @@ def motor_grid(n: int = 7, n_motors: int = N_MOTORS) -> jax.Array:
         return jnp.asarray(2.0 * points - 1.0, jnp.float32)
     axis = jnp.linspace(-1.0, 1.0, n)
     return jnp.stack(jnp.meshgrid(*([axis] * n_motors), indexing="ij"), -1).reshape(-1, n_motors)
+
+
+def motor_sample(n_motors: int = N_MOTORS, n: int = SAMPLE_POINTS) -> jax.Array:
+    """n motor states drawn uniformly in [-1, 1]^n_motors (numpy seed 0: the same for every run): a continuous sample for
+    the intrinsic-dimension estimators and the Jacobian of h. Independent draws, not Sobol' points: an evenly spread
+    sample makes the nearest-neighbour estimators overestimate (TwoNN gives 2.95 for a plane, 4.29 for a ball on 4,096
+    scrambled Sobol' points; 1.98 and 3.06 on these; `tests/test_intrinsic.py`)."""
+    points = np.random.default_rng(0).uniform(-1.0, 1.0, (n, n_motors))
+    return jnp.asarray(points, jnp.float32)
 
 
 def grid_positions(n: int = 7, body: Body = DEFAULT) -> tuple[jax.Array, jax.Array]:

@@ -23,7 +23,7 @@ EMBEDDING = "embedding_run0.npz"
 MEDIAN = "embedding_median.npz"  # each mode's median run by D0: what Figure 2b draws
 FLAT = 0.1  # h is flat when its third centred singular value is under FLAT x its second
 DIM_SHARE = 0.1  # a dimension counts when its centred singular value is over DIM_SHARE x the first
-DIMS = ("dim_h_count", "dim_h_pr", "dim_p_count", "dim_p_pr")  # per run: h's and p's estimated dimensions
+DIMS = ("dim_h_count", "dim_h_pr", "dim_p_count", "dim_p_pr", "dim_jac_count", "dim_jac_pr")  # per run: h's, p's, dh/dm's
 
 
 def versions() -> dict[str, str]:
@@ -46,7 +46,7 @@ def run_records(runs: list[int], modes: tuple[str, ...], metrics: dict, curves: 
                    "final_loss": float(curves[i, j, -1]), "losses": [float(x) for x in curves[i, j]]}
             rec |= {key: float(metrics[key][i, j]) for key in POSE_METRICS + SHARES if key in metrics}
             rec |= {key: float(v[i, j]) for key, v in metrics.get("measures", {}).items()}
-            for key in ("profile", "sv_h", "sv_p", "sv_w_t", "sv_w_tp1", "profile_pose"):
+            for key in ("profile", "sv_h", "sv_p", "sv_jac", "sv_w_t", "sv_w_tp1", "profile_pose"):
                 if key in metrics:
                     rec[key] = [float(x) for x in metrics[key][i, j]]
             out.append(rec | dimensions(rec))
@@ -60,6 +60,9 @@ def embedding_arrays(modes: tuple[str, ...], metrics: dict, i: int) -> dict[str,
     out["m"], out["p"] = np.asarray(metrics["grid_m"][i, 0]), np.asarray(metrics["grid_p"][i, 0])
     if "grid_yaw" in metrics:
         out["yaw"] = np.asarray(metrics["grid_yaw"][i, 0])
+    if "sample_h" in metrics:  # the motor sample (sample_m, sample_p) and h on it per mode (sample_MODE)
+        out |= {f"sample_{mode}": np.asarray(metrics["sample_h"][i, j]) for j, mode in enumerate(modes)}
+        out["sample_m"], out["sample_p"] = np.asarray(metrics["sample_m"][i, 0]), np.asarray(metrics["sample_p"][i, 0])
     return out
 
 
@@ -96,9 +99,10 @@ def participation_ratio(sv: list[float] | np.ndarray) -> float:
 
 
 def dimensions(rec: dict) -> dict:
-    """A run's estimated dimensions of h and p from its singular values (`sv_h`, `sv_p`): the count and the participation ratio."""
+    """A run's estimated dimensions of h, p and dh/dm from their singular values (`sv_h`, `sv_p`, `sv_jac`, the Jacobian's
+    averaged over the motor sample): the count and the participation ratio."""
     out = {}
-    for name in ("h", "p"):
+    for name in ("h", "p", "jac"):
         if f"sv_{name}" in rec:
             out[f"dim_{name}_count"] = dimension_count(rec[f"sv_{name}"])
             out[f"dim_{name}_pr"] = participation_ratio(rec[f"sv_{name}"])

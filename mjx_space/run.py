@@ -16,7 +16,7 @@ import numpy as np
 from mjx_space import devices
 from mjx_space.config import Config
 from mjx_space.explore import Exploration
-from mjx_space.train import make_train
+from mjx_space.train import make_evaluate_sample, make_train
 from mjx_space.worlds import world
 
 
@@ -56,6 +56,7 @@ class Program:
         # once were seen to deadlock on CPU. It is a small part of the time.
         # It runs per run, so that a run's numbers do not depend on how many runs share its group.
         self._evaluate = jax.jit(jax.vmap(t.evaluate))
+        self._sample = jax.jit(jax.vmap(make_evaluate_sample(cfg)))
         self._chunks: dict[int, Any] = {}
 
     def chunk(self, n_epochs: int):
@@ -68,7 +69,8 @@ class Program:
     def evaluate(self, params) -> dict[str, np.ndarray]:
         """Metrics of every (run, mode) of a group, one run at a time on this process's first device, on the host."""
         params = devices.on_first_device(params)
-        per_run = [devices.to_host(self._evaluate(jax.tree.map(lambda x: x[i], params))) for i in range(self.group)]
+        one = lambda i: jax.tree.map(lambda x: x[i], params)  # noqa: E731
+        per_run = [devices.to_host(self._evaluate(one(i))) | devices.to_host(self._sample(one(i))) for i in range(self.group)]
         return jax.tree.map(lambda *runs: np.stack(runs), *per_run)
 
     def keys(self, runs: list[int], seed: int) -> jax.Array:

@@ -29,6 +29,7 @@ MEASURES = {
     "D0_away": f"D0 on the grid's states with |m_1| <= {AWAY:.2g}",
     "D10_away": f"D10 on the grid's states with |m_1| <= {AWAY:.2g}",
     "r2_affine_away": f"R^2 of h on an affine function of p on the states with |m_1| <= {AWAY:.2g}",
+    **{f"id_{e}_{x}": f"{e} intrinsic dimension of {x} on the motor sample" for e in ("twonn", "mle", "lpca") for x in ("h", "p")},
 }
 
 
@@ -99,16 +100,23 @@ def wrap(h: np.ndarray, p: np.ndarray, m: np.ndarray) -> dict:
             "D0_away": float(d0), "D10_away": float(d10), "r2_affine_away": r2(polynomial(p[away], 1), h[away])}
 
 
-def of_embedding(h: np.ndarray, p: np.ndarray, m: np.ndarray) -> dict:
-    """Every shape measure of one run and mode's h."""
+def of_embedding(h: np.ndarray, p: np.ndarray, m: np.ndarray, sample_h: np.ndarray | None = None) -> dict:
+    """Every shape measure of one run and mode's h on the grid, and the intrinsic dimensions of h on the motor sample
+    where the embedding has it."""
+    from mjx_space.intrinsic import estimate
+
     h, p, m = (np.asarray(x, np.float64) for x in (h, p, m))
-    return {"directions": directions(h, p), **split(h, p), **wrap(h, p, m)}
+    out = {"directions": directions(h, p), **split(h, p), **wrap(h, p, m)}
+    if sample_h is not None:
+        out |= {f"id_{k}_h": v for k, v in estimate(sample_h).items()}
+    return out
 
 
 def of_sweep(folder: Path, modes: tuple[str, ...]) -> dict[str, dict[str, dict]] | None:
     """{run: {mode: of_embedding(...)}} of a sweep's folder: as written before (FILE or LEGACY), else from its checkpoints'
     embeddings, then written to FILE; None where it has neither."""
     from mjx_space.files import atomic_write
+    from mjx_space.intrinsic import estimate
 
     folder = Path(folder)
     for name in (FILE, LEGACY):
@@ -120,7 +128,10 @@ def of_sweep(folder: Path, modes: tuple[str, ...]) -> dict[str, dict[str, dict]]
     out = {}
     for f in files:
         with np.load(f) as z:
-            out[f.stem[4:]] = {mode: of_embedding(z[mode], z["p"], z["m"]) for mode in modes if mode in z.files}
+            sample = lambda key: z[key] if key in z.files else None  # noqa: E731
+            ids_p = {f"id_{k}_p": v for k, v in estimate(z["sample_p"]).items()} if "sample_p" in z.files else {}
+            out[f.stem[4:]] = {mode: of_embedding(z[mode], z["p"], z["m"], sample(f"sample_{mode}")) | ids_p
+                               for mode in modes if mode in z.files}
     if (folder / "results.json").exists():
         atomic_write(folder / FILE, json.dumps(out) + "\n")
     return out

@@ -18,6 +18,7 @@ from mjx_space.results import dimension_count
 from mjx_space.studies import COUNT_AT, Claim, Study, read_registration, registration_status
 
 THRESHOLDS = (0.05, 0.1, 0.2)  # the count of h's singular values over each share of the first, side by side
+ESTIMATES = ("dim_jac_count", "id_twonn_h", "id_mle_h", "id_lpca_h", "id_twonn_p")  # beside the counts, where recorded
 UNFINISHED = "unfinished_runs.json"
 
 
@@ -64,17 +65,12 @@ def test_claim(data: dict, c: Claim) -> dict:
 
 
 def load_data(study: Study, folder: Path) -> dict:
-    """Every setting's runs, whether it is finished, and its shape measures (where its claims need them)."""
-    needs_shape = {s for c in study.claims + study.explore if c.measure in shape.MEASURES for s in (c.a[0], c.b[0])}
+    """Every setting's runs, whether it is finished, and its shape measures (from its files, computed once and kept)."""
     data = {}
     for label in study.settings:
         runs, done = setting_runs(folder / label)
-        data[label] = {"runs": runs, "finished": done, "n_runs": len({r["run"] for r in runs})}
-    for label in needs_shape:
-        if data[label]["runs"]:
-            data[label]["shapes"] = shape.of_sweep(folder / label, study.config(label).modes)
-    for d in data.values():
-        d.setdefault("shapes", None)
+        shapes = shape.of_sweep(folder / label, study.config(label).modes) if runs else None
+        data[label] = {"runs": runs, "finished": done, "n_runs": len({r["run"] for r in runs}), "shapes": shapes}
     return data
 
 
@@ -110,6 +106,10 @@ def analyse(study: Study, folder: Path) -> dict:
                 entry["dimension_counts"][mode]["p"] = float(np.median([dimension_count(r["sv_p"], 0.1) for r in recs]))
                 entry["dimension_counts"][mode]["runs_each"] = {
                     f"{t:g}": [dimension_count(r["sv_h"], t) for r in recs] for t in THRESHOLDS}
+                for key in ESTIMATES:
+                    v = [value(r, key, d["shapes"]) for r in recs]
+                    if all(np.isfinite(v)):
+                        entry["dimension_counts"][mode][key] = float(np.median(v))
         settings[label] = entry
     return {"study": study.name, "description": study.description, "alpha": inference.ALPHA, "level": inference.LEVEL,
             "registration": reg, "settings": settings, "claims": confirm, "explore": explore,
@@ -171,12 +171,17 @@ def markdown(res: dict) -> str:
     lines += [_row(t, True) for t in res["claims"]] or ["| (none) |"]
     lines += ["", "## Exploratory comparisons (raw p; never a verdict)", "", head + " |", "|---|---|---|---|---|---|---|---|---|---|"]
     lines += [_row(t, False) for t in res["explore"]] or ["| (none) |"]
-    lines += ["", "## h's dimension at three thresholds", "",
-              "Medians over the runs of the count of h's centred singular values over 0.05, 0.1 and 0.2 of the first "
-              "(p's at 0.1 beside):", "", "| setting | mode | 0.05 | 0.1 | 0.2 | p |", "|---|---|---|---|---|---|"]
+    lines += ["", "## h's dimension at three thresholds, and without one", "",
+              "Medians over the runs: the count of h's centred singular values on the grid over 0.05, 0.1 and 0.2 of the first; "
+              "the count (over 0.1 of the first) of the singular values of dh/dm averaged over the motor sample; TwoNN, MLE and "
+              "local PCA on h over the motor sample; p's count at 0.1 and its TwoNN ('-': not recorded by that sweep's version):",
+              "", "| setting | mode | 0.05 | 0.1 | 0.2 | dh/dm | TwoNN | MLE | lPCA | p: count | p: TwoNN |",
+              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for label, s in res["settings"].items():
         for mode, c in s["dimension_counts"].items():
-            lines.append(f"| {label} | {mode} | {c['0.05']:g} | {c['0.1']:g} | {c['0.2']:g} | {c['p']:g} |")
+            est = " | ".join(_num(c.get(k), ".3g") for k in ESTIMATES[:4])
+            lines.append(f"| {label} | {mode} | {c['0.05']:g} | {c['0.1']:g} | {c['0.2']:g} | {est} | {c['p']:g} | "
+                         f"{_num(c.get('id_twonn_p'), '.3g')} |")
     return "\n".join(lines) + "\n"
 
 

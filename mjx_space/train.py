@@ -19,10 +19,10 @@ import jax.numpy as jnp
 import optax
 from flax import struct
 
-from mjx_space.body import Body, pose_embedding
+from mjx_space.body import Body, pose_embedding, sensor_position
 from mjx_space.config import Config
 from mjx_space.devices import precision_for
-from mjx_space.explore import Exploration, Transitions, explore_program, grid_poses, grid_positions
+from mjx_space.explore import Exploration, Transitions, explore_program, grid_poses, grid_positions, motor_sample
 from mjx_space.metric import dissimilarity, explained, project_positions, singular_values
 from mjx_space.measures import measure
 from mjx_space.model import Network, scale_sensation
@@ -120,6 +120,29 @@ def make_evaluate(cfg: Config) -> Callable:
         }
 
     return evaluate
+
+
+def jacobian_singular_values(encode: Callable, m: jax.Array) -> jax.Array:
+    """The singular values of dh/dm at each motor state of m, averaged over them: the directions in which h moves when the
+    motors do, which the agent itself could compute."""
+    jac = jax.vmap(jax.jacfwd(lambda x: encode(x[None])[0]))(m)
+    return jnp.mean(jnp.linalg.svd(jac, compute_uv=False), axis=0)
+
+
+def make_evaluate_sample(cfg: Config) -> Callable:
+    """h on the fixed sample of motor states (`explore.motor_sample`), the sample's positions, and the mean singular
+    values of the Jacobian dh/dm over it; a program of its own, so that the grid's numbers stay those of before."""
+    body = Body.of(cfg)
+    exact = network_of(cfg).make(cfg, body, world(cfg.world).dim_s(cfg.resolution), "float32")
+    sample_m = motor_sample(body.n_motors)
+    sample_p = sensor_position(sample_m, jnp.zeros(2), body)
+
+    def evaluate_sample(params) -> dict[str, jax.Array]:
+        encode = lambda m: exact.apply(params, m, method="encode")  # noqa: E731
+        return {"sample_h": encode(sample_m), "sample_m": sample_m, "sample_p": sample_p,
+                "sv_jac": jacobian_singular_values(encode, sample_m)}
+
+    return evaluate_sample
 
 
 def make_train(cfg: Config) -> Train:

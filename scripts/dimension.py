@@ -7,7 +7,7 @@
 Every `dim_*` experiment of the package's experiments file is one setting (a body, dim_h 3 or 5, full
 size, 10 runs, float32). Each is a sweep into OUT/<name>/ (results.json, results.csv, the figures);
 a finished one is skipped, an unfinished one resumes from its checkpoints. The report (OUT/table.md,
-OUT/dimension.json, OUT/study.png) pairs the runs of a 3-D setting with the planar one of the same dim_h (same seed,
+OUT/dimension.json, OUT/settings.png) pairs the runs of a 3-D setting with the planar one of the same dim_h (same seed,
 same motor draws): the third centred singular value of nominal's h over its second, the estimated
 dimensions (the count of singular values over a tenth of the first, the participation ratio), and the
 paper's orderings per setting, each a one-sided paired Wilcoxon test at p < 0.01; and, from every run's
@@ -232,7 +232,7 @@ def publish(out: Path, docs: Path) -> dict:
 
 
 def figure(rows: dict[str, dict], path: Path) -> None:
-    """study.png: per setting, each run's third singular value of h over its second and h's estimated dimension, against p's."""
+    """settings.png: per setting, each run's third singular value of h over its second and h's estimated dimension, against p's."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -295,7 +295,7 @@ def height_in_h(embedding: Path) -> dict[str, dict]:
 
 
 def report(out: Path) -> dict:
-    """The study's table (OUT/table.md), numbers (OUT/dimension.json) and figure (OUT/study.png) from the finished settings, and from an unfinished
+    """The study's table (OUT/table.md), numbers (OUT/dimension.json) and figure (OUT/settings.png) from the finished settings, and from an unfinished
     one's checkpoints the runs it has finished (said so)."""
     rows, partial = {}, []
     for name in settings():
@@ -462,7 +462,7 @@ def report(out: Path) -> dict:
             lines += [f"{name}, on the grid's states away from the first motor's ends (the look above):", "", "```",
                       format_tests(out_json["wrap"][name]["claims_away"]), "```", ""]
     out.mkdir(parents=True, exist_ok=True)
-    figure(rows, out / "study.png")
+    figure(rows, out / "settings.png")
     (out / "table.md").write_text("\n".join(lines) + "\n")
     (out / "dimension.json").write_text(json.dumps(out_json, indent=1) + "\n")
     return out_json

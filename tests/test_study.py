@@ -211,3 +211,15 @@ def test_the_dimension_study_regenerated_gives_the_committed_numbers(tmp_path):
     smallest = min(t["p_adjusted"] for t in res["claims"] if t["p_adjusted"] is not None)
     assert smallest == pytest.approx(38 * 2.0 ** -10)
     assert all(t["registration"].startswith("registered 2026-12-1") for t in res["claims"])
+
+
+def test_the_committed_dimension_report_is_what_the_study_gives_from_its_files(tmp_path):
+    import shutil
+
+    from mjx_space.study_report import write
+
+    docs = Path(__file__).parent.parent / "docs" / "dimension"
+    shutil.copytree(docs, tmp_path / "dimension", ignore=shutil.ignore_patterns("report.md", "report.json", "study.png"))
+    write(studies.get_study("dimension"), tmp_path / "dimension")
+    assert (tmp_path / "dimension" / "report.md").read_text() == (docs / "report.md").read_text()
+    assert json.loads((tmp_path / "dimension" / "report.json").read_text()) == json.loads((docs / "report.json").read_text())

@@ -1,0 +1,56 @@
+"""The dimension estimators on known manifolds sampled as the motor sample is (4,096 independent uniform draws, seed 0),
+and the Jacobian's singular values against closed forms."""
+
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from mjx_space.explore import motor_sample
+from mjx_space.intrinsic import estimate
+from mjx_space.train import jacobian_singular_values
+
+
+def manifolds(seed: int) -> dict[str, tuple[np.ndarray, int]]:
+    """A plane, a bent sheet (a swiss roll) and a ball, each a map of the motor sample's first two or three motors."""
+    u2 = (np.asarray(motor_sample(2)) + 1) / 2
+    u3 = np.asarray(motor_sample(3))
+    a = np.random.default_rng(seed).normal(size=(2, 3))
+    t = 3 * np.pi * (0.5 + u2[:, 0])
+    return {"plane": (u2 @ a, 2), "bent sheet": (np.c_[t * np.cos(t), 10 * u2[:, 1], t * np.sin(t)], 2),
+            "ball": (u3[np.linalg.norm(u3, axis=1) <= 1], 3)}
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_each_estimator_finds_the_dimension_of_known_manifolds(seed):
+    """TwoNN and MLE within 0.2 of the dimension (measured: 1.94-3.06 over these manifolds), local PCA exactly."""
+    for name, (x, dim) in manifolds(seed).items():
+        got = estimate(x)
+        assert abs(got["twonn"] - dim) < 0.2 and abs(got["mle"] - dim) < 0.2, (name, got)
+        assert got["lpca"] == dim, (name, got)
+
+
+def test_an_evenly_spread_sample_would_bias_the_neighbour_estimators():
+    """Why the sample is independent draws: on scrambled Sobol' points the plane's TwoNN is near 3."""
+    from scipy.stats import qmc
+
+    u = qmc.Sobol(2, scramble=True, seed=0).random(4096)
+    assert estimate(u @ np.random.default_rng(0).normal(size=(2, 3)))["twonn"] > 2.5
+
+
+def test_the_sample_is_fixed_and_uniform():
+    m = np.asarray(motor_sample(4))
+    assert m.shape == (4096, 4) and np.array_equal(m, np.asarray(motor_sample(4)))
+    assert m.min() >= -1 and m.max() <= 1 and np.all(np.abs(m.mean(0)) < 0.05)
+    assert len(np.unique(m[:, 0])) == 4096  # no lattice ties
+
+
+def test_jacobian_singular_values_against_closed_forms():
+    m = motor_sample(2)
+    a = jnp.array([[3.0, 0.0], [1.0, 2.0], [0.0, 1.0]])
+    np.testing.assert_allclose(jacobian_singular_values(lambda x: x @ a.T, m), np.linalg.svd(np.asarray(a), compute_uv=False), rtol=1e-5)
+    # h = (m1^2, m1 m2): dh/dm = [[2 m1, 0], [m2, m1]]
+    mm = np.asarray(m, np.float64)
+    jac = np.stack([np.stack([2 * mm[:, 0], np.zeros(len(mm))], -1), np.stack([mm[:, 1], mm[:, 0]], -1)], 1)
+    expected = np.linalg.svd(jac, compute_uv=False).mean(0)
+    got = jacobian_singular_values(lambda x: jnp.stack([x[:, 0] ** 2, x[:, 0] * x[:, 1]], -1), m)
+    np.testing.assert_allclose(got, expected, rtol=1e-4)
