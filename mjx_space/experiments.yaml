@@ -182,3 +182,96 @@ studies:
       # The vertical arm's circle: does h close it? (a look taken after its orderings failed)
       - {measure: D0_away, setting: [dim_vertical, dim_vertical_h5], a: nominal, b: static, direction: less}
       - {measure: D0_away, setting: [dim_vertical, dim_vertical_h5], a: static, b: dynamic, direction: less}
+
+  # One knob at a time (docs/robustness.md; its files in docs/robustness/, run at the look of its time, which the report's
+  # "ran as" column names). The paper's four orderings in each variant were in git before its first runs (3165a85); the
+  # non-inferiority claim and the turning camera's pose claims came later, and are explored.
+  robustness:
+    description: "The paper's orderings with one knob changed from the defaults, 10 paired runs at the paper's size."
+    baseline: {experiment: paper, set: {precision: bfloat16}}
+    runs: 10
+    seed: 0
+    settings:
+      robust_dim_h2: {experiment: robust_dim_h2}
+      robust_dim_h4: {experiment: robust_dim_h4}
+      robust_dim_h6: {experiment: robust_dim_h6}
+      robust_dim_h10: {experiment: robust_dim_h10}
+      robust_n_joints_2: {experiment: robust_n_joints_2}
+      robust_n_joints_5: {experiment: robust_n_joints_5}
+      robust_n_distractors_0: {experiment: robust_n_distractors_0}
+      robust_n_distractors_3: {experiment: robust_n_distractors_3}
+      robust_camera_yaw_motor: {experiment: robust_camera_yaw_motor}
+      robust_camera_yaw_motor_dim_h4: {experiment: robust_camera_yaw_motor_dim_h4}
+      robust_camera_yaw_motor_still_base: {experiment: robust_camera_yaw_motor_still_base}
+      robust_world_ether: {experiment: robust_world_ether}
+      robust_noise_motor_0.05: {experiment: robust_noise_motor_0.05}
+      robust_noise_motor_0.2: {experiment: robust_noise_motor_0.2}
+      robust_noise_sensor_0.1: {experiment: robust_noise_sensor_0.1}
+      robust_noise_sensor_0.5: {experiment: robust_noise_sensor_0.5}
+    claims:
+      - {measure: D0, setting: all, a: nominal, b: static, direction: less, text: "the paper's orderings"}
+      - {measure: D0, setting: all, a: static, b: dynamic, direction: less, text: "the paper's orderings"}
+      - {measure: D10, setting: all, a: nominal, b: dynamic, direction: less, text: "the paper's orderings"}
+      - {measure: D10, setting: all, a: static, b: dynamic, direction: less, text: "the paper's orderings"}
+    explore:
+      - {measure: D10, setting: all, a: nominal, b: static, direction: at_most, margin: 1.25}
+      - {measure: D0_pose, setting: [robust_camera_yaw_motor, robust_camera_yaw_motor_dim_h4, robust_camera_yaw_motor_still_base], a: nominal, b: static, direction: less}
+      - {measure: D0_pose, setting: [robust_camera_yaw_motor, robust_camera_yaw_motor_dim_h4, robust_camera_yaw_motor_still_base], a: static, b: dynamic, direction: less}
+      - {measure: D10_pose, setting: [robust_camera_yaw_motor, robust_camera_yaw_motor_dim_h4, robust_camera_yaw_motor_still_base], a: nominal, b: dynamic, direction: less}
+      - {measure: D10_pose, setting: [robust_camera_yaw_motor, robust_camera_yaw_motor_dim_h4, robust_camera_yaw_motor_still_base], a: static, b: dynamic, direction: less}
+      - {measure: D10_pose, setting: [robust_camera_yaw_motor, robust_camera_yaw_motor_dim_h4, robust_camera_yaw_motor_still_base], a: nominal, b: static, direction: at_most, margin: 1.25}
+
+  # The reference look taken apart (docs/ablation.md; its files in docs/ablation/): each part set back alone, 8 paired runs at
+  # the paper's size. The paper's four orderings in each setting were in git before its runs (0d0a173); what each part is
+  # worth (a two-sided change against the defaults) is explored.
+  ablation:
+    description: "The reference look taken apart: each part set back alone, 8 paired runs at the paper's size."
+    baseline: {experiment: paper, set: {precision: bfloat16}}
+    runs: 8
+    seed: 0
+    settings:
+      defaults: {}
+      no_look: {look: plain}
+      no_detail: {texture_detail: 0}
+      no_shading: {shading: phong}
+      static_base_room: {static_base: room}
+      before: {look: plain, texture_detail: 0, shading: phong, static_base: room}
+    claims:
+      - {measure: D0, setting: all, a: nominal, b: static, direction: less, text: "the paper's orderings"}
+      - {measure: D0, setting: all, a: static, b: dynamic, direction: less, text: "the paper's orderings"}
+      - {measure: D10, setting: all, a: nominal, b: dynamic, direction: less, text: "the paper's orderings"}
+      - {measure: D10, setting: all, a: static, b: dynamic, direction: less, text: "the paper's orderings"}
+    explore:
+      - {measure: D10, setting: all, a: nominal, b: static, direction: at_most, margin: 1.25}
+      - {measure: D0, setting: [no_look, no_detail, no_shading, static_base_room, before], a: nominal, b: defaults/nominal, direction: differs}
+      - {measure: D0, setting: [no_look, no_detail, no_shading, static_base_room, before], a: static, b: defaults/static, direction: differs}
+      - {measure: D0, setting: [no_look, no_detail, no_shading, static_base_room, before], a: dynamic, b: defaults/dynamic, direction: differs}
+      - {measure: D10, setting: [no_look, no_detail, no_shading, static_base_room, before], a: nominal, b: defaults/nominal, direction: differs}
+      - {measure: D10, setting: [no_look, no_detail, no_shading, static_base_room, before], a: static, b: defaults/static, direction: differs}
+      - {measure: D10, setting: [no_look, no_detail, no_shading, static_base_room, before], a: dynamic, b: defaults/dynamic, direction: differs}
+
+  # bfloat16 products against float32 (docs/precision.md; its files in docs/precision/epyc_2026-12-17/): 20 paired runs of
+  # quick's sizes. No claim was registered; every comparison is two-sided and explored.
+  precision:
+    description: "Do D0, D10 or the final loss change when the products run in bfloat16? 20 paired runs of quick's sizes."
+    baseline: quick
+    runs: 20
+    seed: 0
+    settings:
+      float32: {precision: float32}
+      bfloat16: {precision: bfloat16}
+    explore:
+      - {measure: D0, setting: [bfloat16], a: nominal, b: float32/nominal, direction: differs}
+      - {measure: D10, setting: [bfloat16], a: nominal, b: float32/nominal, direction: differs}
+      - {measure: D0, setting: [bfloat16], a: static, b: float32/static, direction: differs}
+      - {measure: D10, setting: [bfloat16], a: static, b: float32/static, direction: differs}
+      - {measure: D0, setting: [bfloat16], a: dynamic, b: float32/dynamic, direction: differs}
+      - {measure: D10, setting: [bfloat16], a: dynamic, b: float32/dynamic, direction: differs}
+      - {measure: final_loss, setting: [bfloat16], a: nominal, b: float32/nominal, direction: differs}
+      - {measure: final_loss, setting: [bfloat16], a: static, b: float32/static, direction: differs}
+      - {measure: final_loss, setting: [bfloat16], a: dynamic, b: float32/dynamic, direction: differs}
+      - {measure: D0, setting: all, a: nominal, b: static, direction: less}
+      - {measure: D0, setting: all, a: static, b: dynamic, direction: less}
+      - {measure: D10, setting: all, a: nominal, b: dynamic, direction: less}
+      - {measure: D10, setting: all, a: static, b: dynamic, direction: less}
+      - {measure: D10, setting: all, a: nominal, b: static, direction: at_most, margin: 1.25}

@@ -4,7 +4,7 @@ distribution.
 
 A claim compares one measure on two sides, run by run, in one of three directions: `less` (a < b, the test of a - b < 0),
 `greater` (a > b, of b - a < 0) or `at_most` with a margin (a <= margin x b, non-inferiority: the test of
-log(a / b) - log(margin) < 0). Pairs whose difference is zero are dropped (Wilcoxon's own rule), so a claim's count is
+log(a / b) - log(margin) < 0); an exploratory comparison may also be `differs` (the two-sided test of a - b). Pairs whose difference is zero are dropped (Wilcoxon's own rule), so a claim's count is
 its non-tied pairs; one that cannot reach p < ALPHA at that count is "cannot be shown at N pairs", not tested.
 """
 
@@ -18,13 +18,13 @@ from scipy.stats import norm, wilcoxon
 
 ALPHA = 0.01
 LEVEL = 0.95  # the interval's confidence
-DIRECTIONS = ("less", "greater", "at_most")
+DIRECTIONS = ("less", "greater", "at_most", "differs")
 EXACT_MAX = 50  # pairs up to which the signed-rank distribution is counted exactly (scipy's own limit for "exact")
 
 
 def differences(a: np.ndarray, b: np.ndarray, direction: str, margin: float | None = None) -> np.ndarray:
     """What the one-sided test of 'below zero' is run on: a - b (less), b - a (greater), log(a / b) - log(margin) (at_most)."""
-    if direction == "less":
+    if direction in ("less", "differs"):
         return a - b
     if direction == "greater":
         return b - a
@@ -33,9 +33,9 @@ def differences(a: np.ndarray, b: np.ndarray, direction: str, margin: float | No
     raise ValueError(f"direction: expected one of {', '.join(DIRECTIONS)}, got {direction!r}")
 
 
-def smallest_p(n: int) -> float:
-    """The smallest one-sided p the signed-rank test can give at n non-tied pairs: every pair the claim's way, 2^-n."""
-    return 0.5 ** n
+def smallest_p(n: int, two_sided: bool = False) -> float:
+    """The smallest p the signed-rank test can give at n non-tied pairs: every pair one way, 2^-n (twice that two-sided)."""
+    return min(1.0, (2.0 if two_sided else 1.0) * 0.5 ** n)
 
 
 def holm(p: list[float]) -> list[float]:
@@ -85,18 +85,19 @@ def hodges_lehmann(d: np.ndarray, level: float = LEVEL) -> tuple[float, float, f
     return float(np.median(walsh)), float(walsh[c - 1]), float(walsh[walsh.size - c])
 
 
-def one_sided_p(d: np.ndarray) -> float:
-    """The one-sided signed-rank p of d below zero, zeros dropped (NaN with no non-zero value)."""
+def one_sided_p(d: np.ndarray, alternative: str = "less") -> float:
+    """The signed-rank p of d below zero (or, two-sided, of d's centre not zero), zeros dropped (NaN with none left)."""
     d = d[d != 0]
     if d.size == 0:
         return float("nan")
-    return float(wilcoxon(d, alternative="less").pvalue)
+    return float(wilcoxon(d, alternative=alternative).pvalue)
 
 
 def paired_test(a: np.ndarray, b: np.ndarray, direction: str, margin: float | None = None, alpha: float = ALPHA) -> dict:
-    """One claim on paired values: medians, their ratio, the pairs the claim's way, the non-tied count, whether that count
-    can reach alpha, the raw one-sided p (None where it cannot), and the Hodges-Lehmann estimate of the paired log-ratio
-    log(a / b) with its 95% interval (of a - b where a value is not positive)."""
+    """One claim on paired values: medians, their ratio, the pairs the claim's way (for `differs`: a < b), the non-tied
+    count, whether that count can reach alpha, the raw p (one-sided; two-sided for `differs`; None where the count cannot
+    reach alpha), and the Hodges-Lehmann estimate of the paired log-ratio log(a / b) with its 95% interval (of a - b where
+    a value is not positive)."""
     a, b = np.asarray(a, np.float64), np.asarray(b, np.float64)
     d = differences(a, b, direction, margin)
     n = int(np.sum(d != 0))
@@ -105,9 +106,9 @@ def paired_test(a: np.ndarray, b: np.ndarray, direction: str, margin: float | No
     med_a, med_b = float(np.median(a)), float(np.median(b))
     out = {"pairs": int(a.size), "n": n, "median_a": med_a, "median_b": med_b,
            "ratio": med_a / med_b if med_b else float("inf"), "n_way": int(np.sum(d < 0)),
-           "smallest_p": smallest_p(n), "testable": smallest_p(n) < alpha,
+           "smallest_p": smallest_p(n, direction == "differs"), "testable": smallest_p(n, direction == "differs") < alpha,
            "estimate": "log_ratio" if ratio_scale else "difference", "hl": centre, "hl_low": low, "hl_high": high}
-    out["p"] = one_sided_p(d) if out["testable"] else None
+    out["p"] = one_sided_p(d, "two-sided" if direction == "differs" else "less") if out["testable"] else None
     return out
 
 

@@ -1,5 +1,5 @@
-"""Intrinsic dimension without a threshold: scikit-dimension's TwoNN, MLE (Levina-Bickel) and local PCA on a point cloud,
-such as h or p on the motor sample (`explore.motor_sample`)."""
+"""Intrinsic dimension without a threshold on the singular values of all of h: scikit-dimension's TwoNN and MLE
+(Levina-Bickel), and local PCA, on a point cloud such as h or p on the motor sample (`explore.motor_sample`)."""
 
 from __future__ import annotations
 
@@ -9,6 +9,18 @@ import numpy as np
 
 ESTIMATORS = ("twonn", "mle", "lpca")
 NEIGHBOURS = 50  # local PCA's neighbourhood
+FO_SHARE = 0.05  # local PCA counts the local variances over this share of the largest (Fukunaga-Olsen, skdim's default)
+
+
+def local_pca(x: np.ndarray, k: int = NEIGHBOURS, share: float = FO_SHARE) -> np.ndarray:
+    """Per point, the count of its k nearest neighbours' centred variances over share x the largest: skdim's
+    `lPCA().fit_pw(x, n_neighbors=k)` (the same counts, `tests/test_intrinsic.py`), batched, some 40 times faster."""
+    from scipy.spatial import cKDTree
+
+    _, idx = cKDTree(x).query(x, k=k + 1)
+    nb = x[idx[:, 1:]]
+    var = np.linalg.svd(nb - nb.mean(1, keepdims=True), compute_uv=False) ** 2
+    return np.sum(var > share * var[:, :1], axis=1)
 
 
 def estimate(x: np.ndarray) -> dict[str, float]:
@@ -19,4 +31,4 @@ def estimate(x: np.ndarray) -> dict[str, float]:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         return {"twonn": float(skdim.id.TwoNN().fit(x).dimension_), "mle": float(skdim.id.MLE().fit(x).dimension_),
-                "lpca": float(np.median(skdim.id.lPCA().fit_pw(x, n_neighbors=NEIGHBOURS, n_jobs=1).dimension_pw_))}
+                "lpca": float(np.median(local_pca(x)))}

@@ -59,7 +59,7 @@ class Claim:
     @property
     def label(self) -> str:
         """'D0 h4/nominal <= 1.25 x default/nominal'."""
-        rel = f"<= {self.margin:g} x" if self.direction == "at_most" else {"less": "<", "greater": ">"}[self.direction]
+        rel = f"<= {self.margin:g} x" if self.direction == "at_most" else {"less": "<", "greater": ">", "differs": "vs"}[self.direction]
         return f"{self.measure} {'/'.join(self.a)} {rel} {'/'.join(self.b)}"
 
     def as_dict(self) -> dict:
@@ -129,7 +129,7 @@ def _side(text: Any, setting: str | None, where: str) -> tuple[str, str]:
     return setting, text
 
 
-def _claims(raw: Any, settings: dict[str, Setting], where: str) -> list[Claim]:
+def _claims(raw: Any, settings: dict[str, Setting], where: str, explore: bool = False) -> list[Claim]:
     if raw is None:
         return []
     if not isinstance(raw, list):
@@ -147,6 +147,9 @@ def _claims(raw: Any, settings: dict[str, Setting], where: str) -> list[Claim]:
         direction = c["direction"]
         if direction not in DIRECTIONS:
             raise ConfigError(f"{at}: direction must be one of {', '.join(DIRECTIONS)}, got {direction!r}")
+        if direction == "differs" and not explore:
+            raise ConfigError(f"{at}: direction differs (two-sided) is for explore: entries; a claim says which way, "
+                              "or at_most with a margin for 'no worse'")
         margin = c.get("margin")
         if direction == "at_most" and (not isinstance(margin, (int, float)) or isinstance(margin, bool) or margin <= 0):
             raise ConfigError(f"{at}: direction at_most needs margin: a ratio > 0 (e.g. 1.25), got {margin!r}")
@@ -191,7 +194,7 @@ def parse_study(name: str, raw: Any, path: Path) -> Study:
         s_seed, s_runs = over.pop("seed", seed), over.pop("n_runs", runs)
         settings[label] = Setting(label, experiment, {**(base.get("set") or {}), **over}, s_runs, s_seed)
     claims = _claims(raw.get("claims"), settings, f"{where}: claims")
-    explore = _claims(raw.get("explore"), settings, f"{where}: explore")
+    explore = _claims(raw.get("explore"), settings, f"{where}: explore", explore=True)
     if not claims and not explore:
         raise ConfigError(f"{where}: no claims and nothing to explore")
     study = Study(name, Path(path), settings, tuple(claims), tuple(explore), str(raw.get("description", "")))

@@ -74,6 +74,18 @@ def load_data(study: Study, folder: Path) -> dict:
     return data
 
 
+def ran_as(study: Study, folder: Path, label: str) -> dict:
+    """The keys whose recorded value (the setting's results.json, read in today's keys) differs from the entry's config."""
+    from mjx_space.config import make_config, upgrade_recorded
+
+    path = folder / label / "results.json"
+    if not path.exists():
+        return {}
+    recorded = make_config(upgrade_recorded(json.loads(path.read_text())["config"])).to_dict()
+    want = study.config(label).to_dict()
+    return {k: recorded[k] for k in want if recorded.get(k) != want[k] and not (k == "precision" and want[k] == "auto")}
+
+
 def analyse(study: Study, folder: Path) -> dict:
     """report.json's content: per setting its state and dimension counts, the family's tests and the exploratory ones."""
     folder = Path(folder)
@@ -97,7 +109,8 @@ def analyse(study: Study, folder: Path) -> dict:
     for label, d in data.items():
         s = study.settings[label]
         entry = {"experiment": s.experiment, "overrides": s.overrides, "seed": s.seed, "runs_planned": s.runs,
-                 "runs_done": d["n_runs"], "finished": d["finished"], "dimension_counts": {}}
+                 "runs_done": d["n_runs"], "finished": d["finished"], "ran_as": ran_as(study, folder, label),
+                 "dimension_counts": {}}
         for mode in study.config(label).modes:
             recs = [r for r in d["runs"] if r["mode"] == mode and "sv_h" in r]
             if recs:
@@ -150,11 +163,13 @@ def markdown(res: dict) -> str:
         lines += [res["description"].strip(), ""]
     reg = res["registration"]
     lines += [f"Registration: {'none in this folder' if reg is None else 'first run at ' + reg['first_run_at'] + ', ' + str(len(reg['claims'])) + ' claims'}.", "",
-              "| setting | experiment | overrides | seed | runs |", "|---|---|---|---|---|"]
+              "| setting | experiment | overrides | seed | runs | ran as (where the files differ from the entry) |",
+              "|---|---|---|---|---|---|"]
     for label, s in res["settings"].items():
         state = f"{s['runs_done']} of {s['runs_planned']}" + ("" if s["finished"] else " (unfinished)" if s["runs_done"] else " (not run)")
         over = ", ".join(f"{k}: {v}" for k, v in s["overrides"].items()) or "-"
-        lines.append(f"| {label} | {s['experiment']} | {over} | {s['seed']} | {state} |")
+        ran = ", ".join(f"{k}: {v}" for k, v in s["ran_as"].items()) or "-"
+        lines.append(f"| {label} | {s['experiment']} | {over} | {s['seed']} | {state} | {ran} |")
     head = ("| claim | registration | pairs | median a | median b | a / b | runs its way | Hodges-Lehmann a / b [95% CI] | p |")
     lines += ["", f"## Registered claims: one family of {res['family_size']}, Holm-Bonferroni, shown at adjusted p < {a:g}", "",
               "One-sided paired Wilcoxon signed-rank tests, ties dropped ('pairs': the non-tied ones; 'cannot be shown at N pairs': "

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from mjx_space.explore import motor_sample
-from mjx_space.intrinsic import estimate
+from mjx_space.intrinsic import estimate, local_pca
 from mjx_space.train import jacobian_singular_values
 
 
@@ -54,3 +54,11 @@ def test_jacobian_singular_values_against_closed_forms():
     expected = np.linalg.svd(jac, compute_uv=False).mean(0)
     got = jacobian_singular_values(lambda x: jnp.stack([x[:, 0] ** 2, x[:, 0] * x[:, 1]], -1), m)
     np.testing.assert_allclose(got, expected, rtol=1e-4)
+
+
+def test_local_pca_is_scikit_dimensions_pointwise_count():
+    import skdim
+
+    for name, (x, _) in manifolds(0).items():
+        x = x[::4]
+        np.testing.assert_array_equal(local_pca(x), skdim.id.lPCA().fit_pw(x, n_neighbors=50, n_jobs=1).dimension_pw_, err_msg=name)
