@@ -183,12 +183,12 @@ studies:
       - {measure: D0_away, setting: [dim_vertical, dim_vertical_h5], a: nominal, b: static, direction: less}
       - {measure: D0_away, setting: [dim_vertical, dim_vertical_h5], a: static, b: dynamic, direction: less}
 
-  # One knob at a time (docs/robustness.md; its files in docs/robustness/, run at the look of its time, which the report's
-  # "ran as" column names). The paper's four orderings in each variant were in git before its first runs (3165a85); the
+  # One knob at a time (docs/robustness.md; its files in docs/robustness/), at the defaults of its time: the plain look and
+  # one static base per room. The paper's four orderings in each variant were in git before its first runs (3165a85); the
   # non-inferiority claim and the turning camera's pose claims came later, and are explored.
   robustness:
-    description: "The paper's orderings with one knob changed from the defaults, 10 paired runs at the paper's size."
-    baseline: {experiment: paper, set: {precision: bfloat16}}
+    description: "The paper's orderings with one knob changed from the defaults of 2026-12-15 (the plain look), 10 paired runs at the paper's size."
+    baseline: {experiment: paper, set: {precision: bfloat16, look: plain, texture_detail: 0, shading: phong, static_base: room}}
     runs: 10
     seed: 0
     settings:

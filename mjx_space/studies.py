@@ -317,3 +317,18 @@ def registration_status(claim: Claim, reg: dict | None) -> tuple[bool, str]:
     if start is not None and e["registered_at"] > start:
         return False, f"exploratory: registered {when}, after its settings had started ({start})"
     return True, f"registered {when}"
+
+
+def backfill(study: Study, folder: Path, registered: dict[str, tuple[str, str]], started: dict[str, tuple[str, str]],
+             note: str) -> dict:
+    """The registration of a study that ran before this tool, from the record git keeps: each claim's time and evidence by
+    its `text` (registered[text] = (ISO time, evidence)), each setting's start (started[label] = (ISO time, evidence)),
+    and a note saying how it was made; the report prints the evidence beside each claim."""
+    from mjx_space.files import atomic_write
+
+    reg = {"study": study.name, "backfilled": note, "first_run_at": min(t for t, _ in started.values()),
+           "started": {k: t for k, (t, _) in started.items()}, "started_evidence": {k: e for k, (_, e) in started.items()},
+           "claims": [{"label": c.label, **c.as_dict(), "sha256": c.sha256, "registered_at": registered[c.text][0],
+                       "evidence": registered[c.text][1]} for c in study.claims]}
+    atomic_write(Path(folder) / REGISTRATION, json.dumps(reg, indent=1) + "\n")
+    return reg

@@ -116,7 +116,8 @@ def analyse(study: Study, folder: Path) -> dict:
             if recs:
                 entry["dimension_counts"][mode] = {
                     f"{t:g}": float(np.median([dimension_count(r["sv_h"], t) for r in recs])) for t in THRESHOLDS}
-                entry["dimension_counts"][mode]["p"] = float(np.median([dimension_count(r["sv_p"], 0.1) for r in recs]))
+                entry["dimension_counts"][mode]["p"] = (float(np.median([dimension_count(r["sv_p"], 0.1) for r in recs]))
+                                                        if all("sv_p" in r for r in recs) else None)
                 entry["dimension_counts"][mode]["runs_each"] = {
                     f"{t:g}": [dimension_count(r["sv_h"], t) for r in recs] for t in THRESHOLDS}
                 for key in ESTIMATES:
@@ -195,7 +196,7 @@ def markdown(res: dict) -> str:
     for label, s in res["settings"].items():
         for mode, c in s["dimension_counts"].items():
             est = " | ".join(_num(c.get(k), ".3g") for k in ESTIMATES[:4])
-            lines.append(f"| {label} | {mode} | {c['0.05']:g} | {c['0.1']:g} | {c['0.2']:g} | {est} | {c['p']:g} | "
+            lines.append(f"| {label} | {mode} | {c['0.05']:g} | {c['0.1']:g} | {c['0.2']:g} | {est} | {_num(c['p'], 'g')} | "
                          f"{_num(c.get('id_twonn_p'), '.3g')} |")
     return "\n".join(lines) + "\n"
 

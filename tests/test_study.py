@@ -223,3 +223,69 @@ def test_the_committed_dimension_report_is_what_the_study_gives_from_its_files(t
     write(studies.get_study("dimension"), tmp_path / "dimension")
     assert (tmp_path / "dimension" / "report.md").read_text() == (docs / "report.md").read_text()
     assert json.loads((tmp_path / "dimension" / "report.json").read_text()) == json.loads((docs / "report.json").read_text())
+
+
+def table_rows(path: Path) -> list[list[str]]:
+    """The cells of every markdown table row of a committed page."""
+    return [[c.strip().strip("*") for c in line.strip().strip("|").split("|")] for line in path.read_text().splitlines()
+            if line.startswith("| ") and not line.startswith("|---")]
+
+
+def report_of(name: str, folder: str) -> dict:
+    from mjx_space.study_report import analyse
+
+    res = analyse(studies.get_study(name), Path(__file__).parent.parent / "docs" / folder)
+    return {t["label"]: t for t in res["claims"] + res["explore"]} | {"_": res}
+
+
+def test_the_robustness_study_regenerated_gives_the_committed_numbers():
+    by = report_of("robustness", "robustness")
+    rel = {"less": "<", "as_low_as": "<= 1.25 x"}
+    checked = 0
+    for name, entry in committed("robustness/robustness.json").items():
+        pose = name.endswith(" (pose)")  # D against the configuration: the variant's D0_pose and D10_pose
+        name = name.removesuffix(" (pose)")
+        for t in entry.get("tests", []) if name != "defaults" else []:
+            new = by[f"{t['measure']}{'_pose' if pose else ''} {name}/{t['a']} {rel[t['claim']]} {name}/{t['b']}"]
+            assert new["p"] == pytest.approx(t["p"]) and new["median_a"] == pytest.approx(t["median_a"])
+            assert new["ratio"] == pytest.approx(t["ratio"]) and new["n_way"] == t["n_way"]
+            checked += 1
+    assert checked == 16 * 5 + 2 * 3 * 5  # the turning camera's pose claims recorded twice, in NAME and in "NAME (pose)"
+    res = by["_"]
+    assert res["family_size"] == 64 and all(t["registration"].startswith("registered") for t in res["claims"])
+    assert all(not s["ran_as"] for s in res["settings"].values())  # the entry is what ran
+
+
+def test_the_ablation_study_regenerated_gives_the_committed_numbers():
+    by = report_of("ablation", "ablation")
+    names = {"defaults (all parts)": "defaults", "without look": "no_look", "without fine detail": "no_detail",
+             "without shading": "no_shading", "static base per room": "static_base_room",
+             "before: the earlier defaults, every part set back": "before"}
+    rows = table_rows(Path(__file__).parent.parent / "docs" / "ablation" / "table.md")
+    claims = ["D0 {s}/nominal < {s}/static", "D0 {s}/static < {s}/dynamic", "D10 {s}/nominal < {s}/dynamic",
+              "D10 {s}/static < {s}/dynamic", "D10 {s}/nominal <= 1.25 x {s}/static"]
+    checked = 0
+    for row in rows:
+        if row[0] in names and len(row) == 6 and row[1] != "nominal":  # the claims table: five one-sided p
+            for label, p in zip(claims, row[1:]):
+                assert f"{by[label.format(s=names[row[0]])]['p']:.2g}" == p, label
+                checked += 1
+        if row[0] in names and len(row) == 8 and names[row[0]] != "defaults":  # the two-sided p against the defaults
+            s, mode = names[row[0]], row[1]
+            for measure, p in (("D0", row[3]), ("D10", row[5])):
+                t = by[f"{measure} {s}/{mode} vs defaults/{mode}"]
+                assert (t["verdict"].endswith("cannot be shown at 0 pairs") if p == "same runs" else f"{t['p']:.2g}" == p), (s, mode, measure)
+                checked += 1
+    assert checked == 30 + 30
+    late = [t["label"] for t in by["_"]["explore"] if "after its settings had started" in t["registration"]]
+    assert len(late) == 4 and all("before/" in label for label in late)  # 'before' reused runs older than the claims
+    assert by["_"]["family_size"] == 20
+
+
+def test_the_precision_study_regenerated_gives_the_committed_numbers():
+    by = report_of("precision", "precision/epyc_2026-12-17")
+    for t in committed("precision/epyc_2026-12-17/comparison.json"):
+        new = by[f"{t['measure']} bfloat16/{t['mode']} vs float32/{t['mode']}"]
+        assert new["p"] == pytest.approx(t["wilcoxon_p"]) and new["median_a"] == pytest.approx(t["bfloat16"])
+        assert new["median_b"] == pytest.approx(t["float32"])
+    assert by["_"]["family_size"] == 0 and not by["_"]["claims"]
