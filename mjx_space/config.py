@@ -153,6 +153,8 @@ class Config(BaseModel):
     body: BodyFile | None = Field(None, description="a mapping {mjcf: FILE, sensor: SITE_OR_BODY, joints: [NAME, ...]} with optional "
                                                     "ranges: [[LOW, HIGH], ...] and height: METRES (a body from an MJCF file), or null")
     turn_base: bool = Field(True, description="true or false (with camera_yaw motor: whether a hop also turns the base)")
+    room_seed: int = _int(0, "an integer >= 0 (0: each run's own rooms; k >= 1: new rooms, objects, colours and layout, with "
+                             "the same motor draws, hops, shuffles and initial weights, so that two worlds pair run by run)", 0)
     world: str = Field(
         "room", description="room, ether or a registered world (room: rendered rooms; ether: a smooth random sensory field per "
                             "room, no pictures)")

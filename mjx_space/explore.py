@@ -200,12 +200,13 @@ class Exploration:
     world: str = "room"
     turn_base: bool = True
     hop_z: float = 0.0
+    room_seed: int = 0
 
     @classmethod
     def of(cls, cfg) -> "Exploration":
         """The exploration of a (validated) Config."""
         return cls(cfg.n_rooms, cfg.n_transitions, tuple(cfg.modes), cfg.resolution, cfg.static_base, Style.of(cfg),
-                   Body.of(cfg), cfg.world, bool(cfg.turn_base), float(cfg.hop_z))
+                   Body.of(cfg), cfg.world, bool(cfg.turn_base), float(cfg.hop_z), int(cfg.room_seed))
 
     def check(self) -> "Exploration":
         """This spec, if every choice is one that exists (ValueError naming the first that is not)."""
@@ -221,6 +222,8 @@ class Exploration:
             raise ValueError(f"body: expected a mjx_space.body.Body, got {self.body!r}")
         if not 0.0 <= self.hop_z < HOP_Z_MAX:
             raise ValueError(f"hop_z: expected metres in [0, {HOP_Z_MAX}), got {self.hop_z!r}")
+        if not isinstance(self.room_seed, int) or self.room_seed < 0:
+            raise ValueError(f"room_seed: expected an integer >= 0, got {self.room_seed!r}")
         return self
 
 
@@ -241,6 +244,8 @@ def explore(key: jax.Array, n_rooms: int = 10, n_transitions: int = 10_000, mode
 def explore_program(key: jax.Array, spec: Exploration):
     """`explore` of a spec taken as valid (the training program's, from its Config)."""
     k_rooms, k_explore = jax.random.split(key)
+    if spec.room_seed:  # other rooms, the same motor draws and hops (k_explore)
+        k_rooms = jax.random.fold_in(k_rooms, spec.room_seed)
     w = world(spec.world)
     rooms = jax.vmap(lambda k: w.sample(k, spec))(jax.random.split(k_rooms, spec.n_rooms))
     room_keys = jax.random.split(k_explore, spec.n_rooms)

@@ -1,0 +1,24 @@
+"""What the content studies need: `room_seed` gives new rooms with the same motor draws, hops, shuffles and initial weights,
+so that two worlds pair run by run."""
+
+import jax
+import numpy as np
+
+from mjx_space.config import load_config
+from mjx_space.run import run_key
+from mjx_space.train import make_train
+
+
+def test_room_seed_changes_the_rooms_and_nothing_else():
+    key = run_key(0, 1)
+    runs = {}
+    for seed in (0, 1, 2):
+        t = make_train(load_config("smoke", overrides={"room_seed": seed, "precision": "float32"}))
+        runs[seed] = (t.data(key), t.start(key), t.parts.batches(jax.tree.map(lambda x: x[0], t.start(key))))
+    (d0, s0, b0), (d1, s1, b1), (d2, _, _) = runs[0], runs[1], runs[2]
+    for name in ("m_t", "m_tp1", "p_t", "base_t"):
+        if hasattr(d0, name):
+            np.testing.assert_array_equal(getattr(d0, name), getattr(d1, name), err_msg=name)
+    jax.tree.map(np.testing.assert_array_equal, s0.params, s1.params)  # the same initial weights, bit for bit
+    np.testing.assert_array_equal(b0, b1)  # the same shuffles
+    assert np.mean(d0.s_t != d1.s_t) > 0.5 and np.mean(d1.s_t != d2.s_t) > 0.5  # other pictures: other rooms
