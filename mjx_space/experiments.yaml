@@ -275,3 +275,30 @@ studies:
       - {measure: D10, setting: all, a: nominal, b: dynamic, direction: less}
       - {measure: D10, setting: all, a: static, b: dynamic, direction: less}
       - {measure: D10, setting: all, a: nominal, b: static, direction: at_most, margin: 1.25}
+
+  # The paper's claim that h is independent of the environment's content (docs/content.md): the same agent, the same motor
+  # draws, hops, shuffles and initial weights, in six worlds; nominal mode, 20 paired runs at the paper's size, float32.
+  # Registered before its first run (this entry is in git first): for each world, h is as close to the reference look's h
+  # as new rooms of the same look make it (the floor), within 1.25 x, and its D0 within 1.25 x the reference look's.
+  content_same_h:
+    description: "Is h the same in any world? Six worlds, nominal mode, 20 paired runs at the paper's size."
+    baseline: {experiment: paper, set: {modes: [nominal], precision: float32}}
+    runs: 20
+    seed: 0
+    settings:
+      reference: {}
+      new_rooms: {room_seed: 1}
+      plain: {look: plain}
+      ether: {world: ether}
+      checker: {look: checker}
+      replacement: {objects: replacement}
+    claims:
+      - {measure: hdist_D0@reference, setting: [plain, ether, checker, replacement], a: nominal, b: new_rooms/nominal, direction: at_most, margin: 1.25, text: "h as close to the reference's as the floor"}
+      - {measure: D0, setting: [new_rooms, plain, ether, checker, replacement], a: nominal, b: reference/nominal, direction: at_most, margin: 1.25, text: "D0 as low as the reference look's"}
+    explore:
+      - {measure: hdist_D10@reference, setting: [plain, ether, checker, replacement], a: nominal, b: new_rooms/nominal, direction: at_most, margin: 1.25}
+      - {measure: procrustes@reference, setting: [plain, ether, checker, replacement], a: nominal, b: new_rooms/nominal, direction: at_most, margin: 1.25}
+      - {measure: D10, setting: [new_rooms, plain, ether, checker, replacement], a: nominal, b: reference/nominal, direction: differs}
+      - {measure: probe_r2, setting: [new_rooms, plain, ether, checker, replacement], a: nominal, b: reference/nominal, direction: differs}
+      - {measure: id_twonn_h, setting: [new_rooms, plain, ether, checker, replacement], a: nominal, b: reference/nominal, direction: differs}
+      - {measure: dim_jac_count, setting: [new_rooms, plain, ether, checker, replacement], a: nominal, b: reference/nominal, direction: differs}

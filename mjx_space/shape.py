@@ -30,7 +30,21 @@ MEASURES = {
     "D10_away": f"D10 on the grid's states with |m_1| <= {AWAY:.2g}",
     "r2_affine_away": f"R^2 of h on an affine function of p on the states with |m_1| <= {AWAY:.2g}",
     **{f"id_{e}_{x}": f"{e} intrinsic dimension of {x} on the motor sample" for e in ("twonn", "mle", "lpca") for x in ("h", "p")},
+    "probe_r2": "R^2 of p decoded from h by ridge regression, fitted on one half of the grid, scored on the other",
 }
+RIDGE = 1e-3  # the probe's ridge penalty, on h standardised
+
+
+def probe(h: np.ndarray, p: np.ndarray) -> float:
+    """The linear probe of representation learning: p decoded from h (standardised) by ridge regression fitted on a fixed
+    random half of the grid (numpy seed 0), its R^2 (variance-weighted over p's coordinates) on the other half."""
+    from sklearn.linear_model import Ridge
+    from sklearn.metrics import r2_score
+
+    h = (h - h.mean(0)) / (h.std(0) + 1e-12)
+    half = np.random.default_rng(0).permutation(len(h)) < len(h) // 2
+    fit = Ridge(alpha=RIDGE).fit(h[half], p[half])
+    return float(r2_score(p[~half], fit.predict(h[~half]), multioutput="variance_weighted"))
 
 
 def polynomial(x: np.ndarray, degree: int) -> np.ndarray:
@@ -106,32 +120,113 @@ def of_embedding(h: np.ndarray, p: np.ndarray, m: np.ndarray, sample_h: np.ndarr
     from mjx_space.intrinsic import estimate
 
     h, p, m = (np.asarray(x, np.float64) for x in (h, p, m))
-    out = {"directions": directions(h, p), **split(h, p), **wrap(h, p, m)}
+    out = {"directions": directions(h, p), **split(h, p), **wrap(h, p, m), "probe_r2": probe(h, p)}
     if sample_h is not None:
         out |= {f"id_{k}_h": v for k, v in estimate(sample_h).items()}
     return out
 
 
 def of_sweep(folder: Path, modes: tuple[str, ...]) -> dict[str, dict[str, dict]] | None:
-    """{run: {mode: of_embedding(...)}} of a sweep's folder: as written before (FILE or LEGACY), else from its checkpoints'
-    embeddings, then written to FILE; None where it has neither."""
+    """{run: {mode: of_embedding(...)}} of a sweep's folder: as written before (FILE, or LEGACY without the probe and the
+    sample), else from its checkpoints' embeddings, then written to FILE; None where it has neither."""
     from mjx_space.files import atomic_write
     from mjx_space.intrinsic import estimate
 
     folder = Path(folder)
+    runs = embeddings(folder)
     for name in (FILE, LEGACY):
         if (folder / name).exists():
-            return json.loads((folder / name).read_text())
-    files = sorted((folder / "checkpoints" / "embeddings").glob("run_*.npz"), key=lambda f: int(f.stem[4:]))
-    if not files:
+            found = json.loads((folder / name).read_text())
+            if not runs or all("probe_r2" in by_mode for run in found.values() for by_mode in run.values()):
+                return found
+    if not runs:
         return None
     out = {}
-    for f in files:
-        with np.load(f) as z:
-            sample = lambda key: z[key] if key in z.files else None  # noqa: E731
-            ids_p = {f"id_{k}_p": v for k, v in estimate(z["sample_p"]).items()} if "sample_p" in z.files else {}
-            out[f.stem[4:]] = {mode: of_embedding(z[mode], z["p"], z["m"], sample(f"sample_{mode}")) | ids_p
-                               for mode in modes if mode in z.files}
+    for run, z in sorted(runs.items()):
+        ids_p = {f"id_{k}_p": v for k, v in estimate(z["sample_p"]).items()} if "sample_p" in z else {}
+        out[str(run)] = {mode: of_embedding(z[mode], z["p"], z["m"], z.get(f"sample_{mode}")) | ids_p
+                         for mode in modes if mode in z}
     if (folder / "results.json").exists():
         atomic_write(folder / FILE, json.dumps(out) + "\n")
+    return out
+
+
+PAIRS = "pairs.json"
+PAIR_MEASURES = {"hdist_D0": "D0 of this run's h against the same run's h in the other setting, after the affine fit, both "
+                             "ways averaged", "hdist_D10": "the same with D10",
+                 "procrustes": "the Procrustes disparity of this run's h and the same run's h in the other setting"}
+
+
+RUNS_H = "runs_h.npz"  # every run's h on the grid and on the motor sample, kept beside a finished sweep's results
+
+
+def embeddings(folder: Path) -> dict[int, dict[str, np.ndarray]]:
+    """{run: its embedding's arrays} of a sweep: from its checkpoints, else from its published RUNS_H ({} if neither)."""
+    files = {int(f.stem[4:]): f for f in (Path(folder) / "checkpoints" / "embeddings").glob("run_*.npz")}
+    if files:
+        out = {}
+        for run, f in files.items():
+            with np.load(f) as z:
+                out[run] = {k: z[k] for k in z.files}
+        return out
+    if not (Path(folder) / RUNS_H).exists():
+        return {}
+    with np.load(Path(folder) / RUNS_H) as z:
+        shared = {k: z[k] for k in ("m", "p", "sample_p") if k in z.files}
+        runs = sorted({int(k.split("_")[1]) for k in z.files if k.startswith("run_")})
+        return {run: shared | {k.split("_", 2)[2]: z[k] for k in z.files if k.startswith(f"run_{run}_")} for run in runs}
+
+
+def publish_runs(folder: Path) -> Path | None:
+    """Write RUNS_H beside a finished sweep's results: every run's h per mode on the grid and on the motor sample, and the
+    grid's m and p once, so that its shape and pair measures can be computed without its checkpoints."""
+    from mjx_space.files import atomic_write, npz_bytes
+
+    runs = embeddings(folder)
+    if not runs or not (Path(folder) / "results.json").exists():
+        return None
+    first = next(iter(runs.values()))
+    arrays = {k: first[k] for k in ("m", "p", "sample_p") if k in first}
+    for run, z in runs.items():
+        arrays |= {f"run_{run}_{k}": v for k, v in z.items() if k not in ("m", "p", "sample_p", "sample_m", "yaw")
+                   and not k.startswith("q_")}
+    return atomic_write(Path(folder) / RUNS_H, npz_bytes(arrays))
+
+
+def between(h_a: np.ndarray, h_b: np.ndarray) -> dict[str, float]:
+    """How far two runs' h on one grid are apart: D0 and D10 of each against the other (the other's points mapped by the
+    affine fit), both ways averaged, and the Procrustes disparity (scipy; h of one dimension)."""
+    from scipy.spatial import procrustes
+
+    from mjx_space.metric import dissimilarity
+
+    alphas = np.array([0.0, 10.0])
+    ab = np.asarray(dissimilarity(h_a, h_b, alphas), np.float64)
+    ba = np.asarray(dissimilarity(h_b, h_a, alphas), np.float64)
+    out = {"hdist_D0": float((ab[0] + ba[0]) / 2), "hdist_D10": float((ab[1] + ba[1]) / 2)}
+    if h_a.shape == h_b.shape:
+        out["procrustes"] = float(procrustes(h_a, h_b)[2])
+    return out
+
+
+def of_pair(folder: Path, label: str, other: str, modes: tuple[str, ...]) -> dict[str, dict[str, dict]] | None:
+    """{run: {mode: between(h, h of the same run in other)}} of setting label in a study's folder: as written before in
+    label's PAIRS, else from both settings' checkpoints' embeddings, then written there; None where neither exists."""
+    from mjx_space.files import atomic_write
+
+    path = Path(folder) / label / PAIRS
+    cached = json.loads(path.read_text()) if path.exists() else {}
+    if other in cached:
+        return cached[other]
+    mine, theirs = embeddings(Path(folder) / label), embeddings(Path(folder) / other)
+    runs = sorted(set(mine) & set(theirs))
+    if not runs:
+        return None
+    out = {}
+    for run in runs:
+        a, b = mine[run], theirs[run]
+        out[str(run)] = {mode: between(a[mode].astype(np.float64), b[mode].astype(np.float64))
+                         for mode in modes if mode in a and mode in b}
+    if (Path(folder) / label / "results.json").exists() and (Path(folder) / other / "results.json").exists():
+        atomic_write(path, json.dumps(cached | {other: out}) + "\n")
     return out

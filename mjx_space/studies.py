@@ -41,6 +41,7 @@ RECORDED = METRICS + DIMS + ("final_loss",)
 DERIVED = {"sv3_sv2": "h's third centred singular value over its second (0 for h of 2 dimensions)",
            "sv3_sv2_p": "p's third centred singular value over its second"}
 COUNT_AT = re.compile(r"^dim_(h|p)_count@(0?\.\d+)$")
+PAIR = re.compile(r"^(hdist_D0|hdist_D10|procrustes)@(.+)$")  # this run's h against the same run's h in setting \2
 STUDY_KEYS = ("baseline", "runs", "seed", "settings", "claims", "explore", "description")
 CLAIM_KEYS = ("measure", "a", "b", "direction", "margin", "setting", "text")
 
@@ -219,9 +220,15 @@ def _check_claims(study: Study, where: str) -> None:
             if mode not in modes:
                 raise ConfigError(f"{where}: claim '{c.label}': setting '{label}' has no mode '{mode}' (modes: {', '.join(modes)})")
             known = measures_of(study.config(label))
-            if c.measure not in known and not COUNT_AT.match(c.measure):
+            if pair := PAIR.match(c.measure):
+                if pair[2] not in study.settings:
+                    raise ConfigError(f"{where}: claim '{c.label}': measure '{c.measure}' names no setting '{pair[2]}' "
+                                      f"(settings: {', '.join(study.settings)})")
+                if mode not in study.config(pair[2]).modes:
+                    raise ConfigError(f"{where}: claim '{c.label}': setting '{pair[2]}' has no mode '{mode}' to compare with")
+            elif c.measure not in known and not COUNT_AT.match(c.measure):
                 raise ConfigError(f"{where}: claim '{c.label}': unknown measure '{c.measure}' (known: {', '.join(sorted(known))}, "
-                                  "dim_h_count@T)")
+                                  "dim_h_count@T, hdist_D0@SETTING, hdist_D10@SETTING, procrustes@SETTING)")
         sa, sb = study.settings[c.a[0]], study.settings[c.b[0]]
         if (sa.seed, sa.runs) != (sb.seed, sb.runs):
             raise ConfigError(f"{where}: claim '{c.label}': settings '{sa.label}' and '{sb.label}' cannot pair: "

@@ -61,6 +61,9 @@ def run_setting(file: str, name: str, label: str, folder: str, sharing: int = 1,
     s = study.settings[label]
     run_sweep(study.config(label), sub, f"{name}/{label}", s.seed, resume, progress=progress, sharing=sharing,
               log=lambda line: print(f"{label}: {line}", file=sys.stderr, flush=True))
+    from mjx_space.shape import publish_runs
+
+    publish_runs(sub)
     return {"label": label, "ran": True, "resumed": resume, "seconds": round(time.perf_counter() - t0, 1), "pid": os.getpid()}
 
 

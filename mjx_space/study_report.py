@@ -15,10 +15,10 @@ import numpy as np
 
 from mjx_space import inference, shape
 from mjx_space.results import dimension_count
-from mjx_space.studies import COUNT_AT, Claim, Study, read_registration, registration_status
+from mjx_space.studies import COUNT_AT, PAIR, Claim, Study, read_registration, registration_status
 
 THRESHOLDS = (0.05, 0.1, 0.2)  # the count of h's singular values over each share of the first, side by side
-ESTIMATES = ("dim_jac_count", "id_twonn_h", "id_mle_h", "id_lpca_h", "id_twonn_p")  # beside the counts, where recorded
+ESTIMATES = ("dim_jac_count", "id_twonn_h", "id_mle_h", "id_lpca_h", "probe_r2", "id_twonn_p")  # beside the counts, where recorded
 UNFINISHED = "unfinished_runs.json"
 
 
@@ -48,9 +48,14 @@ def value(rec: dict, measure: str, shapes: dict | None) -> float:
 
 
 def side_values(data: dict, side: tuple[str, str], measure: str) -> dict[int, float]:
-    """{run: value} of one (setting, mode)."""
+    """{run: value} of one (setting, mode); for a pair measure (NAME@OTHER), each run's h against the same run's in OTHER."""
     label, mode = side
     runs, shapes = data[label]["runs"], data[label]["shapes"]
+    if pair := PAIR.match(measure):
+        found = data[label]["pairs"].get(pair[2])
+        if found is None:
+            found = data[label]["pairs"][pair[2]] = shape.of_pair(data["_folder"], label, pair[2], data["_modes"][label]) or {}
+        return {int(run): v[mode][pair[1]] for run, v in found.items() if mode in v and pair[1] in v[mode]}
     return {r["run"]: value(r, measure, shapes) for r in runs if r["mode"] == mode}
 
 
@@ -70,7 +75,8 @@ def load_data(study: Study, folder: Path) -> dict:
     for label in study.settings:
         runs, done = setting_runs(folder / label)
         shapes = shape.of_sweep(folder / label, study.config(label).modes) if runs else None
-        data[label] = {"runs": runs, "finished": done, "n_runs": len({r["run"] for r in runs}), "shapes": shapes}
+        data[label] = {"runs": runs, "finished": done, "n_runs": len({r["run"] for r in runs}), "shapes": shapes, "pairs": {}}
+    data["_folder"], data["_modes"] = folder, {label: study.config(label).modes for label in study.settings}
     return data
 
 
@@ -99,15 +105,19 @@ def analyse(study: Study, folder: Path) -> dict:
     explore += [test_claim(data, c) | {"registration": "exploratory: an explore: entry"} for c in study.explore]
     complete = [t for t in confirm if not t.get("missing")]
     corrected = inference.correct(complete)
-    confirm = corrected + [t | {"verdict": "not run yet"} for t in confirm if t.get("missing")]
+    def absent(t: dict) -> str:
+        ran = all(data[side.split("/")[0]]["runs"] for side in (t["a"], t["b"]))
+        return "no value of this measure on both sides" if ran else "not run yet"
+
+    confirm = corrected + [t | {"verdict": absent(t)} for t in confirm if t.get("missing")]
     for t in explore:
-        t["verdict"] = "exploratory" if not t.get("missing") else "not run yet"
+        t["verdict"] = "exploratory" if not t.get("missing") else absent(t)
         t["p_adjusted"] = None
         if t.get("testable") is False and not t.get("missing"):
             t["verdict"] = f"exploratory; cannot be shown at {t['n']} pairs"
     settings = {}
-    for label, d in data.items():
-        s = study.settings[label]
+    for label in study.settings:
+        d, s = data[label], study.settings[label]
         entry = {"experiment": s.experiment, "overrides": s.overrides, "seed": s.seed, "runs_planned": s.runs,
                  "runs_done": d["n_runs"], "finished": d["finished"], "ran_as": ran_as(study, folder, label),
                  "dimension_counts": {}}
@@ -190,12 +200,13 @@ def markdown(res: dict) -> str:
     lines += ["", "## h's dimension at three thresholds, and without one", "",
               "Medians over the runs: the count of h's centred singular values on the grid over 0.05, 0.1 and 0.2 of the first; "
               "the count (over 0.1 of the first) of the singular values of dh/dm averaged over the motor sample; TwoNN, MLE and "
-              "local PCA on h over the motor sample; p's count at 0.1 and its TwoNN ('-': not recorded by that sweep's version):",
-              "", "| setting | mode | 0.05 | 0.1 | 0.2 | dh/dm | TwoNN | MLE | lPCA | p: count | p: TwoNN |",
-              "|---|---|---|---|---|---|---|---|---|---|---|"]
+              "local PCA on h over the motor sample; the linear probe's R^2 (p from h, held-out half of the grid); p's count at 0.1 "
+              "and its TwoNN ('-': not recorded by that sweep's version):",
+              "", "| setting | mode | 0.05 | 0.1 | 0.2 | dh/dm | TwoNN | MLE | lPCA | probe R^2 | p: count | p: TwoNN |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for label, s in res["settings"].items():
         for mode, c in s["dimension_counts"].items():
-            est = " | ".join(_num(c.get(k), ".3g") for k in ESTIMATES[:4])
+            est = " | ".join(_num(c.get(k), ".3g") for k in ESTIMATES[:5])
             lines.append(f"| {label} | {mode} | {c['0.05']:g} | {c['0.1']:g} | {c['0.2']:g} | {est} | {_num(c['p'], 'g')} | "
                          f"{_num(c.get('id_twonn_p'), '.3g')} |")
     return "\n".join(lines) + "\n"

@@ -3,6 +3,7 @@ so that two worlds pair run by run."""
 
 import jax
 import numpy as np
+import pytest
 
 from mjx_space.config import load_config
 from mjx_space.run import run_key
@@ -22,3 +23,27 @@ def test_room_seed_changes_the_rooms_and_nothing_else():
     jax.tree.map(np.testing.assert_array_equal, s0.params, s1.params)  # the same initial weights, bit for bit
     np.testing.assert_array_equal(b0, b1)  # the same shuffles
     assert np.mean(d0.s_t != d1.s_t) > 0.5 and np.mean(d1.s_t != d2.s_t) > 0.5  # other pictures: other rooms
+
+
+def test_the_probe_decodes_an_affine_image_of_p_and_not_noise():
+    from mjx_space.shape import probe
+
+    rng = np.random.default_rng(0)
+    p = rng.uniform(-1, 1, (2401, 2))
+    assert probe(p @ rng.normal(size=(2, 3)) + 0.5, p) > 0.999
+    assert probe(rng.normal(size=(2401, 3)), p) < 0.01
+
+
+def test_two_runs_h_apart_zero_for_an_affine_copy_and_procrustes_as_scipy():
+    from scipy.spatial import procrustes
+
+    from mjx_space.shape import between
+
+    rng = np.random.default_rng(1)
+    h = rng.normal(size=(400, 3)).astype(np.float32)
+    copy = h @ np.linalg.qr(rng.normal(size=(3, 3)))[0] * 2.5 + 1.0
+    same = between(h, copy)
+    assert same["hdist_D0"] < 1e-4 and same["hdist_D10"] < 1e-4 and same["procrustes"] < 1e-8
+    noise = rng.normal(size=(400, 3))
+    other = between(h, noise)
+    assert other["hdist_D0"] > 0.05 and other["procrustes"] == pytest.approx(procrustes(h, noise)[2])
