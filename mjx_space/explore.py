@@ -284,7 +284,7 @@ def motor_sample(n_motors: int = N_MOTORS, n: int = SAMPLE_POINTS) -> jax.Array:
     """n motor states drawn uniformly in [-1, 1]^n_motors (numpy seed 0: the same for every run): a continuous sample for
     the intrinsic-dimension estimators and the Jacobian of h. Independent draws, not Sobol' points: an evenly spread
     sample makes the nearest-neighbour estimators overestimate (TwoNN gives 2.95 for a plane, 4.29 for a ball on 4,096
-    scrambled Sobol' points; 1.98 and 3.06 on these; `tests/test_intrinsic.py`)."""
+    scrambled Sobol' points; 1.98 and 2.82 on these; `tests/test_intrinsic.py`)."""
     points = np.random.default_rng(0).uniform(-1.0, 1.0, (n, n_motors))
     return jnp.asarray(points, jnp.float32)
 
