@@ -24,6 +24,7 @@ from mjx_space.studies import Study, get_study, load_studies, parse_study, regis
 
 EXIT_CONFIG, EXIT_DIVERGED, EXIT_WRITE = 2, 3, 4
 WORKER_ENV = {"MJX_SPACE_CPU_DEVICES": "1", "OMP_NUM_THREADS": "1"}
+CONNECT_TIMEOUT = 10  # seconds to reach a scheduler
 
 
 def state(study: Study, folder: Path, label: str) -> str:
@@ -68,7 +69,8 @@ def run_setting(file: str, name: str, label: str, folder: str, sharing: int = 1,
 
 
 def run_local(study: Study, folder: Path, labels: list[str], progress: bool) -> list[dict]:
-    """Each setting in turn in this process."""
+    """Each setting in turn in this process (the claims registered first)."""
+    register(study, folder, labels)
     out = []
     for i, label in enumerate(labels):
         print(f"[{i + 1}/{len(labels)}] {label}: running into {folder / label}", file=sys.stderr, flush=True)
@@ -102,7 +104,12 @@ def run_dask(study: Study, folder: Path, labels: list[str], scheduler: str | Non
         raise ConfigError("--dask needs Dask's distributed: pip install \"mjx_space[cluster]\"") from None
     cluster = None if scheduler else local_cluster(n_workers)
     try:
-        with Client(scheduler or cluster) as client:
+        try:
+            client = Client(scheduler or cluster, timeout=CONNECT_TIMEOUT)
+        except (OSError, TimeoutError) as e:
+            raise ConfigError(f"--dask {scheduler}: cannot reach the scheduler in {CONNECT_TIMEOUT} s "
+                              f"({type(e).__name__}): is it running, and is the address tcp://HOST:PORT?") from None
+        with client:
             sharing = workers_per_host(client)
             from mjx_space import memory
             from mjx_space.devices import precision_for
@@ -110,6 +117,7 @@ def run_dask(study: Study, folder: Path, labels: list[str], scheduler: str | Non
             for label in labels:  # refused here, in one line, before any task starts
                 cfg = study.config(label)
                 memory.check(cfg.replace(precision=precision_for(cfg.precision)), max(cfg.runs_per_step, 1), sharing)
+            register(study, folder, labels)
             where = scheduler or f"a local cluster of {sharing} worker processes on 127.0.0.1"
             print(f"{len(labels)} settings on {where}", file=sys.stderr, flush=True)
             futures = {client.submit(run_setting, str(study.file), study.name, label, str(folder), sharing, False,
@@ -173,6 +181,8 @@ def main(argv: list[str] | None = None) -> int:
             raise ConfigError(f"--only: no setting '{unknown[0]}' in study '{study.name}' (settings: {', '.join(study.settings)})")
         if folder.exists() and not folder.is_dir():
             raise ConfigError(f"--out {folder}: exists and is not a folder")
+        if args.report_only and not folder.is_dir():
+            raise ConfigError(f"--report-only: no study folder {folder} (give the folder the study ran into with --out)")
         if not args.report_only:
             states = {label: state(study, folder, label) for label in labels}
             if (stuck := [x for x, s in states.items() if s == "unfinished"]) and not args.resume:
@@ -182,7 +192,6 @@ def main(argv: list[str] | None = None) -> int:
                 if states[label] == "finished":
                     print(f"{label}: finished before, skipped", file=sys.stderr)
             if todo:
-                register(study, folder, todo)
                 if args.dask is None:
                     from mjx_space import devices
 

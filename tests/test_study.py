@@ -289,3 +289,17 @@ def test_the_precision_study_regenerated_gives_the_committed_numbers():
         assert new["p"] == pytest.approx(t["wilcoxon_p"]) and new["median_a"] == pytest.approx(t["bfloat16"])
         assert new["median_b"] == pytest.approx(t["float32"])
     assert by["_"]["family_size"] == 0 and not by["_"]["claims"]
+
+
+def test_report_only_without_a_folder_and_an_unreachable_scheduler_are_one_line(tmp_path, capsys):
+    import socket
+
+    path = study_file(tmp_path)
+    assert study_main(["demo", "--config", str(path), "--out", str(tmp_path / "none"), "--report-only"]) == 2
+    assert "--report-only: no study folder" in capsys.readouterr().err and not (tmp_path / "none").exists()
+    with socket.socket() as s:  # a port on 127.0.0.1 that nothing listens on
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    assert study_main(["demo", "--config", str(path), "--out", str(tmp_path / "out"), "--dask", f"tcp://127.0.0.1:{port}"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "cannot reach the scheduler" in err[0] and not (tmp_path / "out").exists()
