@@ -26,7 +26,6 @@ import argparse
 import json
 import shutil
 import sys
-from itertools import combinations_with_replacement
 from pathlib import Path
 
 import numpy as np
@@ -35,14 +34,12 @@ from scipy.stats import wilcoxon
 from mjx_space.config import MODES, load_config, load_experiments, make_config, upgrade_recorded
 from mjx_space.devices import use_cpu_cores
 from mjx_space.results import DIM_SHARE
+from mjx_space.shape import AWAY, DEGREE, FAITHFUL, directions, r2, split, wrap
 from mjx_space.stats import ALPHA, claim_tests, format_tests
 
 PREFIX = "dim_"
 UNFINISHED = "unfinished_runs.json"
 DIRECTIONS = "directions.json"
-DEGREE = 3
-FAITHFUL = 5  # the degree of the polynomial in p that tells whether h is a function of the sensor's position at all
-AWAY = 1 / 3  # the grid's states away from the ends of the first motor's range: |m_1| <= AWAY
 PUBLISHED = ("results.json", "results.csv", "embedding_median.npz", "*.png")  # and DIRECTIONS, from every run's embedding
 
 
@@ -118,77 +115,6 @@ def unfinished_runs(folder: Path) -> list[dict]:
         if path.exists():
             return json.loads(path.read_text())
     return []
-
-
-def polynomial(x: np.ndarray, degree: int) -> np.ndarray:
-    """Every monomial of x's columns up to degree, the constant included: the regressors of a polynomial fit."""
-    cols = [np.ones(len(x))]
-    for d in range(1, degree + 1):
-        cols += [np.prod(x[:, list(c)], axis=1) for c in combinations_with_replacement(range(x.shape[1]), d)]
-    return np.stack(cols, axis=1)
-
-
-def r2(x: np.ndarray, y: np.ndarray) -> float:
-    """The share of y's variance (all its columns together) a least-squares fit on x's columns explains."""
-    fit = x @ np.linalg.lstsq(x, y, rcond=None)[0]
-    return float(1 - np.sum((y - fit) ** 2) / np.sum((y - y.mean(0)) ** 2))
-
-
-def directions(h: np.ndarray, p: np.ndarray) -> list[dict]:
-    """What each of h's principal directions holds: its singular value over the first, and the R^2 of its coordinate
-    on an affine function of p (a direction of space, at a metric), on a cubic of p (a bend of a sheet of p's dimension
-    too) and, where p is 3-D, on a cubic of p's (x, y) alone (low: the direction needs the height)."""
-    h, p = h - h.mean(0), p - p.mean(0)
-    p = p / np.abs(p).max()
-    affine, cubic = polynomial(p, 1), polynomial(p, DEGREE)
-    cubic_xy = polynomial(p[:, :2], DEGREE) if p.shape[1] == 3 else None
-    _, sv, vt = np.linalg.svd(h, full_matrices=False)
-    out = []
-    for k, v in enumerate(vt):
-        c = h @ v
-        d = {"sv_over_first": float(sv[k] / sv[0]), "r2_affine": r2(affine, c), "r2_cubic": r2(cubic, c)}
-        if cubic_xy is not None:
-            d["r2_cubic_xy"] = r2(cubic_xy, c)
-        out.append(d)
-    return out
-
-
-def split(h: np.ndarray, p: np.ndarray) -> dict:
-    """h's part an affine function of p gives and the rest, each one's centred singular values over h's first, and how
-    many of each are over DIM_SHARE: the directions of space h holds (at most p's dimension), and the directions of
-    what else it holds (a bend, noise spread over all of h's directions); and the R^2 of all of h on an affine function
-    of p and on a polynomial of degree FAITHFUL (high where the affine is low: h a bent function of the position)."""
-    h, p = h - h.mean(0), p - p.mean(0)
-    p = p / np.abs(p).max()
-    x = polynomial(p, 1)
-    affine = x @ np.linalg.lstsq(x, h, rcond=None)[0]
-    first = np.linalg.svd(h, compute_uv=False)[0]
-    sv_affine = np.linalg.svd(affine, compute_uv=False) / first
-    sv_rest = np.linalg.svd(h - affine, compute_uv=False) / first
-    return {"sv_affine": sv_affine.tolist(), "sv_rest": sv_rest.tolist(),
-            "dim_h_affine": int(np.sum(sv_affine > DIM_SHARE)), "dim_h_rest": int(np.sum(sv_rest > DIM_SHARE)),
-            "r2_h_affine": r2(x, h), "r2_h_poly": r2(polynomial(p, FAITHFUL), h)}
-
-
-def wrap(h: np.ndarray, p: np.ndarray, m: np.ndarray) -> dict:
-    """Where the first motor turns the sensor a full circle (m_1 = -1 and +1 put it at one place): h's distance between
-    the grid's states that differ in m_1 alone, at -1 and +1, over the median distance between grid states (0: h closes
-    the circle, as p does); and D0, D10 and the R^2 of h on an affine function of p on the states away from those ends
-    (|m_1| <= AWAY). Empty for another body."""
-    from scipy.spatial.distance import pdist
-
-    from mjx_space.metric import dissimilarity
-
-    rest = [tuple(np.round(row[1:], 4)) for row in m]
-    ends = {rest[i]: i for i in np.flatnonzero(np.isclose(m[:, 0], -1))}
-    pairs = np.array([(ends[rest[i]], i) for i in np.flatnonzero(np.isclose(m[:, 0], 1)) if rest[i] in ends], int).reshape(-1, 2)
-    a, b = pairs.T
-    if not len(pairs) or np.abs(p[a] - p[b]).max() > 1e-4:
-        return {}
-    away = np.abs(m[:, 0]) <= AWAY + 1e-6
-    d0, d10 = np.asarray(dissimilarity(h[away], p[away], np.array([0.0, 10.0])), np.float64)
-    return {"wrap_gap": float(np.median(np.linalg.norm(h[a] - h[b], axis=1)) / np.median(pdist(h))),
-            "D0_away": float(d0), "D10_away": float(d10), "r2_affine_away": r2(polynomial(p[away], 1), h[away])}
 
 
 def run_directions(folder: Path) -> dict[str, dict[str, dict]] | None:
