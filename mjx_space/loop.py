@@ -175,6 +175,22 @@ def train_group(prog: Program, ckpt: Checkpoints, g: int, runs: list[int], seed:
     return metrics, curve, {"data": t_data, "train": t_train, "metric": time.perf_counter() - t0}
 
 
+def check_sweep(cfg: Config, out: Path, sharing: int = 1) -> dict[str, float]:
+    """Everything that can refuse a sweep before it writes anything (ConfigError in one line): the devices' grouping, the
+    memory, the chosen components on small inputs, the body's workspace, the output folder; returns the memory estimate."""
+    try:
+        group = devices.group_size(cfg.runs_per_step)
+    except ValueError as e:
+        raise ConfigError(str(e)) from None
+    need = memory.check(cfg, group // jax.process_count(), sharing)
+    protocols.check(cfg)
+    body = Body.of(cfg)
+    check_body(body, motor_grid(cfg.grid_n, body.n_motors), HOP, cfg.hop_z)
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"--out {out}: exists and is not a folder")
+    return need
+
+
 def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0, resume: bool = False,
               progress: bool = True, log: Callable[[str], None] = print, sharing: int = 1) -> dict:
     """Run (or resume) a sweep and write its results into out; returns results.json's content.
@@ -187,16 +203,7 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
     """
     out = Path(out)
     cfg = cfg.replace(precision=devices.precision_for(cfg.precision))
-    try:  # a config that cannot run writes nothing, not even the lock
-        group = devices.group_size(cfg.runs_per_step)
-    except ValueError as e:
-        raise ConfigError(str(e)) from None
-    memory.check(cfg, group // jax.process_count(), sharing)
-    protocols.check(cfg)
-    body = Body.of(cfg)
-    check_body(body, motor_grid(cfg.grid_n, body.n_motors), HOP, cfg.hop_z)
-    if out.exists() and not out.is_dir():
-        raise ConfigError(f"--out {out}: exists and is not a folder")
+    check_sweep(cfg, out, sharing)
     lock = acquire_lock(out)
     try:
         return _run_sweep(cfg, out, experiment, seed, resume, progress, log)

@@ -45,6 +45,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0, help="PRNG seed (default 0)")
     p.add_argument("--resume", action="store_true", help="continue from the checkpoints in --out")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--check", action="store_true",
+                   help="check the config, its plugins, its body and the memory it needs, then exit 0 (or 2) writing nothing")
     p.add_argument("--cpu-devices", type=int, metavar="N",
                    help="CPU cores exposed as JAX devices (default: MJX_SPACE_CPU_DEVICES, else every core)")
     p.add_argument("--no-compile-cache", action="store_true",
@@ -73,6 +75,13 @@ def main(argv: list[str] | None = None) -> int:
         if args.no_compile_cache:
             os.environ[devices.CACHE_ENV] = "off"
         devices.use_cpu_cores(args.cpu_devices)
+        if args.check:
+            from mjx_space.loop import check_sweep
+
+            need = check_sweep(cfg.replace(precision=devices.precision_for(cfg.precision)), out)
+            print(f"ok: {args.experiment} can run here ({cfg.n_runs} runs x {len(cfg.modes)} modes, about "
+                  f"{need['total'] / 1e9:.1f} GB of memory); nothing was written")
+            return 0
         results = run_sweep(cfg, out, args.experiment, args.seed, args.resume, progress=not args.no_progress,
                             log=lambda line: print(line, file=sys.stderr))
     except ConfigError as e:

@@ -192,3 +192,16 @@ def test_cpu_devices_below_one_is_refused(tmp_path, capsys):
 
     assert main(["--experiment", "smoke", "--out", str(tmp_path / "x"), "--cpu-devices", "0"]) == 2
     assert "--cpu-devices" in capsys.readouterr().err and not (tmp_path / "x").exists()
+
+
+def test_check_says_a_sweep_can_run_and_writes_nothing(tmp_path):
+    import subprocess
+    import sys
+
+    ok = subprocess.run([sys.executable, "-m", "mjx_space.sweep", "--experiment", "smoke", "--check", "--out", str(tmp_path / "o")],
+                        capture_output=True, text=True, timeout=300)
+    assert ok.returncode == 0 and ok.stdout.startswith("ok: smoke can run here") and not (tmp_path / "o").exists(), ok.stderr
+    bad = subprocess.run([sys.executable, "-m", "mjx_space.sweep", "--experiment", "smoke", "--check", "--set", "n_rooms=100000000",
+                          "--out", str(tmp_path / "o")], capture_output=True, text=True, timeout=300)
+    err = bad.stderr.strip().splitlines()
+    assert bad.returncode == 2 and len(err) == 1 and "memory" in err[0] and not (tmp_path / "o").exists()
