@@ -238,7 +238,12 @@ def figure(res: dict, path: Path) -> None:
         ax.text(0.99, len(rows) - n_confirm - 0.35, "registered above, exploratory below", ha="right", va="bottom",
                 fontsize=7, color="0.3", transform=ax.get_yaxis_transform())
     ax.set_yticks(range(len(rows)), [t["label"] for t in reversed(rows)], fontsize=7)
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
     ax.set_xscale("log")
+    ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+    ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_xlabel("a / b, paired: Hodges-Lehmann estimate and 95% interval (black tick: the claim's bound)")
     ax.set_title(f"{res['study']}: green shown, red not shown (Holm, p < {res['alpha']:g}), grey exploratory or not testable", fontsize=9)
     ax.grid(axis="x", alpha=0.3, which="both")
