@@ -71,7 +71,7 @@ experiments:
     grid_n: 4
     n_alphas: 5
 
-  # The robustness study (scripts/robustness.py, docs/robustness/): one knob changed from the
+  # The robustness study (the study `robustness` below, docs/robustness/): one knob changed from the
   # defaults at the paper's data size, 10 runs each; the baseline is the first 10 runs of `paper`.
   robust_dim_h2: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 2}
   robust_dim_h4: {n_runs: 10, n_rooms: 10, n_transitions: 10000, n_epochs: 50, dim_h: 4}
@@ -126,6 +126,8 @@ studies:
   # stated them before any result (git 9257e22); the arc's prediction before dim_vertical_arc ran (git 71d5fbe).
   dimension:
     description: "Does h take the dimension of the sensor's space when the sensor moves in 3-D? Nine bodies x dim_h, 10 paired runs."
+    tables: [directions, split, wrap, height]
+    figure: [sv3_sv2, dim_h_count, dim_h_affine]
     baseline: dim_planar
     runs: 10
     seed: 0
@@ -174,11 +176,58 @@ studies:
       - {measure: sv3_sv2, a: dim_flying/nominal, b: dim_lift/nominal, direction: greater}
       - {measure: sv3_sv2, a: dim_flying_h5/nominal, b: dim_lift_h5/nominal, direction: greater}
       - {measure: dim_h_count, a: dim_flying_h5/nominal, b: dim_lift_h5/nominal, direction: greater}
+      - {measure: sv3_sv2, a: dim_flying/static, b: dim_lift/static, direction: greater}
+      - {measure: sv3_sv2, a: dim_flying/dynamic, b: dim_lift/dynamic, direction: greater}
+      - {measure: D0, a: dim_flying/nominal, b: dim_lift/nominal, direction: less}
+      - {measure: D0, a: dim_flying/static, b: dim_lift/static, direction: less}
+      - {measure: D0, a: dim_flying/dynamic, b: dim_lift/dynamic, direction: less}
+      - {measure: D10, a: dim_flying/nominal, b: dim_lift/nominal, direction: less}
+      - {measure: D10, a: dim_flying/static, b: dim_lift/static, direction: less}
+      - {measure: D10, a: dim_flying/dynamic, b: dim_lift/dynamic, direction: less}
+      - {measure: sv3_sv2, a: dim_flying_h5/static, b: dim_lift_h5/static, direction: greater}
+      - {measure: sv3_sv2, a: dim_flying_h5/dynamic, b: dim_lift_h5/dynamic, direction: greater}
+      - {measure: D0, a: dim_flying_h5/nominal, b: dim_lift_h5/nominal, direction: less}
+      - {measure: D0, a: dim_flying_h5/static, b: dim_lift_h5/static, direction: less}
+      - {measure: D0, a: dim_flying_h5/dynamic, b: dim_lift_h5/dynamic, direction: less}
+      - {measure: D10, a: dim_flying_h5/nominal, b: dim_lift_h5/nominal, direction: less}
+      - {measure: D10, a: dim_flying_h5/static, b: dim_lift_h5/static, direction: less}
+      - {measure: D10, a: dim_flying_h5/dynamic, b: dim_lift_h5/dynamic, direction: less}
       # The planar body's orderings (Figure 2's, at this study's size).
       - {measure: D0, setting: [dim_planar, dim_planar_h5], a: nominal, b: static, direction: less}
       - {measure: D0, setting: [dim_planar, dim_planar_h5], a: static, b: dynamic, direction: less}
       - {measure: D10, setting: [dim_planar, dim_planar_h5], a: nominal, b: dynamic, direction: less}
       - {measure: D10, setting: [dim_planar, dim_planar_h5], a: static, b: dynamic, direction: less}
+      # The rest of the first report's third-dimension table: the count with dim_h 3, the participation ratio, the affine part.
+      - {measure: sv3_sv2, a: dim_vertical_arc/nominal, b: dim_planar/nominal, direction: greater}
+      - {measure: dim_h_count, setting: [dim_lift, dim_vertical, dim_flying, dim_vertical_arc], a: nominal, b: dim_planar/nominal, direction: greater}
+      - {measure: dim_h_pr, setting: [dim_lift, dim_vertical, dim_flying, dim_vertical_arc], a: nominal, b: dim_planar/nominal, direction: greater}
+      - {measure: dim_h_pr, setting: [dim_lift_h5, dim_vertical_h5, dim_flying_h5], a: nominal, b: dim_planar_h5/nominal, direction: greater}
+      - {measure: dim_h_affine, setting: [dim_lift, dim_vertical, dim_flying, dim_vertical_arc], a: nominal, b: dim_planar/nominal, direction: greater}
+      # D higher with dim_h 5 than with dim_h 3 (same seed, same data): its direction was taken from dim_planar_h5, the first to finish.
+      - {measure: D0, a: dim_planar_h5/nominal, b: dim_planar/nominal, direction: greater}
+      - {measure: D0, a: dim_planar_h5/static, b: dim_planar/static, direction: greater}
+      - {measure: D0, a: dim_planar_h5/dynamic, b: dim_planar/dynamic, direction: greater}
+      - {measure: D10, a: dim_planar_h5/nominal, b: dim_planar/nominal, direction: greater}
+      - {measure: D10, a: dim_planar_h5/static, b: dim_planar/static, direction: greater}
+      - {measure: D10, a: dim_planar_h5/dynamic, b: dim_planar/dynamic, direction: greater}
+      - {measure: D0, a: dim_lift_h5/nominal, b: dim_lift/nominal, direction: greater}
+      - {measure: D0, a: dim_lift_h5/static, b: dim_lift/static, direction: greater}
+      - {measure: D0, a: dim_lift_h5/dynamic, b: dim_lift/dynamic, direction: greater}
+      - {measure: D10, a: dim_lift_h5/nominal, b: dim_lift/nominal, direction: greater}
+      - {measure: D10, a: dim_lift_h5/static, b: dim_lift/static, direction: greater}
+      - {measure: D10, a: dim_lift_h5/dynamic, b: dim_lift/dynamic, direction: greater}
+      - {measure: D0, a: dim_vertical_h5/nominal, b: dim_vertical/nominal, direction: greater}
+      - {measure: D0, a: dim_vertical_h5/static, b: dim_vertical/static, direction: greater}
+      - {measure: D0, a: dim_vertical_h5/dynamic, b: dim_vertical/dynamic, direction: greater}
+      - {measure: D10, a: dim_vertical_h5/nominal, b: dim_vertical/nominal, direction: greater}
+      - {measure: D10, a: dim_vertical_h5/static, b: dim_vertical/static, direction: greater}
+      - {measure: D10, a: dim_vertical_h5/dynamic, b: dim_vertical/dynamic, direction: greater}
+      - {measure: D0, a: dim_flying_h5/nominal, b: dim_flying/nominal, direction: greater}
+      - {measure: D0, a: dim_flying_h5/static, b: dim_flying/static, direction: greater}
+      - {measure: D0, a: dim_flying_h5/dynamic, b: dim_flying/dynamic, direction: greater}
+      - {measure: D10, a: dim_flying_h5/nominal, b: dim_flying/nominal, direction: greater}
+      - {measure: D10, a: dim_flying_h5/static, b: dim_flying/static, direction: greater}
+      - {measure: D10, a: dim_flying_h5/dynamic, b: dim_flying/dynamic, direction: greater}
       # The vertical arm's circle: does h close it? (a look taken after its orderings failed)
       - {measure: D0_away, setting: [dim_vertical, dim_vertical_h5], a: nominal, b: static, direction: less}
       - {measure: D0_away, setting: [dim_vertical, dim_vertical_h5], a: static, b: dynamic, direction: less}
@@ -226,6 +275,7 @@ studies:
   # worth (a two-sided change against the defaults) is explored.
   ablation:
     description: "The reference look taken apart: each part set back alone, 8 paired runs at the paper's size."
+    tables: [changes]
     baseline: {experiment: paper, set: {precision: bfloat16}}
     runs: 8
     seed: 0
@@ -282,6 +332,8 @@ studies:
   # as new rooms of the same look make it (the floor), within 1.25 x, and its D0 within 1.25 x the reference look's.
   content_same_h:
     description: "Is h the same in any world? Six worlds, nominal mode, 20 paired runs at the paper's size."
+    tables: [changes]
+    figure: [D0, D10, hdist_D0@reference, probe_r2]
     baseline: {experiment: paper, set: {modes: [nominal], precision: float32}}
     runs: 20
     seed: 0

@@ -114,6 +114,26 @@ def wrap(h: np.ndarray, p: np.ndarray, m: np.ndarray) -> dict:
             "D0_away": float(d0), "D10_away": float(d10), "r2_affine_away": r2(polynomial(p[away], 1), h[away])}
 
 
+def height(embedding: Path, modes: tuple[str, ...]) -> dict[str, dict]:
+    """Per mode, how the median run's h (a sweep's embedding_median.npz) holds the sensor's height: R^2 of h on p's (x, y)
+    and on (x, y, z), the height's gain in h (its column of the regression) over x's and y's, and the share of that column
+    off the plane of the x and y columns (0: the height folded into h's plane)."""
+    out = {}
+    with np.load(embedding) as z:
+        p = z["p"].astype(np.float64) - z["p"].mean(0)
+        for mode in modes:
+            if mode not in z.files:
+                continue
+            h = z[mode].astype(np.float64) - z[mode].mean(0)
+            a = np.linalg.lstsq(p, h, rcond=None)[0]
+            a_xy, a_z = a[:2].T, a[2]
+            off = a_z - a_xy @ np.linalg.lstsq(a_xy, a_z, rcond=None)[0]
+            out[mode] = {"run": int(z[f"run_{mode}"]), "r2_xy": r2(p[:, :2], h), "r2_xyz": r2(p, h),
+                         "z_gain_over_xy": float(np.linalg.norm(a_z) / np.linalg.norm(a_xy, axis=0).mean()),
+                         "z_off_plane": float(np.linalg.norm(off) / np.linalg.norm(a_z))}
+    return out
+
+
 def of_embedding(h: np.ndarray, p: np.ndarray, m: np.ndarray, sample_h: np.ndarray | None = None) -> dict:
     """Every shape measure of one run and mode's h on the grid, and the intrinsic dimensions of h on the motor sample
     where the embedding has it."""

@@ -42,7 +42,13 @@ DERIVED = {"sv3_sv2": "h's third centred singular value over its second (0 for h
            "sv3_sv2_p": "p's third centred singular value over its second"}
 COUNT_AT = re.compile(r"^dim_(h|p)_count@(0?\.\d+)$")
 PAIR = re.compile(r"^(hdist_D0|hdist_D10|procrustes)@(.+)$")  # this run's h against the same run's h in setting \2
-STUDY_KEYS = ("baseline", "runs", "seed", "settings", "claims", "explore", "description")
+STUDY_KEYS = ("baseline", "runs", "seed", "settings", "claims", "explore", "description", "tables", "figure")
+TABLES = {"changes": "each setting's median paired change of D0 and D10 against the first setting",
+          "directions": "what h's principal directions past the second hold (space, a bend, neither)",
+          "split": "h's dimensions split into its part affine in p and the rest",
+          "wrap": "the first motor's circle: h's gap between its ends, D away from them",
+          "height": "how the median run's h holds the sensor's height (a 3-D p)"}
+FIGURE = ("D0", "D10")  # runs.png's measures unless a study's figure: names others
 CLAIM_KEYS = ("measure", "a", "b", "direction", "margin", "setting", "text")
 
 
@@ -95,6 +101,8 @@ class Study:
     claims: tuple[Claim, ...]
     explore: tuple[Claim, ...]
     description: str = ""
+    tables: tuple[str, ...] = ()
+    figure: tuple[str, ...] = FIGURE
     configs: dict[str, Config] = field(default_factory=dict, compare=False, repr=False)
 
     def config(self, label: str) -> Config:
@@ -198,13 +206,24 @@ def parse_study(name: str, raw: Any, path: Path) -> Study:
     explore = _claims(raw.get("explore"), settings, f"{where}: explore", explore=True)
     if not claims and not explore:
         raise ConfigError(f"{where}: no claims and nothing to explore")
-    study = Study(name, Path(path), settings, tuple(claims), tuple(explore), str(raw.get("description", "")))
+    tables, figure = raw.get("tables") or [], raw.get("figure") or list(FIGURE)
+    if not isinstance(tables, list) or (bad := [t for t in tables if t not in TABLES]):
+        raise ConfigError(f"{where}: tables must be a list of {', '.join(TABLES)}, got {bad[0] if isinstance(tables, list) else tables!r}")
+    if not isinstance(figure, list) or not all(isinstance(f, str) for f in figure):
+        raise ConfigError(f"{where}: figure must be a list of measures, got {figure!r}")
+    study = Study(name, Path(path), settings, tuple(claims), tuple(explore), str(raw.get("description", "")),
+                  tuple(tables), tuple(figure))
     for label in settings:
         try:
             study.config(label)
         except ConfigError as e:
             raise ConfigError(f"{where}: setting '{label}': {e}") from None
     _check_claims(study, where)
+    for f in study.figure:
+        pair = PAIR.match(f)
+        if pair and pair[2] not in settings or not pair and not any(f in measures_of(study.config(label)) or COUNT_AT.match(f)
+                                                                    for label in settings):
+            raise ConfigError(f"{where}: figure: unknown measure '{f}' (a per-run measure, as a claim's)")
     return study
 
 

@@ -13,9 +13,9 @@ from pathlib import Path
 
 import numpy as np
 
-from mjx_space import inference, shape
+from mjx_space import inference, shape, study_tables
 from mjx_space.results import dimension_count
-from mjx_space.studies import COUNT_AT, PAIR, Claim, Study, read_registration, registration_status
+from mjx_space.studies import COUNT_AT, PAIR, TABLES, Claim, Study, read_registration, registration_status
 
 THRESHOLDS = (0.05, 0.1, 0.2)  # the count of h's singular values over each share of the first, side by side
 ESTIMATES = ("dim_jac_count", "id_twonn_h", "id_mle_h", "id_lpca_h", "probe_r2", "id_twonn_p")  # beside the counts, where recorded
@@ -135,9 +135,20 @@ def analyse(study: Study, folder: Path) -> dict:
                     if all(np.isfinite(v)):
                         entry["dimension_counts"][mode][key] = float(np.median(v))
         settings[label] = entry
-    return {"study": study.name, "description": study.description, "alpha": inference.ALPHA, "level": inference.LEVEL,
-            "registration": reg, "settings": settings, "claims": confirm, "explore": explore,
-            "family_size": sum(t.get("p") is not None for t in confirm)}
+    def per_run(label: str, mode: str, measure: str) -> dict[int, float]:
+        pair = PAIR.match(measure)
+        return {} if pair and pair[2] == label else side_values(data, (label, mode), measure)
+
+    tables = {"medians": study_tables.medians(data), "within_registered": study_tables.within(confirm, True, list(study.settings)),
+              "within_explored": study_tables.within(explore, False, list(study.settings))}
+    tables |= {name: study_tables.named(name, data, per_run) for name in study.tables}
+    out = {"study": study.name, "description": study.description, "alpha": inference.ALPHA, "level": inference.LEVEL,
+           "registration": reg, "settings": settings, "claims": confirm, "explore": explore,
+           "family_size": sum(t.get("p") is not None for t in confirm),
+           "tables": {name: found for name, (found, _) in tables.items()}}
+    out["_lines"] = {name: lines for name, (_, lines) in tables.items()}
+    out["_per_run"], out["_data"] = per_run, data
+    return out
 
 
 def _num(x: float | None, fmt: str = ".2g") -> str:
@@ -197,6 +208,19 @@ def markdown(res: dict) -> str:
     lines += [_row(t, True) for t in res["claims"]] or ["| (none) |"]
     lines += ["", "## Exploratory comparisons (raw p; never a verdict)", "", head + " |", "|---|---|---|---|---|---|---|---|---|---|"]
     lines += [_row(t, False) for t in res["explore"]] or ["| (none) |"]
+    tl = res["_lines"]
+    lines += ["", "## Medians per setting", "", *tl["medians"]]
+    if tl["within_registered"]:
+        lines += ["", "## The registered claims within each setting", "",
+                  "Each cell: the verdict and Holm's adjusted p (**bold**: not shown at adjusted p < "
+                  f"{a:g}); the rows above give each one's medians, runs and interval:", "", *tl["within_registered"]]
+    if tl["within_explored"]:
+        lines += ["", "## The exploratory comparisons within each setting", "",
+                  "Each cell: the raw one-sided p (two-sided for 'vs'); never a verdict:", "", *tl["within_explored"]]
+    for name in TABLES:
+        if tl.get(name) and len(tl[name]) > 2:
+            head = TABLES[name] if TABLES[name].startswith("h'") else TABLES[name][0].upper() + TABLES[name][1:]
+            lines += ["", f"## {head}", "", study_tables.INTRO[name], "", *tl[name]]
     lines += ["", "## h's dimension at three thresholds, and without one", "",
               "Medians over the runs: the count of h's centred singular values on the grid over 0.05, 0.1 and 0.2 of the first; "
               "the count (over 0.1 of the first) of the singular values of dh/dm averaged over the motor sample; TwoNN, MLE and "
@@ -257,10 +281,13 @@ def write(study: Study, folder: Path) -> dict:
     folder = Path(folder)
     res = analyse(study, folder)
     folder.mkdir(parents=True, exist_ok=True)
-    atomic_write(folder / "report.json", json.dumps(_finite(res), indent=1, allow_nan=False) + "\n")
+    plain = {k: v for k, v in res.items() if not k.startswith("_")}
+    atomic_write(folder / "report.json", json.dumps(_finite(plain), indent=1, allow_nan=False) + "\n")
     atomic_write(folder / "report.md", markdown(res))
     figure(res, folder / "study.png")
-    return res
+    study_tables.runs_figure(res["_data"], study.figure, res["_per_run"], folder / "runs.png",
+                             f"{study.name}: every run (dots; a run's values joined across the settings), medians as bars")
+    return plain
 
 
 def _finite(x):

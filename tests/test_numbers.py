@@ -151,19 +151,3 @@ def test_no_page_states_a_difference_not_shown_as_none(page):
     text = page.read_text().lower()
     found = [phrase for phrase in AS_EQUALITY if phrase in text]
     assert not found, f"{page.relative_to(ROOT)} says {found}: write 'no change shown (p = ...)' or the numbers"
-
-
-def test_the_dimension_studys_table_is_what_its_committed_files_give(tmp_path):
-    """docs/dimension/table.md and dimension.json are scripts/dimension.py's report of the files beside them, nothing else."""
-    import importlib.util
-    import shutil
-
-    spec = importlib.util.spec_from_file_location("dimension", ROOT / "scripts" / "dimension.py")
-    dimension = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(dimension)
-    docs = ROOT / "docs" / "dimension"
-    copy = tmp_path / "dimension"
-    shutil.copytree(docs, copy, ignore=shutil.ignore_patterns("table.md", "dimension.json"))
-    dimension.report(copy)
-    assert (copy / "table.md").read_text() == (docs / "table.md").read_text()
-    assert json.loads((copy / "dimension.json").read_text()) == json.loads((docs / "dimension.json").read_text())

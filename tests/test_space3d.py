@@ -21,16 +21,6 @@ M = RNG.uniform(-1, 1, (300, 4))
 BASE = RNG.uniform(-1.5, 1.5, (300, 2))
 
 
-def dimension_script():
-    """scripts/dimension.py as a module: the study's script, not part of the package."""
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("dimension", ROOT / "scripts" / "dimension.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def study_copy(tmp_path, base: str, name: str):
     """The committed dim_planar and BASE (docs/dimension/) copied into tmp_path, and BASE once more as NAME, to doctor."""
     import shutil
@@ -190,9 +180,10 @@ def test_twonn_finds_the_dimension_of_uniform_points_and_none_on_a_lattice():
 
 
 def test_hs_directions_past_the_second_are_told_apart_as_space_bend_or_neither():
-    """scripts/dimension.py's directions() and split(): on closed-form h, a bowl over the plane is a bend (affine R^2 0, cubic 1,
+    """shape.directions() and shape.split(): on closed-form h, a bowl over the plane is a bend (affine R^2 0, cubic 1,
     sv ratio sqrt(0.25 var(x^2 + y^2) / var(x))), a scaled height a direction of space, independent noise neither (its bounds: 10x and 2x the largest of 50 seeds, 0.0021 and 0.028)."""
-    dimension = dimension_script()
+    from mjx_space import shape as dimension
+
     rng = np.random.default_rng(1)
     rotate = np.linalg.qr(rng.normal(size=(5, 5)))[0]
     axis = np.linspace(-1, 1, 21)
@@ -219,10 +210,11 @@ def test_hs_directions_past_the_second_are_told_apart_as_space_bend_or_neither()
 
 
 def test_the_first_motors_circle_is_measured_closed_open_or_absent():
-    """scripts/dimension.py's wrap(): h = p closes the circle (gap 0, D0 0); h the first motor's value unrolled opens it,
+    """shape.wrap(): h = p closes the circle (gap 0, D0 0); h the first motor's value unrolled opens it,
     gap 2 over the median pair distance 2/3 of 7 x 2 states (pairs at 0..6 steps of 1/3: 7, 24, 20, 16, 12, 8, 4); a body
     whose ends do not meet has no circle."""
-    dimension = dimension_script()
+    from mjx_space import shape as dimension
+
     m = np.stack(np.meshgrid(np.linspace(-1, 1, 7), [-1.0, 1.0], indexing="ij"), -1).reshape(-1, 2)
     ring = np.c_[np.cos(np.pi * m[:, 0]), np.sin(np.pi * m[:, 0])]
     closed = dimension.wrap(ring, ring, m)
@@ -232,12 +224,20 @@ def test_the_first_motors_circle_is_measured_closed_open_or_absent():
     assert dimension.wrap(m, m, m) == {}
 
 
+def dimension_report(folder: Path) -> dict:
+    """The dimension study's report of a folder holding some of its settings: its tests by label."""
+    from mjx_space import studies
+    from mjx_space.study_report import analyse
+
+    res = analyse(studies.get_study("dimension"), folder)
+    return {t["label"]: t for t in res["claims"] + res["explore"]} | {"_": res}
+
+
 def test_an_arc_setting_is_paired_with_its_full_turn_one(tmp_path):
-    """scripts/dimension.py's report pairs dim_vertical_arc with dim_vertical run by run: here the committed dim_vertical with
-    every D halved and every affine R^2 raised by 0.01 stands for the arc, so each D is twice the arc's in 10 of 10 runs."""
+    """The dimension study pairs dim_vertical_arc with dim_vertical run by run: here the committed dim_vertical with every D
+    halved and every affine R^2 raised by 0.01 stands for the arc, so each D is half the full turn's in 10 of 10 runs."""
     import json
 
-    dimension = dimension_script()
     arc = study_copy(tmp_path, "dim_vertical", "dim_vertical_arc")
     res = json.loads((arc / "results.json").read_text())
     for r in res["runs"]:
@@ -248,22 +248,22 @@ def test_an_arc_setting_is_paired_with_its_full_turn_one(tmp_path):
         for d in modes.values():
             d["r2_h_affine"] += 0.01
     (arc / "directions.json").write_text(json.dumps(found))
-    out = dimension.report(tmp_path)["arc"]
+    by = dimension_report(tmp_path)
     for mode in ("nominal", "static", "dynamic"):
         for measure in ("D0", "D10"):
-            t = out[f"dim_vertical > dim_vertical_arc: {mode} {measure}"]
-            assert t["ratio"] == pytest.approx(2.0) and t["n_way"] == 10 and t["shown"]
-        t = out[f"dim_vertical_arc > dim_vertical: {mode} r2_h_affine"]
-        assert t["n_way"] == 10 and t["shown"]
-    assert "Each *_arc setting" in (tmp_path / "table.md").read_text()
+            t = by[f"{measure} dim_vertical_arc/{mode} < dim_vertical/{mode}"]
+            assert t["ratio"] == pytest.approx(0.5) and t["n_way"] == 10 and t["p"] == pytest.approx(2.0 ** -10)
+        t = by[f"r2_h_affine dim_vertical_arc/{mode} > dim_vertical/{mode}"]
+        assert t["n_way"] == 10 and t["p"] == pytest.approx(2.0 ** -10)
+    assert by["D0 dim_vertical_arc/nominal < dim_vertical/nominal"]["registration"].startswith("exploratory: no registration")
 
 
 def test_a_flying_setting_is_paired_with_the_lifts(tmp_path):
-    """scripts/dimension.py's report pairs dim_flying with dim_lift run by run: the committed dim_lift with nominal's third
-    singular value doubled and its D halved stands for the flying base, so each goes the flying base's way in 10 of 10 runs."""
+    """The dimension study pairs dim_flying with dim_lift run by run: the committed dim_lift with nominal's third singular
+    value doubled and its D halved stands for the flying base, so each goes the flying base's way in 10 of 10 runs; static
+    (the same runs in both) ties in every run and is not tested."""
     import json
 
-    dimension = dimension_script()
     fly = study_copy(tmp_path, "dim_lift", "dim_flying")
     res = json.loads((fly / "results.json").read_text())
     for r in res["runs"]:
@@ -271,13 +271,13 @@ def test_a_flying_setting_is_paired_with_the_lifts(tmp_path):
             r["sv_h"][2] *= 2
             r["D0"], r["D10"] = r["D0"] / 2, r["D10"] / 2
     (fly / "results.json").write_text(json.dumps(res))
-    out = dimension.report(tmp_path)["flying"]
-    t = out["dim_flying > dim_lift: nominal sv3 / sv2"]
-    assert t["ratio"] == pytest.approx(2.0) and t["n_way"] == 10 and t["shown"]
+    by = dimension_report(tmp_path)
+    t = by["sv3_sv2 dim_flying/nominal > dim_lift/nominal"]
+    assert t["ratio"] == pytest.approx(2.0) and t["n_way"] == 10 and t["p"] == pytest.approx(2.0 ** -10)
     for measure in ("D0", "D10"):
-        t = out[f"dim_lift > dim_flying: nominal {measure}"]
-        assert t["ratio"] == pytest.approx(2.0) and t["n_way"] == 10 and t["shown"]
-        assert out[f"dim_lift > dim_flying: static {measure}"]["n_way"] == 0
+        t = by[f"{measure} dim_flying/nominal < dim_lift/nominal"]
+        assert t["ratio"] == pytest.approx(0.5) and t["n_way"] == 10 and t["p"] == pytest.approx(2.0 ** -10)
+        assert by[f"{measure} dim_flying/static < dim_lift/static"]["verdict"] == "exploratory; cannot be shown at 0 pairs"
 
 
 def test_an_h_of_five_dimensions_is_drawn_on_its_first_three_principal_axes():

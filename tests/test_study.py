@@ -190,13 +190,24 @@ def test_the_dimension_study_regenerated_gives_the_committed_numbers(tmp_path):
                 assert (new["median_a"], new["median_b"], new["n_way"]) == pytest.approx((t["median_a"], t["median_b"], t["n_way"]))
                 assert new["p"] == pytest.approx(t["p"]), label
                 checked += 1
-    for key, t in old["third_dimension"].items():
-        high, low = key.split(": ")[0].split(" > ")
-        measure = {"sv3 / sv2": "sv3_sv2", "dim h (count)": "dim_h_count"}.get(key.split(": ")[1])
-        label = f"{measure} {high}/nominal > {low}/nominal"
-        if label in by and by[label]["p"] is not None:
-            assert by[label]["p"] == pytest.approx(t["p"]) and by[label]["ratio"] == pytest.approx(t["ratio"]), label
-            checked += 1
+    measures = {"sv3 / sv2": "sv3_sv2", "dim h (count)": "dim_h_count", "dim h (PR)": "dim_h_pr", "dim h (affine in p)": "dim_h_affine"}
+    tables = [(f"{measures[what]} {pair.replace(' > ', '/nominal > ')}/nominal", t, 1) for key, t in old["third_dimension"].items()
+              for pair, what in [key.split(": ")]]
+    tables += [(f"{m} {a}/{mode} > {b}/{mode}", t, 1) for key, t in old["dim_h"].items() for pair, what in [key.split(": ")]
+               for (a, b), (mode, m) in [(pair.split(" > "), what.split(" "))]]
+    for key, t in old["flying"].items():  # "dim_flying > dim_lift: MODE sv3 / sv2", "dim_lift > dim_flying: MODE D0"
+        (high, low), (mode, what) = key.split(": ")[0].split(" > "), key.split(": ")[1].split(" ", 1)
+        tables.append((f"sv3_sv2 {high}/{mode} > {low}/{mode}", t, 1) if what == "sv3 / sv2" else
+                      (f"{what} {low}/{mode} < {high}/{mode}", t, -1))  # now the flying base's D over the lift's
+    assert len(tables) == 28 + 24 + 18  # every row of the first report's third-dimension, dim_h and flying tables
+    for label, t, way in tables:
+        new = by[label]
+        if new["p"] is None:  # every pair tied: not tested now, 1 (or 2^-6 at 6 pairs, ties counted) then
+            assert new["verdict"].endswith(f"cannot be shown at {new['n']} pairs") and t["n_way"] == new["n_way"], label
+        else:
+            assert new["p"] == pytest.approx(t["p"]) and new["ratio"] == pytest.approx(t["ratio"] ** way), label
+            assert new["n_way"] == t["n_way"], label
+        checked += 1
     for key, t in old["arc"].items():
         pair, what = key.split(": ")
         high, low = pair.split(" > ")
@@ -205,11 +216,39 @@ def test_the_dimension_study_regenerated_gives_the_committed_numbers(tmp_path):
         label = f"{measure} {arc}/{mode} {'<' if measure in ('D0', 'D10') else '>'} {full}/{mode}"
         assert by[label]["p"] == pytest.approx(t["p"]), label
         checked += 1
-    assert checked >= 45
+    assert checked == 32 + 70 + 9  # the orderings per setting, the three tables, the arc
     assert res["family_size"] == 38 and {t["verdict"] for t in res["claims"]} == {"not shown", "cannot be shown at 6 pairs"}
     smallest = min(t["p_adjusted"] for t in res["claims"] if t["p_adjusted"] is not None)
     assert smallest == pytest.approx(38 * 2.0 ** -10)
     assert all(t["registration"].startswith("registered 2026-12-1") for t in res["claims"])
+
+
+def test_the_dimension_reports_tables_are_the_first_reports(tmp_path):
+    """The first report's (table.md, dimension.json; written by the script this study replaced) height, directions, split
+    and circle tables are rows of the study's report verbatim, and its medians per setting are the study's."""
+    import shutil
+
+    from mjx_space.study_report import write
+
+    docs = Path(__file__).parent.parent / "docs" / "dimension"
+    shutil.copytree(docs, tmp_path / "dimension", ignore=shutil.ignore_patterns("report.*", "study.png", "runs.png"))
+    res = write(studies.get_study("dimension"), tmp_path / "dimension")
+    report = set((tmp_path / "dimension" / "report.md").read_text().splitlines())
+    heads = ("| setting | mode | run | R^2 on (x, y)", "| setting | mode | direction |", "| setting | mode | dim h (count) |",
+             "| setting | mode | gap between the ends |")
+    rows = 0
+    for block in (docs / "table.md").read_text().split("\n\n"):
+        if block.startswith(heads):
+            body = [line for line in block.splitlines()[2:] if line.startswith("| ")]
+            assert body and all(line in report for line in body), block.splitlines()[0]
+            rows += len(body)
+    assert rows == 21 + 51 + 27 + 24
+    for label, s in committed("dimension/dimension.json")["settings"].items():
+        for mode, e in s["medians"].items():
+            got = res["tables"]["medians"][label][mode]
+            assert (got["D0"]["median"], got["D10"]["median"]) == (e["D0"], e["D10"])
+            assert [got[k] for k in ("sv3_sv2", "dim_h_count", "dim_h_pr", "dim_p_count", "dim_p_pr", "dim_h_is_dim_p")] == \
+                pytest.approx([e[k] for k in ("sv3_sv2", "dim_h_count", "dim_h_pr", "dim_p_count", "dim_p_pr", "dim_h_is_dim_p")])
 
 
 def test_the_committed_dimension_report_is_what_the_study_gives_from_its_files(tmp_path):
@@ -218,7 +257,7 @@ def test_the_committed_dimension_report_is_what_the_study_gives_from_its_files(t
     from mjx_space.study_report import write
 
     docs = Path(__file__).parent.parent / "docs" / "dimension"
-    shutil.copytree(docs, tmp_path / "dimension", ignore=shutil.ignore_patterns("report.md", "report.json", "study.png"))
+    shutil.copytree(docs, tmp_path / "dimension", ignore=shutil.ignore_patterns("report.md", "report.json", "study.png", "runs.png"))
     write(studies.get_study("dimension"), tmp_path / "dimension")
     assert (tmp_path / "dimension" / "report.md").read_text() == (docs / "report.md").read_text()
     assert json.loads((tmp_path / "dimension" / "report.json").read_text()) == json.loads((docs / "report.json").read_text())
