@@ -20,6 +20,7 @@ from mjx_space.studies import COUNT_AT, PAIR, TABLES, Claim, Study, read_registr
 THRESHOLDS = (0.05, 0.1, 0.2)  # the count of h's singular values over each share of the first, side by side
 ESTIMATES = ("dim_jac_count", "id_twonn_h", "id_mle_h", "id_lpca_h", "probe_r2", "id_twonn_p")  # beside the counts, where recorded
 UNFINISHED = "unfinished_runs.json"
+NICE = (0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 0.8, 0.9, 1, 1.1, 1.25, 1.5, 2, 3, 5, 10, 20, 50, 100)  # study.png's ticks
 
 
 def setting_runs(folder: Path) -> tuple[list[dict], bool]:
@@ -262,10 +263,12 @@ def figure(res: dict, path: Path) -> None:
         ax.text(0.99, len(rows) - n_confirm - 0.35, "registered above, exploratory below", ha="right", va="bottom",
                 fontsize=7, color="0.3", transform=ax.get_yaxis_transform())
     ax.set_yticks(range(len(rows)), [t["label"] for t in reversed(rows)], fontsize=7)
-    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+    from matplotlib.ticker import FixedLocator, FuncFormatter, LogLocator, NullFormatter
 
     ax.set_xscale("log")
-    ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+    lo, hi = ax.get_xlim()
+    nice = [t for t in NICE if lo <= t <= hi]
+    ax.xaxis.set_major_locator(FixedLocator(nice) if 3 <= len(nice) <= 12 else LogLocator(subs=(1.0, 2.0, 5.0)))
     ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
     ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_xlabel("a / b, paired: Hodges-Lehmann estimate and 95% interval (black tick: the claim's bound)")
