@@ -35,6 +35,11 @@ _API = {
     "sense": "ether",
     "sensor_pose": "body",
     "sensor_position": "body",
+    "load_config": "config",
+    "make_config": "config",
+    "make_train": "train",
+    "run_key": "run",
+    "run_sweep": "loop",
 }
 
 __all__ = sorted(_API)

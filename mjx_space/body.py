@@ -107,9 +107,14 @@ def _file_spec(mjcf: MjcfBody) -> mujoco.MjSpec:
     try:
         spec = mujoco.MjSpec.from_file(str(path))
     except Exception as e:  # MuJoCo raises ValueError for XML and compile errors, with its own message
-        raise ConfigError(f"body: mjcf {mjcf.mjcf}: MuJoCo cannot read it ({str(e).splitlines()[0]})") from None
+        raise ConfigError(f"body: mjcf {mjcf.mjcf}: MuJoCo cannot read it ({_one_line(e)})") from None
     if spec.site(mjcf.sensor) is None and spec.body(mjcf.sensor) is None:
-        raise ConfigError(f"body: sensor '{mjcf.sensor}' is neither a site nor a body of {mjcf.mjcf}")
+        sites = [x.name for x in spec.sites if x.name]
+        bodies = [x.name for x in spec.bodies if x.name and x.name != "world"]
+        raise ConfigError(f"body: sensor '{mjcf.sensor}' is neither a site nor a body of {mjcf.mjcf} "
+                          f"(sites: {', '.join(sites) or 'none'}; bodies: {', '.join(bodies) or 'none'})")
+    if twice := sorted({name for name in mjcf.joints if mjcf.joints.count(name) > 1}):
+        raise ConfigError(f"body: joint '{twice[0]}' is listed twice in joints (one motor per joint)")
     for name in mjcf.joints:
         joint = spec.joint(name)
         if joint is None:
@@ -120,7 +125,16 @@ def _file_spec(mjcf: MjcfBody) -> mujoco.MjSpec:
         geom.contype, geom.conaffinity = 0, 0
     for pair in list(spec.pairs):
         spec.delete(pair)
+    try:
+        spec.copy().compile()
+    except Exception as e:  # what MuJoCo reads but cannot compile: a moving body without mass, a missing mesh file
+        raise ConfigError(f"body: mjcf {mjcf.mjcf}: MuJoCo cannot compile it ({_one_line(e)})") from None
     return spec
+
+
+def _one_line(e: Exception) -> str:
+    """MuJoCo's message in one line, its element and line number kept."""
+    return "; ".join(line.strip() for line in str(e).splitlines() if line.strip()) or type(e).__name__
 
 
 @functools.cache
@@ -280,6 +294,15 @@ def check_body(body: Body, grid_m: jax.Array, hop: float, hop_z: float = 0.0) ->
     between the objects' tops and the walls' (a sensor among the objects would be inside them).
     """
     p = np.asarray(sensor_position(grid_m, jnp.zeros(2), body))
+    if body.mjcf is not None:
+        m = np.asarray(grid_m)[:: max(1, len(grid_m) // 64)]
+        for k, name in enumerate(body.mjcf.joints):
+            moved = m.copy()
+            moved[:, k] = np.where(m[:, k] > 0, m[:, k] - 0.5, m[:, k] + 0.5)
+            shift = np.abs(np.asarray(sensor_position(moved, jnp.zeros(2), body)) - np.asarray(sensor_position(m, jnp.zeros(2), body)))
+            if shift.max() < 1e-6:
+                raise ConfigError(f"body: joint '{name}' does not move the sensor '{body.mjcf.sensor}' (is it below the sensor's "
+                                  "body in the tree?): leave it out of joints, or add n_distractors for motors that move nothing")
     xy_lim = HALF_SIZE - hop - 1e-3
     out = np.any(np.abs(p[:, :2]) > xy_lim, axis=1)
     z = p[:, 2] if p.shape[1] == 3 else np.full(len(p), EYE_HEIGHT)

@@ -94,6 +94,14 @@ class Checkpoints:
                     old["config"] = make_config(upgrade_recorded(old["config"])).to_dict()
                 except ConfigError:
                     pass
+            if "sources" in self.identity and "sources" in old and old["sources"] != self.identity["sources"]:
+                changed = [name for kind in self.identity["sources"] for name, sha in self.identity["sources"][kind].items()
+                           if old["sources"].get(kind, {}).get(name) != sha]
+                raise ConfigError(f"{self.root}: {', '.join(changed) or 'a source'} changed since these checkpoints were written "
+                                  "(its sha256 differs): resuming would mix two versions; use another --out or drop --resume")
+            old.setdefault("sources", self.identity.get("sources"))
+            if old.get("sources") is None:
+                old.pop("sources", None)
             if old != self.identity:
                 raise ConfigError(f"{self.root}: these checkpoints are of another sweep "
                                   f"(experiment/config/seed differ); use another --out or drop --resume")

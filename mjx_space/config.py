@@ -85,6 +85,27 @@ class BodyFile(BaseModel):
     height: Number = Field(0.0, description="metres: the model's world frame above the floor")
 
 
+def _items(value: Any) -> Any:
+    """A phase's `set:` mapping as sorted (key, value) pairs (hashable: a Config is a cache key)."""
+    return tuple(sorted((str(k), v) for k, v in value.items())) if isinstance(value, dict) else value
+
+
+WORLD_KEYS = ("look", "texture_detail", "shading", "objects", "room_seed", "world")  # what a schedule's phase may change
+
+
+class Phase(BaseModel):
+    """One phase of a world schedule: its epochs, the world keys it changes from the config's (none: the config's own
+    world), and whether Adam starts over at its first epoch (its moments and its learning-rate schedule, which then decays
+    from lr to lr x lr_final_ratio over the phase's epochs)."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", strict=True)
+
+    epochs: int = Field(ge=1, description="an integer >= 1 (the phase's epochs)")
+    set: Annotated[tuple[tuple[str, str | int | float | bool], ...], BeforeValidator(_items)] = Field(
+        (), description=f"a mapping of world keys changed in this phase ({', '.join(WORLD_KEYS)}) to their values")
+    restart_lr: bool = Field(False, description="true or false (Adam and its learning-rate schedule start over at this phase)")
+
+
 def _known(kind: str, chosen: tuple[str, ...]) -> None:
     """ValueError naming the first of `chosen` that no built-in or plugin registers as a `kind`."""
     for name in chosen:
@@ -170,6 +191,9 @@ class Config(BaseModel):
     noise_motor: Number = Field(0.0, ge=0, description="a number >= 0 (std of Gaussian noise on the motor states the network is given)")
     noise_sensor: Number = Field(0.0, ge=0, description="a number >= 0 (std of Gaussian noise on the scaled sensations the network is given)")
     chunk_epochs: int = _int(1, "an integer >= 1 (epochs between progress updates and checkpoints)", 5)
+    schedule: Annotated[tuple[Phase, ...], BeforeValidator(_tuple)] = Field(
+        (), description="a list of phases {epochs: N, set: {WORLD_KEY: VALUE}, restart_lr: BOOL} whose epochs add up to "
+                        f"n_epochs (a world that changes during training; world keys: {', '.join(WORLD_KEYS)}), or []")
     runs_per_step: int = _int(0, "an integer >= 0 (runs trained together, a multiple of the device count; 0: one per device)", 0)
 
     @field_validator("plugins")
@@ -238,6 +262,19 @@ class Config(BaseModel):
             raise ValueError("the ether is a field over (x, y): a sensor that moves in 3-D needs world room")
         return world
 
+    @field_validator("schedule")
+    @classmethod
+    def _schedule_fits(cls, schedule: tuple[Phase, ...], info: ValidationInfo) -> tuple[Phase, ...]:
+        if not schedule:
+            return schedule
+        total = sum(ph.epochs for ph in schedule)
+        if total != info.data.get("n_epochs"):
+            raise ValueError(f"its phases' epochs add up to {total}, not n_epochs {info.data.get('n_epochs')}")
+        for i, ph in enumerate(schedule):
+            if bad := [k for k, _ in ph.set if k not in WORLD_KEYS]:
+                raise ValueError(f"phase {i + 1} sets '{bad[0]}', not a world key ({', '.join(WORLD_KEYS)})")
+        return schedule
+
     @field_validator("batch_size")
     @classmethod
     def _fits(cls, batch_size: int, info: ValidationInfo) -> int:
@@ -250,11 +287,30 @@ class Config(BaseModel):
         """Plain data (for results.json)."""
         d = self.model_dump()
         d["modes"] = list(self.modes)
+        d["schedule"] = [{**ph, "set": dict(ph["set"])} for ph in d["schedule"]]
         return d
 
     def replace(self, **changes: Any) -> Config:
         """A validated copy with some keys changed."""
         return make_config({**self.to_dict(), **changes})
+
+    def phases(self) -> list[tuple[int, Config, bool]]:
+        """The schedule as (first epoch, the phase's config, whether Adam starts over), or [(0, self, False)] without one.
+
+        A phase's config is this one with the phase's world keys and no schedule; where Adam starts over, its n_epochs is
+        the phase's (its learning rate decays over the phase)."""
+        if not self.schedule:
+            return [(0, self, False)]
+        out, start = [], 0
+        for i, ph in enumerate(self.schedule):
+            try:
+                cfg = make_config({**self.to_dict(), "schedule": [], **dict(ph.set), **({"n_epochs": ph.epochs} if ph.restart_lr else {})},
+                                  where=f"schedule: phase {i + 1}")
+            except ConfigError as e:
+                raise ConfigError(str(e).replace("key '", "set: key '", 1)) from None
+            out.append((start, cfg, ph.restart_lr and i > 0))
+            start += ph.epochs
+        return out
 
 
 CHOICES = {name: typing.get_args(f.annotation) for name, f in Config.model_fields.items()
@@ -269,11 +325,14 @@ def make_config(overrides: dict[str, Any], where: str = "config", set_keys: froz
     if not isinstance(overrides, dict):
         raise ConfigError(f"{where}: expected a mapping of keys to values, got {type(overrides).__name__}")
     try:
-        return Config(**overrides)
+        cfg = Config(**overrides)
     except ValidationError as e:
         err = e.errors()[0]
         key = str(err["loc"][0]) if err["loc"] else "?"
         at = "--set" if key in set_keys else where
+        if err["type"] == "extra_forbidden" and key == "schedule" and len(err["loc"]) == 3:
+            raise ConfigError(f"{at}: unknown key 'schedule[{err['loc'][1]}].{err['loc'][2]}' "
+                              f"(accepted: {', '.join(Phase.model_fields)})") from None
         if err["type"] == "extra_forbidden" and len(err["loc"]) == 2 and key == "body":
             raise ConfigError(f"{at}: unknown key 'body.{err['loc'][1]}' (accepted: {', '.join(BodyFile.model_fields)})") from None
         if err["type"] == "extra_forbidden":
@@ -281,12 +340,24 @@ def make_config(overrides: dict[str, Any], where: str = "config", set_keys: froz
         help_ = Config.model_fields[key].description if key in Config.model_fields else err["msg"]
         got = overrides.get(key, Config.model_fields[key].default if key in Config.model_fields else None)
         why = f" ({err['msg'].removeprefix('Value error, ')})" if err["type"] == "value_error" and key in (
-            "arm", "lift", "body", "world", "modes", "network", "measures") else ""
+            "arm", "lift", "body", "world", "modes", "network", "measures", "schedule") else ""
         if err["type"] == "value_error" and key == "plugins":
             raise ConfigError(f"{at}: {err['msg'].removeprefix('Value error, ')}") from None
         if len(err["loc"]) > 1:
             why = f" ({'.'.join(str(x) for x in err['loc'])}: {err['msg']})"
         raise ConfigError(f"{at}: key '{key}' must be {help_}, got {got!r}{why}") from None
+    if cfg.schedule:
+        try:
+            phases = cfg.phases()
+        except ConfigError as e:
+            raise ConfigError(f"{where}: {e}") from None
+        from mjx_space.worlds import world
+
+        dims = {world(c.world).dim_s(c.resolution) for _, c, _ in phases}
+        if len(dims) > 1:
+            raise ConfigError(f"{where}: schedule: its worlds' sensations differ in size ({', '.join(map(str, sorted(dims)))} "
+                              "values): the network's input cannot change during training")
+    return cfg
 
 
 def upgrade_recorded(config: dict[str, Any]) -> dict[str, Any]:
@@ -340,12 +411,32 @@ def load_experiments(path: Path | str | None = None) -> dict[str, dict[str, Any]
     defaults = doc.get("defaults") or {}
     if not isinstance(defaults, dict):
         raise ConfigError(f"{path}: key 'defaults' must be a mapping of settings")
-    out = {}
+    raw = {}
     for name, settings in doc["experiments"].items():
         if settings is not None and not isinstance(settings, dict):
             raise ConfigError(f"{path}: experiment '{name}' must be a mapping of settings")
-        out[str(name)] = {**defaults, **(settings or {})}
-    return out
+        raw[str(name)] = dict(settings or {})
+    package = None if path.resolve() == default_file().resolve() else load_experiments(default_file())
+
+    def resolve(name: str, seen: tuple[str, ...]) -> dict[str, Any]:
+        """An experiment's keys over its `base:`'s (an experiment of this file, else of the package's), defaults under all."""
+        own = dict(raw[name])
+        base = own.pop("base", None)
+        if base is None:
+            return {**defaults, **own}
+        if not isinstance(base, str) or base in seen:
+            raise ConfigError(f"{path}: experiment '{name}': base must name another experiment, not a cycle "
+                              f"({' -> '.join((*seen, name, str(base)))})" if base in seen else
+                              f"{path}: experiment '{name}': base must be an experiment's name, got {base!r}")
+        if base in raw:
+            return {**resolve(base, (*seen, name)), **own}
+        if package is not None and base in package:
+            return {**package[base], **defaults, **own}
+        known = sorted(raw) + sorted(package or {})
+        raise ConfigError(f"{path}: experiment '{name}': base '{base}' is no experiment of this file"
+                          f"{' or of the package' if package is not None else ''} (available: {', '.join(known)})")
+
+    return {name: resolve(name, ()) for name in raw}
 
 
 def load_config(name: str, path: Path | str | None = None, overrides: dict[str, Any] | None = None) -> Config:

@@ -354,3 +354,30 @@ studies:
       - {measure: probe_r2, setting: [new_rooms, plain, ether, checker, replacement], a: nominal, b: reference/nominal, direction: differs}
       - {measure: id_twonn_h, setting: [new_rooms, plain, ether, checker, replacement], a: nominal, b: reference/nominal, direction: differs}
       - {measure: dim_jac_count, setting: [new_rooms, plain, ether, checker, replacement], a: nominal, b: reference/nominal, direction: differs}
+
+  # The paper's claim that what the agent learns holds throughout its lifetime (docs/content.md): 25 epochs in the
+  # reference look, then 25 in another world, Adam and its learning rate started over at the switch in every arm (the
+  # control's too, so that the restart's own transient is in the control). Nominal, 20 paired runs at the paper's size,
+  # float32. Registered before its first run (this entry is in git first): in each world, D0 at the end, the worst D0 of
+  # the five epochs after the switch and the drift of h from the switch to the end are each at most 1.25 x the control's.
+  content_lifetime:
+    description: "Is h stable over a lifetime? 25 epochs in the reference look, then 25 in another world (Adam restarted at the switch); nominal, 20 paired runs at the paper's size."
+    baseline: {experiment: paper, set: {modes: [nominal], precision: float32}}
+    runs: 20
+    seed: 0
+    tables: [changes]
+    figure: [D0, D0_after_switch, drift_D0]
+    settings:
+      same_rooms: {schedule: [{epochs: 25}, {epochs: 25, restart_lr: true}]}
+      new_rooms: {schedule: [{epochs: 25}, {epochs: 25, set: {room_seed: 1}, restart_lr: true}]}
+      plain: {schedule: [{epochs: 25}, {epochs: 25, set: {look: plain}, restart_lr: true}]}
+      ether: {schedule: [{epochs: 25}, {epochs: 25, set: {world: ether}, restart_lr: true}]}
+    claims:
+      - {measure: D0, setting: [new_rooms, plain, ether], a: nominal, b: same_rooms/nominal, direction: at_most, margin: 1.25, text: "D0 at the end as low as the control's"}
+      - {measure: D0_after_switch, setting: [new_rooms, plain, ether], a: nominal, b: same_rooms/nominal, direction: at_most, margin: 1.25, text: "the transient no worse than the control's"}
+      - {measure: drift_D0, setting: [new_rooms, plain, ether], a: nominal, b: same_rooms/nominal, direction: at_most, margin: 1.25, text: "the drift no larger than the control's"}
+    explore:
+      - {measure: D10, setting: [new_rooms, plain, ether], a: nominal, b: same_rooms/nominal, direction: at_most, margin: 1.25}
+      - {measure: drift_D10, setting: [new_rooms, plain, ether], a: nominal, b: same_rooms/nominal, direction: at_most, margin: 1.25}
+      - {measure: drift_procrustes, setting: [new_rooms, plain, ether], a: nominal, b: same_rooms/nominal, direction: at_most, margin: 1.25}
+      - {measure: D0_at_switch, setting: [new_rooms, plain, ether], a: nominal, b: same_rooms/nominal, direction: differs}

@@ -22,7 +22,7 @@ from typing import Callable
 import jax
 import numpy as np
 
-from mjx_space import devices, memory, protocols
+from mjx_space import devices, lifetime, memory, protocols
 from mjx_space.body import Body, check_body
 from mjx_space.checkpoints import Checkpoints
 from mjx_space.config import Config, ConfigError
@@ -34,6 +34,7 @@ from mjx_space.results import (
     load_embedding,
     median_embedding,
     median_runs,
+    non_finite,
     npz_bytes,
     run_records,
     summarise,
@@ -144,35 +145,75 @@ def final_embeddings(root: Path, chosen: dict[str, int]) -> dict[str, dict]:
 
 
 def train_group(prog: Program, ckpt: Checkpoints, g: int, runs: list[int], seed: int, bar, log) -> tuple[dict, np.ndarray, dict]:
-    """Data, training from the newest checkpoint (if any) and the metric of one group: (metrics, loss curves, timings)."""
+    """Data, training from the newest checkpoint (if any) and the metric of one group: (metrics, loss curves, timings).
+
+    With a schedule each phase trains on its own world's data, Adam starts over where the phase says so, and h is
+    evaluated at every chunk's end (`metrics["path"]`, `mjx_space.lifetime`)."""
     cfg = prog.cfg
     keys = prog.keys(runs, seed)
-    t0 = time.perf_counter()
-    data = jax.block_until_ready(prog.data(keys))
-    t_data = time.perf_counter() - t0
+    parts = lifetime.segments(cfg)
+    ends = lifetime.chunk_ends(cfg)
     fresh = {"state": prog.start(keys), "losses": np.full((prog.group, len(cfg.modes), cfg.n_epochs), np.nan, np.float32)}
+    if cfg.schedule:
+        fresh |= lifetime.empty_path(cfg, prog.group, len(motor_grid(cfg.grid_n, Body.of(cfg).n_motors)))
     epoch, saved = ckpt.restore_newest(g, fresh, log)
     bar.update(epoch)
     state, curve = saved["state"], np.asarray(saved["losses"]).copy()
-    t0 = time.perf_counter()
+    path = {k: np.asarray(saved[k]).copy() for k in ("path_D0", "path_D10", "path_h") if k in saved}
+    t_data = t_train = 0.0
+    data, held = None, None
     while epoch < cfg.n_epochs:
-        n = min(cfg.chunk_epochs, cfg.n_epochs - epoch)
-        state, losses = prog.chunk(n)((state, data))
+        k = next(i for i, s in enumerate(parts) if s.start <= epoch < s.end)
+        part = parts[k]
+        if held != k:
+            data = None  # the last world's data go before the next's are made
+            t0 = time.perf_counter()
+            source = program(part.data, prog.group) if cfg.schedule else prog
+            data = jax.block_until_ready(source.data(keys))
+            t_data += time.perf_counter() - t0
+            held = k
+        train = program(part.optimiser, prog.group) if cfg.schedule else prog
+        t0 = time.perf_counter()
+        if part.restart and epoch == part.start:
+            state = train.restart(state)
+        end = min(e for e in ends if e > epoch)
+        n = min(end, part.end) - epoch
+        state, losses = train.chunk(n)((state, data))
         losses = devices.to_host(losses)
         bad = ~np.isfinite(losses)
         if bad.any():
-            i, j, k = map(int, np.argwhere(bad)[0])
+            i, j, kk = map(int, np.argwhere(bad)[0])
             raise Diverged(f"training diverged: run {runs[i]}, mode {cfg.modes[j]}: loss is "
-                           f"{losses[i, j, k]} at epoch {epoch + k + 1}")
+                           f"{losses[i, j, kk]} at epoch {epoch + kk + 1}")
         curve[..., epoch : epoch + n] = losses
         epoch += n
-        ckpt.save(g, epoch, {"state": state, "losses": curve})
+        if path:
+            at = prog.evaluate_grid(state.params)
+            idx = ends.index(epoch)
+            path["path_D0"][idx], path["path_D10"][idx], path["path_h"][idx] = at["D0"], at["D10"], at["h"]
+        ckpt.save(g, epoch, {"state": state, "losses": curve, **path})
+        t_train += time.perf_counter() - t0
         bar.update(n)
         bar.set_postfix(loss=f"{losses[..., -1].mean():.4f}", runs=f"{runs[0]}-{runs[-1]}")
-    t_train = time.perf_counter() - t0
     t0 = time.perf_counter()
     metrics = prog.evaluate(state.params)
+    if path:
+        metrics["path"] = path
     return metrics, curve, {"data": t_data, "train": t_train, "metric": time.perf_counter() - t0}
+
+
+def sources(cfg: Config) -> dict:
+    """The sha256 of the sources a config reads beyond itself (its plugins, its body's MJCF file): a resume refuses a change."""
+    import hashlib
+
+    from mjx_space.body import mjcf_path
+
+    out = {}
+    if cfg.plugins:
+        out["plugins"] = {r["plugin"]: r["sha256"] for r in plugin_records(cfg.plugins)}
+    if cfg.body is not None:
+        out["body"] = {cfg.body.mjcf: hashlib.sha256(mjcf_path(cfg.body.mjcf).read_bytes()).hexdigest()}
+    return out
 
 
 def check_sweep(cfg: Config, out: Path, sharing: int = 1) -> dict[str, float]:
@@ -223,6 +264,8 @@ def _run_sweep(cfg: Config, out: Path, experiment: str, seed: int, resume: bool,
         raise ConfigError(str(e)) from None
     prepare_out(out, resume)
     identity = {"experiment": experiment, "config": cfg.to_dict(), "seed": seed}
+    if found := sources(cfg):
+        identity["sources"] = found
     ckpt = Checkpoints(out / "checkpoints", identity)
     ckpt.check_identity()
     finished = ckpt.finished() if resume else []
@@ -242,17 +285,30 @@ def _run_sweep(cfg: Config, out: Path, experiment: str, seed: int, resume: bool,
                 timings[k] += v
             new = [i for i in range(real) if runs[i] not in done]
             fresh = [runs[i] for i in new]
-            finished += run_records(fresh, cfg.modes, jax.tree.map(lambda v: v[new], metrics), curve[new])
+            path = metrics.pop("path", None)
+            records = run_records(fresh, cfg.modes, jax.tree.map(lambda v: v[new], metrics), curve[new])
+            if path is not None:
+                for rec in records:
+                    i, j = runs.index(rec["run"]), cfg.modes.index(rec["mode"])
+                    rec |= lifetime.measures(cfg, path, i, j)
+            finished += records
             done.update(fresh)
             if devices.is_main():
                 embedding_path(ckpt.root, 0).parent.mkdir(exist_ok=True)
                 for i in new:
                     atomic_write(embedding_path(ckpt.root, runs[i]), npz_bytes(embedding_arrays(cfg.modes, metrics, i)))
+                    if path is not None:
+                        lifetime.path_file(ckpt.root, runs[i]).parent.mkdir(exist_ok=True)
+                        atomic_write(lifetime.path_file(ckpt.root, runs[i]),
+                                     npz_bytes(lifetime.path_arrays(cfg, path, i, metrics["grid_p"][i, 0])))
             ckpt.save_finished(finished)
     finally:
         bar.close()
         ckpt.close()
     finished.sort(key=lambda r: (r["run"], cfg.modes.index(r["mode"])))
+    if bad := non_finite(finished):
+        log(f"warning: {len(bad)} recorded numbers are not finite, written as null: {', '.join(bad[:4])}"
+            + (" ..." if len(bad) > 4 else ""))
     timings["total"] = time.perf_counter() - t_start
     results = {
         **identity,
@@ -277,6 +333,8 @@ def _run_sweep(cfg: Config, out: Path, experiment: str, seed: int, resume: bool,
         from mjx_space import plots
 
         embeddings = final_embeddings(ckpt.root, results["median_runs"])
+        if lifetime.path_file(ckpt.root, 0).exists():
+            shutil.copyfile(lifetime.path_file(ckpt.root, 0), out / lifetime.PATH_RUN0)
         log(f"results: {', '.join(str(p) for p in write_outputs(out, results, embeddings))}")
         drawn = embeddings[MEDIAN] or embeddings[EMBEDDING]
         log(f"figures: {', '.join(str(p) for p in plots.save_all(out, results, drawn))}")

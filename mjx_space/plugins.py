@@ -47,12 +47,22 @@ def register(kind: str, name: str) -> Callable[[Any], Any]:
         old = _REGISTRY[kind].get(name)
         same = old is not None and getattr(old, "__qualname__", None) == getattr(component, "__qualname__", None) \
             and getattr(old, "__module__", None) == getattr(component, "__module__", None)
+        if name in BUILT_IN[kind] and not (old is not None and same) and not _home_loading(kind):
+            raise PluginError(f"register: '{name}' is a built-in {kind}'s name: give yours another")
         if old is not None and not same:
-            raise PluginError(f"register: the {kind} name '{name}' is taken (by {getattr(old, '__module__', '?')})")
+            raise PluginError(f"register: the {kind} name '{name}' is taken by another plugin's {kind}")
         _REGISTRY[kind][name] = component
         return component
 
     return add
+
+
+def _home_loading(kind: str) -> bool:
+    """Whether the package's own module of `kind` is registering its built-ins (the one place their names may be taken)."""
+    import sys
+
+    frame = sys._getframe(2)
+    return frame.f_globals.get("__name__") == _HOME[kind]
 
 
 def names(kind: str) -> tuple[str, ...]:

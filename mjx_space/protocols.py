@@ -12,8 +12,9 @@ import jax.numpy as jnp
 
 from mjx_space.body import Body
 from mjx_space.config import Config, ConfigError
-from mjx_space.explore import Exploration, Moves
+from mjx_space.explore import Exploration, Moves, motor_grid
 from mjx_space.measures import measure
+from mjx_space.model import Network
 from mjx_space.plugins import get
 from mjx_space.results import DIMS, METRICS, POSE_METRICS, SHARES
 from mjx_space.scene import SensorPose
@@ -34,7 +35,7 @@ def _trace(what: str, fn, *args):
         raise
     except Exception as e:  # the component's own failure, in one line
         first = str(e).splitlines()[0] if str(e) else ""
-        raise ConfigError(f"{what}: fails on small inputs ({type(e).__name__}: {first})") from None
+        raise ConfigError(f"{what}: fails when traced ({type(e).__name__}: {first})") from None
 
 
 def _expect(what: str, x, shape: tuple, kind: str) -> None:
@@ -67,6 +68,9 @@ def check(cfg: Config) -> None:
                SensorPose(SHAPE((N, 2), jnp.float32), z, yaw))
     _expect(f"world '{cfg.world}': sense", s, (N, cfg.resolution, cfg.resolution, w.channels), "uint8")
     network = get("network", cfg.network)
+    if not isinstance(network, Network):
+        raise ConfigError(f"network '{cfg.network}': registered a {getattr(network, '__name__', type(network).__name__)}, expected a "
+                          "mjx_space.model.Network (register Network(make=..., ...), not the Flax module itself: docs/extending.md)")
     model = network.make(cfg, body, dim_s, "float32")
     m, ss = SHAPE((N, body.n_motors), jnp.float32), SHAPE((N, dim_s), jnp.float32)
     params = _trace(f"network '{cfg.network}': init", lambda k, a, b: model.init(jax.random.wrap_key_data(k), a, b, a), key, m, ss)
@@ -75,8 +79,10 @@ def check(cfg: Config) -> None:
     pred = _trace(f"network '{cfg.network}'", lambda p, a, b: model.apply(p, a, b, a), params, m, ss)
     _expect(f"network '{cfg.network}': its prediction of s_t+1", pred, (N, dim_s), "float")
     taken = set(METRICS + POSE_METRICS + SHARES + DIMS) | {"final_loss", "run", "mode"}
+    n_grid = len(motor_grid(cfg.grid_n, body.n_motors))  # a measure sees the evaluation grid: its real size
     for name in cfg.measures:
-        out = _trace(f"measure '{name}'", measure(name), SHAPE((N, cfg.dim_h), jnp.float32), SHAPE((N, body.dim_p), jnp.float32), m)
+        out = _trace(f"measure '{name}' (on the {n_grid:,} grid states)", measure(name), SHAPE((n_grid, cfg.dim_h), jnp.float32),
+                     SHAPE((n_grid, body.dim_p), jnp.float32), SHAPE((n_grid, body.n_motors), jnp.float32))
         if not isinstance(out, dict) or not out:
             raise ConfigError(f"measure '{name}': gives {type(out).__name__}, expected a dict of named scalars")
         for k, v in out.items():

@@ -5,6 +5,9 @@ Nothing here needs JAX: the figures (`mjx_space.plots`) are functions of these f
 
 from __future__ import annotations
 
+import math
+from typing import Any
+
 import csv
 import io
 import json
@@ -35,6 +38,22 @@ def versions() -> dict[str, str]:
         except metadata.PackageNotFoundError:
             pass
     return out
+
+
+def strict(x: Any) -> Any:
+    """x with every NaN or infinite float as None (null: strict JSON has neither)."""
+    if isinstance(x, dict):
+        return {k: strict(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [strict(v) for v in x]
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
+
+
+def non_finite(runs: list[dict]) -> list[str]:
+    """'NAME (run R, MODE)' for each recorded number of the runs that is NaN or infinite (written as null)."""
+    return [f"{k} (run {r['run']}, {r['mode']})" for r in runs for k, v in r.items() if isinstance(v, float) and not math.isfinite(v)]
 
 
 def run_records(runs: list[int], modes: tuple[str, ...], metrics: dict, curves: np.ndarray) -> list[dict]:
@@ -165,7 +184,7 @@ def csv_text(results: dict) -> str:
 
 def write_outputs(out: Path, results: dict, embeddings: dict[str, dict]) -> list[Path]:
     """results.json, results.csv and the embedding files ({file name: arrays}), each written atomically."""
-    written = [atomic_write(out / "results.json", json.dumps(results, indent=1)),
+    written = [atomic_write(out / "results.json", json.dumps(strict(results), indent=1, allow_nan=False)),
                atomic_write(out / "results.csv", csv_text(results))]
     for name, arrays in embeddings.items():
         if arrays:

@@ -58,6 +58,7 @@ class Program:
         self._evaluate = jax.jit(jax.vmap(t.evaluate))
         self._sample = jax.jit(jax.vmap(make_evaluate_sample(cfg)))
         self._chunks: dict[int, Any] = {}
+        self._restart = None
 
     def chunk(self, n_epochs: int):
         """The compiled program for n_epochs more epochs of every (run, mode) of a group: (state, data) -> (state, losses)."""
@@ -65,6 +66,22 @@ class Program:
             f = jax.vmap(jax.vmap(lambda s, d: self.train.chunk(s, d, n_epochs)))
             self._chunks[n_epochs] = devices.over_runs(lambda sd: f(*sd))
         return self._chunks[n_epochs]
+
+    def restart(self, state):
+        """The group's states with Adam started over (its moments and its step count: the learning-rate schedule restarts)."""
+        if self._restart is None:
+            tx = self.train.parts.optimizer
+            f = jax.vmap(jax.vmap(lambda s: s.replace(opt_state=tx.init(s.params))))
+            self._restart = devices.over_runs(f)
+        return self._restart(state)
+
+    def evaluate_grid(self, params) -> dict[str, np.ndarray]:
+        """D0, D10 and h on the grid of every (run, mode) of a group (the path of h through a schedule), on the host."""
+        params = devices.on_first_device(params)
+        keep = ("D0", "D10", "h")
+        per_run = [{k: v for k, v in devices.to_host(self._evaluate(jax.tree.map(lambda x: x[i], params))).items() if k in keep}
+                   for i in range(self.group)]
+        return jax.tree.map(lambda *runs: np.stack(runs), *per_run)
 
     def evaluate(self, params) -> dict[str, np.ndarray]:
         """Metrics of every (run, mode) of a group, one run at a time on this process's first device, on the host."""
@@ -78,7 +95,7 @@ class Program:
         return devices.put_runs(np.stack([np.asarray(run_key(seed, r)) for r in runs]))
 
 
-@functools.lru_cache(maxsize=2)
+@functools.lru_cache(maxsize=4)
 def program(cfg: Config, group: int) -> Program:
-    """The Program of (cfg, group), compiled once while it is among the two most recent (a study of many configs keeps two)."""
+    """The Program of (cfg, group), compiled once while it is among the four most recent (a schedule's phases, a study's settings)."""
     return Program(cfg, group)

@@ -263,6 +263,10 @@ def measures_of(cfg: Config) -> set[str]:
     known = set(RECORDED) | set(DERIVED) | set(MEASURES)
     if cfg.camera_yaw == "motor":
         known |= set(POSE_METRICS + SHARES)
+    if cfg.schedule:
+        from mjx_space.lifetime import MEASURES as SWITCH_MEASURES
+
+        known |= set(SWITCH_MEASURES)
     if cfg.measures:
         known |= plugin_measure_names(cfg)
     return known

@@ -18,6 +18,7 @@ from mjx_space.ether import sense
 from mjx_space.explore import explore
 from mjx_space.files import atomic_write
 from mjx_space.room import HALF_SIZE, Style, room_to_mjcf
+from mjx_space.scene import EYE_HEIGHT
 
 
 def overview(room, resolution: int = 256) -> np.ndarray:
@@ -52,9 +53,88 @@ def rooms_figure(seed: int = 0, n_rooms: int = 10, n_views: int = 10, style: Sty
     return fig
 
 
+TOP = 20.0  # metres: the map's eye above the room's centre (nearly orthographic)
+
+
+def top_view(room, resolution: int = 384) -> tuple[np.ndarray, float]:
+    """The room seen straight down from TOP metres (uint8 RGB, north up), and the metres its image spans at the floor."""
+    span = 2 * HALF_SIZE + 0.2
+    fovy = float(np.degrees(2 * np.arctan(span / 2 / TOP)))
+    img = np.asarray(render_view(room, (0.0, -1e-4, TOP), (0.0, 0.0, 0.0), resolution=resolution, fovy_deg=fovy))
+    return img, span
+
+
+def arm_points(m: np.ndarray, base_xy: np.ndarray, body: Body) -> np.ndarray:
+    """The world (x, y, z) of the body's links, from the base out to the sensor, by MuJoCo's own kinematics
+    (mj_kinematics on the agent's model): what the map draws as the arm."""
+    import mujoco
+
+    from mjx_space.body import body_model, motor_to_qpos, sensor_position
+
+    model = body_model(body)
+    data = mujoco.MjData(model)
+    data.qpos[:] = np.asarray(motor_to_qpos(np.asarray(m, np.float32)[None], np.asarray(base_xy, np.float32)[None], body))[0]
+    mujoco.mj_kinematics(model, data)
+    links = np.asarray(data.xpos[1:], float)
+    if body.mjcf is not None:  # a file's body has no base joint: the base is added to its positions
+        links = links + np.r_[base_xy, body.mjcf.height]
+    sensor = np.asarray(sensor_position(np.asarray(m, np.float32)[None], np.asarray(base_xy, np.float32), body))[0]
+    sensor = np.r_[sensor, EYE_HEIGHT] if sensor.shape[0] == 2 else sensor
+    return np.vstack([np.r_[base_xy, 0.0], links, sensor])
+
+
+def agent_figure(seed: int = 0, m=(0.35, -0.45, 0.6, 0.0), base_xy=(-0.8, -0.6), style: Style = Style(), body: Body = Body()):
+    """A matplotlib Figure of the agent in a room: the room from above with the base, the arm (MuJoCo's kinematics), the
+    camera and its field of view, a 1 m scale bar; beside it the 16 x 16 picture the camera takes there."""
+    from matplotlib.figure import Figure
+
+    from mjx_space.camera import render
+    from mjx_space.room import sample_room
+    from mjx_space.scene import FOVY_DEG, SensorPose
+
+    room = sample_room(jax.random.key(seed), style=style)
+    img, span = top_view(room)
+    pts = arm_points(np.asarray(m, float), np.asarray(base_xy, float), body)
+    eye = pts[-1]
+    view = np.asarray(render(room, SensorPose(np.asarray(eye[None, :2], np.float32), None if body.dim_p == 2 else
+                                             np.asarray(eye[None, 2], np.float32), None), resolution=16))[0]
+    fig = Figure(figsize=(8.6, 4.6))
+    ax, ax_view = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.0, 0.78]})
+    half = span / 2
+    ax.imshow(img, extent=(-half, half, -half, half))
+    ax.plot(pts[:-1, 0], pts[:-1, 1], "-", color="white", lw=4, solid_capstyle="round", zorder=3)
+    ax.plot(pts[:-1, 0], pts[:-1, 1], "-o", color="black", lw=1.6, ms=4, zorder=4)
+    ax.plot(*pts[0, :2], "s", color="white", mec="black", ms=11, zorder=5, label="base (hops: anywhere in the room)")
+    reach = 2.2
+    half_fov = np.deg2rad(FOVY_DEG) / 2
+    wedge = np.array([eye[:2], eye[:2] + reach * np.array([np.cos(half_fov), np.sin(half_fov)]),
+                      eye[:2] + reach * np.array([np.cos(half_fov), -np.sin(half_fov)])])
+    ax.fill(wedge[:, 0], wedge[:, 1], color="yellow", alpha=0.28, zorder=2, label="the camera's field of view (70 deg, along +x)")
+    ax.plot(*eye[:2], "o", color="yellow", mec="black", ms=9, zorder=6, label=f"camera at {eye[2]:.1f} m, pitched down 36 deg")
+    x0, y0 = -half + 0.35, -half + 0.35
+    ax.plot([x0, x0 + 1.0], [y0, y0], color="white", lw=5, solid_capstyle="butt", zorder=6)
+    ax.plot([x0, x0 + 1.0], [y0, y0], color="black", lw=2, solid_capstyle="butt", zorder=7)
+    ax.text(x0 + 0.5, y0 + 0.12, "1 m", ha="center", va="bottom", fontsize=9, color="black", zorder=7,
+            bbox=dict(facecolor="white", edgecolor="none", alpha=0.8, pad=1.0))
+    ax.set_xlim(-half, half)
+    ax.set_ylim(-half, half)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend(loc="upper right", fontsize=7, framealpha=0.9)
+    ms = ", ".join(f"{v:+.2f}" for v in np.asarray(m, float))
+    ax.set_title(f"the agent in a room, from above: m = ({ms})", fontsize=9)
+    ax_view.imshow(view, interpolation="nearest")
+    ax_view.set_xticks([])
+    ax_view.set_yticks([])
+    ax_view.set_title("s: what the camera sees there (16 x 16 x 3)", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
 def save_pictures(out: Path, seed: int = 0, n_pairs: int = 4, style: Style = Style(), body: Body = Body(),
                   world: str = "room") -> list[Path]:
-    """Write overview.png, sensations.png, rooms.png (ten rooms as the agent sees them) and, for a room, room.xml into out.
+    """Write overview.png, sensations.png, rooms.png (ten rooms as the agent sees them) and, for a room, room.xml and
+    agent.png (the agent in the room from above, and what it sees) into out.
 
     For the ether, overview.png is a map of the field (`ether_map`); a turning camera shows its
     yaw in the sensations' titles.
@@ -105,6 +185,9 @@ def save_pictures(out: Path, seed: int = 0, n_pairs: int = 4, style: Style = Sty
 
     if world == "room":
         written.append(atomic_write(out / "room.xml", room_to_mjcf(room)))
+        buf = io.BytesIO()
+        agent_figure(seed, style=style, body=body, m=(0.35, -0.45, 0.6) + (0.0,) * (body.n_motors - 3)).savefig(buf, dpi=110, format="png")
+        written.append(atomic_write(out / "agent.png", buf.getvalue()))
     return written
 
 

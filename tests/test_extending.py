@@ -56,6 +56,9 @@ BAD = {
         "register('network', 'flat')(Network(lambda cfg, body, dim_s, precision: Flat(dim_s)))\n"),
     "vector.py": ("import jax.numpy as jnp\nfrom mjx_space.plugins import register\n"
                   "@register('measure', 'vector')\ndef vector(h, p, m):\n    return {'vector': h.mean(0)}\n"),
+    "raw_flax.py": ("import flax.linen as nn\nfrom mjx_space.plugins import register\n"
+                    "@register('network', 'raw')\nclass Raw(nn.Module):\n    @nn.compact\n    def __call__(self, m_t, s_t, m_tp1):\n"
+                    "        return nn.Dense(s_t.shape[-1])(s_t)\n"),
     "taken.py": ("from mjx_space.plugins import register\n@register('measure', 'taken')\ndef taken(h, p, m):\n    return {'D0': h.sum()}\n"),
     "floaty.py": ("import jax.numpy as jnp\nfrom mjx_space.plugins import register\nfrom mjx_space.room import sample_room\n"
                   "from mjx_space.worlds import World\n"
@@ -75,6 +78,7 @@ BAD = {
     ("plugins: [flat_net.py]\n    network: flat", "network 'flat': encode: gives (4, 2) float32, expected (4, 3) float"),
     ("plugins: [vector.py]\n    measures: [vector]", "measure 'vector': 'vector': gives (3,) float32, expected () float"),
     ("plugins: [taken.py]\n    measures: [taken]", "measure 'taken': the name 'D0' is taken"),
+    ("plugins: [raw_flax.py]\n    network: raw", "network 'raw': registered a Raw, expected a mjx_space.model.Network"),
     ("plugins: [floaty.py]\n    world: floaty", "world 'floaty': sense: gives (4, 16, 16, 3) float32, expected (4, 16, 16, 3) uint8"),
     ("plugins: [short.py]\n    modes: [short]", "exploration 'short': m: gives (2, 4, 3) float32, expected (2, 4, 4) float32"),
 ])
@@ -94,7 +98,7 @@ def test_a_taken_name_is_refused_and_the_same_component_may_register_again():
     def nominal(key, n, spec):
         return None
 
-    with pytest.raises(PluginError, match="the exploration name 'nominal' is taken"):
+    with pytest.raises(PluginError, match="'nominal' is a built-in exploration's name: give yours another"):
         register("exploration", "nominal")(nominal)
     with pytest.raises(PluginError, match="kind must be one of"):
         register("sensor", "x")
@@ -110,3 +114,22 @@ def test_the_notebooks_plugins_are_the_pages():
     """docs/extending/ (the files notebooks/03_extending.ipynb's sweeps ran) holds the page's plugins, unchanged."""
     for name in ("wide_net.py", "procrustes.py"):
         assert (ROOT / "docs" / "extending" / name).read_text() == FILES[name]
+
+
+def test_a_measure_is_checked_on_the_grids_size_and_a_nan_is_written_as_null(tmp_path, capsys, monkeypatch):
+    """A k-nearest-neighbour measure (k = 8) needs more than a handful of states: the pre-check traces it on the grid's 81;
+    a measure that gives NaN is recorded as null (strict JSON) and the sweep says so in one warning line."""
+    import json
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "knn.py").write_text(
+        "import jax, jax.numpy as jnp\nfrom mjx_space.plugins import register\n@register('measure', 'knn8')\ndef knn8(h, p, m):\n"
+        "    d = jnp.sum((h[:, None] - h[None]) ** 2, -1)\n    near = -jax.lax.top_k(-d, 9)[0][:, 1:]\n"
+        "    return {'knn8': jnp.mean(near), 'always_nan': jnp.nan * jnp.sum(h)}\n")
+    (tmp_path / "e.yaml").write_text("experiments:\n  tiny:\n    plugins: [knn.py]\n    measures: [knn8]\n    n_runs: 1\n    n_rooms: 1\n"
+                                     "    n_transitions: 64\n    n_epochs: 1\n    batch_size: 32\n    grid_n: 3\n    modes: [nominal]\n")
+    assert main(["--experiment", "tiny", "--config", "e.yaml", "--out", "out", "--no-progress"]) == 0
+    text = (tmp_path / "out" / "results.json").read_text()
+    rec = json.loads(text, parse_constant=lambda c: pytest.fail(f"results.json holds {c}"))["runs"][0]
+    assert rec["always_nan"] is None and rec["knn8"] > 0
+    assert "warning: 1 recorded numbers are not finite, written as null: always_nan (run 0, nominal)" in capsys.readouterr().err

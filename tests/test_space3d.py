@@ -150,11 +150,23 @@ BAD = '<mujoco><worldbody><body name="b" pos="0 0 1.5"><joint name="ball" type="
     ("{mjcf: bad.xml, sensor: s, joints: [slide]}", "slide joint 'slide' has no range"),
     ("{mjcf: broken.xml, sensor: s, joints: [slide]}", "MuJoCo cannot read it"),
     ("{mjcf: bad.xml, sensor: s, joints: [slide], ranges: [[-0.1, 0.1]], height: 1.0}", "100.0% of the evaluation grid"),
+    ("{mjcf: bad.xml, sensor: nowhere, joints: [slide]}", "(sites: s; bodies: b)"),
+    ("{mjcf: broken.xml, sensor: s, joints: [slide]}", "Line number=1"),
+    ("{mjcf: bad.xml, sensor: s, joints: [slide, slide], ranges: [[-0.1, 0.1], [-0.1, 0.1]]}", "joint 'slide' is listed twice"),
+    ("{mjcf: massless.xml, sensor: s, joints: [yaw]}", "MuJoCo cannot compile it (Error: mass and inertia of moving bodies must be larger than mjMINVAL; Element name 'arm', id 1, line 1)"),
+    ("{mjcf: mesh.xml, sensor: s, joints: [yaw]}", "MuJoCo cannot"),
+    ("{mjcf: still.xml, sensor: s, joints: [yaw, tip]}", "joint 'tip' does not move the sensor 's'"),
 ])
 def test_bad_mjcf_bodies_one_line_exit_2_nothing_written(tmp_path, capsys, monkeypatch, body, needle):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "bad.xml").write_text(BAD)
     (tmp_path / "broken.xml").write_text("<mujoco><worldbody><body>")
+    arm = '<body name="arm" pos="0 0 1.5"><joint name="yaw" axis="0 0 1"/>{geom}<site name="s" pos="0.5 0 0"/>{tip}</body>'
+    tip = '<body name="tip" pos="0.5 0 0"><joint name="tip" axis="0 0 1"/><geom size="0.05"/></body>'
+    for name, geom, extra, child in (("massless", "", "", ""), ("mesh", '<geom type="mesh" mesh="m"/>',
+                                     '<asset><mesh name="m" file="nothere.stl"/></asset>', ""),
+                                    ("still", '<geom size="0.1"/>', "", tip)):
+        (tmp_path / f"{name}.xml").write_text(f"<mujoco>{extra}<worldbody>{arm.format(geom=geom, tip=child)}</worldbody></mujoco>")
     (tmp_path / "e.yaml").write_text(f"experiments:\n  tiny:\n    n_runs: 1\n    n_rooms: 1\n    n_transitions: 64\n    n_epochs: 1\n"
                                      f"    batch_size: 32\n    grid_n: 3\n    body: {body}\n")
     code = main(["--experiment", "tiny", "--config", "e.yaml", "--out", "out", "--no-progress"])
