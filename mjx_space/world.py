@@ -186,7 +186,7 @@ def save_pictures(out: Path, seed: int = 0, n_pairs: int = 4, style: Style = Sty
     if world == "room":
         written.append(atomic_write(out / "room.xml", room_to_mjcf(room)))
         buf = io.BytesIO()
-        agent_figure(seed, style=style, body=body, m=(0.35, -0.45, 0.6) + (0.0,) * (body.n_motors - 3)).savefig(buf, dpi=110, format="png")
+        agent_figure(seed, style=style, body=body, m=(0.35, -0.45, 0.6) + (0.0,) * (body.n_motors - 3)).savefig(buf, dpi=100, format="png")
         written.append(atomic_write(out / "agent.png", buf.getvalue()))
     return written
 

@@ -28,3 +28,20 @@ def named_paths(page: Path) -> list[tuple[str, Path]]:
 def test_every_named_path_exists(page):
     missing = [written for written, path in named_paths(page) if not path.exists()]
     assert not missing, f"{page.relative_to(ROOT)} names paths that do not exist: {missing}"
+
+
+def test_the_readmes_python_example_runs_and_prints_d_per_mode(tmp_path):
+    """The README's Python example (under 15 lines, the package's public API only) runs as written: D0 and D10 per mode,
+    then D0 and D10 of nominal's h computed again by the metric itself, the same numbers."""
+    import subprocess
+    import sys
+
+    text = (ROOT / "README.md").read_text()
+    code = text.split("## From Python", 1)[1].split("```python\n", 1)[1].split("```", 1)[0]
+    assert len(code.strip().splitlines()) < 15
+    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    lines = done.stdout.strip().splitlines()
+    assert [line.split(":")[0] for line in lines[:3]] == ["nominal", "static", "dynamic"]
+    d0, d10 = (float(x) for x in lines[3].strip("[]").split())
+    assert lines[0] == f"nominal: D0 {d0:.4f}, D10 {d10:.4f}"
