@@ -419,21 +419,21 @@ def load_experiments(path: Path | str | None = None) -> dict[str, dict[str, Any]
     package = None if path.resolve() == default_file().resolve() else load_experiments(default_file())
 
     def resolve(name: str, seen: tuple[str, ...]) -> dict[str, Any]:
-        """An experiment's keys over its `base:`'s (an experiment of this file, else of the package's), defaults under all."""
+        """An experiment's keys over those of the one it extends (of this file, else of the package's), defaults under all."""
         own = dict(raw[name])
-        base = own.pop("base", None)
+        base = own.pop("extends", None)
         if base is None:
             return {**defaults, **own}
         if not isinstance(base, str) or base in seen:
-            raise ConfigError(f"{path}: experiment '{name}': base must name another experiment, not a cycle "
+            raise ConfigError(f"{path}: experiment '{name}': extends must name another experiment, not a cycle "
                               f"({' -> '.join((*seen, name, str(base)))})" if base in seen else
-                              f"{path}: experiment '{name}': base must be an experiment's name, got {base!r}")
+                              f"{path}: experiment '{name}': extends must be an experiment's name, got {base!r}")
         if base in raw:
             return {**resolve(base, (*seen, name)), **own}
         if package is not None and base in package:
             return {**package[base], **defaults, **own}
         known = sorted(raw) + sorted(package or {})
-        raise ConfigError(f"{path}: experiment '{name}': base '{base}' is no experiment of this file"
+        raise ConfigError(f"{path}: experiment '{name}': extends '{base}': no experiment of this file"
                           f"{' or of the package' if package is not None else ''} (available: {', '.join(known)})")
 
     return {name: resolve(name, ()) for name in raw}

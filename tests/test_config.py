@@ -208,18 +208,18 @@ def test_check_says_a_sweep_can_run_and_writes_nothing(tmp_path):
     assert bad.returncode == 2 and len(err) == 1 and "memory" in err[0] and not (tmp_path / "o").exists()
 
 
-def test_an_experiment_builds_on_another_with_base(tmp_path):
-    """`base: smoke` in a user's file is the package's smoke with the keys the experiment changes; bases chain; a cycle
+def test_an_experiment_extends_another(tmp_path):
+    """`extends: smoke` in a user's file is the package's smoke with the keys the experiment changes; they chain; a cycle
     or an unknown base is one line."""
     from mjx_space.config import load_config
 
     path = tmp_path / "mine.yaml"
-    path.write_text("experiments:\n  mine: {base: smoke, dim_h: 4}\n  mine2: {base: mine, n_runs: 3}\n")
+    path.write_text("experiments:\n  mine: {extends: smoke, dim_h: 4}\n  mine2: {extends: mine, n_runs: 3}\n")
     smoke, mine, mine2 = load_config("smoke").to_dict(), load_config("mine", path).to_dict(), load_config("mine2", path).to_dict()
     assert {k for k in mine if mine[k] != smoke[k]} == {"dim_h"}
     assert {k for k in mine2 if mine2[k] != smoke[k]} == {"dim_h", "n_runs"} and mine2["n_runs"] == 3
-    for text, needle in (("  a: {base: b}\n  b: {base: a}\n", "not a cycle (a -> b -> a)"),
-                         ("  a: {base: nothing}\n", "base 'nothing' is no experiment of this file or of the package")):
+    for text, needle in (("  a: {extends: b}\n  b: {extends: a}\n", "not a cycle (a -> b -> a)"),
+                         ("  a: {extends: nothing}\n", "extends 'nothing': no experiment of this file or of the package")):
         path.write_text("experiments:\n" + text)
         with pytest.raises(ConfigError, match=re.escape(needle)):
             load_config("a", path)

@@ -20,6 +20,7 @@ from mjx_space.stats import claim_label, claim_tests
 
 ROOT = Path(__file__).parents[1]
 README = (ROOT / "README.md").read_text()
+REFERENCE_PAGE = (ROOT / "docs" / "reference.md").read_text()  # the defaults table
 PAPER = json.loads((ROOT / "results" / "paper" / "results.json").read_text())
 REFERENCE = json.loads((ROOT / "mjx_space" / "reference.json").read_text())
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
@@ -116,23 +117,24 @@ def _paired(a: Path, b: Path, mode: str, key: str) -> tuple[np.ndarray, np.ndarr
 
 
 def test_the_defaults_tables_effects_are_the_ablations_and_sweeps():
+    """docs/reference.md's table of where our defaults follow the reference: its effects are the ablation's and the sweeps'."""
     from scipy.stats import wilcoxon
 
     four_d = json.loads((ROOT / "results" / "paper_4d" / "results.json").read_text())
     s4, s5 = np.median(by_mode(four_d["runs"], "D0")["static"]), np.median(by_mode(PAPER["runs"], "D0")["static"])
-    assert f"4-D: static D0 {s4:.4f} against {s5:.4f}" in README
+    assert f"4-D: static D0 {s4:.4f} against {s5:.4f}" in REFERENCE_PAGE
     abl = Path("docs/ablation")
     x, y = _paired(abl / "no_look", abl / "defaults", "dynamic", "D0")
     assert f"without the colours dynamic's D0 is {np.median(x) / np.median(y):.2f}x (medians; p = " \
-           f"{wilcoxon(x, y).pvalue:.2g})" in README
+           f"{wilcoxon(x, y).pvalue:.2g})" in REFERENCE_PAGE
     x, y = _paired(abl / "no_detail", abl / "defaults", "static", "D10")
     assert f"static's D10 is lower in {np.sum(x < y)} of {x.size} ({np.median(x):.4f} against {np.median(y):.4f}, " \
-           f"p = {wilcoxon(x, y).pvalue:.2g})" in README
+           f"p = {wilcoxon(x, y).pvalue:.2g})" in REFERENCE_PAGE
     ps = [wilcoxon(*_paired(abl / "no_shading", abl / "defaults", m, k)).pvalue for m in MODES for k in ("D0", "D10")]
-    assert f"no change shown in 8 paired runs (every p >= {np.floor(min(ps) * 100) / 100:.2f}" in README
+    assert f"no change shown in 8 paired runs (every p >= {np.floor(min(ps) * 100) / 100:.2f}" in REFERENCE_PAGE
     x, y = _paired(abl / "static_base_room", abl / "defaults", "static", "D0")
     assert f"static D0 {np.median(x):.4f} against {np.median(y):.4f}, not shown at {x.size} runs " \
-           f"(p = {wilcoxon(x, y).pvalue:.2g}" in README
+           f"(p = {wilcoxon(x, y).pvalue:.2g}" in REFERENCE_PAGE
 
 
 def test_results_md_tables_are_what_against_reference_prints():
