@@ -112,3 +112,52 @@ def load(plugin: str) -> dict[str, str]:
 def records(plugins: tuple[str, ...]) -> list[dict[str, str]]:
     """What results.json records of a config's plugins: each one's name, file and source hash (imported if need be)."""
     return [load(p) for p in plugins]
+
+
+def _doc(component: Any) -> str:
+    """A component's one-line doc: its own docstring's first line, or its function's (a partial's, a Network's make, a
+    World's sample or sense), else its class's description."""
+    for obj in (getattr(component, "func", None), component, getattr(component, "make", None),
+                getattr(component, "sample", None), getattr(component, "sense", None)):
+        doc = getattr(obj, "__doc__", None) if obj is not None else None
+        if doc and doc != type(obj).__doc__ and not doc.startswith(("partial(", "Network(", "World(")):
+            return doc.strip().splitlines()[0]
+    return ""
+
+
+def listing(plugins: tuple[str, ...] = ()) -> str:
+    """Every registered component, kind by kind, with its one-line doc: the built-ins, then those of `plugins`."""
+    for plugin in plugins:
+        load(plugin)
+    for kind in KINDS:
+        importlib.import_module(_HOME[kind])
+    lines = []
+    for kind in KINDS:
+        lines.append(f"{kind}:")
+        for name in names(kind):
+            where = "built-in" if name in BUILT_IN[kind] else getattr(_REGISTRY[kind][name], "__module__", "") or "plugin"
+            lines.append(f"  {name:<14} {_doc(_REGISTRY[kind][name]) or '-'}  [{where}]")
+        if not names(kind):
+            lines.append("  (none registered)")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """`python -m mjx_space.plugins [PLUGIN ...]`: list what is registered (exit 2, one line, if a plugin cannot load)."""
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="python -m mjx_space.plugins", description=main.__doc__)
+    parser.add_argument("plugins", nargs="*", help="plugin files (.py) or modules to load first")
+    args = parser.parse_args(argv)
+    try:
+        print(listing(tuple(args.plugins)))
+    except PluginError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":  # the registry is the imported module's, not this __main__ copy's
+    from mjx_space.plugins import main as _main
+
+    sys.exit(_main())

@@ -6,6 +6,7 @@ import argparse
 import errno
 import os
 import sys
+import traceback
 from pathlib import Path
 
 import jax
@@ -16,7 +17,7 @@ from mjx_space.loop import Diverged, run_sweep
 from mjx_space.results import format_summary
 from mjx_space.stats import format_tests
 
-EXIT_CONFIG, EXIT_DIVERGED, EXIT_WRITE = 2, 3, 4
+EXIT_FAILED, EXIT_CONFIG, EXIT_DIVERGED, EXIT_WRITE = 1, 2, 3, 4
 
 
 def write_failure(out: Path, error: OSError) -> str:
@@ -45,6 +46,7 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0, help="PRNG seed (default 0)")
     p.add_argument("--resume", action="store_true", help="continue from the checkpoints in --out")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--traceback", action="store_true", help="on an error, print Python's full traceback too")
     p.add_argument("--check", action="store_true",
                    help="check the config, its plugins, its body and the memory it needs, then exit 0 (or 2) writing nothing")
     p.add_argument("--cpu-devices", type=int, metavar="N",
@@ -85,6 +87,8 @@ def main(argv: list[str] | None = None) -> int:
         results = run_sweep(cfg, out, args.experiment, args.seed, args.resume, progress=not args.no_progress,
                             log=lambda line: print(line, file=sys.stderr))
     except ConfigError as e:
+        if args.traceback:
+            traceback.print_exc()
         print(f"error: {e}", file=sys.stderr)
         return EXIT_CONFIG
     except Diverged as e:
@@ -93,6 +97,13 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as e:  # a full disk, a folder made read-only or removed: the checkpoints written before are whole
         print(f"error: {write_failure(out, e)}", file=sys.stderr)
         return EXIT_WRITE
+    except Exception as e:  # anything else (a plugin failing inside a run, a bug): one line, the traceback on request
+        if args.traceback:
+            raise
+        first = str(e).splitlines()[0] if str(e) else ""
+        print(f"error: {type(e).__name__}: {first} (the checkpoints in {out / 'checkpoints'} are kept; "
+              "--traceback shows where)", file=sys.stderr)
+        return EXIT_FAILED
     if devices.is_main():
         print(format_summary(results))
         print("paired Wilcoxon signed-rank tests of the paper's claims:")

@@ -133,3 +133,38 @@ def test_a_measure_is_checked_on_the_grids_size_and_a_nan_is_written_as_null(tmp
     rec = json.loads(text, parse_constant=lambda c: pytest.fail(f"results.json holds {c}"))["runs"][0]
     assert rec["always_nan"] is None and rec["knn8"] > 0
     assert "warning: 1 recorded numbers are not finite, written as null: always_nan (run 0, nominal)" in capsys.readouterr().err
+
+
+def test_python_m_plugins_lists_every_component_with_its_doc(tmp_path):
+    import subprocess
+    import sys
+
+    (tmp_path / "spread.py").write_text("from mjx_space.plugins import register\n@register('measure', 'spread')\n"
+                                        "def spread(h, p, m):\n    \"\"\"The mean spread of h's coordinates.\"\"\"\n"
+                                        "    return {'spread': h.std(0).mean()}\n")
+    run = lambda *a: subprocess.run([sys.executable, "-m", "mjx_space.plugins", *a], cwd=tmp_path, capture_output=True,
+                                    text=True, timeout=120)
+    done = run("spread.py")
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert lines[0] == "network:" and lines[1].split()[0] == "predictor" and "[built-in]" in lines[1]
+    assert {"nominal", "static", "dynamic", "room", "ether", "spread"} <= {line.split()[0] for line in lines if line.startswith("  ")}
+    assert any(line.split()[0] == "spread" and "The mean spread of h's coordinates." in line for line in lines)
+    missing = run("nothere.py")
+    assert missing.returncode == 2 and missing.stderr.strip() == "error: plugins: nothere.py: no such file"
+
+
+def test_a_failure_inside_a_run_is_one_line_and_traceback_shows_it(tmp_path, capsys, monkeypatch):
+    import mjx_space.sweep as sweep
+
+    def fails(*_, **__):
+        raise RuntimeError("a plugin's world broke at run time\nsecond line")
+
+    monkeypatch.setattr(sweep, "run_sweep", fails)
+    args = ["--experiment", "smoke", "--out", str(tmp_path / "out"), "--no-progress"]
+    assert main(args) == 1
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith("error: RuntimeError: a plugin's world broke at run time (")
+    assert "--traceback shows where" in err
+    with pytest.raises(RuntimeError, match="broke at run time"):
+        main(args + ["--traceback"])

@@ -27,7 +27,8 @@ PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
 
 # How pages once stated a difference that was not shown as if there were none; none of them may come back.
 AS_EQUALITY = ("no effect", "change no ", "changes nothing", "change nothing", "nothing significant", "no excess",
-               "not > ", "no difference", "nothing measurable", "nothing else moves", ": none (`", "| none", "is unchanged (")
+               "not > ", "no difference", "nothing measurable", "nothing else moves", ": none (`", "| none", "is unchanged (",
+               "no measure moves", "no change of any measure")
 
 
 def fmt_p(p: float) -> str:
