@@ -154,3 +154,28 @@ def test_no_page_states_a_difference_not_shown_as_none(page):
     text = page.read_text().lower()
     found = [phrase for phrase in AS_EQUALITY if phrase in text]
     assert not found, f"{page.relative_to(ROOT)} says {found}: write 'no change shown (p = ...)' or the numbers"
+
+
+def test_the_readmes_sizes_knob_defaults_and_projection_are_the_configs_and_files():
+    """The README's smoke and quick sizes, its knobs table's defaults (read from `Config`), the EPYC's projected paper
+    sweep (the bench's file) and the smoke output's shape (what `python -m mjx_space.sweep --experiment smoke` prints)."""
+    from mjx_space.config import Config, load_config
+
+    smoke, quick, paper = load_config("smoke"), load_config("quick"), load_config("paper")
+    assert f"{smoke.n_runs} runs x {len(smoke.modes)} modes at a toy size" in README
+    assert quick.n_rooms * quick.n_transitions * 2 == paper.n_rooms * paper.n_transitions
+    assert f"`quick` ({quick.n_runs} runs x {len(quick.modes)}\nmodes, half the paper's data" in README
+    assert f"`paper` ({paper.n_runs} runs x {len(paper.modes)} modes)" in README
+    d = Config()
+    rows = {"`dim_h`": str(d.dim_h), "`modes`": f"[{', '.join(d.modes)}]", "`look`, `world`": f"{d.look}, {d.world}",
+            "`arm`, `lift`, `hop_z`, `body`": f"{d.arm}, {d.lift:g}, {d.hop_z:g}, {'none' if d.body is None else d.body}",
+            "`schedule`": "[]" if not d.schedule else "?"}
+    for key, default in rows.items():
+        assert f"| {key} | {default} |" in README, key
+    projected = json.loads((ROOT / "docs" / "bench" / "epyc_2026-12-17" / "project_float32.json").read_text())
+    assert projected["precision"] == "float32" and f"about {projected['projected_s']['total'] / 3600:.1f} h (the bench's projection)" in README
+    block = README.split("```text\n", 1)[1].split("```", 1)[0].splitlines()
+    assert block[0].startswith(f"smoke: 100%|") and f"{smoke.n_epochs}/{smoke.n_epochs}" in block[0]
+    assert [line.split()[0] for line in block[2:5]] == list(smoke.modes)
+    assert [line[:28].strip() for line in block[6:11]] == [claim_label(t) for t in claim_tests(
+        [{"run": r, "mode": m, "D0": 1.0, "D10": 1.0} for r in range(2) for m in MODES])]
