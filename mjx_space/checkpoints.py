@@ -55,6 +55,9 @@ def _differences(on_disk: dict[str, tuple], expected: dict[str, tuple], most: in
     return "; ".join(words[:most]) + (" ..." if len(words) > most else "")
 
 
+GROUP_RUNS = "runs_group_{}.json"
+
+
 class Checkpoints:
     """The folder `checkpoints/` of a sweep: meta.json (identity), runs.json (finished runs), state/group_G/ (Orbax, per group)."""
 
@@ -109,13 +112,32 @@ class Checkpoints:
             atomic_write(path, json.dumps(self.identity, indent=1))
 
     def finished(self) -> list[dict]:
-        """The records of the runs finished so far."""
+        """The records of the runs finished so far: runs.json's, and those of groups trained as tasks of their own
+        (runs_group_G.json, `save_group_finished`)."""
         path = self.root / "runs.json"
-        return json.loads(path.read_text()) if path.exists() else []
+        runs = json.loads(path.read_text()) if path.exists() else []
+        seen = {(r["run"], r["mode"]) for r in runs}
+        for part in sorted(self.root.glob(GROUP_RUNS.format("*"))):
+            runs += [r for r in json.loads(part.read_text())["runs"] if (r["run"], r["mode"]) not in seen]
+            seen = {(r["run"], r["mode"]) for r in runs}
+        return runs
+
+    def group_timings(self) -> dict[str, float]:
+        """The data, train and metric seconds of the groups trained as tasks of their own, summed."""
+        out = {"data": 0.0, "train": 0.0, "metric": 0.0}
+        for part in self.root.glob(GROUP_RUNS.format("*")):
+            for k, v in json.loads(part.read_text()).get("timings", {}).items():
+                out[k] = out.get(k, 0.0) + v
+        return out
 
     def save_finished(self, runs: list[dict]) -> None:
         if is_main():
             atomic_write(self.root / "runs.json", json.dumps(runs))
+
+    def save_group_finished(self, group: int, runs: list[dict], timings: dict[str, float]) -> None:
+        """One group's records, trained as a task of its own (a file per group: tasks of one sweep never write the same file)."""
+        if is_main():
+            atomic_write(self.root / GROUP_RUNS.format(group), json.dumps({"runs": runs, "timings": timings}))
 
     def save(self, group: int, epoch: int, state: Any) -> None:
         """The group's state after `epoch` epochs; Orbax writes a new folder and renames it, so the previous one stays whole.

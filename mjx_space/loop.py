@@ -65,11 +65,11 @@ def _alive(pid: int) -> bool:
     return True
 
 
-def acquire_lock(out: Path) -> Path | None:
+def acquire_lock(out: Path, name: str = LOCK) -> Path | None:
     """Claim out for this sweep (a file holding our pid); ConfigError if a live process holds it. A dead holder's lock is taken over."""
     if not devices.is_main():
         return None
-    path = out / LOCK
+    path = out / name
     try:
         out.mkdir(parents=True, exist_ok=True)
         try:
@@ -233,10 +233,13 @@ def check_sweep(cfg: Config, out: Path, sharing: int = 1) -> dict[str, float]:
 
 
 def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0, resume: bool = False,
-              progress: bool = True, log: Callable[[str], None] = print, sharing: int = 1) -> dict:
+              progress: bool = True, log: Callable[[str], None] = print, sharing: int = 1,
+              only: tuple[int, ...] | None = None) -> dict:
     """Run (or resume) a sweep and write its results into out; returns results.json's content.
 
     sharing: how many sweeps run at once on this machine (a study's workers), for the memory check.
+    only: train these groups of runs alone (a study's Dask task), each group's records in a file of its own and nothing
+    else written: a later call without `only` (resume=True) finds every group finished and writes the results.
 
     out is locked while the sweep runs: a second sweep on the same folder is refused (ConfigError).
     precision "auto" becomes this machine's (`devices.precision_for`) before anything is recorded, so
@@ -245,15 +248,15 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
     out = Path(out)
     cfg = cfg.replace(precision=devices.precision_for(cfg.precision))
     check_sweep(cfg, out, sharing)
-    lock = acquire_lock(out)
+    lock = acquire_lock(out, LOCK if only is None else f"{LOCK}.group{'-'.join(map(str, only))}")
     try:
-        return _run_sweep(cfg, out, experiment, seed, resume, progress, log)
+        return _run_sweep(cfg, out, experiment, seed, resume, progress, log, only)
     finally:
         release_lock(lock)
 
 
 def _run_sweep(cfg: Config, out: Path, experiment: str, seed: int, resume: bool, progress: bool,
-               log: Callable[[str], None]) -> dict:
+               log: Callable[[str], None], only: tuple[int, ...] | None = None) -> dict:
     from tqdm.auto import tqdm
 
     t_start = time.perf_counter()
@@ -277,7 +280,7 @@ def _run_sweep(cfg: Config, out: Path, experiment: str, seed: int, resume: bool,
                disable=not (progress and devices.is_main()))
     try:
         for g, (runs, real) in enumerate(plan):
-            if all(r in done for r in runs[:real]):
+            if all(r in done for r in runs[:real]) or (only is not None and g not in only):
                 bar.update(cfg.n_epochs)
                 continue
             metrics, curve, spent = train_group(prog, ckpt, g, runs, seed, bar, log)
@@ -301,10 +304,17 @@ def _run_sweep(cfg: Config, out: Path, experiment: str, seed: int, resume: bool,
                         lifetime.path_file(ckpt.root, runs[i]).parent.mkdir(exist_ok=True)
                         atomic_write(lifetime.path_file(ckpt.root, runs[i]),
                                      npz_bytes(lifetime.path_arrays(cfg, path, i, metrics["grid_p"][i, 0])))
-            ckpt.save_finished(finished)
+            if only is None:
+                ckpt.save_finished(finished)
+            else:
+                ckpt.save_group_finished(g, records, spent)
     finally:
         bar.close()
         ckpt.close()
+    if only is not None:
+        return {"runs": [r for r in finished if r["run"] in {run for g in only if g < len(plan) for run in plan[g].runs}]}
+    for k, v in ckpt.group_timings().items():
+        timings[k] += v
     finished.sort(key=lambda r: (r["run"], cfg.modes.index(r["mode"])))
     if bad := non_finite(finished):
         log(f"warning: {len(bad)} recorded numbers are not finite, written as null: {', '.join(bad[:4])}"

@@ -68,6 +68,41 @@ def run_setting(file: str, name: str, label: str, folder: str, sharing: int = 1,
     return {"label": label, "ran": True, "resumed": resume, "seconds": round(time.perf_counter() - t0, 1), "pid": os.getpid()}
 
 
+def setting_groups(file: str, name: str, label: str) -> int:
+    """How many groups of runs a setting's sweep has on a worker (its devices decide the grouping)."""
+    from mjx_space import devices
+    from mjx_space.run import groups
+
+    devices.use_cpu_cores()
+    cfg = get_study(name, file).config(label)
+    try:
+        return len(groups(cfg.n_runs, devices.group_size(cfg.runs_per_step)))
+    except ValueError as e:
+        raise ConfigError(str(e)) from None
+
+
+def run_group(file: str, name: str, label: str, folder: str, group: int, sharing: int = 1) -> dict:
+    """Train one group of a setting's runs (a Dask task): its checkpoints and records in the setting's folder, nothing else."""
+    from mjx_space import devices
+    from mjx_space.loop import run_sweep
+
+    devices.use_cpu_cores()
+    sub = Path(folder) / label
+    if (sub / "results.json").exists():
+        return {"label": label, "group": group, "ran": False, "seconds": 0.0}
+    study = get_study(name, file)
+    t0 = time.perf_counter()
+    run_sweep(study.config(label), sub, f"{name}/{label}", study.settings[label].seed, resume=True, progress=False,
+              sharing=sharing, only=(group,), log=lambda line: print(f"{label}: {line}", file=sys.stderr, flush=True))
+    return {"label": label, "group": group, "ran": True, "seconds": round(time.perf_counter() - t0, 1), "pid": os.getpid()}
+
+
+def finish_setting(file: str, name: str, label: str, folder: str, sharing: int, *parts: dict) -> dict:
+    """A setting whose groups have all been trained: its results, figures and published runs (a Dask task after its groups)."""
+    out = run_setting(file, name, label, folder, sharing, False)
+    return out | {"ran": out["ran"] or any(p["ran"] for p in parts), "seconds": round(sum(p["seconds"] for p in parts) + out["seconds"], 1)}
+
+
 def run_local(study: Study, folder: Path, labels: list[str], progress: bool) -> list[dict]:
     """Each setting in turn in this process (the claims registered first)."""
     register(study, folder, labels)
@@ -119,9 +154,14 @@ def run_dask(study: Study, folder: Path, labels: list[str], scheduler: str | Non
                 memory.check(cfg.replace(precision=precision_for(cfg.precision)), max(cfg.runs_per_step, 1), sharing)
             register(study, folder, labels)
             where = scheduler or f"a local cluster of {sharing} worker processes on 127.0.0.1"
-            print(f"{len(labels)} settings on {where}", file=sys.stderr, flush=True)
-            futures = {client.submit(run_setting, str(study.file), study.name, label, str(folder), sharing, False,
-                                     key=f"{study.name}-{label}", pure=False, retries=2): label for label in labels}
+            print(f"{len(labels)} settings on {where}, one task per group of runs", file=sys.stderr, flush=True)
+            futures = {}
+            for label in labels:  # one task per group of runs, then one that writes the setting's results
+                n = client.submit(setting_groups, str(study.file), study.name, label, pure=False).result()
+                parts = [client.submit(run_group, str(study.file), study.name, label, str(folder), g, sharing,
+                                       key=f"{study.name}-{label}-group{g}", pure=False, retries=2) for g in range(n)]
+                futures[client.submit(finish_setting, str(study.file), study.name, label, str(folder), sharing, *parts,
+                                      key=f"{study.name}-{label}", pure=False, retries=2)] = label
             out = []
             for i, fut in enumerate(as_completed(futures)):
                 res = fut.result()

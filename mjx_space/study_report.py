@@ -27,9 +27,16 @@ def setting_runs(folder: Path) -> tuple[list[dict], bool]:
     """A setting's run records and whether it is finished (results.json), from its checkpoints or as published otherwise."""
     if (folder / "results.json").exists():
         return json.loads((folder / "results.json").read_text())["runs"], True
-    for path in (folder / "checkpoints" / "runs.json", folder / UNFINISHED):
-        if path.exists():
-            return json.loads(path.read_text()), False
+    if (folder / "checkpoints").is_dir():
+        from mjx_space.checkpoints import GROUP_RUNS
+
+        runs = json.loads((folder / "checkpoints" / "runs.json").read_text()) if (folder / "checkpoints" / "runs.json").exists() else []
+        for part in sorted((folder / "checkpoints").glob(GROUP_RUNS.format("*"))):  # groups trained as Dask tasks
+            runs += json.loads(part.read_text())["runs"]
+        if runs:
+            return runs, False
+    if (folder / UNFINISHED).exists():
+        return json.loads((folder / UNFINISHED).read_text()), False
     return [], False
 
 

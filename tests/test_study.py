@@ -122,8 +122,9 @@ def numbers(folder: Path) -> dict:
 
 @pytest.mark.slow
 def test_a_local_cluster_gives_the_local_runners_numbers_even_with_a_worker_killed(tmp_path):
-    """Two settings on a 127.0.0.1 LocalCluster of two single-device worker processes; the worker of one setting is killed
-    (SIGKILL) after its first checkpoint and its task resumes from the checkpoints on the replacement worker."""
+    """Two settings on a 127.0.0.1 LocalCluster of two single-device worker processes, each group of runs a task of its own
+    and each setting's results a task after them; the worker of one setting's group is killed (SIGKILL) after its first
+    checkpoint and its task resumes from the checkpoints on the replacement worker."""
     from distributed import Client
 
     from mjx_space.study import local_cluster
@@ -158,8 +159,11 @@ def test_a_local_cluster_gives_the_local_runners_numbers_even_with_a_worker_kill
     finally:
         cluster.close()
     assert killed, "the worker was never killed: the run finished before its first checkpoint was seen"
+    assert "one task per group of runs" in out.stderr
     for label in ("default", "h4"):
         assert numbers(tmp_path / "dask" / label) == numbers(tmp_path / "local" / label), label
+        groups = sorted(p.name for p in (tmp_path / "dask" / label / "checkpoints").glob("runs_group_*.json"))
+        assert groups == ["runs_group_0.json", "runs_group_1.json"], groups  # each group of runs a task of its own
     tests = lambda where: [{k: v for k, v in t.items() if k != "registration"}  # noqa: E731
                            for t in json.loads((tmp_path / where / "report.json").read_text())["claims"]]
     assert tests("dask") == tests("local")
