@@ -32,7 +32,8 @@ def setting_runs(folder: Path) -> tuple[list[dict], bool]:
 
         runs = json.loads((folder / "checkpoints" / "runs.json").read_text()) if (folder / "checkpoints" / "runs.json").exists() else []
         for part in sorted((folder / "checkpoints").glob(GROUP_RUNS.format("*"))):  # groups trained as Dask tasks
-            runs += json.loads(part.read_text())["runs"]
+            seen = {(r["run"], r["mode"]) for r in runs}
+            runs += [r for r in json.loads(part.read_text())["runs"] if (r["run"], r["mode"]) not in seen]
         if runs:
             return runs, False
     if (folder / UNFINISHED).exists():
