@@ -45,6 +45,24 @@ def _expect(what: str, x, shape: tuple, kind: str) -> None:
         raise ConfigError(f"{what}: gives {_shape(x)}, expected {shape} {kind}")
 
 
+def _base_in_room(name: str, explore_fn, spec: Exploration) -> None:
+    """ConfigError (one line) when an exploration moves the base beyond the hops the room leaves room for (a few real draws)."""
+    import numpy as np
+
+    from mjx_space.explore import HOP
+    from mjx_space.room import HALF_SIZE
+
+    try:
+        base = np.asarray(explore_fn(jax.random.key(0), n=64, spec=spec).base)[..., :2]
+    except Exception as e:  # its own failure on real draws, in one line
+        first = str(e).splitlines()[0] if str(e) else ""
+        raise ConfigError(f"exploration '{name}': fails on 64 draws ({type(e).__name__}: {first})") from None
+    far = float(np.max(np.abs(base))) if base.size else 0.0
+    if not np.isfinite(far) or far > HOP + 1e-5:
+        raise ConfigError(f"exploration '{name}': moves the base {far:.2f} m from the room's centre in x or y; a base must "
+                          f"stay within +-{HOP:g} m (the walls are at +-{HALF_SIZE:g} m and the arm reaches {HOP:g} m)")
+
+
 def check(cfg: Config) -> None:
     """ConfigError (one line) naming the first chosen component that breaks its protocol."""
     body, spec = Body.of(cfg), Exploration.of(cfg)
@@ -61,6 +79,7 @@ def check(cfg: Config) -> None:
         _expect(f"exploration '{name}': base", moves.base, (2, N, 2 + (cfg.hop_z > 0)), "float32")
         if body.turns:
             _expect(f"exploration '{name}': turn", moves.turn, (2, N), "float32")
+        _base_in_room(name, get("exploration", name), spec)
     env = _trace(f"world '{cfg.world}': sample", lambda k: w.sample(jax.random.wrap_key_data(k), spec), key)
     z = SHAPE((N,), jnp.float32) if body.dim_p == 3 or cfg.hop_z > 0 else None
     yaw = SHAPE((N,), jnp.float32) if body.turns else None

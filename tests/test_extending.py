@@ -63,6 +63,9 @@ BAD = {
     "floaty.py": ("import jax.numpy as jnp\nfrom mjx_space.plugins import register\nfrom mjx_space.room import sample_room\n"
                   "from mjx_space.worlds import World\n"
                   "register('world', 'floaty')(World(lambda key, spec: sample_room(key), lambda env, pose, r: jnp.zeros(pose.xy.shape[:-1] + (r, r, 3))))\n"),
+    "far.py": ("import jax\nfrom mjx_space.explore import Moves\nfrom mjx_space.plugins import register\n"
+               "@register('exploration', 'far')\ndef far(key, n, spec):\n"
+               "    return Moves(jax.random.uniform(key, (2, n, 4), minval=-1, maxval=1), jax.numpy.full((2, n, 2), 20.0))\n"),
     "short.py": ("import jax\nfrom mjx_space.explore import Moves\nfrom mjx_space.plugins import register\n"
                  "@register('exploration', 'short')\ndef short(key, n, spec):\n"
                  "    return Moves(jax.random.uniform(key, (2, n, 3)), jax.numpy.zeros((2, n, 2)))\n"),
@@ -81,6 +84,7 @@ BAD = {
     ("plugins: [raw_flax.py]\n    network: raw", "network 'raw': registered a Raw, expected a mjx_space.model.Network"),
     ("plugins: [floaty.py]\n    world: floaty", "world 'floaty': sense: gives (4, 16, 16, 3) float32, expected (4, 16, 16, 3) uint8"),
     ("plugins: [short.py]\n    modes: [short]", "exploration 'short': m: gives (2, 4, 3) float32, expected (2, 4, 4) float32"),
+    ("plugins: [far.py]\n    modes: [far]", "exploration 'far': moves the base 20.00 m from the room's centre in x or y; a base must stay within +-1.5 m"),
 ])
 def test_bad_plugins_one_line_exit_2_nothing_written(tmp_path, capsys, monkeypatch, keys, needle):
     monkeypatch.chdir(tmp_path)
