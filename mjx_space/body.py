@@ -296,10 +296,11 @@ def check_body(body: Body, grid_m: jax.Array, hop: float, hop_z: float = 0.0) ->
     p = np.asarray(sensor_position(grid_m, jnp.zeros(2), body))
     if body.mjcf is not None:
         m = np.asarray(grid_m)[:: max(1, len(grid_m) // 64)]
+        at = np.asarray(sensor_position(m, jnp.zeros(2), body))
         for k, name in enumerate(body.mjcf.joints):
             moved = m.copy()
             moved[:, k] = np.where(m[:, k] > 0, m[:, k] - 0.5, m[:, k] + 0.5)
-            shift = np.abs(np.asarray(sensor_position(moved, jnp.zeros(2), body)) - np.asarray(sensor_position(m, jnp.zeros(2), body)))
+            shift = np.abs(np.asarray(sensor_position(moved, jnp.zeros(2), body)) - at)
             if shift.max() < 1e-6:
                 raise ConfigError(f"body: joint '{name}' does not move the sensor '{body.mjcf.sensor}' (is it below the sensor's "
                                   "body in the tree?): leave it out of joints, or add n_distractors for motors that move nothing")

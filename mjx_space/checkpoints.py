@@ -58,6 +58,19 @@ def _differences(on_disk: dict[str, tuple], expected: dict[str, tuple], most: in
 GROUP_RUNS = "runs_group_{}.json"
 
 
+def finished_runs(root: Path) -> list[dict]:
+    """A checkpoints folder's finished run records: runs.json's, and those of groups trained as tasks of their own
+    (runs_group_G.json, `Checkpoints.save_group_finished`), each (run, mode) once."""
+    path = Path(root) / "runs.json"
+    runs = json.loads(path.read_text()) if path.exists() else []
+    seen = {(r["run"], r["mode"]) for r in runs}
+    for part in sorted(Path(root).glob(GROUP_RUNS.format("*"))):
+        extra = [r for r in json.loads(part.read_text())["runs"] if (r["run"], r["mode"]) not in seen]
+        runs += extra
+        seen |= {(r["run"], r["mode"]) for r in extra}
+    return runs
+
+
 class Checkpoints:
     """The folder `checkpoints/` of a sweep: meta.json (identity), runs.json (finished runs), state/group_G/ (Orbax, per group)."""
 
@@ -112,15 +125,8 @@ class Checkpoints:
             atomic_write(path, json.dumps(self.identity, indent=1))
 
     def finished(self) -> list[dict]:
-        """The records of the runs finished so far: runs.json's, and those of groups trained as tasks of their own
-        (runs_group_G.json, `save_group_finished`)."""
-        path = self.root / "runs.json"
-        runs = json.loads(path.read_text()) if path.exists() else []
-        seen = {(r["run"], r["mode"]) for r in runs}
-        for part in sorted(self.root.glob(GROUP_RUNS.format("*"))):
-            runs += [r for r in json.loads(part.read_text())["runs"] if (r["run"], r["mode"]) not in seen]
-            seen = {(r["run"], r["mode"]) for r in runs}
-        return runs
+        """The records of the runs finished so far (`finished_runs`)."""
+        return finished_runs(self.root)
 
     def group_timings(self) -> dict[str, float]:
         """The data, train and metric seconds of the groups trained as tasks of their own, summed."""

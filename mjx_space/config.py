@@ -416,7 +416,7 @@ def load_experiments(path: Path | str | None = None) -> dict[str, dict[str, Any]
         if settings is not None and not isinstance(settings, dict):
             raise ConfigError(f"{path}: experiment '{name}' must be a mapping of settings")
         raw[str(name)] = dict(settings or {})
-    package = None if path.resolve() == default_file().resolve() else load_experiments(default_file())
+    own_file = path.resolve() == default_file().resolve()
 
     def resolve(name: str, seen: tuple[str, ...]) -> dict[str, Any]:
         """An experiment's keys over those of the one it extends (of this file, else of the package's), defaults under all."""
@@ -424,17 +424,18 @@ def load_experiments(path: Path | str | None = None) -> dict[str, dict[str, Any]
         base = own.pop("extends", None)
         if base is None:
             return {**defaults, **own}
-        if not isinstance(base, str) or base in seen:
+        if not isinstance(base, str):
+            raise ConfigError(f"{path}: experiment '{name}': extends must be an experiment's name, got {base!r}")
+        if base in seen or base == name:
             raise ConfigError(f"{path}: experiment '{name}': extends must name another experiment, not a cycle "
-                              f"({' -> '.join((*seen, name, str(base)))})" if base in seen else
-                              f"{path}: experiment '{name}': extends must be an experiment's name, got {base!r}")
+                              f"({' -> '.join((*seen, name, base))})")
         if base in raw:
             return {**resolve(base, (*seen, name)), **own}
-        if package is not None and base in package:
+        package = {} if own_file else load_experiments(default_file())
+        if base in package:
             return {**package[base], **defaults, **own}
-        known = sorted(raw) + sorted(package or {})
         raise ConfigError(f"{path}: experiment '{name}': extends '{base}': no experiment of this file"
-                          f"{' or of the package' if package is not None else ''} (available: {', '.join(known)})")
+                          f"{'' if own_file else ' or of the package'} (available: {', '.join(sorted(raw) + sorted(package))})")
 
     return {name: resolve(name, ()) for name in raw}
 

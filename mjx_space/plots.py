@@ -258,7 +258,7 @@ def distances_figure(results: dict, embedding: dict, n_pairs: int = 20_000):
     """
     p = embedding["p"]
     modes = _modes(results, embedding)
-    fig, axes = plt.subplots(1, len(modes), figsize=(3.2 * len(modes), 3.2), squeeze=False)
+    fig, axes = plt.subplots(1, len(modes), figsize=(3.2 * len(modes), 3.6), squeeze=False, layout="constrained")
     rng = np.random.default_rng(0)
     n = p.shape[0]
     i, j = rng.integers(0, n, (2, n_pairs))
@@ -278,7 +278,8 @@ def distances_figure(results: dict, embedding: dict, n_pairs: int = 20_000):
         ax.set_title(_panel_title(_drawn(results, embedding, mode), with_flat=False), fontsize=8)
     axes[0, 0].set_ylabel("d(h_i, h_j)", fontsize=8)
     whose = _whose(results, embedding).removesuffix(":").removesuffix("'s")
-    fig.suptitle(f"Pairwise distances, {whose[0].lower() + whose[1:]} ({len(i):,} random pairs of grid states), each over its max",
+    gap = " " if len(modes) > 1 else "\n"  # one panel: the title in two lines, so that it fits above it
+    fig.suptitle(f"Pairwise distances, {whose[0].lower() + whose[1:]}{gap}({len(i):,} random pairs of grid states), each over its max",
                  fontsize=8)
     return fig
 

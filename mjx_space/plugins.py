@@ -59,8 +59,6 @@ def register(kind: str, name: str) -> Callable[[Any], Any]:
 
 def _home_loading(kind: str) -> bool:
     """Whether the package's own module of `kind` is registering its built-ins (the one place their names may be taken)."""
-    import sys
-
     frame = sys._getframe(2)
     return frame.f_globals.get("__name__") == _HOME[kind]
 

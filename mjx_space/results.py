@@ -46,6 +46,8 @@ def strict(x: Any) -> Any:
         return {k: strict(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
         return [strict(v) for v in x]
+    if isinstance(x, np.generic):
+        x = x.item()
     if isinstance(x, float) and not math.isfinite(x):
         return None
     return x

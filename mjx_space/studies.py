@@ -221,8 +221,9 @@ def parse_study(name: str, raw: Any, path: Path) -> Study:
     _check_claims(study, where)
     for f in study.figure:
         pair = PAIR.match(f)
-        if pair and pair[2] not in settings or not pair and not any(f in measures_of(study.config(label)) or COUNT_AT.match(f)
-                                                                    for label in settings):
+        known = (pair[2] in settings) if pair else any(f in measures_of(study.config(label)) or COUNT_AT.match(f)
+                                                       for label in settings)
+        if not known:
             raise ConfigError(f"{where}: figure: unknown measure '{f}' (a per-run measure, as a claim's)")
     return study
 

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from mjx_space import inference, shape, study_tables
-from mjx_space.results import dimension_count
+from mjx_space.results import dimension_count, strict
 from mjx_space.studies import COUNT_AT, PAIR, TABLES, Claim, Study, read_registration, registration_status
 
 THRESHOLDS = (0.05, 0.1, 0.2)  # the count of h's singular values over each share of the first, side by side
@@ -27,15 +27,10 @@ def setting_runs(folder: Path) -> tuple[list[dict], bool]:
     """A setting's run records and whether it is finished (results.json), from its checkpoints or as published otherwise."""
     if (folder / "results.json").exists():
         return json.loads((folder / "results.json").read_text())["runs"], True
-    if (folder / "checkpoints").is_dir():
-        from mjx_space.checkpoints import GROUP_RUNS
+    from mjx_space.checkpoints import finished_runs  # orbax's import only where a report reads checkpoints
 
-        runs = json.loads((folder / "checkpoints" / "runs.json").read_text()) if (folder / "checkpoints" / "runs.json").exists() else []
-        for part in sorted((folder / "checkpoints").glob(GROUP_RUNS.format("*"))):  # groups trained as Dask tasks
-            seen = {(r["run"], r["mode"]) for r in runs}
-            runs += [r for r in json.loads(part.read_text())["runs"] if (r["run"], r["mode"]) not in seen]
-        if runs:
-            return runs, False
+    if (folder / "checkpoints").is_dir() and (runs := finished_runs(folder / "checkpoints")):
+        return runs, False
     if (folder / UNFINISHED).exists():
         return json.loads((folder / UNFINISHED).read_text()), False
     return [], False
@@ -275,7 +270,10 @@ def figure(res: dict, path: Path) -> None:
 
     ax.set_xscale("log")
     lo, hi = ax.get_xlim()
-    nice = [t for t in NICE if lo <= t <= hi]
+    nice = []
+    for t in (t for t in NICE if lo <= t <= hi):  # no two ticks closer than a twelfth of the axis (log scale)
+        if not nice or math.log(t / nice[-1]) >= math.log(hi / lo) / 12:
+            nice.append(t)
     ax.xaxis.set_major_locator(FixedLocator(nice) if 3 <= len(nice) <= 12 else LogLocator(subs=(1.0, 2.0, 5.0)))
     ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
     ax.xaxis.set_minor_formatter(NullFormatter())
@@ -293,22 +291,9 @@ def write(study: Study, folder: Path) -> dict:
     res = analyse(study, folder)
     folder.mkdir(parents=True, exist_ok=True)
     plain = {k: v for k, v in res.items() if not k.startswith("_")}
-    atomic_write(folder / "report.json", json.dumps(_finite(plain), indent=1, allow_nan=False) + "\n")
+    atomic_write(folder / "report.json", json.dumps(strict(plain), indent=1, allow_nan=False) + "\n")
     atomic_write(folder / "report.md", markdown(res))
     figure(res, folder / "study.png")
     study_tables.runs_figure(res["_data"], study.figure, res["_per_run"], folder / "runs.png",
                              f"{study.name}: every run (dots; a run's values joined across the settings), medians as bars")
     return plain
-
-
-def _finite(x):
-    """x with every non-finite float as None (strict JSON has no NaN or infinity)."""
-    if isinstance(x, dict):
-        return {k: _finite(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_finite(v) for v in x]
-    if isinstance(x, np.generic):
-        x = x.item()
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
