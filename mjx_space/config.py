@@ -16,6 +16,7 @@ from typing import Annotated, Any, Literal
 import yaml
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, ValidationInfo, field_validator
 
+from mjx_space.plugins import known as plugin_known
 from mjx_space.plugins import load as load_plugin
 from mjx_space.plugins import names as plugin_names
 
@@ -109,7 +110,7 @@ class Phase(BaseModel):
 def _known(kind: str, chosen: tuple[str, ...]) -> None:
     """ValueError naming the first of `chosen` that no built-in or plugin registers as a `kind`."""
     for name in chosen:
-        if name not in plugin_names(kind):
+        if not plugin_known(kind, name):
             raise ValueError(f"no {kind} named '{name}' (registered: {', '.join(plugin_names(kind)) or 'none'}; "
                              "a plugin registers more)")
 

@@ -202,6 +202,12 @@ def train_group(prog: Program, ckpt: Checkpoints, g: int, runs: list[int], seed:
     return metrics, curve, {"data": t_data, "train": t_train, "metric": time.perf_counter() - t0}
 
 
+def chosen_components(cfg: Config) -> tuple[tuple[str, str], ...]:
+    """Every (kind, name) component a config picks: its network, world, explorations and measures."""
+    return (("network", cfg.network), ("world", cfg.world), *(("exploration", m) for m in cfg.modes),
+            *(("measure", m) for m in cfg.measures))
+
+
 def sources(cfg: Config) -> dict:
     """The sha256 of the sources a config reads beyond itself (its plugins, its body's MJCF file): a resume refuses a change."""
     import hashlib
@@ -209,8 +215,8 @@ def sources(cfg: Config) -> dict:
     from mjx_space.body import mjcf_path
 
     out = {}
-    if cfg.plugins:
-        out["plugins"] = {r["plugin"]: r["sha256"] for r in plugin_records(cfg.plugins)}
+    if plugins := plugin_records(cfg.plugins, chosen_components(cfg)):
+        out["plugins"] = {r["plugin"]: r["sha256"] for r in plugins}
     if cfg.body is not None:
         out["body"] = {cfg.body.mjcf: hashlib.sha256(mjcf_path(cfg.body.mjcf).read_bytes()).hexdigest()}
     return out
@@ -323,7 +329,7 @@ def _run_sweep(cfg: Config, out: Path, experiment: str, seed: int, resume: bool,
     results = {
         **identity,
         "versions": versions(),
-        "plugins": plugin_records(cfg.plugins),
+        "plugins": plugin_records(cfg.plugins, chosen_components(cfg)),
         "devices": jax.device_count(),
         "processes": jax.process_count(),
         "platform": jax.default_backend(),

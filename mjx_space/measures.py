@@ -10,11 +10,9 @@ D10, the singular values and the dimension estimates are always recorded.
 
 from __future__ import annotations
 
-from typing import Callable
+from mjx_space.plugins import MeasureFn
 
-import jax
-
-Measure = Callable[[jax.Array, jax.Array, jax.Array], dict]
+Measure = MeasureFn
 
 
 def measure(name: str) -> Measure:

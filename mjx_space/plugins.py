@@ -8,12 +8,20 @@ A plugin is a Python file or an importable module that registers components when
     def spread(h, p, grid_m):
         return {"spread": h.std()}
 
+A plugin shipped as a pip package declares its module in the entry point group `mjx_space.plugins`
+(`[project.entry-points."mjx_space.plugins"] mylab = "mylab.plugins"` in its pyproject.toml): once installed, its
+components are found by name without a config listing it (`installed`), and results.json records the package.
+
 A config names its plugins under `plugins` and picks components by name (`network`, `modes`, `world`,
 `measures`). Today's components are registered the same way by the modules that define them
 (`model`, `explore`, `worlds`, `measures`); their names are known here without importing them, so
 that `mjx_space.config` can validate a config without JAX. The protocols are in docs/extending.md and
 in the docstrings of `network`, `explore.explore_room`, `worlds` and `measures`; `check` tries the
-chosen components on small inputs before a sweep does any work. This module imports no JAX.
+chosen components at the run's sizes before a sweep does any work. This module imports no JAX.
+
+For a type checker, `register` is typed per kind: a measure must be a `MeasureFn`, an exploration an `ExplorationFn`,
+a network a `model.Network` whose `make` gives a `NetworkModule` (`model.NetworkBase` is a documented Flax base), a
+world a `worlds.World` of a `SampleFn` and a `SenseFn`; mypy then checks a plugin (`examples/template.py`).
 """
 
 from __future__ import annotations
@@ -23,17 +31,85 @@ import importlib
 import importlib.util
 import sys
 from pathlib import Path
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable, Literal, Mapping, Protocol, TypeVar, overload
 
+if TYPE_CHECKING:
+    import jax
+
+    from mjx_space.explore import Exploration, Moves
+    from mjx_space.model import Network
+    from mjx_space.scene import SensorPose
+    from mjx_space.worlds import World
+
+GROUP = "mjx_space.plugins"
 KINDS = ("network", "exploration", "world", "measure")
 BUILT_IN = {"network": ("predictor",), "exploration": ("nominal", "static", "dynamic"), "world": ("room", "ether"), "measure": ()}
 _HOME = {"network": "mjx_space.model", "exploration": "mjx_space.explore", "world": "mjx_space.worlds", "measure": "mjx_space.measures"}
 _REGISTRY: dict[str, dict[str, Any]] = {kind: {} for kind in KINDS}
 _LOADED: dict[str, dict[str, str]] = {}
+_INSTALLED: dict[str, dict[str, str]] | None = None
+_ORIGIN: dict[tuple[str, str], str] = {}
+_LOADING: list[str] = []
+
+
+class MeasureFn(Protocol):
+    """A measure: h on the evaluation grid (n, dim_h), the sensor's positions there (n, dim_p) and the grid's motor
+    states (n, n_motors) -> {name: scalar}, each name a number recorded per run."""
+
+    def __call__(self, h: jax.Array, p: jax.Array, grid_m: jax.Array, /) -> Mapping[str, jax.Array]: ...
+
+
+class ExplorationFn(Protocol):
+    """An exploration: a PRNG key, n transitions and the run's `explore.Exploration` -> the `explore.Moves` of one room
+    (the pipeline passes n and spec by name)."""
+
+    def __call__(self, key: jax.Array, /, n: int, spec: Exploration) -> Moves: ...
+
+
+class NetworkModule(Protocol):
+    """What a `model.Network`'s make gives: a Flax module with `encode(m) -> h` and `__call__(m_t, s_t, m_tp1) -> s_t+1`."""
+
+    def init(self, rngs: Any, *args: Any, **kwargs: Any) -> Any: ...
+
+    def apply(self, variables: Any, *args: Any, **kwargs: Any) -> Any: ...
+
+    def encode(self, m: jax.Array, /) -> jax.Array: ...
+
+    def __call__(self, m_t: jax.Array, s_t: jax.Array, m_tp1: jax.Array, /) -> jax.Array: ...
+
+
+class SampleFn(Protocol):
+    """A world's sample: a PRNG key and the run's `explore.Exploration` -> one room's environment (a pytree)."""
+
+    def __call__(self, key: jax.Array, spec: Exploration, /) -> Any: ...
+
+
+class SenseFn(Protocol):
+    """A world's sense: an environment, a `scene.SensorPose` (leading dims L) and the resolution R -> uint8 (*L, R, R, channels)."""
+
+    def __call__(self, env: Any, pose: SensorPose, resolution: int, /) -> jax.Array: ...
+
+
+M = TypeVar("M", bound=MeasureFn)
+E = TypeVar("E", bound=ExplorationFn)
+N = TypeVar("N", bound="Network")
+W = TypeVar("W", bound="World")
 
 
 class PluginError(ValueError):
     """A plugin that cannot be imported, a name that is not registered, or a component that breaks its protocol."""
+
+
+@overload
+def register(kind: Literal["measure"], name: str) -> Callable[[M], M]: ...
+@overload
+def register(kind: Literal["exploration"], name: str) -> Callable[[E], E]: ...
+@overload
+def register(kind: Literal["network"], name: str) -> Callable[[N], N]: ...
+@overload
+def register(kind: Literal["world"], name: str) -> Callable[[W], W]: ...
+@overload
+def register(kind: str, name: str) -> Callable[[Any], Any]: ...
 
 
 def register(kind: str, name: str) -> Callable[[Any], Any]:
@@ -52,6 +128,8 @@ def register(kind: str, name: str) -> Callable[[Any], Any]:
         if old is not None and not same:
             raise PluginError(f"register: the {kind} name '{name}' is taken by another plugin's {kind}")
         _REGISTRY[kind][name] = component
+        if _LOADING:
+            _ORIGIN[(kind, name)] = _LOADING[-1]
         return component
 
     return add
@@ -68,10 +146,20 @@ def names(kind: str) -> tuple[str, ...]:
     return BUILT_IN[kind] + tuple(n for n in _REGISTRY[kind] if n not in BUILT_IN[kind])
 
 
+def known(kind: str, name: str) -> bool:
+    """Whether a config may pick `name` for `kind`: a built-in, a loaded plugin's, or an installed plugin's (loaded then)."""
+    if name in names(kind):
+        return True
+    installed()
+    return name in names(kind)
+
+
 def get(kind: str, name: str) -> Any:
-    """The component registered as `name` (importing the module that holds the built-in ones)."""
+    """The component registered as `name` (importing the module that holds the built-in ones, or the installed plugins)."""
     if name in BUILT_IN[kind] and name not in _REGISTRY[kind]:
         importlib.import_module(_HOME[kind])
+    if name not in _REGISTRY[kind]:
+        installed()
     if name not in _REGISTRY[kind]:
         raise PluginError(f"no {kind} named '{name}' (registered: {', '.join(names(kind)) or 'none'})")
     return _REGISTRY[kind][name]
@@ -81,10 +169,38 @@ def _source(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
+def installed() -> dict[str, dict[str, str]]:
+    """Import (once) every plugin installed as a pip package, the entry points of group `mjx_space.plugins`; their records
+    by entry point: name, package and version, file, sha256 of its source (PluginError, one line, if one cannot import)."""
+    global _INSTALLED
+    if _INSTALLED is not None:
+        return _INSTALLED
+    from importlib.metadata import entry_points
+
+    found = {}
+    for ep in sorted(entry_points(group=GROUP), key=lambda e: e.name):
+        package = f"{ep.dist.name} {ep.dist.version}" if ep.dist is not None else "unknown package"
+        key = f"{ep.name} = {ep.value}"
+        _LOADING.append(key)
+        try:
+            module = importlib.import_module(ep.module)
+        except Exception as e:  # a package may fail in any way: say which and how, in one line
+            first = str(e).splitlines()[0] if str(e) else ""
+            raise PluginError(f"installed plugin '{ep.name}' ({package}, entry point group {GROUP}): cannot import {ep.module} "
+                              f"({type(e).__name__}: {first}); fix or uninstall that package") from None
+        finally:
+            _LOADING.pop()
+        path = Path(module.__file__)
+        found[key] = {"plugin": key, "package": package, "file": str(path), "sha256": _source(path)}
+    _INSTALLED = found
+    return found
+
+
 def load(plugin: str) -> dict[str, str]:
     """Import one plugin (a .py file's path, or a module's dotted name) once; its record: name, file, sha256 of its source."""
     if plugin in _LOADED:
         return _LOADED[plugin]
+    _LOADING.append(plugin)
     try:
         if plugin.endswith(".py"):
             path = Path(plugin).resolve()
@@ -103,13 +219,18 @@ def load(plugin: str) -> dict[str, str]:
     except Exception as e:  # a plugin may fail in any way: say which and how, in one line
         first = str(e).splitlines()[0] if str(e) else ""
         raise PluginError(f"plugins: {plugin}: cannot import it ({type(e).__name__}: {first})") from None
+    finally:
+        _LOADING.pop()
     _LOADED[plugin] = {"plugin": plugin, "file": str(path), "sha256": _source(path)}
     return _LOADED[plugin]
 
 
-def records(plugins: tuple[str, ...]) -> list[dict[str, str]]:
-    """What results.json records of a config's plugins: each one's name, file and source hash (imported if need be)."""
-    return [load(p) for p in plugins]
+def records(plugins: tuple[str, ...], chosen: tuple[tuple[str, str], ...] = ()) -> list[dict[str, str]]:
+    """What results.json records of a config's plugins: each one's name, file and source hash (imported if need be), then
+    each installed plugin that registered one of the `chosen` (kind, name) components, with its package."""
+    out = [load(p) for p in plugins]
+    from_installed = {_ORIGIN.get(c) for c in chosen} & set(_INSTALLED or {})
+    return out + [(_INSTALLED or {})[key] for key in sorted(from_installed)]
 
 
 def _doc(component: Any) -> str:
@@ -127,13 +248,16 @@ def listing(plugins: tuple[str, ...] = ()) -> str:
     """Every registered component, kind by kind, with its one-line doc: the built-ins, then those of `plugins`."""
     for plugin in plugins:
         load(plugin)
+    installed()
     for kind in KINDS:
         importlib.import_module(_HOME[kind])
     lines = []
     for kind in KINDS:
         lines.append(f"{kind}:")
         for name in names(kind):
-            where = "built-in" if name in BUILT_IN[kind] else getattr(_REGISTRY[kind][name], "__module__", "") or "plugin"
+            origin = (_INSTALLED or {}).get(_ORIGIN.get((kind, name), ""))
+            where = ("built-in" if name in BUILT_IN[kind] else f"installed: {origin['package']}" if origin
+                     else getattr(_REGISTRY[kind][name], "__module__", "") or "plugin")
             lines.append(f"  {name:<14} {_doc(_REGISTRY[kind][name]) or '-'}  [{where}]")
         if not names(kind):
             lines.append("  (none registered)")

@@ -1,8 +1,11 @@
-"""The chosen components tried on small inputs before a sweep does any work: a plugin that breaks its protocol is one line, exit 2.
+"""The chosen components tried at the sizes the run gives them before a sweep does any work: a plugin that breaks its
+protocol is one line, exit 2.
 
-Every check traces the component with `jax.eval_shape` (nothing is computed) and compares the shapes and
-dtypes it gives with what the pipeline reads; an exception raised while tracing it is reported the same
-way. The protocols: `model.Network`, `explore.Moves` (explorations), `worlds.World`, `measures`.
+Every check traces the component with `jax.eval_shape` (nothing is computed, so the real sizes cost nothing): an
+exploration at a room's n_transitions, the world's sense on both ends of those moves, the network at the batch's size
+and its encoder on the evaluation grid, each measure on the grid. The shapes and dtypes it gives are compared with what
+the pipeline reads; an exception raised while tracing it is reported the same way. The protocols: `model.Network`,
+`explore.Moves` (explorations), `worlds.World`, `measures` (and their `typing.Protocol` types in `mjx_space.types`).
 """
 
 from __future__ import annotations
@@ -20,7 +23,6 @@ from mjx_space.results import DIMS, METRICS, POSE_METRICS, SHARES
 from mjx_space.scene import SensorPose
 from mjx_space.worlds import World
 
-N = 4
 SHAPE = jax.ShapeDtypeStruct
 
 
@@ -64,41 +66,48 @@ def _base_in_room(name: str, explore_fn, spec: Exploration) -> None:
 
 
 def check(cfg: Config) -> None:
-    """ConfigError (one line) naming the first chosen component that breaks its protocol."""
+    """ConfigError (one line) naming the first chosen component that breaks its protocol at the sizes the run gives it."""
     body, spec = Body.of(cfg), Exploration.of(cfg)
     key = SHAPE((2,), jnp.uint32)
     w = get("world", cfg.world)
     if not isinstance(w, World):
         raise ConfigError(f"world '{cfg.world}': registered a {type(w).__name__}, expected a mjx_space.worlds.World")
     dim_s = w.dim_s(cfg.resolution)
+    n, b = cfg.n_transitions, cfg.batch_size
     for name in cfg.modes:
-        moves = _trace(f"exploration '{name}'", lambda k: get("exploration", name)(jax.random.wrap_key_data(k), n=N, spec=spec), key)
+        moves = _trace(f"exploration '{name}' (n = {n:,})",
+                       lambda k: get("exploration", name)(jax.random.wrap_key_data(k), n=n, spec=spec), key)
         if not isinstance(moves, Moves):
             raise ConfigError(f"exploration '{name}': gives a {type(moves).__name__}, expected a mjx_space.explore.Moves")
-        _expect(f"exploration '{name}': m", moves.m, (2, N, body.n_motors), "float32")
-        _expect(f"exploration '{name}': base", moves.base, (2, N, 2 + (cfg.hop_z > 0)), "float32")
+        _expect(f"exploration '{name}': m", moves.m, (2, n, body.n_motors), "float32")
+        _expect(f"exploration '{name}': base", moves.base, (2, n, 2 + (cfg.hop_z > 0)), "float32")
         if body.turns:
-            _expect(f"exploration '{name}': turn", moves.turn, (2, N), "float32")
+            _expect(f"exploration '{name}': turn", moves.turn, (2, n), "float32")
         _base_in_room(name, get("exploration", name), spec)
     env = _trace(f"world '{cfg.world}': sample", lambda k: w.sample(jax.random.wrap_key_data(k), spec), key)
-    z = SHAPE((N,), jnp.float32) if body.dim_p == 3 or cfg.hop_z > 0 else None
-    yaw = SHAPE((N,), jnp.float32) if body.turns else None
-    s = _trace(f"world '{cfg.world}': sense", lambda e, pose: w.sense(e, pose, cfg.resolution), env,
-               SensorPose(SHAPE((N, 2), jnp.float32), z, yaw))
-    _expect(f"world '{cfg.world}': sense", s, (N, cfg.resolution, cfg.resolution, w.channels), "uint8")
+    z = SHAPE((2, n), jnp.float32) if body.dim_p == 3 or cfg.hop_z > 0 else None
+    yaw = SHAPE((2, n), jnp.float32) if body.turns else None
+    s = _trace(f"world '{cfg.world}': sense (on 2 x {n:,} poses)", lambda e, pose: w.sense(e, pose, cfg.resolution), env,
+               SensorPose(SHAPE((2, n, 2), jnp.float32), z, yaw))
+    _expect(f"world '{cfg.world}': sense", s, (2, n, cfg.resolution, cfg.resolution, w.channels), "uint8")
     network = get("network", cfg.network)
     if not isinstance(network, Network):
         raise ConfigError(f"network '{cfg.network}': registered a {getattr(network, '__name__', type(network).__name__)}, expected a "
                           "mjx_space.model.Network (register Network(make=..., ...), not the Flax module itself: docs/extending.md)")
     model = network.make(cfg, body, dim_s, "float32")
-    m, ss = SHAPE((N, body.n_motors), jnp.float32), SHAPE((N, dim_s), jnp.float32)
-    params = _trace(f"network '{cfg.network}': init", lambda k, a, b: model.init(jax.random.wrap_key_data(k), a, b, a), key, m, ss)
-    h = _trace(f"network '{cfg.network}': encode", lambda p, a: model.apply(p, a, method="encode"), params, m)
-    _expect(f"network '{cfg.network}': encode", h, (N, cfg.dim_h), "float")
-    pred = _trace(f"network '{cfg.network}'", lambda p, a, b: model.apply(p, a, b, a), params, m, ss)
-    _expect(f"network '{cfg.network}': its prediction of s_t+1", pred, (N, dim_s), "float")
+    n_grid = len(motor_grid(cfg.grid_n, body.n_motors))
+    m, ss = SHAPE((b, body.n_motors), jnp.float32), SHAPE((b, dim_s), jnp.float32)
+    at_b = f"(a batch of {b})"
+    params = _trace(f"network '{cfg.network}': init {at_b}", lambda k, x, y: model.init(jax.random.wrap_key_data(k), x, y, x), key, m, ss)
+    h = _trace(f"network '{cfg.network}': encode {at_b}", lambda p, x: model.apply(p, x, method="encode"), params, m)
+    _expect(f"network '{cfg.network}': encode {at_b}", h, (b, cfg.dim_h), "float")
+    grid = SHAPE((n_grid, body.n_motors), jnp.float32)
+    h = _trace(f"network '{cfg.network}': encode (the {n_grid:,} grid states)", lambda p, x: model.apply(p, x, method="encode"),
+               params, grid)
+    _expect(f"network '{cfg.network}': encode (the {n_grid:,} grid states)", h, (n_grid, cfg.dim_h), "float")
+    pred = _trace(f"network '{cfg.network}' {at_b}", lambda p, x, y: model.apply(p, x, y, x), params, m, ss)
+    _expect(f"network '{cfg.network}': its prediction of s_t+1 {at_b}", pred, (b, dim_s), "float")
     taken = set(METRICS + POSE_METRICS + SHARES + DIMS) | {"final_loss", "run", "mode"}
-    n_grid = len(motor_grid(cfg.grid_n, body.n_motors))  # a measure sees the evaluation grid: its real size
     for name in cfg.measures:
         out = _trace(f"measure '{name}' (on the {n_grid:,} grid states)", measure(name), SHAPE((n_grid, cfg.dim_h), jnp.float32),
                      SHAPE((n_grid, body.dim_p), jnp.float32), SHAPE((n_grid, body.n_motors), jnp.float32))

@@ -154,22 +154,23 @@ def summarise(runs: list[dict], modes: tuple[str, ...]) -> dict:
 
 
 def format_summary(results: dict) -> str:
-    """A small table of medians and quartiles per mode."""
-    lines = [f"{'mode':8s} {'D0 median [q25, q75]':>28s} {'D10 median [q25, q75]':>28s}"]
+    """A small table of medians and quartiles per mode (the first column as wide as the longest mode's name)."""
+    w = max([8] + [len(mode) for mode in results["summary"]])
+    lines = [f"{'mode':{w}s} {'D0 median [q25, q75]':>28s} {'D10 median [q25, q75]':>28s}"]
     for mode, s in results["summary"].items():
         cell = lambda k: f"{s[k]['median']:.4f} [{s[k]['q25']:.4f}, {s[k]['q75']:.4f}]"
-        lines.append(f"{mode:8s} {cell('D0'):>28s} {cell('D10'):>28s}")
+        lines.append(f"{mode:{w}s} {cell('D0'):>28s} {cell('D10'):>28s}")
         if "D0_pose" in s:
-            lines.append(f"{'  pose':8s} {cell('D0_pose'):>28s} {cell('D10_pose'):>28s}")
+            lines.append(f"{'  pose':{w}s} {cell('D0_pose'):>28s} {cell('D10_pose'):>28s}")
     extra = measure_keys(results["runs"])
     for key in extra:
         lines.append(f"{key:28s} " + "  ".join(f"{mode} {s[key]['median']:.4g}" for mode, s in results["summary"].items()))
     first = next(iter(results["summary"].values()), {})
     if "dim_h_pr" in first:
-        lines.append(f"{'mode':8s} {'dim h: count, PR':>28s} {'dim p: count, PR':>28s}  (medians)")
+        lines.append(f"{'mode':{w}s} {'dim h: count, PR':>28s} {'dim p: count, PR':>28s}  (medians)")
         for mode, s in results["summary"].items():
             dims = lambda x: f"{s[f'dim_{x}_count']['median']:.0f}, {s[f'dim_{x}_pr']['median']:.2f}"
-            lines.append(f"{mode:8s} {dims('h'):>28s} {dims('p'):>28s}")
+            lines.append(f"{mode:{w}s} {dims('h'):>28s} {dims('p'):>28s}")
     return "\n".join(lines)
 
 

@@ -2,7 +2,7 @@
 
 A world is a `World(sample, sense, channels, batched)`, registered by name (`plugins.register("world", NAME)`):
   sample(key, spec) -> env        one room's environment, pure in key (spec: the run's `explore.Exploration`);
-  sense(env, pose, resolution) -> uint8 (n, R, R, channels)   for a flat SensorPose of n eyes;
+  sense(env, pose, resolution) -> uint8 (*L, R, R, channels)   for a SensorPose of leading dims L (a run asks for (2, n));
   channels: the values per pixel (dim_s = channels * R^2, the network's sensation);
   batched(spec): whether rooms may be vmapped (False: they are made one after the other, with lax.map).
 The room (our ray-cast camera) and the ether (a smooth random field, no pictures) are the two built in.
@@ -15,15 +15,15 @@ from typing import Any, Callable, NamedTuple
 
 from mjx_space.camera import render
 from mjx_space.ether import sample_ether, sense
-from mjx_space.plugins import register
+from mjx_space.plugins import SampleFn, SenseFn, register
 from mjx_space.room import sample_room
 
 
 class World(NamedTuple):
     """A world: how to sample one room's environment and what a sensor senses in it (see the module's docstring)."""
 
-    sample: Callable[[Any, Any], Any]
-    sense: Callable[[Any, Any, int], Any]
+    sample: SampleFn
+    sense: SenseFn
     channels: int = 3
     batched: Callable[[Any], bool] = lambda spec: True
 

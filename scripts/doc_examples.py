@@ -1,12 +1,12 @@
-"""The examples of docs/extending.md: each plugin file and YAML written into a folder, each command run there.
+"""The examples of docs/extending.md: the files of examples/ copied into a folder, each command of the page run there.
 
     python scripts/doc_examples.py [--page docs/extending.md] [--write]
 
-A fenced block ```LANG file=NAME is a file to write, ```bash a command to run in that folder (each one
-independently), ```text output=NAME what the command whose --out is out_NAME prints on stdout (the
-log goes to stderr), its wall time left out. Without
---write it runs every example and says whether the output blocks still match (digits aside);
-with --write it fills them with what ran here. tests/test_extending.py uses `examples` and `matches`.
+A fenced block ```LANG file=NAME shows examples/NAME (the two must be the same), ```bash a command to run in that
+folder (each one independently), ```text output=NAME what the command whose --out is out_NAME prints on stdout (the
+log goes to stderr), its wall time left out. Without --write it runs every example and says whether the output
+blocks still match (digits aside); with --write it fills them with what ran here. tests/test_extending.py uses
+`examples`, `folder`, `run` and `matches`.
 """
 
 from __future__ import annotations
@@ -35,6 +35,14 @@ def examples(page: str) -> tuple[dict[str, str], list[str], dict[str, str]]:
         elif "output" in attrs:
             outputs[attrs["output"]] = body
     return files, commands, outputs
+
+
+FOLDER = Path(__file__).parents[1] / "examples"
+
+
+def folder() -> dict[str, str]:
+    """The files of examples/ {name: text}: the plugins and their YAML."""
+    return {f.name: f.read_text() for f in sorted(FOLDER.iterdir()) if f.suffix in (".py", ".yaml")}
 
 
 def run(files: dict[str, str], command: str, folder: Path) -> str:
@@ -66,8 +74,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--write", action="store_true", help="fill the page's output blocks with what ran here")
     args = parser.parse_args(argv)
     page = args.page.read_text()
-    files, commands, outputs = examples(page)
-    stale = 0
+    shown, commands, outputs = examples(page)
+    files = folder()
+    stale = sum(files.get(name) != text for name, text in shown.items())
+    for name in (n for n, text in shown.items() if files.get(n) != text):
+        print(f"{name}: the page's file is not examples/{name}", flush=True)
     with tempfile.TemporaryDirectory() as tmp:
         for command in commands:
             name = name_of(command)

@@ -1,8 +1,10 @@
-"""Bring your own: every example of docs/extending.md runs and prints what the page says; bad plugins are refused."""
+"""Bring your own: every example in examples/ runs and prints what docs/extending.md says, the page shows the folder's files,
+mypy checks a plugin against the protocols; bad plugins are refused."""
 
 import hashlib
 import importlib.util
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -16,12 +18,15 @@ ROOT = Path(__file__).parents[1]
 spec = importlib.util.spec_from_file_location("doc_examples", ROOT / "scripts" / "doc_examples.py")
 doc_examples = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(doc_examples)
-FILES, COMMANDS, OUTPUTS = doc_examples.examples((ROOT / "docs" / "extending.md").read_text())
+SHOWN, COMMANDS, OUTPUTS = doc_examples.examples((ROOT / "docs" / "extending.md").read_text())
+FILES = doc_examples.folder()
 
 
-def test_the_page_has_an_example_of_each_extension_point():
-    assert {doc_examples.name_of(c) for c in COMMANDS} == set(OUTPUTS) == {"wide", "walk", "depth", "procrustes"}
-    assert {"wide_net.py", "walk.py", "depth.py", "procrustes.py"} <= set(FILES)
+def test_the_page_has_an_example_of_each_extension_point_and_shows_the_folders_files():
+    assert {doc_examples.name_of(c) for c in COMMANDS} == set(OUTPUTS) == {"wide", "walk", "depth", "procrustes", "template"}
+    assert {"wide_net.py", "walk.py", "depth.py", "procrustes.py"} <= set(SHOWN)
+    assert {name: FILES.get(name) for name in SHOWN} == SHOWN
+    assert set(FILES) == set(SHOWN) | {"template.py", "template.yaml"}
 
 
 @pytest.mark.slow
@@ -47,6 +52,58 @@ def test_the_procrustes_example_is_scipys_disparity():
         assert got == pytest.approx(want, rel=1e-4)
 
 
+def _template():
+    """examples/template.py imported as a module of its own (its components registered once per test session)."""
+    spec = importlib.util.spec_from_file_location("examples_template", ROOT / "examples" / "template.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules.setdefault("examples_template", module)
+    spec.loader.exec_module(sys.modules["examples_template"])
+    return sys.modules["examples_template"]
+
+
+def test_the_templates_measure_is_the_pearson_r_of_scipys_pairwise_distances_and_its_world_is_the_rooms_grey():
+    import jax
+    from scipy.spatial.distance import pdist
+    from scipy.stats import pearsonr
+
+    from mjx_space.camera import render
+    from mjx_space.room import sample_room
+
+    template = _template()
+    rng = np.random.default_rng(1)
+    for _ in range(3):
+        p = rng.uniform(-1, 1, size=(60, 2))
+        h = np.concatenate([p @ rng.normal(size=(2, 2)), rng.normal(size=(60, 1))], 1)
+        got = float(template.my_measure(h.astype(np.float32), p.astype(np.float32), None)["distance_r"])
+        assert got == pytest.approx(pearsonr(pdist(h), pdist(p))[0], abs=1e-5)
+    room, eyes = sample_room(jax.random.key(3)), rng.uniform(-1, 1, size=(5, 2)).astype(np.float32)
+    rgb = np.asarray(render(room, eyes, resolution=8)).astype(np.float64)
+    grey = np.asarray(template.grey(room, eyes, 8))
+    assert grey.shape == (5, 8, 8, 1) and grey.dtype == np.uint8
+    assert np.abs(grey[..., 0] - rgb.mean(-1)).max() <= 0.5 + 1e-4
+
+
+@pytest.mark.slow
+def test_mypy_checks_a_plugin_against_the_protocols(tmp_path):
+    """The examples pass mypy; a measure without grid_m and an exploration whose n is named otherwise do not."""
+    import os
+    import subprocess
+    import sys
+
+    pytest.importorskip("mypy")
+    (tmp_path / "wrong.py").write_text(
+        "import jax\nimport jax.numpy as jnp\nfrom mjx_space.explore import Moves\nfrom mjx_space.plugins import register\n\n\n"
+        "@register('measure', 'spread')\ndef spread(h: jax.Array, p: jax.Array) -> dict[str, jax.Array]:\n"
+        "    return {'spread': h.std()}\n\n\n@register('exploration', 'walk2')\n"
+        "def walk2(key: jax.Array, size: int, spec) -> Moves:\n    return Moves(jnp.zeros((2, size, 4)), jnp.zeros((2, size, 2)))\n")
+    files = [str(ROOT / "examples" / name) for name in FILES if name.endswith(".py")] + [str(tmp_path / "wrong.py")]
+    env = {**os.environ, "MYPYPATH": str(ROOT)}
+    done = subprocess.run([sys.executable, "-m", "mypy", "--follow-imports=silent", "--ignore-missing-imports", "--no-error-summary",
+                           "--cache-dir", str(tmp_path / "cache"), *files], capture_output=True, text=True, env=env, timeout=600)
+    errors = [line for line in done.stdout.splitlines() if ": error:" in line]
+    assert [(Path(e.split(":")[0]).name, int(e.split(":")[1])) for e in errors] == [("wrong.py", 7), ("wrong.py", 12)], done.stdout
+
+
 BAD = {
     "raises.py": "raise RuntimeError('no GPU here')\n",
     "flat_net.py": (
@@ -63,6 +120,12 @@ BAD = {
     "floaty.py": ("import jax.numpy as jnp\nfrom mjx_space.plugins import register\nfrom mjx_space.room import sample_room\n"
                   "from mjx_space.worlds import World\n"
                   "register('world', 'floaty')(World(lambda key, spec: sample_room(key), lambda env, pose, r: jnp.zeros(pose.xy.shape[:-1] + (r, r, 3))))\n"),
+    "fixed_net.py": (
+        "import flax.linen as nn\nimport jax.numpy as jnp\nfrom mjx_space.model import Network\nfrom mjx_space.plugins import register\n"
+        "class Fixed(nn.Module):\n    dim_s: int\n    def setup(self):\n        self.e, self.p = nn.Dense(3), nn.Dense(self.dim_s)\n"
+        "    def encode(self, m):\n        return self.e(m)\n    def __call__(self, m_t, s_t, m_tp1):\n"
+        "        return self.p(jnp.concatenate([self.encode(m_t), s_t], -1)).reshape(4, -1, self.dim_s).mean(1)\n"
+        "register('network', 'fixed')(Network(lambda cfg, body, dim_s, precision: Fixed(dim_s)))\n"),
     "far.py": ("import jax\nfrom mjx_space.explore import Moves\nfrom mjx_space.plugins import register\n"
                "@register('exploration', 'far')\ndef far(key, n, spec):\n"
                "    return Moves(jax.random.uniform(key, (2, n, 4), minval=-1, maxval=1), jax.numpy.full((2, n, 2), 20.0))\n"),
@@ -78,12 +141,14 @@ BAD = {
     ("plugins: [no_such_module_here]", "cannot import it (ModuleNotFoundError"),
     ("network: wider", "no network named 'wider'"),
     ("modes: [nominal, wander]", "no exploration named 'wander'"),
-    ("plugins: [flat_net.py]\n    network: flat", "network 'flat': encode: gives (4, 2) float32, expected (4, 3) float"),
+    ("plugins: [flat_net.py]\n    network: flat", "network 'flat': encode (a batch of 32): gives (32, 2) float32, expected (32, 3) float"),
     ("plugins: [vector.py]\n    measures: [vector]", "measure 'vector': 'vector': gives (3,) float32, expected () float"),
     ("plugins: [taken.py]\n    measures: [taken]", "measure 'taken': the name 'D0' is taken"),
     ("plugins: [raw_flax.py]\n    network: raw", "network 'raw': registered a Raw, expected a mjx_space.model.Network"),
-    ("plugins: [floaty.py]\n    world: floaty", "world 'floaty': sense: gives (4, 16, 16, 3) float32, expected (4, 16, 16, 3) uint8"),
-    ("plugins: [short.py]\n    modes: [short]", "exploration 'short': m: gives (2, 4, 3) float32, expected (2, 4, 4) float32"),
+    ("plugins: [floaty.py]\n    world: floaty", "world 'floaty': sense: gives (2, 64, 16, 16, 3) float32, expected (2, 64, 16, 16, 3) uint8"),
+    ("plugins: [short.py]\n    modes: [short]", "exploration 'short': m: gives (2, 64, 3) float32, expected (2, 64, 4) float32"),
+    ("plugins: [fixed_net.py]\n    network: fixed",
+     "network 'fixed': its prediction of s_t+1 (a batch of 32): gives (4, 768) float32, expected (32, 768) float"),
     ("plugins: [far.py]\n    modes: [far]", "exploration 'far': moves the base 20.00 m from the room's centre in x or y; a base must stay within +-1.5 m"),
 ])
 def test_bad_plugins_one_line_exit_2_nothing_written(tmp_path, capsys, monkeypatch, keys, needle):
@@ -172,3 +237,57 @@ def test_a_failure_inside_a_run_is_one_line_and_traceback_shows_it(tmp_path, cap
     assert "--traceback shows where" in err
     with pytest.raises(RuntimeError, match="broke at run time"):
         main(args + ["--traceback"])
+
+
+def _installed_package(root: Path, broken: bool = False) -> None:
+    """A plugin as pip installs one: a module and its dist-info, whose entry point in group mjx_space.plugins names it."""
+    (root / "mylab_plugins").mkdir()
+    (root / "mylab_plugins" / "__init__.py").write_text(
+        "raise ImportError('needs mylab-core')\n" if broken else
+        "from mjx_space.plugins import register\n@register('measure', 'mylab_spread')\ndef mylab_spread(h, p, m):\n"
+        "    \"\"\"The mean spread of h's coordinates (from an installed package).\"\"\"\n    return {'mylab_spread': h.std(0).mean()}\n")
+    info = root / "mylab_plugins-0.3.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: mylab-plugins\nVersion: 0.3\n")
+    (info / "entry_points.txt").write_text("[mjx_space.plugins]\nmylab = mylab_plugins\n")
+
+
+def test_a_plugin_installed_as_a_package_is_found_by_its_entry_point_and_recorded(tmp_path):
+    """No `plugins:` key: the sweep finds the measure through the entry point, results.json records the package and its
+    source's sha256, and `python -m mjx_space.plugins` lists it as installed (fresh processes: the registry is per process)."""
+    import os
+    import subprocess
+    import sys
+
+    site = tmp_path / "site"
+    site.mkdir()
+    _installed_package(site)
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(site), str(ROOT)])}
+    (tmp_path / "e.yaml").write_text("experiments:\n  tiny:\n    measures: [mylab_spread]\n    n_runs: 1\n    n_rooms: 1\n"
+                                     "    n_transitions: 64\n    n_epochs: 1\n    batch_size: 32\n    grid_n: 3\n    modes: [nominal]\n")
+    run = lambda *a: subprocess.run([sys.executable, "-m", *a], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
+    done = run("mjx_space.sweep", "--config", "e.yaml", "--experiment", "tiny", "--out", "out", "--no-progress")
+    assert done.returncode == 0, done.stderr
+    res = json.loads((tmp_path / "out" / "results.json").read_text())
+    source = site / "mylab_plugins" / "__init__.py"
+    assert res["plugins"] == [{"plugin": "mylab = mylab_plugins", "package": "mylab-plugins 0.3", "file": str(source),
+                               "sha256": hashlib.sha256(source.read_bytes()).hexdigest()}]
+    assert res["runs"][0]["mylab_spread"] > 0
+    listed = run("mjx_space.plugins")
+    assert listed.returncode == 0, listed.stderr
+    line = next(x for x in listed.stdout.splitlines() if x.split()[0] == "mylab_spread")
+    assert "from an installed package" in line and "[installed: mylab-plugins 0.3]" in line
+
+
+def test_an_installed_plugin_that_cannot_import_is_one_line_naming_its_package(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    _installed_package(tmp_path, broken=True)
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(tmp_path), str(ROOT)])}
+    done = subprocess.run([sys.executable, "-m", "mjx_space.plugins"], cwd=tmp_path, env=env, capture_output=True, text=True,
+                          timeout=300)
+    assert done.returncode == 2 and done.stderr.strip() == (
+        "error: installed plugin 'mylab' (mylab-plugins 0.3, entry point group mjx_space.plugins): cannot import mylab_plugins "
+        "(ImportError: needs mylab-core); fix or uninstall that package"), done.stderr

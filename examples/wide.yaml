@@ -1,0 +1,11 @@
+experiments:
+  wide:
+    plugins: [wide_net.py]
+    network: wide
+    n_runs: 2
+    n_rooms: 1
+    n_transitions: 256
+    n_epochs: 1
+    batch_size: 64
+    grid_n: 4
+    n_alphas: 3
