@@ -195,6 +195,37 @@ def write_outputs(out: Path, results: dict, embeddings: dict[str, dict]) -> list
     return written
 
 
+def rederive(folder: Path | str, today: str | None = None) -> tuple[dict, bool]:
+    """A finished sweep's claims tested again with today's `stats.claim_tests` on its recorded runs; where they differ from
+    the recorded `tests`, results.json gets the new ones, and `tests_rederived` the date and the tests they replace
+    (appended to any earlier re-derivation), and sweep.log a dated section with the new table. Returns the results and
+    whether anything changed. Nothing is retrained: the runs' numbers are the recorded ones."""
+    import datetime
+
+    from mjx_space.stats import claim_tests, format_tests
+
+    folder = Path(folder)
+    path = folder / "results.json"
+    if not path.is_file():
+        raise FileNotFoundError(f"{folder}: no results.json (a finished sweep's folder is needed)")
+    results = json.loads(path.read_text())
+    fresh = claim_tests(results["runs"])
+    if strict(fresh) == strict(results.get("tests")):
+        return results, False
+    today = today or datetime.date.today().isoformat()
+    history = list(results.get("tests_rederived", []))
+    history.append({"date": today, "by": "python -m mjx_space.sweep --report-only (stats.claim_tests on the recorded runs)",
+                    "replaced": results.get("tests", [])})
+    results["tests"], results["tests_rederived"] = fresh, history
+    atomic_write(path, json.dumps(strict(results), indent=1, allow_nan=False))
+    log = folder / "sweep.log"
+    if log.is_file():
+        atomic_write(log, log.read_text().rstrip("\n") + f"\n\n# re-derived on {today} by python -m mjx_space.sweep "
+                     "--report-only: the recorded runs, tested with that day's claims (the lines above are the sweep's own)\n"
+                     "paired Wilcoxon signed-rank tests of the paper's claims:\n" + format_tests(fresh) + "\n")
+    return results, True
+
+
 def load(folder: Path | str) -> tuple[dict, dict[str, np.ndarray]]:
     """A sweep's results.json and the embedding its figures draw: the median runs' if the folder has them, else run 0's ({} if none)."""
     folder = Path(folder)

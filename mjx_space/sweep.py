@@ -34,6 +34,23 @@ def write_failure(out: Path, error: OSError) -> str:
     return f"{out}: cannot write there ({what}); the checkpoints written before are whole: fix it, then add --resume"
 
 
+def report_only(out: Path) -> int:
+    """--report-only: the finished sweep's claims re-derived with today's tests (`results.rederive`), and printed."""
+    from mjx_space.results import rederive
+
+    try:
+        results, changed = rederive(out)
+    except (FileNotFoundError, KeyError, ValueError) as e:
+        print(f"error: {e if isinstance(e, FileNotFoundError) else f'{out}/results.json: cannot read its runs ({e})'}",
+              file=sys.stderr)
+        return EXIT_CONFIG
+    print("paired Wilcoxon signed-rank tests of the paper's claims:")
+    print(format_tests(results["tests"]))
+    print(f"{out / 'results.json'}: " + ("re-derived: today's tests written, the replaced ones kept under tests_rederived"
+                                         if changed else "its tests are today's already: nothing written"))
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     """The command line."""
     p = argparse.ArgumentParser(prog="python -m mjx_space.sweep", description="Run (or resume) a sweep: train every run and mode of an experiment, measure D, write results and figures.")
@@ -49,6 +66,9 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--traceback", action="store_true", help="on an error, print Python's full traceback too")
     p.add_argument("--check", action="store_true",
                    help="check the config, its plugins, its body and the memory it needs, then exit 0 (or 2) writing nothing")
+    p.add_argument("--report-only", action="store_true",
+                   help="train nothing: test the claims of the finished sweep in --out again with today's tests, and write "
+                        "them into its results.json (marked re-derived, with the date) where they differ")
     p.add_argument("--cpu-devices", type=int, metavar="N",
                    help="CPU cores exposed as JAX devices (default: MJX_SPACE_CPU_DEVICES, else every core)")
     p.add_argument("--no-compile-cache", action="store_true",
@@ -64,6 +84,8 @@ def main(argv: list[str] | None = None) -> int:
     """Command line entry point."""
     args = parser().parse_args(argv)
     out = args.out or Path("runs") / args.experiment
+    if args.report_only:
+        return report_only(out)
     try:
         cfg = load_config(args.experiment, args.config or default_file(), parse_set(args.set))
         if args.resume and not (out / "checkpoints" / "meta.json").exists():

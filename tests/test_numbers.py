@@ -73,7 +73,8 @@ def test_figure_2_table_is_results_paper():
 
 
 def test_claims_table_is_results_paper():
-    for t in claim_tests(PAPER["runs"]):
+    assert PAPER["tests"] == json.loads(json.dumps(claim_tests(PAPER["runs"])))  # the file's own tests are today's
+    for t in PAPER["tests"]:
         verdict = "yes" if t["p"] < 0.01 else f"not shown at {t['n']} runs"
         extra = f"; ratio of medians {t['ratio']:.2f}" if t["claim"] == "as_low_as" else ""
         row = (f"| {claim_label(t)} | {t['median_a']:.4f}, {t['median_b']:.4f} | {verdict}, p = {fmt_p(t['p'])} "

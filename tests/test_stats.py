@@ -57,3 +57,50 @@ def test_a_claim_not_shown_is_never_no_or_equal():
 def test_missing_modes_are_skipped():
     runs = runs_from({"nominal": [0.1, 0.2, 0.3], "dynamic": [0.2, 0.3, 0.5]})
     assert [(t["a"], t["b"]) for t in claim_tests(runs)] == [("nominal", "dynamic")]
+
+
+def test_report_only_rederives_a_sweeps_tests_keeps_what_they_replace_and_is_idempotent(tmp_path, capsys):
+    """An old results.json (a retired 'not greater' test) gets today's claims, scipy's p, the date and the replaced tests;
+    its sweep.log a dated section; a second pass writes nothing."""
+    import json
+
+    from mjx_space.sweep import main
+
+    rng = np.random.default_rng(2)
+    base = rng.uniform(0.1, 0.2, 10)
+    runs = runs_from({"nominal": list(base * 0.5), "static": list(base), "dynamic": list(base * 1.5 + 0.01 * rng.random(10))})
+    old = [{"measure": "D10", "a": "nominal", "b": "static", "claim": "not_greater", "alternative": "greater", "n": 10, "p": 0.99}]
+    (tmp_path / "results.json").write_text(json.dumps({"runs": runs, "tests": old}))
+    (tmp_path / "sweep.log").write_text("D10 nominal not > static ... no excess\n")
+    assert main(["--out", str(tmp_path), "--report-only"]) == 0
+    res = json.loads((tmp_path / "results.json").read_text())
+    assert [(t["measure"], t["a"], t["b"], t["claim"]) for t in res["tests"]] == list(CLAIMS)
+    fifth = res["tests"][4]
+    x, y = base / 20, base / 10
+    assert fifth["p"] == pytest.approx(wilcoxon(np.log(x / y) - np.log(MARGIN), alternative="less").pvalue)
+    (entry,) = res["tests_rederived"]
+    assert entry["replaced"] == old and len(entry["date"]) == 10
+    log = (tmp_path / "sweep.log").read_text()
+    assert log.startswith("D10 nominal not > static ... no excess\n") and f"# re-derived on {entry['date']}" in log
+    assert "D10 nominal <= 1.25 x static" in log.split("# re-derived")[1]
+    capsys.readouterr()
+    assert main(["--out", str(tmp_path), "--report-only"]) == 0
+    assert "its tests are today's already: nothing written" in capsys.readouterr().out
+    assert json.loads((tmp_path / "results.json").read_text()) == res
+    assert main(["--out", str(tmp_path / "none"), "--report-only"]) == 2
+
+
+def test_every_committed_sweeps_tests_are_todays():
+    """No committed results.json holds a test that today's stats would not give (`--report-only` re-derives them)."""
+    import json
+    from pathlib import Path
+
+    from mjx_space.results import strict
+
+    root = Path(__file__).parents[1]
+    stale = []
+    for path in sorted([*root.glob("docs/**/results.json"), *root.glob("results/**/results.json")]):
+        res = json.loads(path.read_text())
+        if "runs" in res and "tests" in res and strict(claim_tests(res["runs"])) != res["tests"]:
+            stale.append(str(path.relative_to(root)))
+    assert not stale, f"run python -m mjx_space.sweep --out DIR --report-only for: {stale[:5]}"
