@@ -119,6 +119,22 @@ experiments:
       joints: [theta1, theta2, theta3]
       ranges: [[-2.5, 2.5], [-1, 1], [-1, 1]]
 
+  # The Jaco (quick_jaco's body) at the paper's size, float32: the body whose workspace is close to isotropic (p's
+  # singular values 1 : 1.00 : 0.79) for the study dimension_estimators. Needs dm-control: pip install -e ".[robots]".
+  dim_jaco:
+    n_runs: 10
+    n_rooms: 10
+    n_transitions: 10000
+    n_epochs: 50
+    precision: float32
+    n_distractors: 0
+    body:
+      mjcf: package:dm_control/third_party/kinova/jaco_arm.xml
+      sensor: wristsite
+      joints: [joint_1, joint_2, joint_3, joint_4, joint_5, joint_6]
+      ranges: [[-3.14159265, 3.14159265], [2.0, 4.3], [1.0, 5.3], [-3.14159265, 3.14159265], [-3.14159265, 3.14159265], [-3.14159265, 3.14159265]]
+      height: 0.9
+
 # Studies: `python -m mjx_space.study NAME` runs each setting as a sweep into runs/study_NAME/LABEL and tests the claims,
 # registered in the study's folder before its first run, as one Holm family (docs/studies.md).
 studies:
@@ -381,3 +397,50 @@ studies:
       - {measure: drift_D10, setting: [new_rooms, plain, ether], a: nominal, b: same_rooms/nominal, direction: at_most, margin: 1.25}
       - {measure: drift_procrustes, setting: [new_rooms, plain, ether], a: nominal, b: same_rooms/nominal, direction: at_most, margin: 1.25}
       - {measure: D0_at_switch, setting: [new_rooms, plain, ether], a: nominal, b: same_rooms/nominal, direction: differs}
+
+  # The dimension study's claims 1 and 2 again, on estimators without a threshold, and an arm close to isotropic
+  # (docs/dimension.md, "The dimension claims on the new estimators"). Registered before any of its runs (this entry is in
+  # git first). Nominal mode (claims 1 and 2 concern nominal's h), 20 paired runs at the paper's size, float32; the Jaco
+  # in its three modes. One primary estimator per claim: claim 1 (dim_h 3: h has a third dimension with a 3-D body and not
+  # with the planar one) by sv3 / sv2, claim 2 (dim_h 5: h's dimension is higher with a 3-D body) by TwoNN on the motor
+  # sample; the other estimators are explored beside them. The Jaco has six motors, the others four: its runs pair with
+  # the planar body's by seed and index, not by their motor draws.
+  dimension_estimators:
+    description: "Does h take the sensor's dimension, by estimators without a threshold? Nominal, 20 paired runs per body at the paper's size; the Jaco (a workspace close to isotropic) in its three modes."
+    baseline: {experiment: dim_planar, set: {modes: [nominal]}}
+    runs: 20
+    seed: 0
+    tables: [directions, split, height]
+    figure: [sv3_sv2, id_twonn_h, dim_h_count]
+    settings:
+      planar: {}
+      lift: {experiment: dim_lift}
+      vertical: {experiment: dim_vertical}
+      flying: {experiment: dim_flying}
+      jaco: {experiment: dim_jaco, modes: [nominal, static, dynamic]}
+      planar_h5: {experiment: dim_planar_h5}
+      lift_h5: {experiment: dim_lift_h5}
+      vertical_h5: {experiment: dim_vertical_h5}
+      flying_h5: {experiment: dim_flying_h5}
+      jaco_h5: {experiment: dim_jaco, dim_h: 5}
+    claims:
+      - {measure: sv3_sv2, setting: [lift, vertical, flying, jaco], a: nominal, b: planar/nominal, direction: greater, text: "claim 1 by sv3 / sv2"}
+      - {measure: id_twonn_h, setting: [lift_h5, vertical_h5, flying_h5, jaco_h5], a: nominal, b: planar_h5/nominal, direction: greater, text: "claim 2 by TwoNN"}
+      - {measure: D0, setting: jaco, a: nominal, b: static, direction: less, text: "the paper's orderings in the Jaco"}
+      - {measure: D0, setting: jaco, a: static, b: dynamic, direction: less, text: "the paper's orderings in the Jaco"}
+      - {measure: D10, setting: jaco, a: nominal, b: dynamic, direction: less, text: "the paper's orderings in the Jaco"}
+      - {measure: D10, setting: jaco, a: static, b: dynamic, direction: less, text: "the paper's orderings in the Jaco"}
+    explore:
+      - {measure: id_twonn_h, setting: [lift, vertical, flying, jaco], a: nominal, b: planar/nominal, direction: greater}
+      - {measure: id_mle_h, setting: [lift, vertical, flying, jaco], a: nominal, b: planar/nominal, direction: greater}
+      - {measure: id_lpca_h, setting: [lift, vertical, flying, jaco], a: nominal, b: planar/nominal, direction: greater}
+      - {measure: dim_jac_count, setting: [lift, vertical, flying, jaco], a: nominal, b: planar/nominal, direction: greater}
+      - {measure: dim_h_count, setting: [lift, vertical, flying, jaco], a: nominal, b: planar/nominal, direction: greater}
+      - {measure: sv3_sv2, setting: [lift_h5, vertical_h5, flying_h5, jaco_h5], a: nominal, b: planar_h5/nominal, direction: greater}
+      - {measure: id_mle_h, setting: [lift_h5, vertical_h5, flying_h5, jaco_h5], a: nominal, b: planar_h5/nominal, direction: greater}
+      - {measure: id_lpca_h, setting: [lift_h5, vertical_h5, flying_h5, jaco_h5], a: nominal, b: planar_h5/nominal, direction: greater}
+      - {measure: dim_jac_count, setting: [lift_h5, vertical_h5, flying_h5, jaco_h5], a: nominal, b: planar_h5/nominal, direction: greater}
+      - {measure: dim_h_count, setting: [lift_h5, vertical_h5, flying_h5, jaco_h5], a: nominal, b: planar_h5/nominal, direction: greater}
+      - {measure: "dim_h_count@0.05", setting: [lift_h5, vertical_h5, flying_h5, jaco_h5], a: nominal, b: planar_h5/nominal, direction: greater}
+      - {measure: "dim_h_count@0.2", setting: [lift_h5, vertical_h5, flying_h5, jaco_h5], a: nominal, b: planar_h5/nominal, direction: greater}
+      - {measure: D10, setting: jaco, a: nominal, b: static, direction: at_most, margin: 1.25}
