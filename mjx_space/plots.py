@@ -284,8 +284,74 @@ def distances_figure(results: dict, embedding: dict, n_pairs: int = 20_000):
     return fig
 
 
+PATH_FILE = "path_run0.npz"  # lifetime.PATH_RUN0 (this module imports no JAX)
+
+
+def _path_d0(runs: list[dict], mode: str) -> tuple[np.ndarray, np.ndarray]:
+    """The epochs of a scheduled sweep's path and every run's D0 at them (runs x epochs)."""
+    recs = [r for r in runs if r["mode"] == mode and "path_D0" in r]
+    return np.asarray(recs[0]["path_epochs"]), np.array([[np.nan if x is None else x for x in r["path_D0"]] for r in recs], float)
+
+
+def _onto_p(h: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """h mapped onto the positions by the least-squares affine fit A h + b (in metres, as the metric's fit)."""
+    x = np.concatenate([h, np.ones((len(h), 1))], 1)
+    return x @ np.linalg.lstsq(x, p, rcond=None)[0]
+
+
+def lifetime_figure(settings: dict[str, tuple[list[dict], dict]], mode: str = "nominal"):
+    """h through a switch of worlds: each setting's D0 along its epochs (median and quartiles over the runs, the switch
+    dashed), and run 0's h at the switch, one and five epochs after it and at the end, mapped onto p by the affine fit
+    (dots coloured by the position's angle about the workspace's centre: a torn or folded h mixes the colours)."""
+    labels = list(settings)
+    first = settings[labels[0]][1]
+    epochs_all, switch = np.asarray(first["epochs"]), int(first["switch"])
+    picks = [e for e in (switch, switch + 1, switch + 5, int(epochs_all[-1])) if e in epochs_all]
+    fig = plt.figure(figsize=(2.3 * len(picks), 2.6 + 2.3 * len(labels)))
+    grid = fig.add_gridspec(1 + len(labels), len(picks), height_ratios=[1.3] + [1] * len(labels))
+    top = fig.add_subplot(grid[0, :])
+    colours = plt.get_cmap("tab10")
+    for k, label in enumerate(labels):
+        epochs, d0 = _path_d0(settings[label][0], mode)
+        med, q25, q75 = (np.nanquantile(d0, q, axis=0) for q in (0.5, 0.25, 0.75))
+        top.plot(epochs, med, "o-", ms=2.5, lw=1.2, color=colours(k), label=f"{label} ({len(d0)} runs)")
+        top.fill_between(epochs, q25, q75, color=colours(k), alpha=0.2, lw=0)
+    top.axvline(switch, color="k", ls="--", lw=0.8)
+    low, high = top.get_ylim()
+    if low > 0 and high / low > 3:
+        top.set_yscale("log")
+    top.text(switch, top.get_ylim()[1], " the switch", fontsize=7, va="top")
+    top.set_xlabel("epoch", fontsize=7)
+    top.set_ylabel(f"D0 of {mode}'s h (median, quartiles)", fontsize=7)
+    top.tick_params(labelsize=6)
+    top.legend(fontsize=6, loc="upper right", ncol=2)
+    for row, label in enumerate(labels, start=1):
+        runs, path = settings[label]
+        epochs, p = np.asarray(path["epochs"]), np.asarray(path["p"], float)[:, :2]
+        centre = p.mean(0)
+        angle = np.arctan2(p[:, 1] - centre[1], p[:, 0] - centre[0])
+        run0 = {r["run"]: r for r in runs if r["mode"] == mode}.get(0, {})
+        for col, epoch in enumerate(picks):
+            ax = fig.add_subplot(grid[row, col])
+            i = int(np.flatnonzero(epochs == epoch)[0])
+            q = _onto_p(np.asarray(path[mode][i], float), np.asarray(path["p"], float))[:, :2]
+            ax.scatter(p[:, 0], p[:, 1], s=14, facecolors="none", edgecolors="0.8", linewidths=0.5)
+            ax.scatter(q[:, 0], q[:, 1], s=2, c=angle, cmap="hsv", alpha=0.7)
+            d0 = run0.get("path_D0", [None] * len(epochs))[i]
+            when = "switch" if epoch == switch else f"switch + {epoch - switch}" if epoch - switch <= 5 else "end"
+            ax.set_title(f"{label}, epoch {epoch} ({when})" + (f"\nD0 {d0:.4f}" if d0 is not None else ""), fontsize=7)
+            ax.set_aspect("equal", adjustable="datalim")
+            ax.set_xticks([])
+            ax.set_yticks([])
+    fig.suptitle("h through the switch of worlds. Top: D0 over the runs. Below: run 0's h mapped onto the sensor's positions by "
+                 "the affine fit\n(dots, coloured by the position's angle about the centre) over the positions themselves (grey "
+                 "rings), seen from above", fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
 def save_all(out: Path, results: dict, embedding: dict) -> list[Path]:
-    """Write every figure of a sweep into out."""
+    """Write every figure of a sweep into out (path.png too where a schedule left h's path)."""
     written = [_save(dissimilarity_figure(results), out / "dissimilarity.png"),
                _save(profiles_figure(results), out / "profiles.png"),
                _save(spectra_figure(results), out / "spectra.png")]
@@ -295,6 +361,12 @@ def save_all(out: Path, results: dict, embedding: dict) -> list[Path]:
         written.append(_save(distances_figure(results, embedding), out / "distances.png"))
         if "yaw" in embedding and all("r2_pose" in r for r in results["runs"]):
             written.append(_save(yaw_figure(results, embedding), out / "embedding_yaw.png"))
+    if (out / PATH_FILE).is_file() and results["runs"] and "path_D0" in results["runs"][0]:
+        with np.load(out / PATH_FILE) as z:
+            path = dict(z)
+        if int(path["switch"]) >= 0:
+            for mode in results["config"]["modes"][:1]:
+                written.append(_save(lifetime_figure({results["experiment"]: (results["runs"], path)}, mode), out / "path.png"))
     return written
 
 

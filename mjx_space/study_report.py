@@ -296,4 +296,21 @@ def write(study: Study, folder: Path) -> dict:
     figure(res, folder / "study.png")
     study_tables.runs_figure(res["_data"], study.figure, res["_per_run"], folder / "runs.png",
                              f"{study.name}: every run (dots; a run's values joined across the settings), medians as bars")
+    path_figure(study, folder, res["_data"])
     return plain
+
+
+def path_figure(study: Study, folder: Path, data: dict) -> None:
+    """path.png: h through the switch of worlds in every setting whose schedule left run 0's path (`plots.lifetime_figure`)."""
+    import numpy as np
+
+    from mjx_space.plots import PATH_FILE, _save, lifetime_figure
+
+    settings = {}
+    for label in study.settings:
+        file, runs = folder / label / PATH_FILE, data[label]["runs"]
+        if file.is_file() and runs and "path_D0" in runs[0]:
+            with np.load(file) as z:
+                settings[label] = (runs, dict(z))
+    if settings and all(int(s[1]["switch"]) >= 0 for s in settings.values()):
+        _save(lifetime_figure(settings, study.config(next(iter(settings))).modes[0]), folder / "path.png")

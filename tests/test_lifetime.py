@@ -44,6 +44,17 @@ def test_one_world_twice_is_the_run_without_a_schedule_and_its_path_ends_at_the_
         assert a["D0"] != b["D0"] and b["drift_D0"] > 0
     with np.load(tmp_path / "switched" / lifetime.PATH_RUN0) as z:
         assert list(z["epochs"]) == [2, 4, 5, 6, 7, 8] and int(z["switch"]) == 4 and z["nominal"].shape == (6, 81, 3)
+    assert (tmp_path / "switched" / "path.png").stat().st_size > 10_000 and not (tmp_path / "plain" / "path.png").exists()
+
+
+def test_the_path_figure_maps_h_onto_p_by_the_affine_fit():
+    """An invertible affine image of the positions maps back onto them exactly (numpy's own least squares aside)."""
+    from mjx_space.plots import _onto_p
+
+    rng = np.random.default_rng(0)
+    p = rng.uniform(-1.5, 1.5, size=(200, 2))
+    h = p @ rng.normal(size=(2, 3)) + rng.normal(size=3)
+    np.testing.assert_allclose(_onto_p(h, p), p, atol=1e-9)
 
 
 def test_a_phases_world_changes_the_pictures_and_not_the_motor_draws():
@@ -150,3 +161,21 @@ def test_resume_refuses_a_body_file_changed_since_its_checkpoints(tmp_path, monk
     xml.write_text(xml.read_text().replace("<mujoco", "<!-- edited -->\n<mujoco", 1))
     with pytest.raises(ConfigError, match="arm.xml changed since these checkpoints were written"):
         run_sweep(cfg, tmp_path / "out", "arm", resume=True, progress=False, log=lambda *_: None)
+
+
+def test_a_lifetime_study_draws_h_through_the_switch_in_every_setting(tmp_path):
+    """The study's report writes path.png from the settings' path_run0.npz, and it says which settings it drew."""
+    import yaml
+
+    from mjx_space.study import main as study_main
+
+    life = {"baseline": "tiny", "runs": 2, "settings": {
+        "same": {"schedule": [{"epochs": 4}, {"epochs": 4, "restart_lr": True}]},
+        "plain": {"schedule": SWITCH}},
+        "claims": [{"measure": "drift_D0", "a": "plain/nominal", "b": "same/nominal", "direction": "at_most", "margin": 1.25}]}
+    path = tmp_path / "my.yaml"
+    path.write_text(yaml.safe_dump({"experiments": {"tiny": {**TINY, "n_runs": 2}}, "studies": {"life": life}}))
+    assert study_main(["life", "--config", str(path), "--out", str(tmp_path / "out"), "--no-progress"]) == 0
+    assert (tmp_path / "out" / "path.png").stat().st_size > 20_000
+    for label in ("same", "plain"):
+        assert (tmp_path / "out" / label / "path.png").exists()
