@@ -104,7 +104,7 @@ def test_figure_2b_names_the_median_runs_it_draws():
     retrained = PAPER["median_runs_retrained"]
     off = max(abs(retrained["runs"][str(run)][mode]["D0"]["ratio"] - 1) for mode, run in chosen.items())
     cpu = {"AMD EPYC": "an EPYC"}.get(retrained["cpu"], retrained["cpu"])
-    assert (f"(runs\n{chosen['nominal']}, {chosen['static']}, {chosen['dynamic']}, retrained from their seeds on {cpu}: "
+    assert (f"(runs {chosen['nominal']}, {chosen['static']}, {chosen['dynamic']}, retrained from their seeds on {cpu}: "
             f"D0 within {np.ceil(off * 100):.0f}% of the recorded)") in README
     with np.load(ROOT / "results" / "paper" / "embedding_median.npz") as z:
         assert {m: int(z[f"run_{m}"]) for m in MODES} == chosen
@@ -180,3 +180,17 @@ def test_the_readmes_sizes_knob_defaults_and_projection_are_the_configs_and_file
     assert [line.split()[0] for line in block[2:5]] == list(smoke.modes)
     assert [line[:28].strip() for line in block[6:11]] == [claim_label(t) for t in claim_tests(
         [{"run": r, "mode": m, "D0": 1.0, "D10": 1.0} for r in range(2) for m in MODES])]
+
+
+def test_the_readmes_content_line_is_the_content_studys_report():
+    """The README's one line on content: how many registered claims were tested and shown, and each one not shown's
+    paired ratio (the Hodges-Lehmann estimate), from docs/content_same_h/report.json."""
+    report = json.loads((ROOT / "docs" / "content_same_h" / "report.json").read_text())
+    line = next(x for x in README.splitlines() if x.startswith("- **Content**"))
+    tested = [c for c in report["claims"] if c["verdict"] in ("shown", "not shown")]
+    shown = sum(c["verdict"] == "shown" for c in tested)
+    assert f"{shown} of the {len(tested)} registered claims tested so far shown" in line and report["family_size"] == len(tested)
+    for c in tested:
+        if c["verdict"] == "not shown":
+            world = c["a"].split("/")[0]
+            assert f"{np.exp(c['hl']):.2f} x, not shown" in line and world in line, (world, line)
