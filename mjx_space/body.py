@@ -287,23 +287,24 @@ def sensor(m: jax.Array, base_xy: jax.Array | tuple = (0.0, 0.0), body: Body = D
     return SensorPose(p[..., :2], p[..., 2] if body.dim_p == 3 else None, None)
 
 
-def check_body(body: Body, grid_m: jax.Array, hop: float, hop_z: float = 0.0) -> None:
+def check_body(body: Body, grid_m: jax.Array, hop: float, hop_z: float = 0.0) -> tuple[str, ...]:
     """ConfigError (one line) when the body's workspace leaves the room: which share of the grid's sensor positions does.
 
     With hops of up to `hop` in x and y and `hop_z` in z, every eye must stay inside the walls and
-    between the objects' tops and the walls' (a sensor among the objects would be inside them).
+    between the objects' tops and the walls' (a sensor among the objects would be inside them). Returns the names of
+    the joints that never move the sensor (the camera's orientation is world-fixed in 3-D, so a wrist roll moves
+    nothing it sees): motors the agent has but that change nothing, as distractors do; the caller warns of them.
     """
     p = np.asarray(sensor_position(grid_m, jnp.zeros(2), body))
+    still: list[str] = []
     if body.mjcf is not None:
         m = np.asarray(grid_m)[:: max(1, len(grid_m) // 64)]
         at = np.asarray(sensor_position(m, jnp.zeros(2), body))
         for k, name in enumerate(body.mjcf.joints):
             moved = m.copy()
             moved[:, k] = np.where(m[:, k] > 0, m[:, k] - 0.5, m[:, k] + 0.5)
-            shift = np.abs(np.asarray(sensor_position(moved, jnp.zeros(2), body)) - at)
-            if shift.max() < 1e-6:
-                raise ConfigError(f"body: joint '{name}' does not move the sensor '{body.mjcf.sensor}' (is it below the sensor's "
-                                  "body in the tree?): leave it out of joints, or add n_distractors for motors that move nothing")
+            if np.abs(np.asarray(sensor_position(moved, jnp.zeros(2), body)) - at).max() < 1e-6:
+                still.append(name)
     xy_lim = HALF_SIZE - hop - 1e-3
     out = np.any(np.abs(p[:, :2]) > xy_lim, axis=1)
     z = p[:, 2] if p.shape[1] == 3 else np.full(len(p), EYE_HEIGHT)
@@ -312,3 +313,4 @@ def check_body(body: Body, grid_m: jax.Array, hop: float, hop_z: float = 0.0) ->
         raise ConfigError(f"body: {out.mean():.1%} of the evaluation grid's sensor positions leave the room (|x| or |y| over "
                           f"{xy_lim:.2f} m, or z outside ({OBJECT_TOP + hop_z:.2f}, {WALL_TOP - hop_z:.2f}) m; z spans "
                           f"{z.min():.2f}..{z.max():.2f} m): limit the joints' ranges or set the body's height")
+    return tuple(still)

@@ -232,7 +232,10 @@ def check_sweep(cfg: Config, out: Path, sharing: int = 1) -> dict[str, float]:
     need = memory.check(cfg, group // jax.process_count(), sharing)
     protocols.check(cfg)
     body = Body.of(cfg)
-    check_body(body, motor_grid(cfg.grid_n, body.n_motors), HOP, cfg.hop_z)
+    for name in check_body(body, motor_grid(cfg.grid_n, body.n_motors), HOP, cfg.hop_z):
+        print(f"warning: body: joint '{name}' does not move the sensor '{body.mjcf.sensor}' (the camera's orientation is "
+              "world-fixed): its motor moves nothing the agent sees, as a distractor's; leave it out of joints to drop it",
+              file=sys.stderr)
     if out.exists() and not out.is_dir():
         raise ConfigError(f"--out {out}: exists and is not a folder")
     return need

@@ -155,9 +155,22 @@ BAD = '<mujoco><worldbody><body name="b" pos="0 0 1.5"><joint name="ball" type="
     ("{mjcf: bad.xml, sensor: s, joints: [slide, slide], ranges: [[-0.1, 0.1], [-0.1, 0.1]]}", "joint 'slide' is listed twice"),
     ("{mjcf: massless.xml, sensor: s, joints: [yaw]}", "MuJoCo cannot compile it (Error: mass and inertia of moving bodies must be larger than mjMINVAL; Element name 'arm', id 1, line 1)"),
     ("{mjcf: mesh.xml, sensor: s, joints: [yaw]}", "MuJoCo cannot"),
-    ("{mjcf: still.xml, sensor: s, joints: [yaw, tip]}", "joint 'tip' does not move the sensor 's'"),
 ])
 def test_bad_mjcf_bodies_one_line_exit_2_nothing_written(tmp_path, capsys, monkeypatch, body, needle):
+    code, err = _sweep_with_body(tmp_path, capsys, monkeypatch, body)
+    assert code == 2 and len(err.splitlines()) == 1 and needle in err, err
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_joint_that_never_moves_the_sensor_is_a_named_warning_and_the_body_passes_its_check(tmp_path, capsys, monkeypatch):
+    code, err = _sweep_with_body(tmp_path, capsys, monkeypatch, "{mjcf: still.xml, sensor: s, joints: [yaw, tip]}", "--check")
+    assert code == 0 and not (tmp_path / "out").exists(), err
+    warned = [line for line in err.splitlines() if line.startswith("warning:")]
+    assert len(warned) == 1 and "joint 'tip' does not move the sensor 's'" in warned[0] and "yaw" not in warned[0], err
+
+
+def _sweep_with_body(tmp_path, capsys, monkeypatch, body: str, *flags: str) -> tuple[int, str]:
+    """The tiny sweep of one MJCF body (files of bad bodies written beside it): its exit code and its stderr."""
     monkeypatch.chdir(tmp_path)
     (tmp_path / "bad.xml").write_text(BAD)
     (tmp_path / "broken.xml").write_text("<mujoco><worldbody><body>")
@@ -169,10 +182,8 @@ def test_bad_mjcf_bodies_one_line_exit_2_nothing_written(tmp_path, capsys, monke
         (tmp_path / f"{name}.xml").write_text(f"<mujoco>{extra}<worldbody>{arm.format(geom=geom, tip=child)}</worldbody></mujoco>")
     (tmp_path / "e.yaml").write_text(f"experiments:\n  tiny:\n    n_runs: 1\n    n_rooms: 1\n    n_transitions: 64\n    n_epochs: 1\n"
                                      f"    batch_size: 32\n    grid_n: 3\n    body: {body}\n")
-    code = main(["--experiment", "tiny", "--config", "e.yaml", "--out", "out", "--no-progress"])
-    err = capsys.readouterr().err.strip()
-    assert code == 2 and len(err.splitlines()) == 1 and needle in err, err
-    assert not (tmp_path / "out").exists()
+    code = main(["--experiment", "tiny", "--config", "e.yaml", "--out", "out", "--no-progress", *flags])
+    return code, capsys.readouterr().err.strip()
 
 
 def test_twonn_finds_the_dimension_of_uniform_points_and_none_on_a_lattice():
