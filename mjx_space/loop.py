@@ -222,9 +222,14 @@ def sources(cfg: Config) -> dict:
     return out
 
 
-def check_sweep(cfg: Config, out: Path, sharing: int = 1) -> dict[str, float]:
+def _warn(line: str) -> None:
+    print(f"warning: {line}", file=sys.stderr)
+
+
+def check_sweep(cfg: Config, out: Path, sharing: int = 1, warn: Callable[[str], None] = _warn) -> dict[str, float]:
     """Everything that can refuse a sweep before it writes anything (ConfigError in one line): the devices' grouping, the
-    memory, the chosen components on small inputs, the body's workspace, the output folder; returns the memory estimate."""
+    memory, the chosen components on small inputs, the body's workspace, the output folder; returns the memory estimate.
+    What is allowed but likely unmeant (a joint that moves nothing the camera sees) goes to `warn`, a line each."""
     try:
         group = devices.group_size(cfg.runs_per_step)
     except ValueError as e:
@@ -233,9 +238,8 @@ def check_sweep(cfg: Config, out: Path, sharing: int = 1) -> dict[str, float]:
     protocols.check(cfg)
     body = Body.of(cfg)
     for name in check_body(body, motor_grid(cfg.grid_n, body.n_motors), HOP, cfg.hop_z):
-        print(f"warning: body: joint '{name}' does not move the sensor '{body.mjcf.sensor}' (the camera's orientation is "
-              "world-fixed): its motor moves nothing the agent sees, as a distractor's; leave it out of joints to drop it",
-              file=sys.stderr)
+        warn(f"body: joint '{name}' does not move the sensor '{body.mjcf.sensor}' (the camera's orientation is world-fixed): "
+             "its motor moves nothing the agent sees, as a distractor's; leave it out of joints to drop it")
     if out.exists() and not out.is_dir():
         raise ConfigError(f"--out {out}: exists and is not a folder")
     return need

@@ -2,6 +2,7 @@
 
     python -m mjx_space.study --list
     python -m mjx_space.study NAME [--config F] [--out DIR] [--only LABEL ...] [--resume] [--report-only] [--dask [SCHEDULER]]
+    python -m mjx_space.study NAME --check      # every setting's config, plugins and body at its real sizes; writes nothing
 
 Each setting is a sweep into OUT/LABEL (default OUT: runs/study_NAME); a finished one is skipped, an unfinished one
 continues with --resume. Before the first run the claims are registered in OUT/registration.json. With --dask each
@@ -185,12 +186,31 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--only", nargs="+", metavar="LABEL", help="run these settings only (the report takes every setting's files)")
     p.add_argument("--resume", action="store_true", help="continue the settings that have unfinished checkpoints")
     p.add_argument("--report-only", action="store_true", help="run nothing: write the report from the folder's files")
+    p.add_argument("--check", action="store_true",
+                   help="run nothing: check every setting (config, plugins, body, memory) at its real sizes, write nothing")
     p.add_argument("--dask", nargs="?", const="", metavar="SCHEDULER",
                    help="run the settings as Dask tasks: on the scheduler at this address, or on a local cluster (one worker per core)")
     p.add_argument("--cpu-devices", type=int, metavar="N", help="local runs: CPU cores exposed as JAX devices (default: every core)")
     p.add_argument("--workers", type=int, metavar="N", help="--dask without a scheduler: worker processes (default: one per core)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar (local runs)")
     return p
+
+
+def check(study: Study, folder: Path, labels: list[str]) -> list[str]:
+    """Each setting through the sweep's own checks (ConfigError naming the setting); its 'ok' line. Writes nothing."""
+    from mjx_space import devices
+    from mjx_space.loop import check_sweep
+
+    lines = []
+    for label in labels:
+        cfg = study.config(label)
+        try:
+            need = check_sweep(cfg.replace(precision=devices.precision_for(cfg.precision)), folder / label,
+                               warn=lambda line: print(f"warning: setting '{label}': {line}", file=sys.stderr))
+        except ConfigError as e:
+            raise ConfigError(f"setting '{label}': {e}") from None
+        lines.append(f"ok: {label}: {cfg.n_runs} runs x {len(cfg.modes)} modes, about {need['total'] / 1e9:.1f} GB of memory")
+    return lines
 
 
 def listing(path: Path) -> str:
@@ -221,6 +241,13 @@ def main(argv: list[str] | None = None) -> int:
             raise ConfigError(f"--only: no setting '{unknown[0]}' in study '{study.name}' (settings: {', '.join(study.settings)})")
         if folder.exists() and not folder.is_dir():
             raise ConfigError(f"--out {folder}: exists and is not a folder")
+        if args.check:
+            from mjx_space import devices
+
+            devices.use_cpu_cores(args.cpu_devices)
+            print("\n".join(check(study, folder, labels)))
+            print(f"ok: study {study.name} can run here ({len(labels)} settings); nothing was written")
+            return 0
         if args.report_only and not folder.is_dir():
             raise ConfigError(f"--report-only: no study folder {folder} (give the folder the study ran into with --out)")
         if not args.report_only:

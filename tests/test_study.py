@@ -63,6 +63,21 @@ def test_a_bad_study_is_one_line_and_nothing_is_written(tmp_path, capsys, change
     assert not (tmp_path / "out").exists()
 
 
+def test_check_passes_every_setting_or_names_the_one_that_fails_and_writes_nothing(tmp_path, capsys):
+    path = study_file(tmp_path)
+    assert study_main(["demo", "--config", str(path), "--out", str(tmp_path / "out"), "--check"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert [line.split(":")[1].strip() for line in out[:2]] == ["default", "h4"] and "nothing was written" in out[-1]
+    (tmp_path / "low.xml").write_text('<mujoco><worldbody><body name="b"><joint name="slide" type="slide"/><geom size="0.1"/>'
+                                      '<site name="s"/></body></worldbody></mujoco>')
+    low = {"mjcf": str(tmp_path / "low.xml"), "sensor": "s", "joints": ["slide"], "ranges": [[-0.1, 0.1]], "height": 0.1}
+    path = study_file(tmp_path, settings={"default": {}, "h4": {"dim_h": 4, "body": low}})
+    assert study_main(["demo", "--config", str(path), "--out", str(tmp_path / "out"), "--check"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith("error: setting 'h4': body: ") and "leave the room" in err, err
+    assert not (tmp_path / "out").exists()
+
+
 def test_unknown_study_and_setting_are_one_line(tmp_path, capsys):
     path = study_file(tmp_path)
     assert study_main(["nope", "--config", str(path)]) == 2
