@@ -189,7 +189,9 @@ def test_the_readmes_content_line_is_the_content_studys_report():
     line = next(x for x in README.splitlines() if x.startswith("- **Content**"))
     tested = [c for c in report["claims"] if c["verdict"] in ("shown", "not shown")]
     shown = sum(c["verdict"] == "shown" for c in tested)
-    assert f"{shown} of the {len(tested)} registered claims tested so far shown" in line and report["family_size"] == len(tested)
+    registered = len(json.loads((ROOT / "docs" / "content_same_h" / "registration.json").read_text())["claims"])
+    so_far = " tested so far" if len(tested) < registered else ""
+    assert f"{shown} of the {len(tested)} registered claims{so_far} shown" in line and report["family_size"] == len(tested)
     for c in tested:
         if c["verdict"] == "not shown":
             world = c["a"].split("/")[0]
