@@ -323,7 +323,7 @@ def lifetime_figure(settings: dict[str, tuple[list[dict], dict]], mode: str = "n
     top.text(switch, top.get_ylim()[1], " the switch", fontsize=7, va="top")
     top.set_xlabel("epoch", fontsize=7)
     top.set_ylabel(f"D0 of {mode}'s h (median, quartiles)", fontsize=7)
-    top.tick_params(labelsize=6)
+    top.tick_params(which="both", labelsize=6)
     top.legend(fontsize=6, loc="upper right", ncol=2)
     for row, label in enumerate(labels, start=1):
         runs, path = settings[label]
