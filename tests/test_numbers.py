@@ -182,17 +182,18 @@ def test_the_readmes_sizes_knob_defaults_and_projection_are_the_configs_and_file
         [{"run": r, "mode": m, "D0": 1.0, "D10": 1.0} for r in range(2) for m in MODES])]
 
 
-def test_the_readmes_content_line_is_the_content_studys_report():
-    """The README's one line on content: how many registered claims were tested and shown, and each one not shown's
-    paired ratio (the Hodges-Lehmann estimate), from docs/content_same_h/report.json."""
-    report = json.loads((ROOT / "docs" / "content_same_h" / "report.json").read_text())
-    line = next(x for x in README.splitlines() if x.startswith("- **Content**"))
+@pytest.mark.parametrize("prefix, study", [("- **Content**", "content_same_h"), ("- **Lifetime**", "content_lifetime")])
+def test_the_readmes_content_lines_are_their_studys_reports(prefix, study):
+    """The README's line on each content study: how many registered claims were tested and shown, and each one not
+    shown's paired ratio (the Hodges-Lehmann estimate) with its world, from the study's report.json."""
+    report = json.loads((ROOT / "docs" / study / "report.json").read_text())
+    line = next(x for x in README.splitlines() if x.startswith(prefix))
     tested = [c for c in report["claims"] if c["verdict"] in ("shown", "not shown")]
     shown = sum(c["verdict"] == "shown" for c in tested)
-    registered = len(json.loads((ROOT / "docs" / "content_same_h" / "registration.json").read_text())["claims"])
+    registered = len(json.loads((ROOT / "docs" / study / "registration.json").read_text())["claims"])
     so_far = " tested so far" if len(tested) < registered else ""
     assert f"{shown} of the {len(tested)} registered claims{so_far} shown" in line and report["family_size"] == len(tested)
     for c in tested:
         if c["verdict"] == "not shown":
-            world = c["a"].split("/")[0]
-            assert f"{np.exp(c['hl']):.2f} x, not shown" in line and world in line, (world, line)
+            world = c["a"].split("/")[0].replace("_", " ")
+            assert f"{np.exp(c['hl']):.2f} x" in line and world in line.replace("_", " "), (world, line)
