@@ -150,7 +150,8 @@ def embedding_2d_figure(results: dict, embedding: dict):
     """
     p = embedding["p"]
     modes = _modes(results, embedding)
-    fig, axes = plt.subplots(1, len(modes), figsize=(3.4 * len(modes), 3.6), squeeze=False, sharex=True, sharey=True)
+    fig, axes = plt.subplots(1, len(modes), figsize=(max(3.4 * len(modes), 4.6), 4.0), squeeze=False, sharex=True,
+                             sharey=True, layout="constrained")
     for ax, mode in zip(axes[0], modes):
         h = np.asarray(embedding[mode], float)
         q = np.asarray(embedding[f"q_{mode}"], float)
@@ -258,7 +259,7 @@ def distances_figure(results: dict, embedding: dict, n_pairs: int = 20_000):
     """
     p = embedding["p"]
     modes = _modes(results, embedding)
-    fig, axes = plt.subplots(1, len(modes), figsize=(3.2 * len(modes), 3.6), squeeze=False, layout="constrained")
+    fig, axes = plt.subplots(1, len(modes), figsize=(max(3.2 * len(modes), 5.2), 3.6), squeeze=False, layout="constrained")
     rng = np.random.default_rng(0)
     n = p.shape[0]
     i, j = rng.integers(0, n, (2, n_pairs))

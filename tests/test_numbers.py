@@ -196,4 +196,4 @@ def test_the_readmes_content_lines_are_their_studys_reports(prefix, study):
     for c in tested:
         if c["verdict"] == "not shown":
             world = c["a"].split("/")[0].replace("_", " ")
-            assert f"{np.exp(c['hl']):.2f} x" in line and world in line.replace("_", " "), (world, line)
+            assert f"{np.exp(c['hl']):.2f} x, not shown" in line and world in line.replace("_", " "), (world, line)
