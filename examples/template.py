@@ -59,13 +59,19 @@ def grey(room: Room, pose: SensorPose, resolution: int) -> jax.Array:
     return jnp.round(rgb.astype(jnp.float32).mean(-1, keepdims=True)).astype(jnp.uint8)
 
 
-register("world", "my_world")(World(sample=lambda key, spec: sample_room(key, style=spec.style), sense=grey, channels=1,
-                                    batched=lambda spec: spec.style.objects != "replacement"))
+register("world", "my_world")(
+    World(
+        sample=lambda key, spec: sample_room(key, style=spec.style),
+        sense=grey,
+        channels=1,
+        batched=lambda spec: spec.style.objects != "replacement",
+    )
+)
 
 
 @register("measure", "my_measure")
 def my_measure(h: jax.Array, p: jax.Array, grid_m: jax.Array) -> dict[str, jax.Array]:
-    """The Pearson correlation of h's pairwise distances with the sensor positions' (1 when h is p rotated and scaled)."""
+    """Pearson's correlation of h's pairwise distances with the sensor positions' (1 if h is p rotated and scaled)."""
     pairs = jnp.triu_indices(h.shape[0], 1)
     d_h = jnp.linalg.norm(h[:, None] - h[None], axis=-1)[pairs]
     d_p = jnp.linalg.norm(p[:, None] - p[None], axis=-1)[pairs]

@@ -9,7 +9,8 @@ import re
 import statistics
 import sys
 import time
-from typing import Callable, NamedTuple
+from collections.abc import Callable
+from typing import NamedTuple
 
 import jax
 import numpy as np
@@ -33,7 +34,9 @@ def median_seconds(fn: Callable[[], object], repeats: int = 5) -> float:
 
 
 def bench_render(n: int = 16384, repeats: int = 5) -> float:
-    """Images/s of `render` at 16 x 16 with shadows, one room, eyes spread over the reachable area, split over every device."""
+    """Images/s of `render` at 16 x 16 with shadows, one room, eyes spread over the reachable area, split over every
+    device.
+    """
     room = ms.sample_room(jax.random.key(0))
     eyes = np.random.default_rng(0).uniform(-3.0, 3.0, (n, 2)).astype(np.float32)
     render = devices.over_batch(ms.render, (1,))
@@ -41,10 +44,14 @@ def bench_render(n: int = 16384, repeats: int = 5) -> float:
 
 
 def bench_render_3d(n: int = 16384, repeats: int = 5) -> float:
-    """Images/s of `render` as `bench_render`, the eyes at heights drawn between the objects' tops and the walls' (a SensorPose)."""
+    """Images/s of `render` as `bench_render`, the eyes at heights drawn between the objects' tops and the walls' (a
+    SensorPose).
+    """
     room = ms.sample_room(jax.random.key(0))
     rng = np.random.default_rng(0)
-    eyes = ms.SensorPose(rng.uniform(-3.0, 3.0, (n, 2)).astype(np.float32), rng.uniform(1.0, 1.95, n).astype(np.float32))
+    eyes = ms.SensorPose(
+        rng.uniform(-3.0, 3.0, (n, 2)).astype(np.float32), rng.uniform(1.0, 1.95, n).astype(np.float32)
+    )
     render = devices.over_batch(ms.render, (1,))
     return n / median_seconds(lambda: render(room, eyes), repeats)
 
@@ -80,7 +87,8 @@ def training_group(experiment: str = "paper", precision: str | None = None, data
 
 
 def bench_train(group: Group, repeats: int = 3) -> float:
-    """Training samples/s of a group, aggregated over its runs and modes: the median of `repeats` epochs after one that compiles.
+    """Training samples/s of a group, aggregated over its runs and modes: the median of `repeats` epochs after one that
+    compiles.
 
     One epoch per timed call of the sweep's own compiled chunk (the sweep runs chunk_epochs of them per call).
     """
@@ -93,8 +101,16 @@ def _epoch_samples(prog) -> int:
     return prog.group * len(prog.cfg.modes) * prog.train.steps_per_epoch * prog.cfg.batch_size
 
 
-PROFILE_PARTS = ("products", "casts", "layout copies", "element-wise, forward", "element-wise, backward", "optimiser (Adam)",
-                 "batch gather", "shuffle and other")
+PROFILE_PARTS = (
+    "products",
+    "casts",
+    "layout copies",
+    "element-wise, forward",
+    "element-wise, backward",
+    "optimiser (Adam)",
+    "batch gather",
+    "shuffle and other",
+)
 
 
 def _hlo_ops(hlo: str) -> dict[str, tuple[str, str, bool]]:
@@ -165,29 +181,44 @@ def profile_step(experiment: str = "paper", precision: str | None = None) -> dic
             each[name] = each.get(name, 0.0) + e["dur"] / 1e3
     n_dev = jax.local_device_count()
     per_step = {k: round(v / n_steps / n_dev, 3) for k, v in spent.items()}
-    largest = [{"instruction": name, "part": _part(*ops[name], name), "op_name": ops[name][1][-120:],
-                "ms_per_step": round(t / n_steps / n_dev, 3)} for name, t in sorted(each.items(), key=lambda kv: -kv[1])[:12]]
+    largest = [
+        {
+            "instruction": name,
+            "part": _part(*ops[name], name),
+            "op_name": ops[name][1][-120:],
+            "ms_per_step": round(t / n_steps / n_dev, 3),
+        }
+        for name, t in sorted(each.items(), key=lambda kv: -kv[1])[:12]
+    ]
     return {
         "ms_per_step": per_step,
         "largest": largest,
         "ms_per_step_ops_total": round(sum(per_step.values()), 3),
         "ms_per_step_wall": round(1e3 * wall / n_steps, 3),
         "samples_per_s": round(_epoch_samples(prog) / wall),
-        "experiment": experiment, "steps": n_steps, "precision": devices.precision_for(cfg.precision), **machine(),
+        "experiment": experiment,
+        "steps": n_steps,
+        "precision": devices.precision_for(cfg.precision),
+        **machine(),
     }
 
 
 def format_profile(p: dict) -> str:
     """The profile as a small table."""
     total = p["ms_per_step_ops_total"]
-    lines = [f"one training step of `{p['experiment']}`, per device ({p['devices']} {p['platform']} device(s), {p['cpu']}, "
-             f"{p['precision']}): "
-             f"{p['ms_per_step_wall']:.2f} ms wall, {p['samples_per_s']:,} samples/s",
-             f"{'part':24s} {'ms/step':>8s} {'share':>6s}"]
+    lines = [
+        (
+            f"one training step of `{p['experiment']}`, per device ({p['devices']} {p['platform']} device(s),"
+            f" {p['cpu']}, {p['precision']}): {p['ms_per_step_wall']:.2f} ms wall, {p['samples_per_s']:,} samples/s"
+        ),
+        f"{'part':24s} {'ms/step':>8s} {'share':>6s}",
+    ]
     lines += [f"{k:24s} {v:8.3f} {100 * v / total:5.0f}%" for k, v in p["ms_per_step"].items()]
     lines.append(f"{'sum of the ops':24s} {total:8.3f}")
-    lines.append("the largest instructions (ms per step): " + "; ".join(
-        f"{x['instruction']} ({x['part']}) {x['ms_per_step']:.3f}" for x in p.get("largest", [])[:6]))
+    lines.append(
+        "the largest instructions (ms per step): "
+        + "; ".join(f"{x['instruction']} ({x['part']}) {x['ms_per_step']:.3f}" for x in p.get("largest", [])[:6])
+    )
     return "\n".join(lines)
 
 
@@ -213,9 +244,18 @@ def floor(repeats: int = 5, steps: int = 50) -> dict:
     n_dev, batch, n_modes = jax.device_count(), 128, 3
     rng = np.random.default_rng(0)
     layers = [(2 * batch, k, n) for k, n in ENCODER] + [(batch, k, n) for k, n in PREDICTOR]
-    no_dx = {0, len(ENCODER), len(ENCODER) + 1}  # m's layer, and the first predictor layer's two inputs (h's part is tiny)
-    operands = lambda dtype: [tuple(jnp.asarray(rng.standard_normal((n_modes, *shape)), dtype)
-                                    for shape in ((b, k), (k, n), (b, n), (k, b), (n, k))) for b, k, n in layers]
+    no_dx = {
+        0,
+        len(ENCODER),
+        len(ENCODER) + 1,
+    }  # m's layer, and the first predictor layer's two inputs (h's part is tiny)
+    operands = lambda dtype: [
+        tuple(
+            jnp.asarray(rng.standard_normal((n_modes, *shape)), dtype)
+            for shape in ((b, k), (k, n), (b, n), (k, b), (n, k))
+        )
+        for b, k, n in layers
+    ]
     dot = lambda a, b: jnp.matmul(a, b, preferred_element_type=jnp.float32)
 
     def products(ops, acc):
@@ -226,7 +266,9 @@ def floor(repeats: int = 5, steps: int = 50) -> dict:
             out += [dot(x, w), dot(x_t, dy)] + ([] if i in no_dx else [dot(dy, w_t)])
         return ops, acc + sum(o[0, 0, 0] for o in out)
 
-    biases = [n for _, n in ENCODER] + [n for _, n in PREDICTOR[1:]]  # the first predictor layer's two kernels share one
+    biases = [n for _, n in ENCODER] + [
+        n for _, n in PREDICTOR[1:]
+    ]  # the first predictor layer's two kernels share one
     shapes = [(k, n) for k, n in ENCODER + PREDICTOR] + [(n,) for n in biases]
     tree = [jnp.asarray(rng.standard_normal((n_modes, *s)), jnp.float32) for s in shapes]
     tx = optax.adam(1e-3)
@@ -243,29 +285,43 @@ def floor(repeats: int = 5, steps: int = 50) -> dict:
 
     everywhere = lambda xs: jax.tree.map(lambda x: put_runs(np.broadcast_to(np.asarray(x), (n_dev, *x.shape))), xs)
     timings = {}
-    for name, step, carry in (("products, bfloat16", products, (operands(jnp.bfloat16), jnp.float32(0))),
-                              ("products, float32", products, (operands(jnp.float32), jnp.float32(0))),
-                              ("Adam's state, one pass", traffic, (tree, tree, tree, tree)),
-                              ("optax Adam", adam, (tree, tree, jax.vmap(tx.init)(tree)))):
+    for name, step, carry in (
+        ("products, bfloat16", products, (operands(jnp.bfloat16), jnp.float32(0))),
+        ("products, float32", products, (operands(jnp.float32), jnp.float32(0))),
+        ("Adam's state, one pass", traffic, (tree, tree, tree, tree)),
+        ("optax Adam", adam, (tree, tree, jax.vmap(tx.init)(tree))),
+    ):
         f, a = over_runs(jax.vmap(repeated(step))), everywhere(carry)
         timings[name] = round(1e3 * median_seconds(lambda f=f, a=a: f(a), repeats) / steps, 3)
     default = devices.precision_for("auto")
     bound = timings[f"products, {default}"] + timings["Adam's state, one pass"]
-    return {"ms_per_step": timings, "parameters_per_device": int(sum(x.size for x in tree)),
-            "samples_per_s_at_most": round(n_dev * n_modes * batch / (bound / 1e3)), "precision": default, **machine()}
+    return {
+        "ms_per_step": timings,
+        "parameters_per_device": int(sum(x.size for x in tree)),
+        "samples_per_s_at_most": round(n_dev * n_modes * batch / (bound / 1e3)),
+        "precision": default,
+        **machine(),
+    }
 
 
 def format_floor(f: dict) -> str:
     """The floor as a few lines."""
-    lines = [f"one training step's floor, per device ({f['devices']} {f['platform']} device(s) at once, "
-             f"{f['parameters_per_device']:,} parameters each):"]
+    lines = [
+        f"one training step's floor, per device ({f['devices']} {f['platform']} device(s) at once, "
+        f"{f['parameters_per_device']:,} parameters each):"
+    ]
     lines += [f"{k:24s} {v:8.3f} ms" for k, v in f["ms_per_step"].items()]
-    lines.append(f"products in {f['precision']} + one pass over Adam's state leave at most {f['samples_per_s_at_most']:,} samples/s")
+    lines.append(
+        f"products in {f['precision']} + one pass over Adam's state leave at most {f['samples_per_s_at_most']:,}"
+        " samples/s"
+    )
     return "\n".join(lines)
 
 
 def bench_metric(repeats: int = 7) -> float:
-    """Milliseconds for one D_alpha on the 2401-state grid, its pairs split over every device (`metric.dissimilarity_split`)."""
+    """Milliseconds for one D_alpha on the 2401-state grid, its pairs split over every device
+    (`metric.dissimilarity_split`).
+    """
     from mjx_space.explore import grid_positions
     from mjx_space.metric import dissimilarity_split
 
@@ -330,11 +386,20 @@ def project(experiment: str = "paper", log=print, precision: str | None = None) 
 def format_projection(p: dict) -> str:
     """The projection as a small table of stages."""
     total = p["projected_s"]["total"]
-    lines = [f"projection of `{p['experiment']}`: {p['groups']} groups of {p['runs_per_group']} run(s) on "
-             f"{p['devices']} {p['platform']} device(s) ({p['cpu']}); training in {p['precision']} at {p['train_samples_per_s']:,} samples/s",
-             f"{'stage':10s} {'measured once':>14s} {'whole sweep':>12s} {'share':>6s}"]
-    once = {"compile": p["seconds"]["compile"], "data": p["seconds"]["data"], "train": p["seconds"]["epoch"],
-            "metric": p["seconds"]["metric"]}
+    lines = [
+        (
+            f"projection of `{p['experiment']}`: {p['groups']} groups of {p['runs_per_group']} run(s) on {p['devices']}"
+            f" {p['platform']} device(s) ({p['cpu']}); training in {p['precision']} at {p['train_samples_per_s']:,}"
+            " samples/s"
+        ),
+        f"{'stage':10s} {'measured once':>14s} {'whole sweep':>12s} {'share':>6s}",
+    ]
+    once = {
+        "compile": p["seconds"]["compile"],
+        "data": p["seconds"]["data"],
+        "train": p["seconds"]["epoch"],
+        "metric": p["seconds"]["metric"],
+    }
     for k, v in p["projected_s"].items():
         if k != "total":
             unit = " /epoch" if k == "train" else (" /group" if k in ("data", "metric") else "")
@@ -346,8 +411,13 @@ def format_projection(p: dict) -> str:
 def machine() -> dict:
     """What a figure was measured on: the CPU (model, the flags that decide its speed), XLA's flags, the devices."""
     cpu = devices.cpu_info()
-    return {"cpu": cpu["model"], "cpu_flags": cpu["flags"], "xla_flags": os.environ.get("XLA_FLAGS", ""),
-            "devices": jax.device_count(), "platform": jax.default_backend()}
+    return {
+        "cpu": cpu["model"],
+        "cpu_flags": cpu["flags"],
+        "xla_flags": os.environ.get("XLA_FLAGS", ""),
+        "devices": jax.device_count(),
+        "platform": jax.default_backend(),
+    }
 
 
 def run(repeats: int = 5, train_at: str = "paper", log=print) -> dict:
@@ -380,18 +450,37 @@ def main(argv: list[str] | None = None) -> int:
     """Command line entry point."""
     parser = argparse.ArgumentParser(prog="python -m mjx_space.bench", description=__doc__)
     parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.add_argument("--cpu-devices", type=int, metavar="N", help="CPU cores exposed as JAX devices (default: every core)")
+    parser.add_argument(
+        "--cpu-devices", type=int, metavar="N", help="CPU cores exposed as JAX devices (default: every core)"
+    )
     parser.add_argument("--repeats", type=int, default=5, help="timed runs per stage (median)")
-    parser.add_argument("--profile", action="store_true", help="instead: one training step taken apart (ms per step per device)")
-    parser.add_argument("--floor", action="store_true",
-                        help="instead: what a training step cannot go below here (its products alone, one pass over Adam's state)")
-    parser.add_argument("--project", metavar="EXPERIMENT",
-                        help="instead: time one group of EXPERIMENT at full size and project the whole sweep")
-    parser.add_argument("--at", metavar="EXPERIMENT", default="paper",
-                        help="the experiment whose sizes training and --profile are timed at (default: paper)")
-    parser.add_argument("--precision", choices=PRECISIONS,
-                        help="for --profile and --project: train in this precision (default: the experiment's)")
-    parser.add_argument("--no-compile-cache", action="store_true", help="compile every program anew (default: the persistent cache)")
+    parser.add_argument(
+        "--profile", action="store_true", help="instead: one training step taken apart (ms per step per device)"
+    )
+    parser.add_argument(
+        "--floor",
+        action="store_true",
+        help="instead: what a training step cannot go below here (its products alone, one pass over Adam's state)",
+    )
+    parser.add_argument(
+        "--project",
+        metavar="EXPERIMENT",
+        help="instead: time one group of EXPERIMENT at full size and project the whole sweep",
+    )
+    parser.add_argument(
+        "--at",
+        metavar="EXPERIMENT",
+        default="paper",
+        help="the experiment whose sizes training and --profile are timed at (default: paper)",
+    )
+    parser.add_argument(
+        "--precision",
+        choices=PRECISIONS,
+        help="for --profile and --project: train in this precision (default: the experiment's)",
+    )
+    parser.add_argument(
+        "--no-compile-cache", action="store_true", help="compile every program anew (default: the persistent cache)"
+    )
     args = parser.parse_args(argv)
     if args.no_compile_cache:
         os.environ[devices.CACHE_ENV] = "off"
@@ -418,7 +507,9 @@ def main(argv: list[str] | None = None) -> int:
             text = format_projection(result)
         else:
             result = run(args.repeats, args.at, log=quiet)
-            text = "\n".join(f"{k:30s} {v:>14,}" if isinstance(v, int) else f"{k:30s} {v!s:>14}" for k, v in result.items())
+            text = "\n".join(
+                f"{k:30s} {v:>14,}" if isinstance(v, int) else f"{k:30s} {v!s:>14}" for k, v in result.items()
+            )
     except ValueError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

@@ -34,13 +34,22 @@ from mjx_space.motors import (  # noqa: F401  (the body's API: its description a
     wrist_reading,
 )
 from mjx_space.room import HALF_SIZE
-from mjx_space.scene import EYE_HEIGHT, FOVY_DEG, OBJECT_TOP, PITCH, WALL_TOP, SensorPose, camera_xyaxes  # noqa: F401  (PITCH: API)
+from mjx_space.scene import (
+    EYE_HEIGHT,
+    FOVY_DEG,
+    OBJECT_TOP,
+    WALL_TOP,
+    SensorPose,
+    camera_xyaxes,
+)  # noqa: F401  (PITCH: API)
 
 _COLOURS = ((0.8, 0.3, 0.2), (0.2, 0.6, 0.3), (0.2, 0.3, 0.8), (0.8, 0.7, 0.2), (0.6, 0.2, 0.7), (0.2, 0.7, 0.7))
 
 
 def body_spec(body: Body = DEFAULT) -> mujoco.MjSpec:
-    """The body as a MuJoCo spec: a base sliding in x and y, the arm's joints nested, the wrist and its camera (or the file's)."""
+    """The body as a MuJoCo spec: a base sliding in x and y, the arm's joints nested, the wrist and its camera (or the
+    file's).
+    """
     if body.mjcf is not None:
         return _file_spec(body.mjcf)
     spec = mujoco.MjSpec()
@@ -52,17 +61,31 @@ def body_spec(body: Body = DEFAULT) -> mujoco.MjSpec:
     base = spec.worldbody.add_body(name="base")
     for name, axis in (("base_x", [1, 0, 0]), ("base_y", [0, 1, 0])):
         base.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis)
-    base.add_geom(type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.2, 0.05, 0], pos=[0, 0, 0.05], rgba=[0.3, 0.3, 0.3, 1], **look)
-    base.add_geom(type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.03, 0, 0], fromto=[0, 0, 0, 0, 0, top],
-                  rgba=[0.3, 0.3, 0.3, 1], **look)
+    base.add_geom(
+        type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.2, 0.05, 0], pos=[0, 0, 0.05], rgba=[0.3, 0.3, 0.3, 1], **look
+    )
+    base.add_geom(
+        type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+        size=[0.03, 0, 0],
+        fromto=[0, 0, 0, 0, 0, top],
+        rgba=[0.3, 0.3, 0.3, 1],
+        **look,
+    )
     parent, links = base, body.links
     for k, length in enumerate(links, 1):
         segment = parent.add_body(name=f"segment{k}", pos=[0, 0, top] if k == 1 else [links[k - 2], 0, 0])
-        joint = segment.add_joint(name=f"theta{k}", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1] if planar or k == 1 else [0, 1, 0])
+        joint = segment.add_joint(
+            name=f"theta{k}", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1] if planar or k == 1 else [0, 1, 0]
+        )
         if not planar and k > 1:
             joint.limited, joint.range = mujoco.mjtLimited.mjLIMITED_TRUE, [-PITCH_RANGE, PITCH_RANGE]
-        segment.add_geom(type=mujoco.mjtGeom.mjGEOM_CAPSULE, size=[0.03, 0, 0], fromto=[0, 0, 0, length, 0, 0],
-                         rgba=[*_COLOURS[(k - 1) % len(_COLOURS)], 1], **look)
+        segment.add_geom(
+            type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+            size=[0.03, 0, 0],
+            fromto=[0, 0, 0, length, 0, 0],
+            rgba=[*_COLOURS[(k - 1) % len(_COLOURS)], 1],
+            **look,
+        )
         parent = segment
     end = [links[-1], 0, 0]
     if body.lifts:
@@ -88,7 +111,9 @@ PACKAGE = "package:"
 
 
 def mjcf_path(name: str) -> Path:
-    """The file an MJCF name means: a path, or `package:PKG/PATH` inside an installed Python package (a robot model a wheel ships)."""
+    """The file an MJCF name means: a path, or `package:PKG/PATH` inside an installed Python package (a robot model a
+    wheel ships).
+    """
     if not name.startswith(PACKAGE):
         return Path(name)
     package, _, inner = name.removeprefix(PACKAGE).partition("/")
@@ -111,16 +136,23 @@ def _file_spec(mjcf: MjcfBody) -> mujoco.MjSpec:
     if spec.site(mjcf.sensor) is None and spec.body(mjcf.sensor) is None:
         sites = [x.name for x in spec.sites if x.name]
         bodies = [x.name for x in spec.bodies if x.name and x.name != "world"]
-        raise ConfigError(f"body: sensor '{mjcf.sensor}' is neither a site nor a body of {mjcf.mjcf} "
-                          f"(sites: {', '.join(sites) or 'none'}; bodies: {', '.join(bodies) or 'none'})")
+        raise ConfigError(
+            f"body: sensor '{mjcf.sensor}' is neither a site nor a body of {mjcf.mjcf} "
+            f"(sites: {', '.join(sites) or 'none'}; bodies: {', '.join(bodies) or 'none'})"
+        )
     if twice := sorted({name for name in mjcf.joints if mjcf.joints.count(name) > 1}):
         raise ConfigError(f"body: joint '{twice[0]}' is listed twice in joints (one motor per joint)")
     for name in mjcf.joints:
         joint = spec.joint(name)
         if joint is None:
-            raise ConfigError(f"body: joint '{name}' is not in {mjcf.mjcf} (joints: {', '.join(j.name for j in spec.joints)})")
+            raise ConfigError(
+                f"body: joint '{name}' is not in {mjcf.mjcf} (joints: {', '.join(j.name for j in spec.joints)})"
+            )
         if joint.type not in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE):
-            raise ConfigError(f"body: joint '{name}' is a {joint.type.name.removeprefix('mjJNT_').lower()} joint (hinge and slide only)")
+            raise ConfigError(
+                f"body: joint '{name}' is a {joint.type.name.removeprefix('mjJNT_').lower()} joint (hinge and slide"
+                " only)"
+            )
     for geom in spec.geoms:  # kinematics only: no contacts, so that MJX takes any pair of geom types
         geom.contype, geom.conaffinity = 0, 0
     for pair in list(spec.pairs):
@@ -156,7 +188,9 @@ def _file_layout(body: Body) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.nda
         low.append(lo)
         high.append(hi)
     site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, mjcf.sensor)
-    kind, index = ("site", site) if site >= 0 else ("body", mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, mjcf.sensor))
+    kind, index = (
+        ("site", site) if site >= 0 else ("body", mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, mjcf.sensor))
+    )
     f32 = functools.partial(np.asarray, dtype=np.float32)
     return f32(model.qpos0), np.asarray(adr), f32(low), f32(high), kind, index
 
@@ -272,14 +306,18 @@ def sensor_position(m: jax.Array, base_xy: jax.Array | tuple = (0.0, 0.0), body:
 
 
 def sensor_pose(m: jax.Array, base_xy: jax.Array | tuple = (0.0, 0.0), body: Body = DEFAULT) -> jax.Array:
-    """World (x, y, yaw) of the camera, yaw in (-pi, pi] from MJX's frame (0 for the fixed camera), as `sensor_position`."""
+    """World (x, y, yaw) of the camera, yaw in (-pi, pi] from MJX's frame (0 for the fixed camera), as
+    `sensor_position`.
+    """
     if body.dim_p == 3:
         raise ValueError("sensor_pose: the turning camera is the planar arm's; use sensor_position for a body in 3-D")
     return _kinematics(m, base_xy, body, pose=True)
 
 
 def sensor(m: jax.Array, base_xy: jax.Array | tuple = (0.0, 0.0), body: Body = DEFAULT) -> SensorPose:
-    """The camera's SensorPose for motor states m and base positions: what the camera reads (heights and yaws only where the body has them)."""
+    """The camera's SensorPose for motor states m and base positions: what the camera reads (heights and yaws only where
+    the body has them).
+    """
     if body.turns:
         pose = sensor_pose(m, base_xy, body)
         return SensorPose(pose[..., :2], None, pose[..., 2])
@@ -288,7 +326,8 @@ def sensor(m: jax.Array, base_xy: jax.Array | tuple = (0.0, 0.0), body: Body = D
 
 
 def check_body(body: Body, grid_m: jax.Array, hop: float, hop_z: float = 0.0) -> tuple[str, ...]:
-    """ConfigError (one line) when the body's workspace leaves the room: which share of the grid's sensor positions does.
+    """ConfigError (one line) when the body's workspace leaves the room: which share of the grid's sensor positions
+    does.
 
     With hops of up to `hop` in x and y and `hop_z` in z, every eye must stay inside the walls and
     between the objects' tops and the walls' (a sensor among the objects would be inside them). Returns the names of
@@ -310,7 +349,9 @@ def check_body(body: Body, grid_m: jax.Array, hop: float, hop_z: float = 0.0) ->
     z = p[:, 2] if p.shape[1] == 3 else np.full(len(p), EYE_HEIGHT)
     out |= (z - hop_z <= OBJECT_TOP) | (z + hop_z >= WALL_TOP)
     if out.any():
-        raise ConfigError(f"body: {out.mean():.1%} of the evaluation grid's sensor positions leave the room (|x| or |y| over "
-                          f"{xy_lim:.2f} m, or z outside ({OBJECT_TOP + hop_z:.2f}, {WALL_TOP - hop_z:.2f}) m; z spans "
-                          f"{z.min():.2f}..{z.max():.2f} m): limit the joints' ranges or set the body's height")
+        raise ConfigError(
+            f"body: {out.mean():.1%} of the evaluation grid's sensor positions leave the room (|x| or |y| over "
+            f"{xy_lim:.2f} m, or z outside ({OBJECT_TOP + hop_z:.2f}, {WALL_TOP - hop_z:.2f}) m; z spans "
+            f"{z.min():.2f}..{z.max():.2f} m): limit the joints' ranges or set the body's height"
+        )
     return tuple(still)

@@ -3,7 +3,8 @@
 Rays are traced in each object's local frame. The agent's camera is placed by a `SensorPose`: it
 translates (at EYE_HEIGHT, or at the pose's heights) and, given yaws, turns about the vertical; without
 them its ray directions are constants. A first loop keeps one packed
-int32 per ray (distance and id of the nearest hit); a second derives normals, colours and shadow rays from it and packs each pixel's
+int32 per ray (distance and id of the nearest hit); a second derives normals, colours and shadow rays from it and packs
+each pixel's
 colour into one uint32 (see `_pack` and `shade` for why single outputs matter to XLA).
 """
 
@@ -18,7 +19,18 @@ import numpy as np
 
 from mjx_space.checks import check_last_dim, check_positive_int, check_range
 from mjx_space.room import DETAIL_CELL, HALF_SIZE, KINDS, N_SLOTS, SLOTS_PER_KIND, WALL_HEIGHT, Room
-from mjx_space.scene import AMBIENT, DIFFUSE, EYE_HEIGHT, FOVY_DEG, LIGHT_DIR, PITCH, SHININESS, SKY, SPECULAR, SensorPose  # noqa: F401
+from mjx_space.scene import (
+    AMBIENT,
+    DIFFUSE,
+    EYE_HEIGHT,
+    FOVY_DEG,
+    LIGHT_DIR,
+    PITCH,
+    SHININESS,
+    SKY,
+    SPECULAR,
+    SensorPose,
+)  # noqa: F401
 
 FAR = 100.0
 EPS = 1e-4
@@ -123,8 +135,13 @@ def _t_capsule(o, d, size):
     return t
 
 
-_T_KIND = {"box": _t_box, "sphere": _t_ellipsoid, "cylinder": _t_cylinder,
-           "capsule": _t_capsule, "ellipsoid": _t_ellipsoid}
+_T_KIND = {
+    "box": _t_box,
+    "sphere": _t_ellipsoid,
+    "cylinder": _t_cylinder,
+    "capsule": _t_capsule,
+    "ellipsoid": _t_ellipsoid,
+}
 
 
 def _n_kind(kind: str, q, size):
@@ -221,7 +238,9 @@ def _unpack(key):
 def _nearest_key(room: Room, o, d):
     """Packed (distance, id) of the nearest hit among objects, floor and walls (_MISS if none)."""
     init = jnp.full(_ray_shape(o, d), _MISS)
-    key = _over_slots(room, o, d, init, lambda key, t, i, active: jnp.minimum(key, jnp.where(active, _pack(t, i), _MISS)))
+    key = _over_slots(
+        room, o, d, init, lambda key, t, i, active: jnp.minimum(key, jnp.where(active, _pack(t, i), _MISS))
+    )
     key = jnp.minimum(key, _pack(_floor_t(o, d), FLOOR_ID))
     for w, tw in zip(WALL_IDS, _walls_t(o, d)):
         key = jnp.minimum(key, _pack(tw, w))
@@ -388,12 +407,15 @@ def _check_pose(room: Room, pose: SensorPose, resolution) -> int:
     if pose.yaw is not None:
         check_range("yaw", pose.yaw, -1e3, 1e3)
     if room.active.ndim != 1:
-        raise ValueError(f"room: expected one room (vmap over rooms for a batch), got active of shape {room.active.shape}")
+        raise ValueError(
+            f"room: expected one room (vmap over rooms for a batch), got active of shape {room.active.shape}"
+        )
     return resolution
 
 
 def _agent_view(room: Room, pose: SensorPose, resolution: int, fn, chunk: int = 64):
-    """Apply fn(hit, ray_d) to the agent's view from every eye of a flat pose (xy (n, 2), z and yaw (n,) or None), in chunks.
+    """Apply fn(hit, ray_d) to the agent's view from every eye of a flat pose (xy (n, 2), z and yaw (n,) or None), in
+    chunks.
 
     Two loops: the first keeps only the packed nearest hit per ray, so the intersections are
     materialised once before the second derives normals, colours and shadows from them. Without
@@ -432,7 +454,9 @@ def _bound(kernel, resolution: int, static: tuple):
 
 
 def as_pose(eye, yaw=None) -> SensorPose:
-    """A SensorPose of eyes given as one (an unchanged SensorPose) or as world (x, y) (..., 2) at EYE_HEIGHT, with optional yaws."""
+    """A SensorPose of eyes given as one (an unchanged SensorPose) or as world (x, y) (..., 2) at EYE_HEIGHT, with
+    optional yaws.
+    """
     if isinstance(eye, SensorPose):
         if yaw is not None:
             raise ValueError("yaw: give it in the SensorPose, not beside it")
@@ -507,5 +531,7 @@ def render_view(room: Room, eye, look_at, resolution: int = 256, fovy_deg: float
         return tuple(jnp.full_like(d[0], eye[i]) for i in range(3)), d
 
     keys = jax.lax.map(lambda row: _nearest_key(room, *rays(row)), rows)
-    packed = jax.lax.map(lambda a: shade(room, hit_from_key(room, *rays(a[0]), a[1]), rays(a[0])[1], shadows), (rows, keys))
+    packed = jax.lax.map(
+        lambda a: shade(room, hit_from_key(room, *rays(a[0]), a[1]), rays(a[0])[1], shadows), (rows, keys)
+    )
     return unpack_rgb(packed)

@@ -8,8 +8,9 @@ import json
 import logging
 import os
 import shutil
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import jax
 import orbax.checkpoint as ocp
@@ -24,7 +25,9 @@ DAMAGED = (OSError, ValueError, KeyError)  # what Orbax and tensorstore raise fo
 
 
 class _Abandoned(logging.Filter):
-    """Drops asyncio's "exception was never retrieved" records of a failed save, which the sweep has reported in one line."""
+    """Drops asyncio's "exception was never retrieved" records of a failed save, which the sweep has reported in one
+    line.
+    """
 
     def filter(self, record: logging.LogRecord) -> bool:
         return "never retrieved" not in record.getMessage()
@@ -42,8 +45,10 @@ class CheckpointMismatch(ConfigError):
 
 def _layout(tree: Any) -> dict[str, tuple]:
     """Every leaf of a state or of Orbax's metadata of one, by its path: (shape, dtype)."""
+
     def name(path) -> str:
         return "/".join(str(next((getattr(k, a) for a in ("key", "name", "idx") if hasattr(k, a)), k)) for k in path)
+
     return {name(path): (tuple(x.shape), str(x.dtype)) for path, x in jax.tree_util.tree_flatten_with_path(tree)[0]}
 
 
@@ -51,7 +56,9 @@ def _differences(on_disk: dict[str, tuple], expected: dict[str, tuple], most: in
     """What differs between two layouts, in a few words (empty when they agree)."""
     words = [f"{k} missing" for k in expected if k not in on_disk][:most]
     words += [f"{k} not expected" for k in on_disk if k not in expected][:most]
-    words += [f"{k} is {on_disk[k]}, expected {expected[k]}" for k in expected if k in on_disk and on_disk[k] != expected[k]][:most]
+    words += [
+        f"{k} is {on_disk[k]}, expected {expected[k]}" for k in expected if k in on_disk and on_disk[k] != expected[k]
+    ][:most]
     return "; ".join(words[:most]) + (" ..." if len(words) > most else "")
 
 
@@ -72,7 +79,9 @@ def finished_runs(root: Path) -> list[dict]:
 
 
 class Checkpoints:
-    """The folder `checkpoints/` of a sweep: meta.json (identity), runs.json (finished runs), state/group_G/ (Orbax, per group)."""
+    """The folder `checkpoints/` of a sweep: meta.json (identity), runs.json (finished runs), state/group_G/ (Orbax, per
+    group).
+    """
 
     def __init__(self, root: Path, identity: dict):
         self.root = root
@@ -97,7 +106,8 @@ class Checkpoints:
             self._managers[group] = ocp.CheckpointManager(
                 (self.root / "state" / f"group_{group}").resolve(),
                 options=ocp.CheckpointManagerOptions(max_to_keep=2, create=True),
-                item_handlers=ocp.StandardCheckpointHandler())
+                item_handlers=ocp.StandardCheckpointHandler(),
+            )
         return self._managers[group]
 
     def check_identity(self) -> None:
@@ -111,16 +121,24 @@ class Checkpoints:
                 except ConfigError:
                     pass
             if "sources" in self.identity and "sources" in old and old["sources"] != self.identity["sources"]:
-                changed = [name for kind in self.identity["sources"] for name, sha in self.identity["sources"][kind].items()
-                           if old["sources"].get(kind, {}).get(name) != sha]
-                raise ConfigError(f"{self.root}: {', '.join(changed) or 'a source'} changed since these checkpoints were written "
-                                  "(its sha256 differs): resuming would mix two versions; use another --out or drop --resume")
+                changed = [
+                    name
+                    for kind in self.identity["sources"]
+                    for name, sha in self.identity["sources"][kind].items()
+                    if old["sources"].get(kind, {}).get(name) != sha
+                ]
+                raise ConfigError(
+                    f"{self.root}: {', '.join(changed) or 'a source'} changed since these checkpoints were written "
+                    "(its sha256 differs): resuming would mix two versions; use another --out or drop --resume"
+                )
             old.setdefault("sources", self.identity.get("sources"))
             if old.get("sources") is None:
                 old.pop("sources", None)
             if old != self.identity:
-                raise ConfigError(f"{self.root}: these checkpoints are of another sweep "
-                                  f"(experiment/config/seed differ); use another --out or drop --resume")
+                raise ConfigError(
+                    f"{self.root}: these checkpoints are of another sweep "
+                    "(experiment/config/seed differ); use another --out or drop --resume"
+                )
         if is_main():
             atomic_write(path, json.dumps(self.identity, indent=1))
 
@@ -141,12 +159,15 @@ class Checkpoints:
             atomic_write(self.root / "runs.json", json.dumps(runs))
 
     def save_group_finished(self, group: int, runs: list[dict], timings: dict[str, float]) -> None:
-        """One group's records, trained as a task of its own (a file per group: tasks of one sweep never write the same file)."""
+        """One group's records, trained as a task of its own (a file per group: tasks of one sweep never write the same
+        file).
+        """
         if is_main():
             atomic_write(self.root / GROUP_RUNS.format(group), json.dumps({"runs": runs, "timings": timings}))
 
     def save(self, group: int, epoch: int, state: Any) -> None:
-        """The group's state after `epoch` epochs; Orbax writes a new folder and renames it, so the previous one stays whole.
+        """The group's state after `epoch` epochs; Orbax writes a new folder and renames it, so the previous one stays
+        whole.
 
         A disk without room for it is an OSError (ENOSPC) before anything is written; a save that fails
         anyway (the disk filled meanwhile, the folder became read-only or vanished) is the OSError behind
@@ -156,8 +177,11 @@ class Checkpoints:
         need = SAVE_MARGIN * sum(x.nbytes for x in jax.tree.leaves(state) if hasattr(x, "nbytes"))
         free = shutil.disk_usage(self.root).free
         if free < need:
-            raise OSError(errno.ENOSPC, f"{os.strerror(errno.ENOSPC)}: a checkpoint needs about {need / 1e6:.0f} MB, "
-                          f"{free / 1e6:.0f} MB are free")
+            raise OSError(
+                errno.ENOSPC,
+                f"{os.strerror(errno.ENOSPC)}: a checkpoint needs about {need / 1e6:.0f} MB, "
+                f"{free / 1e6:.0f} MB are free",
+            )
         with held_stderr() as held:
             try:
                 manager = self._manager(group)
@@ -184,8 +208,10 @@ class Checkpoints:
 
     def _set_aside(self, group: int, epoch: int, error: Exception, older: str, log: Callable[[str], None]) -> None:
         aside = self.root / "damaged" / f"group_{group}_epoch_{epoch}"
-        log(f"resume: the checkpoint of group {group} at epoch {epoch} is unreadable ({type(error).__name__}); "
-            f"kept in {aside}; {older}")
+        log(
+            f"resume: the checkpoint of group {group} at epoch {epoch} is unreadable ({type(error).__name__}); "
+            f"kept in {aside}; {older}"
+        )
         if is_main():
             aside.parent.mkdir(exist_ok=True)
             shutil.rmtree(aside, ignore_errors=True)
@@ -205,7 +231,8 @@ class Checkpoints:
         steps = sorted(manager.all_steps(), reverse=True)
         expected = _layout(like)
         abstract = jax.tree.map(
-            lambda x: jax.ShapeDtypeStruct(x.shape, x.dtype, sharding=x.sharding) if isinstance(x, jax.Array) else x, like
+            lambda x: jax.ShapeDtypeStruct(x.shape, x.dtype, sharding=x.sharding) if isinstance(x, jax.Array) else x,
+            like,
         )
         for k, epoch in enumerate(steps):
             older = f"trying epoch {steps[k + 1]}" if k + 1 < len(steps) else "no older one"
@@ -219,15 +246,19 @@ class Checkpoints:
                 continue
             if differ := _differences(on_disk, expected):
                 raise CheckpointMismatch(
-                    f"{self.root / 'state' / f'group_{group}' / str(epoch)}: this checkpoint's state is not the one this "
-                    f"code trains ({differ}); nothing was changed: resume with the version that wrote it, or use another --out")
+                    f"{self.root / 'state' / f'group_{group}' / str(epoch)}: this checkpoint's state is not the one"
+                    f" this code trains ({differ}); nothing was changed: resume with the version that wrote it, or use"
+                    " another --out"
+                )
             try:
                 return epoch, manager.restore(epoch, args=ocp.args.StandardRestore(abstract))
             except DAMAGED as e:
                 self._set_aside(group, epoch, e, older, log)
         if steps:
-            raise ConfigError(f"{self.root / 'state' / f'group_{group}'}: no readable checkpoint of the unfinished group "
-                              f"{group}; delete that folder to train it again from its start (finished runs are kept)")
+            raise ConfigError(
+                f"{self.root / 'state' / f'group_{group}'}: no readable checkpoint of the unfinished group "
+                f"{group}; delete that folder to train it again from its start (finished runs are kept)"
+            )
         return 0, like
 
     def close(self) -> None:

@@ -29,8 +29,7 @@ def check_range(name: str, x, low: float, high: float) -> None:
     v = np.asarray(x)
     if v.size and not (np.all(np.isfinite(v)) and v.min() >= low and v.max() <= high):
         raise ValueError(
-            f"{name}: values must be finite and in [{low}, {high}], got range "
-            f"[{v.min():.4g}, {v.max():.4g}]"
+            f"{name}: values must be finite and in [{low}, {high}], got range [{v.min():.4g}, {v.max():.4g}]"
         )
 
 

@@ -74,15 +74,20 @@ def _int(low: int, help_: str, default: int, high: int | None = None):
 
 
 class BodyFile(BaseModel):
-    """A body from an MJCF file (`body: {mjcf: FILE, sensor: SITE_OR_BODY, joints: [NAME, ...]}`); see motors.MjcfBody."""
+    """A body from an MJCF file (`body: {mjcf: FILE, sensor: SITE_OR_BODY, joints: [NAME, ...]}`): motors.MjcfBody."""
 
     model_config = ConfigDict(frozen=True, extra="forbid", strict=True)
 
-    mjcf: str = Field(description="the MJCF file (relative to the working directory), or package:PKG/PATH inside an installed package")
+    mjcf: str = Field(
+        description="the MJCF file (relative to the working directory), or package:PKG/PATH inside an installed package"
+    )
     sensor: str = Field(description="the site or body that carries the sensor")
-    joints: Annotated[tuple[str, ...], BeforeValidator(_tuple)] = Field(min_length=1, description="the hinge or slide joints the motors drive")
-    ranges: Annotated[tuple[Annotated[tuple[Number, Number], BeforeValidator(_tuple)], ...] | None, BeforeValidator(_tuple)] = Field(
-        None, description="one [low, high] per joint, overriding the file's ranges")
+    joints: Annotated[tuple[str, ...], BeforeValidator(_tuple)] = Field(
+        min_length=1, description="the hinge or slide joints the motors drive"
+    )
+    ranges: Annotated[
+        tuple[Annotated[tuple[Number, Number], BeforeValidator(_tuple)], ...] | None, BeforeValidator(_tuple)
+    ] = Field(None, description="one [low, high] per joint, overriding the file's ranges")
     height: Number = Field(0.0, description="metres: the model's world frame above the floor")
 
 
@@ -91,28 +96,41 @@ def _items(value: Any) -> Any:
     return tuple(sorted((str(k), v) for k, v in value.items())) if isinstance(value, dict) else value
 
 
-WORLD_KEYS = ("look", "texture_detail", "shading", "objects", "room_seed", "world")  # what a schedule's phase may change
+WORLD_KEYS = (
+    "look",
+    "texture_detail",
+    "shading",
+    "objects",
+    "room_seed",
+    "world",
+)  # what a schedule's phase may change
 
 
 class Phase(BaseModel):
     """One phase of a world schedule: its epochs, the world keys it changes from the config's (none: the config's own
-    world), and whether Adam starts over at its first epoch (its moments and its learning-rate schedule, which then decays
+    world), and whether Adam starts over at its first epoch (its moments and its learning-rate schedule, which then
+    decays
     from lr to lr x lr_final_ratio over the phase's epochs)."""
 
     model_config = ConfigDict(frozen=True, extra="forbid", strict=True)
 
     epochs: int = Field(ge=1, description="an integer >= 1 (the phase's epochs)")
     set: Annotated[tuple[tuple[str, str | int | float | bool], ...], BeforeValidator(_items)] = Field(
-        (), description=f"a mapping of world keys changed in this phase ({', '.join(WORLD_KEYS)}) to their values")
-    restart_lr: bool = Field(False, description="true or false (Adam and its learning-rate schedule start over at this phase)")
+        (), description=f"a mapping of world keys changed in this phase ({', '.join(WORLD_KEYS)}) to their values"
+    )
+    restart_lr: bool = Field(
+        False, description="true or false (Adam and its learning-rate schedule start over at this phase)"
+    )
 
 
 def _known(kind: str, chosen: tuple[str, ...]) -> None:
     """ValueError naming the first of `chosen` that no built-in or plugin registers as a `kind`."""
     for name in chosen:
         if not plugin_known(kind, name):
-            raise ValueError(f"no {kind} named '{name}' (registered: {', '.join(plugin_names(kind)) or 'none'}; "
-                             "a plugin registers more)")
+            raise ValueError(
+                f"no {kind} named '{name}' (registered: {', '.join(plugin_names(kind)) or 'none'}; "
+                "a plugin registers more)"
+            )
 
 
 def motor_count(d: dict[str, Any]) -> int:
@@ -121,81 +139,178 @@ def motor_count(d: dict[str, Any]) -> int:
     if body is not None:
         joints = body.joints if isinstance(body, BodyFile) else body.get("joints", ())
         return len(joints) + d.get("n_distractors", 1)
-    return d.get("n_joints", 3) + (d.get("camera_yaw") == "motor") + (d.get("lift", 0.0) > 0) + d.get("n_distractors", 1)
+    return (
+        d.get("n_joints", 3) + (d.get("camera_yaw") == "motor") + (d.get("lift", 0.0) > 0) + d.get("n_distractors", 1)
+    )
 
 
 class Config(BaseModel):
-    """One experiment. Defaults are the experiment the paper ran (docs/reference.md), with products in the precision that
+    """One experiment. Defaults are the experiment the paper ran (docs/reference.md), with products in the precision
+    that
     is faster on the machine (docs/precision.md)."""
 
     model_config = ConfigDict(frozen=True, extra="forbid", strict=True)
 
     plugins: Annotated[tuple[str, ...], BeforeValidator(_tuple)] = Field(
-        (), description="a list of Python files (.py) or module names that register components (docs/extending.md)")
+        (), description="a list of Python files (.py) or module names that register components (docs/extending.md)"
+    )
     n_runs: int = _int(1, "an integer >= 1 (independent runs)", 30)
     n_rooms: int = _int(1, "an integer >= 1 (rooms per run)", 10)
     n_transitions: int = _int(1, "an integer >= 1 (transitions per room)", 10_000)
     n_epochs: int = _int(1, "an integer >= 1", 50)
     batch_size: int = _int(1, "an integer >= 1, at most n_rooms * n_transitions", 128)
     lr: Number = Field(3e-3, gt=0, description="a number > 0 (Adam's initial learning rate)")
-    lr_final_ratio: Number = Field(1e-2, gt=0, le=1, description="a number in (0, 1] (the rate after n_epochs, relative to lr)")
+    lr_final_ratio: Number = Field(
+        1e-2, gt=0, le=1, description="a number in (0, 1] (the rate after n_epochs, relative to lr)"
+    )
     dim_h: int = _int(1, "an integer >= 1 (dimension of the motor representation h)", 3)
     activation: Literal[ACTIVATIONS] = Field("selu", description="one of selu, relu")
     precision: Literal[PRECISION_CHOICES] = Field(
-        "auto", description="one of auto, float32, bfloat16 (auto: bfloat16 on CPUs with AMX and on GPUs, float32 on other CPUs)")
+        "auto",
+        description=(
+            "one of auto, float32, bfloat16 (auto: bfloat16 on CPUs with AMX and on GPUs, float32 on other CPUs)"
+        ),
+    )
     init: Literal[INITS] = Field(
-        "torch", description="one of torch, lecun (torch: uniform weights and biases as PyTorch's nn.Linear; lecun: Flax's default)")
+        "torch",
+        description=(
+            "one of torch, lecun (torch: uniform weights and biases as PyTorch's nn.Linear; lecun: Flax's default)"
+        ),
+    )
     motor_input: Literal[MOTOR_INPUTS] = Field(
-        "reference", description="one of reference, paper, unwrapped, cos_sin "
-                                 "(reference: the 5-D vector with the wrist's reading; paper: m, 4-D)")
+        "reference",
+        description=(
+            "one of reference, paper, unwrapped, cos_sin "
+            "(reference: the 5-D vector with the wrist's reading; paper: m, 4-D)"
+        ),
+    )
     static_base: Literal[STATIC_BASES] = Field(
-        "origin", description="one of origin, room (static mode's base: the origin for every room, or one hop per room)")
+        "origin", description="one of origin, room (static mode's base: the origin for every room, or one hop per room)"
+    )
     look: Literal[LOOKS] = Field(
-        "reference", description="one of reference, plain, checker (floor and walls: colours drawn per room over the "
-                                 "reference's brightness ranges; the earlier pale floor and dark walls; jittered checkers)")
+        "reference",
+        description=(
+            "one of reference, plain, checker (floor and walls: colours drawn per room over the "
+            "reference's brightness ranges; the earlier pale floor and dark walls; jittered checkers)"
+        ),
+    )
     texture_detail: Number = Field(
-        1.0, ge=0, le=4, description="a number in [0, 4] (world-fixed fine detail on floor and walls, relative to the reference's; 0: none)")
+        1.0,
+        ge=0,
+        le=4,
+        description=(
+            "a number in [0, 4] (world-fixed fine detail on floor and walls, relative to the reference's; 0: none)"
+        ),
+    )
     shading: Literal[SHADINGS] = Field(
-        "reference", description="one of reference, phong (reference: direct light x 0.8 in shadow, view-independent specular; "
-                                 "phong: only ambient in shadow, Blinn-Phong specular)")
+        "reference",
+        description=(
+            "one of reference, phong (reference: direct light x 0.8 in shadow, view-independent specular; "
+            "phong: only ambient in shadow, Blinn-Phong specular)"
+        ),
+    )
     objects: Literal[OBJECTS] = Field(
-        "balanced", description="one of balanced, replacement (the 16 objects' shapes: three or four of each kind, "
-                                "or each drawn uniformly with replacement as the reference does)")
+        "balanced",
+        description=(
+            "one of balanced, replacement (the 16 objects' shapes: three or four of each kind, "
+            "or each drawn uniformly with replacement as the reference does)"
+        ),
+    )
     n_joints: int = _int(1, "an integer in 1..8 (arm segments, each 1.5 m / n_joints)", 3, high=8)
     n_distractors: int = _int(0, "an integer in 0..8 (motor components that change nothing)", 1, high=8)
     camera_yaw: Literal[CAMERA_YAWS] = Field(
-        "fixed", description="one of fixed, motor (fixed: a wrist compensates the arm's turn; motor: one more motor turns the camera)")
+        "fixed",
+        description=(
+            "one of fixed, motor (fixed: a wrist compensates the arm's turn; motor: one more motor turns the camera)"
+        ),
+    )
     arm: Literal[ARMS] = Field(
-        "planar", description="one of planar, vertical (planar: hinges about the vertical at 1.6 m; vertical: a yaw shoulder "
-                              "and pitch joints, the sensor moving in 3-D)")
-    lift: Number = Field(0.0, ge=0, lt=LIFT_MAX, description=f"metres in [0, {LIFT_MAX}) (planar arm: one more motor slides the "
-                                                             "sensor vertically by lift x m_lift; 0: no lift)")
-    hop_z: Number = Field(0.0, ge=0, lt=HOP_Z_MAX, description=f"metres in [0, {HOP_Z_MAX}) (a flying base: hops also move the base "
-                                                               "vertically, uniform in [-hop_z, hop_z]; 0: on the floor)")
-    body: BodyFile | None = Field(None, description="a mapping {mjcf: FILE, sensor: SITE_OR_BODY, joints: [NAME, ...]} with optional "
-                                                    "ranges: [[LOW, HIGH], ...] and height: METRES (a body from an MJCF file), or null")
-    turn_base: bool = Field(True, description="true or false (with camera_yaw motor: whether a hop also turns the base)")
-    room_seed: int = _int(0, "an integer >= 0 (0: each run's own rooms; k >= 1: new rooms, objects, colours and layout, with "
-                             "the same motor draws, hops, shuffles and initial weights, so that two worlds pair run by run)", 0)
+        "planar",
+        description=(
+            "one of planar, vertical (planar: hinges about the vertical at 1.6 m; vertical: a yaw shoulder "
+            "and pitch joints, the sensor moving in 3-D)"
+        ),
+    )
+    lift: Number = Field(
+        0.0,
+        ge=0,
+        lt=LIFT_MAX,
+        description=(
+            f"metres in [0, {LIFT_MAX}) (planar arm: one more motor slides the "
+            "sensor vertically by lift x m_lift; 0: no lift)"
+        ),
+    )
+    hop_z: Number = Field(
+        0.0,
+        ge=0,
+        lt=HOP_Z_MAX,
+        description=(
+            f"metres in [0, {HOP_Z_MAX}) (a flying base: hops also move the base "
+            "vertically, uniform in [-hop_z, hop_z]; 0: on the floor)"
+        ),
+    )
+    body: BodyFile | None = Field(
+        None,
+        description=(
+            "a mapping {mjcf: FILE, sensor: SITE_OR_BODY, joints: [NAME, ...]} with optional "
+            "ranges: [[LOW, HIGH], ...] and height: METRES (a body from an MJCF file), or null"
+        ),
+    )
+    turn_base: bool = Field(
+        True, description="true or false (with camera_yaw motor: whether a hop also turns the base)"
+    )
+    room_seed: int = _int(
+        0,
+        "an integer >= 0 (0: each run's own rooms; k >= 1: new rooms, objects, colours and layout, with "
+        "the same motor draws, hops, shuffles and initial weights, so that two worlds pair run by run)",
+        0,
+    )
     world: str = Field(
-        "room", description="room, ether or a registered world (room: rendered rooms; ether: a smooth random sensory field per "
-                            "room, no pictures)")
-    network: str = Field("predictor", description="predictor or a registered network (the model that learns h and predicts s_t+1)")
+        "room",
+        description=(
+            "room, ether or a registered world (room: rendered rooms; ether: a smooth random sensory field per "
+            "room, no pictures)"
+        ),
+    )
+    network: str = Field(
+        "predictor", description="predictor or a registered network (the model that learns h and predicts s_t+1)"
+    )
     modes: Annotated[tuple[str, ...], BeforeValidator(_tuple)] = Field(
-        MODES, min_length=1, description=f"a non-empty list of distinct explorations: {', '.join(MODES)} or registered ones")
+        MODES,
+        min_length=1,
+        description=f"a non-empty list of distinct explorations: {', '.join(MODES)} or registered ones",
+    )
     measures: Annotated[tuple[str, ...], BeforeValidator(_tuple)] = Field(
-        (), description="a list of registered measures of h, recorded per run beside D0 and D10")
+        (), description="a list of registered measures of h, recorded per run beside D0 and D10"
+    )
     resolution: int = _int(1, "an integer in 1..64 (image side in pixels)", 16, high=64)
-    grid_n: int = Field(7, ge=2, validate_default=True, description=f"an integer >= 2 (values per motor component on the evaluation "
-                        f"grid while grid_n ** n_motors <= {MAX_GRID:,}; beyond, {QMC_POINTS:,} quasi-random states)")
+    grid_n: int = Field(
+        7,
+        ge=2,
+        validate_default=True,
+        description=(
+            "an integer >= 2 (values per motor component on the evaluation "
+            f"grid while grid_n ** n_motors <= {MAX_GRID:,}; beyond, {QMC_POINTS:,} quasi-random states)"
+        ),
+    )
     n_alphas: int = _int(2, "an integer >= 2 (points of the D(alpha) profile over [0, 10])", 21)
-    noise_motor: Number = Field(0.0, ge=0, description="a number >= 0 (std of Gaussian noise on the motor states the network is given)")
-    noise_sensor: Number = Field(0.0, ge=0, description="a number >= 0 (std of Gaussian noise on the scaled sensations the network is given)")
+    noise_motor: Number = Field(
+        0.0, ge=0, description="a number >= 0 (std of Gaussian noise on the motor states the network is given)"
+    )
+    noise_sensor: Number = Field(
+        0.0, ge=0, description="a number >= 0 (std of Gaussian noise on the scaled sensations the network is given)"
+    )
     chunk_epochs: int = _int(1, "an integer >= 1 (epochs between progress updates and checkpoints)", 5)
     schedule: Annotated[tuple[Phase, ...], BeforeValidator(_tuple)] = Field(
-        (), description="a list of phases {epochs: N, set: {WORLD_KEY: VALUE}, restart_lr: BOOL} whose epochs add up to "
-                        f"n_epochs (a world that changes during training; world keys: {', '.join(WORLD_KEYS)}), or []")
-    runs_per_step: int = _int(0, "an integer >= 0 (runs trained together, a multiple of the device count; 0: one per device)", 0)
+        (),
+        description=(
+            "a list of phases {epochs: N, set: {WORLD_KEY: VALUE}, restart_lr: BOOL} whose epochs add up to "
+            f"n_epochs (a world that changes during training; world keys: {', '.join(WORLD_KEYS)}), or []"
+        ),
+    )
+    runs_per_step: int = _int(
+        0, "an integer >= 0 (runs trained together, a multiple of the device count; 0: one per device)", 0
+    )
 
     @field_validator("plugins")
     @classmethod
@@ -259,7 +374,9 @@ class Config(BaseModel):
     def _world_fits(cls, world: str, info: ValidationInfo) -> str:
         _known("world", (world,))
         d = info.data
-        if world == "ether" and (d.get("arm") != "planar" or d.get("lift", 0) > 0 or d.get("hop_z", 0) > 0 or d.get("body") is not None):
+        if world == "ether" and (
+            d.get("arm") != "planar" or d.get("lift", 0) > 0 or d.get("hop_z", 0) > 0 or d.get("body") is not None
+        ):
             raise ValueError("the ether is a field over (x, y): a sensor that moves in 3-D needs world room")
         return world
 
@@ -296,17 +413,26 @@ class Config(BaseModel):
         return make_config({**self.to_dict(), **changes})
 
     def phases(self) -> list[tuple[int, Config, bool]]:
-        """The schedule as (first epoch, the phase's config, whether Adam starts over), or [(0, self, False)] without one.
+        """The schedule as (first epoch, the phase's config, whether Adam starts over), or [(0, self, False)] without
+        one.
 
-        A phase's config is this one with the phase's world keys and no schedule; where Adam starts over, its n_epochs is
+        A phase's config is this one with the phase's world keys and no schedule; where Adam starts over, its n_epochs
+        is
         the phase's (its learning rate decays over the phase)."""
         if not self.schedule:
             return [(0, self, False)]
         out, start = [], 0
         for i, ph in enumerate(self.schedule):
             try:
-                cfg = make_config({**self.to_dict(), "schedule": [], **dict(ph.set), **({"n_epochs": ph.epochs} if ph.restart_lr else {})},
-                                  where=f"schedule: phase {i + 1}")
+                cfg = make_config(
+                    {
+                        **self.to_dict(),
+                        "schedule": [],
+                        **dict(ph.set),
+                        **({"n_epochs": ph.epochs} if ph.restart_lr else {}),
+                    },
+                    where=f"schedule: phase {i + 1}",
+                )
             except ConfigError as e:
                 raise ConfigError(str(e).replace("key '", "set: key '", 1)) from None
             out.append((start, cfg, ph.restart_lr and i > 0))
@@ -314,8 +440,11 @@ class Config(BaseModel):
         return out
 
 
-CHOICES = {name: typing.get_args(f.annotation) for name, f in Config.model_fields.items()
-           if typing.get_origin(f.annotation) is Literal}
+CHOICES = {
+    name: typing.get_args(f.annotation)
+    for name, f in Config.model_fields.items()
+    if typing.get_origin(f.annotation) is Literal
+}
 
 
 def make_config(overrides: dict[str, Any], where: str = "config", set_keys: frozenset[str] = frozenset()) -> Config:
@@ -332,16 +461,26 @@ def make_config(overrides: dict[str, Any], where: str = "config", set_keys: froz
         key = str(err["loc"][0]) if err["loc"] else "?"
         at = "--set" if key in set_keys else where
         if err["type"] == "extra_forbidden" and key == "schedule" and len(err["loc"]) == 3:
-            raise ConfigError(f"{at}: unknown key 'schedule[{err['loc'][1]}].{err['loc'][2]}' "
-                              f"(accepted: {', '.join(Phase.model_fields)})") from None
+            raise ConfigError(
+                f"{at}: unknown key 'schedule[{err['loc'][1]}].{err['loc'][2]}' "
+                f"(accepted: {', '.join(Phase.model_fields)})"
+            ) from None
         if err["type"] == "extra_forbidden" and len(err["loc"]) == 2 and key == "body":
-            raise ConfigError(f"{at}: unknown key 'body.{err['loc'][1]}' (accepted: {', '.join(BodyFile.model_fields)})") from None
+            raise ConfigError(
+                f"{at}: unknown key 'body.{err['loc'][1]}' (accepted: {', '.join(BodyFile.model_fields)})"
+            ) from None
         if err["type"] == "extra_forbidden":
-            raise ConfigError(f"{at}: unknown key '{key}' (accepted: {', '.join(sorted(Config.model_fields))})") from None
+            raise ConfigError(
+                f"{at}: unknown key '{key}' (accepted: {', '.join(sorted(Config.model_fields))})"
+            ) from None
         help_ = Config.model_fields[key].description if key in Config.model_fields else err["msg"]
         got = overrides.get(key, Config.model_fields[key].default if key in Config.model_fields else None)
-        why = f" ({err['msg'].removeprefix('Value error, ')})" if err["type"] == "value_error" and key in (
-            "arm", "lift", "body", "world", "modes", "network", "measures", "schedule") else ""
+        why = (
+            f" ({err['msg'].removeprefix('Value error, ')})"
+            if err["type"] == "value_error"
+            and key in ("arm", "lift", "body", "world", "modes", "network", "measures", "schedule")
+            else ""
+        )
         if err["type"] == "value_error" and key == "plugins":
             raise ConfigError(f"{at}: {err['msg'].removeprefix('Value error, ')}") from None
         if len(err["loc"]) > 1:
@@ -356,8 +495,10 @@ def make_config(overrides: dict[str, Any], where: str = "config", set_keys: froz
 
         dims = {world(c.world).dim_s(c.resolution) for _, c, _ in phases}
         if len(dims) > 1:
-            raise ConfigError(f"{where}: schedule: its worlds' sensations differ in size ({', '.join(map(str, sorted(dims)))} "
-                              "values): the network's input cannot change during training")
+            raise ConfigError(
+                f"{where}: schedule: its worlds' sensations differ in size ({', '.join(map(str, sorted(dims)))} "
+                "values): the network's input cannot change during training"
+            )
     return cfg
 
 
@@ -376,7 +517,7 @@ def upgrade_recorded(config: dict[str, Any]) -> dict[str, Any]:
 
 
 def parse_set(items: list[str]) -> dict[str, Any]:
-    """`KEY=VALUE` strings from the command line -> {key: value}, each value read as YAML (4, 3e-3, [nominal, static])."""
+    """`KEY=VALUE` strings of the command line -> {key: value}, each value YAML (4, 3e-3, [nominal, static])."""
     out = {}
     for item in items:
         key, sep, text = item.partition("=")
@@ -420,7 +561,9 @@ def load_experiments(path: Path | str | None = None) -> dict[str, dict[str, Any]
     own_file = path.resolve() == default_file().resolve()
 
     def resolve(name: str, seen: tuple[str, ...]) -> dict[str, Any]:
-        """An experiment's keys over those of the one it extends (of this file, else of the package's), defaults under all."""
+        """An experiment's keys over those of the one it extends (of this file, else of the package's), defaults under
+        all.
+        """
         own = dict(raw[name])
         base = own.pop("extends", None)
         if base is None:
@@ -428,25 +571,30 @@ def load_experiments(path: Path | str | None = None) -> dict[str, dict[str, Any]
         if not isinstance(base, str):
             raise ConfigError(f"{path}: experiment '{name}': extends must be an experiment's name, got {base!r}")
         if base in seen or base == name:
-            raise ConfigError(f"{path}: experiment '{name}': extends must name another experiment, not a cycle "
-                              f"({' -> '.join((*seen, name, base))})")
+            raise ConfigError(
+                f"{path}: experiment '{name}': extends must name another experiment, not a cycle "
+                f"({' -> '.join((*seen, name, base))})"
+            )
         if base in raw:
             return {**resolve(base, (*seen, name)), **own}
         package = {} if own_file else load_experiments(default_file())
         if base in package:
             return {**package[base], **defaults, **own}
-        raise ConfigError(f"{path}: experiment '{name}': extends '{base}': no experiment of this file"
-                          f"{'' if own_file else ' or of the package'} (available: {', '.join(sorted(raw) + sorted(package))})")
+        raise ConfigError(
+            f"{path}: experiment '{name}': extends '{base}': no experiment of this file"
+            f"{'' if own_file else ' or of the package'} (available: {', '.join(sorted(raw) + sorted(package))})"
+        )
 
     return {name: resolve(name, ()) for name in raw}
 
 
 def load_config(name: str, path: Path | str | None = None, overrides: dict[str, Any] | None = None) -> Config:
-    """The validated Config of experiment `name` in the YAML file at path (default: `default_file()`), with overrides."""
+    """The validated Config of experiment `name` in the YAML file at path (else `default_file()`), with overrides."""
     path = Path(path) if path is not None else default_file()
     experiments = load_experiments(path)
     if name not in experiments:
         raise ConfigError(f"{path}: no experiment '{name}' (available: {', '.join(experiments)})")
     overrides = overrides or {}
-    return make_config({**experiments[name], **overrides}, where=f"{path}: experiment '{name}'",
-                       set_keys=frozenset(overrides))
+    return make_config(
+        {**experiments[name], **overrides}, where=f"{path}: experiment '{name}'", set_keys=frozenset(overrides)
+    )

@@ -71,7 +71,8 @@ def precision_for(precision: str) -> str:
 
 
 def compilation_cache_dir() -> Path | None:
-    """Where compiled programs are kept: one folder per CPU and jaxlib, under MJX_SPACE_COMPILATION_CACHE or the user's cache.
+    """Where compiled programs are kept: one folder per CPU and jaxlib, under MJX_SPACE_COMPILATION_CACHE or the user's
+    cache.
 
     MJX_SPACE_COMPILATION_CACHE=off (or 0, false, no) turns the cache off (None); another value is the folder
     to use instead of ~/.cache/mjx_space (XDG_CACHE_HOME is respected). A CPU of other flags or another jaxlib
@@ -82,8 +83,11 @@ def compilation_cache_dir() -> Path | None:
         return None
     import jaxlib
 
-    root = Path(chosen).expanduser() if chosen else (
-        Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "mjx_space")
+    root = (
+        Path(chosen).expanduser()
+        if chosen
+        else (Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "mjx_space")
+    )
     return root / f"jax-{jaxlib.__version__}-{cpu_info()['key']}"
 
 
@@ -134,13 +138,17 @@ def use_cpu_cores(n: int | None = None) -> int:
         jax.config.update("jax_num_cpu_devices", n)
     except RuntimeError:
         if jax.default_backend() == "cpu" and jax.local_device_count() != n:
-            warnings.warn(f"use_cpu_cores({n}): JAX has started already with {jax.local_device_count()} "
-                          "device(s); call it before any JAX computation", stacklevel=2)
+            warnings.warn(
+                f"use_cpu_cores({n}): JAX has started already with {jax.local_device_count()} "
+                "device(s); call it before any JAX computation",
+                stacklevel=2,
+            )
     return jax.device_count()
 
 
-def initialize_distributed(coordinator: str | None = None, num_processes: int | None = None,
-                           process_id: int | None = None) -> bool:
+def initialize_distributed(
+    coordinator: str | None = None, num_processes: int | None = None, process_id: int | None = None
+) -> bool:
     """Join a multi-process (multi-host) run through `jax.distributed`; True if one was joined.
 
     Each argument falls back on JAX_COORDINATOR_ADDRESS, JAX_NUM_PROCESSES, JAX_PROCESS_ID. With
@@ -156,8 +164,10 @@ def initialize_distributed(coordinator: str | None = None, num_processes: int | 
         jax.distributed.initialize()
         return True
     if coordinator is None or num_processes is None or process_id is None:
-        raise ValueError("a multi-process run needs all of --coordinator HOST:PORT, --num-processes N and "
-                         "--process-id I (or JAX_COORDINATOR_ADDRESS, JAX_NUM_PROCESSES, JAX_PROCESS_ID)")
+        raise ValueError(
+            "a multi-process run needs all of --coordinator HOST:PORT, --num-processes N and "
+            "--process-id I (or JAX_COORDINATOR_ADDRESS, JAX_NUM_PROCESSES, JAX_PROCESS_ID)"
+        )
     if not 0 <= process_id < num_processes:
         raise ValueError(f"--process-id: expected 0 <= I < {num_processes}, got {process_id}")
     jax.distributed.initialize(coordinator, num_processes, process_id)
@@ -199,8 +209,10 @@ def group_size(runs_per_step: int) -> int:
     n_dev = jax.device_count()
     group = runs_per_step or n_dev
     if group % n_dev:
-        raise ValueError(f"runs_per_step: {group} runs do not divide over {n_dev} devices; use a multiple of "
-                         f"{n_dev}, 0 (one per device), or MJX_SPACE_CPU_DEVICES to set the device count")
+        raise ValueError(
+            f"runs_per_step: {group} runs do not divide over {n_dev} devices; use a multiple of "
+            f"{n_dev}, 0 (one per device), or MJX_SPACE_CPU_DEVICES to set the device count"
+        )
     return group
 
 
@@ -218,10 +230,12 @@ def put_runs(host: np.ndarray) -> jax.Array:
 
 def to_host(tree: Any) -> Any:
     """Numpy copies of arrays that may span several processes, the same on every process."""
+
     def one(x):
         if isinstance(x, jax.Array) and not x.is_fully_addressable:
             return multihost_utils.process_allgather(x, tiled=True)
         return np.asarray(x)
+
     return jax.tree.map(one, tree)
 
 
@@ -240,14 +254,18 @@ def sync(name: str) -> None:
 def _sharded(fn, n_args: int, batch_argnums: tuple[int, ...], static: tuple):
     specs = tuple(PartitionSpec("d") if i in batch_argnums else PartitionSpec() for i in range(n_args))
     bound = functools.partial(fn, **dict(static)) if static else fn
-    return jax.jit(jax.shard_map(bound, mesh=local_mesh(), in_specs=specs, out_specs=PartitionSpec("d"), check_vma=False))
+    return jax.jit(
+        jax.shard_map(bound, mesh=local_mesh(), in_specs=specs, out_specs=PartitionSpec("d"), check_vma=False)
+    )
 
 
 def over_batch(fn, batch_argnums: tuple[int, ...] = (0,)):
     """fn with the leading axis of its batch arguments split over this process's devices: every core at once.
 
-    `devices.over_batch(ms.render, (1,))(room, eyes)` renders the eyes (N, 2), or a SensorPose of N eyes, half on each of two
-    cores (a batch argument may be a pytree of arrays sharing their leading axis). The other positional arguments are replicated; keyword arguments are static (hashable).
+    `devices.over_batch(ms.render, (1,))(room, eyes)` renders the eyes (N, 2), or a SensorPose of N eyes, half on each
+    of two
+    cores (a batch argument may be a pytree of arrays sharing their leading axis). The other positional arguments are
+    replicated; keyword arguments are static (hashable).
     The batch is padded to a multiple of the device count and the padding dropped again; with one
     device, a batch smaller than the device count, or jit disabled, it is a plain call. The compiled
     programs are cached per (fn, arguments' layout, keywords), the 64 most recent; fn should be a

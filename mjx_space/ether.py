@@ -13,8 +13,8 @@ import jax
 import jax.numpy as jnp
 from flax import struct
 
-from mjx_space.motors import pose_embedding
 from mjx_space.checks import check_last_dim, check_positive_int
+from mjx_space.motors import pose_embedding
 from mjx_space.scene import SensorPose
 
 N_FEATURES = 256
@@ -48,11 +48,14 @@ def field(ether: Ether, eye_xy: jax.Array, yaw: jax.Array | None = None) -> jax.
 
 
 def sense(ether: Ether, eye_xy, yaw: jax.Array | None = None, resolution: int = 16) -> jax.Array:
-    """What the agent senses at eyes (a SensorPose without heights, or (..., 2) turned by yaw): uint8 (..., R, R, 3) like an
+    """What the agent senses at eyes (a SensorPose without heights, or (..., 2) turned by yaw): uint8 (..., R, R, 3)
+    like an
     image; dim_s must be 3 R^2. The field is a function of (x, y) and the yaw: a sensor moving in 3-D needs the room."""
     if isinstance(eye_xy, SensorPose):
         if eye_xy.z is not None:
-            raise ValueError("the ether is a field over (x, y) and the yaw: a sensor that moves in 3-D needs world room")
+            raise ValueError(
+                "the ether is a field over (x, y) and the yaw: a sensor that moves in 3-D needs world room"
+            )
         eye_xy, yaw = eye_xy.xy, eye_xy.yaw
     check_last_dim("eye_xy", eye_xy, 2, "eye positions (x, y)")
     if ether.a.shape[-1] != 3 * resolution**2:

@@ -11,14 +11,13 @@ import numpy as np
 from flax import struct
 
 from mjx_space.body import DEFAULT, N_MOTORS, Body, sensor_pose, sensor_position
-from mjx_space.config import HOP_Z_MAX, MAX_GRID, QMC_POINTS
 from mjx_space.checks import check_positive_int
-from mjx_space.config import MODES, STATIC_BASES
+from mjx_space.config import HOP_Z_MAX, MAX_GRID, MODES, QMC_POINTS, STATIC_BASES
 from mjx_space.plugins import get as get_component
 from mjx_space.plugins import names as plugin_names
 from mjx_space.plugins import register
-from mjx_space.scene import EYE_HEIGHT, SensorPose
 from mjx_space.room import Style
+from mjx_space.scene import EYE_HEIGHT, SensorPose
 from mjx_space.worlds import world
 
 HOP = 1.5  # base hops uniform in [-HOP, HOP]^2: the arm's reach
@@ -73,7 +72,8 @@ def bases(key: jax.Array, mode: jax.Array | int, n: int, static_base: str = "ori
 
     nominal: one hop, then both motor states from there; static: the base never moves in the
     room, at the origin ("origin", as the reference ran it) or at one hop drawn for the room
-    ("room", as an earlier version of the reference); dynamic: an independent hop between m_t and m_t+1. `mode` may be traced.
+    ("room", as an earlier version of the reference); dynamic: an independent hop between m_t and m_t+1. `mode` may be
+    traced.
     """
     if static_base not in STATIC_BASES:
         raise ValueError(f"static_base: expected one of {STATIC_BASES}, got {static_base!r}")
@@ -99,14 +99,20 @@ def turns(key: jax.Array, mode: jax.Array | int, n: int, static_base: str = "ori
     k1, k2 = jax.random.split(key)
     turn_t = jax.random.uniform(k1, (n,), minval=-jnp.pi, maxval=jnp.pi)
     turn_tp1 = jax.random.uniform(k2, (n,), minval=-jnp.pi, maxval=jnp.pi)
-    still = jax.random.uniform(jax.random.fold_in(key, 1), (), minval=-jnp.pi, maxval=jnp.pi) if static_base == "room" else 0.0
+    still = (
+        jax.random.uniform(jax.random.fold_in(key, 1), (), minval=-jnp.pi, maxval=jnp.pi)
+        if static_base == "room"
+        else 0.0
+    )
     mode = jnp.asarray(mode)
     turn_t = jnp.where(mode == MODES.index("static"), still, turn_t)
     return turn_t, jnp.where(mode == MODES.index("dynamic"), turn_tp1, turn_t)
 
 
 def heights(key: jax.Array, mode: jax.Array | int, n: int, hop_z: float) -> tuple[jax.Array, jax.Array]:
-    """A flying base's heights at t and t+1, uniform in [-hop_z, hop_z]: the rule of `bases` (static's at 0, the origin's)."""
+    """A flying base's heights at t and t+1, uniform in [-hop_z, hop_z]: the rule of `bases` (static's at 0, the
+    origin's).
+    """
     k1, k2 = jax.random.split(key)
     z_t = jax.random.uniform(k1, (n,), minval=-hop_z, maxval=hop_z)
     z_tp1 = jax.random.uniform(k2, (n,), minval=-hop_z, maxval=hop_z)
@@ -128,8 +134,10 @@ class Moves:
     turn: jax.Array | None = None
 
 
-def hops(key: jax.Array, mode: int, n: int, spec: "Exploration") -> Moves:
-    """A built-in mode's moves: motor states uniform in [-1, 1], the base by the mode's rule (`bases`, `turns`, `heights`)."""
+def hops(key: jax.Array, mode: int, n: int, spec: Exploration) -> Moves:
+    """A built-in mode's moves: motor states uniform in [-1, 1], the base by the mode's rule (`bases`, `turns`,
+    `heights`).
+    """
     k_m, k_base = jax.random.split(key)
     m = jax.random.uniform(k_m, (2, n, spec.body.n_motors), minval=-1.0, maxval=1.0)
     base = jnp.stack(bases(k_base, mode, n, spec.static_base))
@@ -147,7 +155,7 @@ for _index, _name in enumerate(MODES):
     register("exploration", _name)(functools.partial(hops, mode=_index))
 
 
-def sense_moves(moves: Moves, env, spec: "Exploration") -> Transitions:
+def sense_moves(moves: Moves, env, spec: Exploration) -> Transitions:
     """The transitions of one room's moves: the body's sensor poses (MJX), what the world senses from them, the truth.
 
     With a turning camera, the base's turn rotates the arm's pose; with a flying base its height lifts the eye.
@@ -159,7 +167,11 @@ def sense_moves(moves: Moves, env, spec: "Exploration") -> Transitions:
         p, yaw = pose[..., :2], pose[..., 2]
         turn = moves.turn
         c, s = jnp.cos(turn), jnp.sin(turn)
-        eye = SensorPose(base[..., :2] + jnp.stack([c * p[..., 0] - s * p[..., 1], s * p[..., 0] + c * p[..., 1]], -1), None, turn + yaw)
+        eye = SensorPose(
+            base[..., :2] + jnp.stack([c * p[..., 0] - s * p[..., 1], s * p[..., 0] + c * p[..., 1]], -1),
+            None,
+            turn + yaw,
+        )
     else:
         p = sensor_position(m, jnp.zeros(2), body)
         yaw = turn = jnp.zeros(m.shape[:2])
@@ -170,8 +182,9 @@ def sense_moves(moves: Moves, env, spec: "Exploration") -> Transitions:
     return Transitions(m[0], s[0], m[1], s[1], p[0], p[1], base[0], base[1], yaw[0], yaw[1], turn[0], turn[1])
 
 
-def explore_room(key: jax.Array, env, spec: "Exploration") -> Transitions:
-    """The transitions of every mode of spec in one room, (n_modes, n_transitions, ...): each exploration's moves from the
+def explore_room(key: jax.Array, env, spec: Exploration) -> Transitions:
+    """The transitions of every mode of spec in one room, (n_modes, n_transitions, ...): each exploration's moves from
+    the
     same key (so the built-in modes share their motor draws and hops), sensed together.
 
     An exploration is a function (key, n, spec) -> Moves registered by name (`plugins.register("exploration", NAME)`);
@@ -203,12 +216,23 @@ class Exploration:
     room_seed: int = 0
 
     @classmethod
-    def of(cls, cfg) -> "Exploration":
+    def of(cls, cfg) -> Exploration:
         """The exploration of a (validated) Config."""
-        return cls(cfg.n_rooms, cfg.n_transitions, tuple(cfg.modes), cfg.resolution, cfg.static_base, Style.of(cfg),
-                   Body.of(cfg), cfg.world, bool(cfg.turn_base), float(cfg.hop_z), int(cfg.room_seed))
+        return cls(
+            cfg.n_rooms,
+            cfg.n_transitions,
+            tuple(cfg.modes),
+            cfg.resolution,
+            cfg.static_base,
+            Style.of(cfg),
+            Body.of(cfg),
+            cfg.world,
+            bool(cfg.turn_base),
+            float(cfg.hop_z),
+            int(cfg.room_seed),
+        )
 
-    def check(self) -> "Exploration":
+    def check(self) -> Exploration:
         """This spec, if every choice is one that exists (ValueError naming the first that is not)."""
         check_explore_args(self.n_rooms, self.n_transitions, self.modes)
         check_positive_int("resolution", self.resolution)
@@ -227,16 +251,36 @@ class Exploration:
         return self
 
 
-def explore(key: jax.Array, n_rooms: int = 10, n_transitions: int = 10_000, modes=MODES, resolution: int = 16,
-            static_base: str = "origin", style: Style = Style(), body: Body = DEFAULT, world: str = "room",
-            turn_base: bool = True, hop_z: float = 0.0):
+def explore(
+    key: jax.Array,
+    n_rooms: int = 10,
+    n_transitions: int = 10_000,
+    modes=MODES,
+    resolution: int = 16,
+    static_base: str = "origin",
+    style: Style = Style(),
+    body: Body = DEFAULT,
+    world: str = "room",
+    turn_base: bool = True,
+    hop_z: float = 0.0,
+):
     """One run's data: the same n_rooms rooms and motor draws for every mode (names or indices).
 
     Returns (rooms, transitions) with transitions of shape (n_modes, n_rooms * n_transitions, ...);
     rooms are Ether fields for world "ether". Pure in key; jit-compiled (the `Exploration` is static).
     """
-    spec = Exploration(n_rooms, n_transitions, check_explore_args(n_rooms, n_transitions, modes), resolution, static_base,
-                       style, body, world, bool(turn_base), float(hop_z))
+    spec = Exploration(
+        n_rooms,
+        n_transitions,
+        check_explore_args(n_rooms, n_transitions, modes),
+        resolution,
+        static_base,
+        style,
+        body,
+        world,
+        bool(turn_base),
+        float(hop_z),
+    )
     return explore_program(key, spec.check())
 
 
@@ -268,7 +312,8 @@ SAMPLE_POINTS = 4096  # the motor sample's size (`motor_sample`)
 
 
 def motor_grid(n: int = 7, n_motors: int = N_MOTORS) -> jax.Array:
-    """The evaluation grid: n values per motor component in [-1, 1] (n^n_motors states, 2401 for 7 and 4) while that is at
+    """The evaluation grid: n values per motor component in [-1, 1] (n^n_motors states, 2401 for 7 and 4) while that is
+    at
     most MAX_GRID; beyond, QMC_POINTS scrambled Sobol' states in [-1, 1]^n_motors (seed 0: the same for every run)."""
     n = check_positive_int("n", n)
     if n**n_motors > MAX_GRID:
@@ -281,7 +326,8 @@ def motor_grid(n: int = 7, n_motors: int = N_MOTORS) -> jax.Array:
 
 
 def motor_sample(n_motors: int = N_MOTORS, n: int = SAMPLE_POINTS) -> jax.Array:
-    """n motor states drawn uniformly in [-1, 1]^n_motors (numpy seed 0: the same for every run): a continuous sample for
+    """n motor states drawn uniformly in [-1, 1]^n_motors (numpy seed 0: the same for every run): a continuous sample
+    for
     the intrinsic-dimension estimators and the Jacobian of h. Independent draws, not Sobol' points: an evenly spread
     sample makes the nearest-neighbour estimators overestimate (TwoNN gives 2.95 for a plane, 4.29 for a ball on 4,096
     scrambled Sobol' points; 1.98 and 2.82 on these; `tests/test_intrinsic.py`)."""

@@ -1,4 +1,6 @@
-"""Files written so that a crash or a full disk leaves the old content or the new, never half; OS errors hidden in other libraries' errors."""
+"""Files written so that a crash or a full disk leaves the old content or the new, never half; OS errors hidden in other
+libraries' errors.
+"""
 
 from __future__ import annotations
 
@@ -9,14 +11,16 @@ import re
 import sys
 import threading
 import time
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Iterator
 
 import numpy as np
 
 
 def atomic_write(path: Path, data: str | bytes) -> Path:
-    """Write a file so that a crash leaves either the old or the new content, never half (a failed write leaves no temporary file)."""
+    """Write a file so that a crash leaves either the old or the new content, never half (a failed write leaves no
+    temporary file).
+    """
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
     try:
@@ -40,7 +44,9 @@ def npz_bytes(arrays: dict[str, np.ndarray]) -> bytes:
 
 
 def os_error(error: BaseException) -> OSError | None:
-    """The operating system's error behind an exception: itself if an OSError, else the errno that tensorstore names in its message."""
+    """The operating system's error behind an exception: itself if an OSError, else the errno that tensorstore names in
+    its message.
+    """
     if isinstance(error, OSError):
         return error
     found = re.search(r"os_error_code='?(\d+)", str(error))
@@ -63,7 +69,8 @@ class _Held:
 
 @contextlib.contextmanager
 def held_stderr() -> Iterator[_Held]:
-    """Hold what anything in the process (Python, C++ threads) writes to stderr during the block; pass it on unless `.keep` was cleared.
+    """Hold what anything in the process (Python, C++ threads) writes to stderr during the block; pass it on unless
+    `.keep` was cleared.
 
     Orbax's background threads print hundreds of lines when a save fails; a caller that turns the
     failure into one line clears `keep`. Output of a block that succeeds reaches stderr unchanged, after it.
@@ -72,8 +79,9 @@ def held_stderr() -> Iterator[_Held]:
     sys.stderr.flush()
     saved = os.dup(2)
     read, write = os.pipe()
-    reader = threading.Thread(target=lambda: [held.chunks.append(c) for c in iter(lambda: os.read(read, 65536), b"")],
-                              daemon=True)
+    reader = threading.Thread(
+        target=lambda: [held.chunks.append(c) for c in iter(lambda: os.read(read, 65536), b"")], daemon=True
+    )
     reader.start()
     os.dup2(write, 2)
     os.close(write)

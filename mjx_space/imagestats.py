@@ -31,14 +31,23 @@ from mjx_space.room import Style, sample_room
 EYE_LIMIT = 2.4
 MOVE_LIMIT = 2.45
 MOVES = (0.05, 0.1, 0.2, 0.5, 1.0)
-MEASURES = ("var", "lum_mean", "lum_std_within_room", "pix_std_img",
-            *(f"d{a}{d}" for d in MOVES for a in "xy"), "ratio_x1.0_0.05")
+MEASURES = (
+    "var",
+    "lum_mean",
+    "lum_std_within_room",
+    "pix_std_img",
+    *(f"d{a}{d}" for d in MOVES for a in "xy"),
+    "ratio_x1.0_0.05",
+)
 
 
-# The reference simulator's rooms measured the same way (10 rooms, its code unchanged; reference.json, docs/reference.md):
+# The reference simulator's rooms measured the same way (10 rooms, its code unchanged; reference.json,
+# docs/reference.md):
 # [median, min, max] over rooms.
 _REF = json.loads((Path(__file__).with_name("reference.json")).read_text())["image_stats"]["summary"]
-REFERENCE = {k: tuple(v) for k, v in _REF.items()} | {"ratio_x1.0_0.05": (_REF["dx1.0"][0] / _REF["dx0.05"][0], None, None)}
+REFERENCE = {k: tuple(v) for k, v in _REF.items()} | {
+    "ratio_x1.0_0.05": (_REF["dx1.0"][0] / _REF["dx0.05"][0], None, None)
+}
 
 
 def _scaled(images: jax.Array) -> jax.Array:
@@ -46,7 +55,9 @@ def _scaled(images: jax.Array) -> jax.Array:
 
 
 def room_statistics(images: jax.Array, moved: jax.Array, eyes: np.ndarray) -> dict[str, float]:
-    """The measures of one room from its images (n, R, R, 3) at eyes (n, 2) and moved[axis, k] at eyes + MOVES[k] e_axis."""
+    """The measures of one room from its images (n, R, R, 3) at eyes (n, 2) and moved[axis, k] at eyes + MOVES[k]
+    e_axis.
+    """
     s = np.asarray(_scaled(images))
     lum = s.mean(-1)
     out = {
@@ -81,9 +92,17 @@ def _views(key: jax.Array, n_positions: int, style: Style, world: str, resolutio
     return eyes, look(eyes), look(moved)
 
 
-def image_statistics(style: Style = Style(), n_rooms: int = 10, n_positions: int = 300, seed: int = 0,
-                     world: str = "room", resolution: int = 16) -> dict:
-    """The measures of n_rooms rooms (module docstring): {"rooms": [per-room dicts], "summary": {measure: [median, min, max]}}."""
+def image_statistics(
+    style: Style = Style(),
+    n_rooms: int = 10,
+    n_positions: int = 300,
+    seed: int = 0,
+    world: str = "room",
+    resolution: int = 16,
+) -> dict:
+    """The measures of n_rooms rooms (module docstring): {"rooms": [per-room dicts], "summary": {measure: [median, min,
+    max]}}.
+    """
     check_positive_int("n_rooms", n_rooms)
     check_positive_int("n_positions", n_positions)
     if world not in ("room", "ether"):
@@ -92,12 +111,19 @@ def image_statistics(style: Style = Style(), n_rooms: int = 10, n_positions: int
     for key in jax.random.split(jax.random.PRNGKey(seed), n_rooms):
         eyes, images, moved = _views(key, n_positions, style, world, resolution)
         rooms.append(room_statistics(images, moved, np.asarray(eyes)))
-    summary = {m: [float(np.median(v)), float(np.min(v)), float(np.max(v))]
-               for m in MEASURES for v in [[r[m] for r in rooms]]}
+    summary = {
+        m: [float(np.median(v)), float(np.min(v)), float(np.max(v))] for m in MEASURES for v in [[r[m] for r in rooms]]
+    }
     summary["ratio_x1.0_0.05"][0] = summary["dx1.0"][0] / summary["dx0.05"][0]
-    return {"style": {"look": style.look, "texture_detail": style.texture_detail, "shading": style.shading},
-            "world": world, "n_rooms": n_rooms, "n_positions": n_positions, "seed": seed,
-            "rooms": rooms, "summary": summary}
+    return {
+        "style": {"look": style.look, "texture_detail": style.texture_detail, "shading": style.shading},
+        "world": world,
+        "n_rooms": n_rooms,
+        "n_positions": n_positions,
+        "seed": seed,
+        "rooms": rooms,
+        "summary": summary,
+    }
 
 
 def _cell(v) -> str:

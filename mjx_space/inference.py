@@ -1,17 +1,20 @@
-"""A study's statistics: paired one-sided Wilcoxon tests, Holm's correction over a family, the smallest p a count of pairs
+"""A study's statistics: paired one-sided Wilcoxon tests, Holm's correction over a family, the smallest p a count of
+pairs
 can reach, and the Hodges-Lehmann estimate of a paired log-ratio with its confidence interval from the signed-rank
 distribution.
 
-A claim compares one measure on two sides, run by run, in one of three directions: `less` (a < b, the test of a - b < 0),
+A claim compares one measure on two sides, run by run, in one of three directions: `less` (a < b, the test of a - b <
+0),
 `greater` (a > b, of b - a < 0) or `at_most` with a margin (a <= margin x b, non-inferiority: the test of
-log(a / b) - log(margin) < 0); an exploratory comparison may also be `differs` (the two-sided test of a - b). Pairs whose difference is zero are dropped (Wilcoxon's own rule), so a claim's count is
+log(a / b) - log(margin) < 0); an exploratory comparison may also be `differs` (the two-sided test of a - b). Pairs
+whose difference is zero are dropped (Wilcoxon's own rule), so a claim's count is
 its non-tied pairs; one that cannot reach p < ALPHA at that count is "cannot be shown at N pairs", not tested.
 """
 
 from __future__ import annotations
 
 import math
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 from scipy.stats import norm, wilcoxon
@@ -23,7 +26,9 @@ EXACT_MAX = 50  # pairs up to which the signed-rank distribution is counted exac
 
 
 def differences(a: np.ndarray, b: np.ndarray, direction: str, margin: float | None = None) -> np.ndarray:
-    """What the one-sided test of 'below zero' is run on: a - b (less), b - a (greater), log(a / b) - log(margin) (at_most)."""
+    """What the one-sided test of 'below zero' is run on: a - b (less), b - a (greater), log(a / b) - log(margin)
+    (at_most).
+    """
     if direction in ("less", "differs"):
         return a - b
     if direction == "greater":
@@ -34,8 +39,10 @@ def differences(a: np.ndarray, b: np.ndarray, direction: str, margin: float | No
 
 
 def smallest_p(n: int, two_sided: bool = False) -> float:
-    """The smallest p the signed-rank test can give at n non-tied pairs: every pair one way, 2^-n (twice that two-sided)."""
-    return min(1.0, (2.0 if two_sided else 1.0) * 0.5 ** n)
+    """The smallest p the signed-rank test can give at n non-tied pairs: every pair one way, 2^-n (twice that
+    two-sided).
+    """
+    return min(1.0, (2.0 if two_sided else 1.0) * 0.5**n)
 
 
 def holm(p: list[float]) -> list[float]:
@@ -49,7 +56,7 @@ def holm(p: list[float]) -> list[float]:
     return out
 
 
-@lru_cache(maxsize=None)
+@cache
 def _signed_rank_counts(n: int) -> np.ndarray:
     """How many of the 2^n sign patterns give each value 0..n(n+1)/2 of the signed-rank statistic T+."""
     counts = np.zeros(n * (n + 1) // 2 + 1)
@@ -64,7 +71,7 @@ def lower_rank(n: int, level: float = LEVEL) -> int:
     average to the c-th largest (0: no interval at this level, too few pairs)."""
     tail = (1 - level) / 2
     if n <= EXACT_MAX:
-        cdf = np.cumsum(_signed_rank_counts(n)) / 2.0 ** n
+        cdf = np.cumsum(_signed_rank_counts(n)) / 2.0**n
         return int(np.searchsorted(cdf, tail + 1e-12, side="right"))
     mean, sd = n * (n + 1) / 4, math.sqrt(n * (n + 1) * (2 * n + 1) / 24)
     return max(0, int(math.floor(mean - norm.ppf(1 - tail) * sd + 0.5)))
@@ -93,10 +100,14 @@ def one_sided_p(d: np.ndarray, alternative: str = "less") -> float:
     return float(wilcoxon(d, alternative=alternative).pvalue)
 
 
-def paired_test(a: np.ndarray, b: np.ndarray, direction: str, margin: float | None = None, alpha: float = ALPHA) -> dict:
+def paired_test(
+    a: np.ndarray, b: np.ndarray, direction: str, margin: float | None = None, alpha: float = ALPHA
+) -> dict:
     """One claim on paired values: medians, their ratio, the pairs the claim's way (for `differs`: a < b), the non-tied
-    count, whether that count can reach alpha, the raw p (one-sided; two-sided for `differs`; None where the count cannot
-    reach alpha), and the Hodges-Lehmann estimate of the paired log-ratio log(a / b) with its 95% interval (of a - b where
+    count, whether that count can reach alpha, the raw p (one-sided; two-sided for `differs`; None where the count
+    cannot
+    reach alpha), and the Hodges-Lehmann estimate of the paired log-ratio log(a / b) with its 95% interval (of a - b
+    where
     a value is not positive)."""
     a, b = np.asarray(a, np.float64), np.asarray(b, np.float64)
     d = differences(a, b, direction, margin)
@@ -104,10 +115,20 @@ def paired_test(a: np.ndarray, b: np.ndarray, direction: str, margin: float | No
     ratio_scale = bool(np.all(a > 0) and np.all(b > 0))
     centre, low, high = hodges_lehmann(np.log(a / b) if ratio_scale else a - b)
     med_a, med_b = float(np.median(a)), float(np.median(b))
-    out = {"pairs": int(a.size), "n": n, "median_a": med_a, "median_b": med_b,
-           "ratio": med_a / med_b if med_b else float("inf"), "n_way": int(np.sum(d < 0)),
-           "smallest_p": smallest_p(n, direction == "differs"), "testable": smallest_p(n, direction == "differs") < alpha,
-           "estimate": "log_ratio" if ratio_scale else "difference", "hl": centre, "hl_low": low, "hl_high": high}
+    out = {
+        "pairs": int(a.size),
+        "n": n,
+        "median_a": med_a,
+        "median_b": med_b,
+        "ratio": med_a / med_b if med_b else float("inf"),
+        "n_way": int(np.sum(d < 0)),
+        "smallest_p": smallest_p(n, direction == "differs"),
+        "testable": smallest_p(n, direction == "differs") < alpha,
+        "estimate": "log_ratio" if ratio_scale else "difference",
+        "hl": centre,
+        "hl_low": low,
+        "hl_high": high,
+    }
     out["p"] = one_sided_p(d, "two-sided" if direction == "differs" else "less") if out["testable"] else None
     return out
 

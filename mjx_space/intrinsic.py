@@ -24,11 +24,14 @@ def local_pca(x: np.ndarray, k: int = NEIGHBOURS, share: float = FO_SHARE) -> np
 
 
 def estimate(x: np.ndarray) -> dict[str, float]:
-    """{estimator: dimension} of the points x (N, D): TwoNN, MLE, and the median over the points of local PCA's count."""
+    """{estimator: dimension} of the points x (N, D): TwoNN, MLE and the median of local PCA's count over the points."""
     import skdim
 
     x = np.asarray(x, np.float64)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return {"twonn": float(skdim.id.TwoNN().fit(x).dimension_), "mle": float(skdim.id.MLE().fit(x).dimension_),
-                "lpca": float(np.median(local_pca(x)))}
+        return {
+            "twonn": float(skdim.id.TwoNN().fit(x).dimension_),
+            "mle": float(skdim.id.MLE().fit(x).dimension_),
+            "lpca": float(np.median(local_pca(x))),
+        }

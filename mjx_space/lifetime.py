@@ -57,7 +57,9 @@ def switch(cfg: Config) -> int | None:
 
 
 def chunk_ends(cfg: Config) -> list[int]:
-    """The epochs at which chunks end: every chunk_epochs, every phase's start, and each of the AFTER epochs after the first switch."""
+    """The epochs at which chunks end: every chunk_epochs, every phase's start, and each of the AFTER epochs after the
+    first switch.
+    """
     ends = set(range(cfg.chunk_epochs, cfg.n_epochs, cfg.chunk_epochs)) | {cfg.n_epochs}
     if cfg.schedule:
         ends |= {s.start for s in segments(cfg) if s.start > 0}
@@ -70,8 +72,11 @@ def empty_path(cfg: Config, group: int, n_grid: int) -> dict[str, np.ndarray]:
     """The path's arrays for a checkpoint, NaN until evaluated: D0, D10 and h at every chunk's end, per run and mode."""
     n = len(chunk_ends(cfg))
     shape = (n, group, len(cfg.modes))
-    return {"path_D0": np.full(shape, np.nan, np.float32), "path_D10": np.full(shape, np.nan, np.float32),
-            "path_h": np.full(shape + (n_grid, cfg.dim_h), np.nan, np.float32)}
+    return {
+        "path_D0": np.full(shape, np.nan, np.float32),
+        "path_D10": np.full(shape, np.nan, np.float32),
+        "path_h": np.full(shape + (n_grid, cfg.dim_h), np.nan, np.float32),
+    }
 
 
 def measures(cfg: Config, path: dict[str, np.ndarray], i: int, j: int) -> dict:
@@ -79,17 +84,24 @@ def measures(cfg: Config, path: dict[str, np.ndarray], i: int, j: int) -> dict:
     from mjx_space.shape import between
 
     ends = chunk_ends(cfg)
-    out = {"path_epochs": ends, "path_D0": [float(x) for x in path["path_D0"][:, i, j]],
-           "path_D10": [float(x) for x in path["path_D10"][:, i, j]]}
+    out = {
+        "path_epochs": ends,
+        "path_D0": [float(x) for x in path["path_D0"][:, i, j]],
+        "path_D10": [float(x) for x in path["path_D10"][:, i, j]],
+    }
     first = switch(cfg)
     if first is None:
         return out
     at = ends.index(first)
     after = [ends.index(e) for e in range(first + 1, first + AFTER + 1) if e in ends]
     drift = between(path["path_h"][at, i, j].astype(np.float64), path["path_h"][-1, i, j].astype(np.float64))
-    return out | {"D0_at_switch": float(path["path_D0"][at, i, j]),
-                  "D0_after_switch": float(np.max(path["path_D0"][after, i, j])) if after else float("nan"),
-                  "drift_D0": drift["hdist_D0"], "drift_D10": drift["hdist_D10"], "drift_procrustes": drift["procrustes"]}
+    return out | {
+        "D0_at_switch": float(path["path_D0"][at, i, j]),
+        "D0_after_switch": float(np.max(path["path_D0"][after, i, j])) if after else float("nan"),
+        "drift_D0": drift["hdist_D0"],
+        "drift_D10": drift["hdist_D10"],
+        "drift_procrustes": drift["procrustes"],
+    }
 
 
 def path_file(root: Path, run: int) -> Path:
@@ -99,5 +111,9 @@ def path_file(root: Path, run: int) -> Path:
 
 def path_arrays(cfg: Config, path: dict[str, np.ndarray], i: int, grid_p: np.ndarray) -> dict[str, np.ndarray]:
     """Run i's path for its file: the chunks' end epochs, the first switch, p on the grid and h per mode at each end."""
-    return {"epochs": np.asarray(chunk_ends(cfg)), "switch": np.asarray(switch(cfg) or -1), "p": np.asarray(grid_p),
-            **{mode: path["path_h"][:, i, j] for j, mode in enumerate(cfg.modes)}}
+    return {
+        "epochs": np.asarray(chunk_ends(cfg)),
+        "switch": np.asarray(switch(cfg) or -1),
+        "p": np.asarray(grid_p),
+        **{mode: path["path_h"][:, i, j] for j, mode in enumerate(cfg.modes)},
+    }

@@ -16,8 +16,8 @@ import os
 import shutil
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 import jax
 import numpy as np
@@ -26,6 +26,8 @@ from mjx_space import devices, lifetime, memory, protocols
 from mjx_space.body import Body, check_body
 from mjx_space.checkpoints import Checkpoints
 from mjx_space.config import Config, ConfigError
+from mjx_space.explore import HOP, motor_grid
+from mjx_space.plugins import records as plugin_records
 from mjx_space.results import (
     EMBEDDING,
     MEDIAN,
@@ -41,8 +43,6 @@ from mjx_space.results import (
     versions,
     write_outputs,
 )
-from mjx_space.explore import HOP, motor_grid
-from mjx_space.plugins import records as plugin_records
 from mjx_space.run import Program, groups, program
 from mjx_space.stats import claim_tests
 from mjx_space.train import alphas_profile
@@ -66,7 +66,9 @@ def _alive(pid: int) -> bool:
 
 
 def acquire_lock(out: Path, name: str = LOCK) -> Path | None:
-    """Claim out for this sweep (a file holding our pid); ConfigError if a live process holds it. A dead holder's lock is taken over."""
+    """Claim out for this sweep (a file holding our pid); ConfigError if a live process holds it. A dead holder's lock
+    is taken over.
+    """
     if not devices.is_main():
         return None
     path = out / name
@@ -80,8 +82,10 @@ def acquire_lock(out: Path, name: str = LOCK) -> Path | None:
             except (OSError, ValueError):
                 holder = 0
             if holder and holder != os.getpid() and _alive(holder):
-                raise ConfigError(f"--out {out}: another sweep (pid {holder}) is writing there; wait for it to finish "
-                                  "or use another --out") from None
+                raise ConfigError(
+                    f"--out {out}: another sweep (pid {holder}) is writing there; wait for it to finish "
+                    "or use another --out"
+                ) from None
             path.write_text(str(os.getpid()))
             return path
         try:
@@ -114,8 +118,9 @@ def prepare_out(out: Path, resume: bool) -> None:
             raise ConfigError(f"--out {out}: exists and is not a folder")
         if not resume and ckpt_dir.exists():
             if not (out / "results.json").exists():
-                raise ConfigError(f"{out} holds an unfinished sweep: add --resume to continue it, "
-                                  f"or delete {ckpt_dir} to start again")
+                raise ConfigError(
+                    f"{out} holds an unfinished sweep: add --resume to continue it, or delete {ckpt_dir} to start again"
+                )
             if devices.is_main():
                 shutil.rmtree(ckpt_dir)
         if devices.is_main():
@@ -137,14 +142,18 @@ def embedding_path(root: Path, run: int) -> Path:
 
 
 def final_embeddings(root: Path, chosen: dict[str, int]) -> dict[str, dict]:
-    """Run 0's embedding and the median runs' ({} for a file whose runs' arrays are missing, as in checkpoints of older versions)."""
+    """Run 0's embedding and the median runs' ({} for a file whose runs' arrays are missing, as in checkpoints of older
+    versions).
+    """
     per_run = {r: load_embedding(embedding_path(root, r)) for r in {0, *chosen.values()}}
     per_run[0] = per_run[0] or load_embedding(root / EMBEDDING)
     median = median_embedding(per_run, chosen) if chosen and all(per_run[r] for r in chosen.values()) else {}
     return {EMBEDDING: per_run[0], MEDIAN: median}
 
 
-def train_group(prog: Program, ckpt: Checkpoints, g: int, runs: list[int], seed: int, bar, log) -> tuple[dict, np.ndarray, dict]:
+def train_group(
+    prog: Program, ckpt: Checkpoints, g: int, runs: list[int], seed: int, bar, log
+) -> tuple[dict, np.ndarray, dict]:
     """Data, training from the newest checkpoint (if any) and the metric of one group: (metrics, loss curves, timings).
 
     With a schedule each phase trains on its own world's data, Adam starts over where the phase says so, and h is
@@ -153,7 +162,10 @@ def train_group(prog: Program, ckpt: Checkpoints, g: int, runs: list[int], seed:
     keys = prog.keys(runs, seed)
     parts = lifetime.segments(cfg)
     ends = lifetime.chunk_ends(cfg)
-    fresh = {"state": prog.start(keys), "losses": np.full((prog.group, len(cfg.modes), cfg.n_epochs), np.nan, np.float32)}
+    fresh = {
+        "state": prog.start(keys),
+        "losses": np.full((prog.group, len(cfg.modes), cfg.n_epochs), np.nan, np.float32),
+    }
     if cfg.schedule:
         fresh |= lifetime.empty_path(cfg, prog.group, len(motor_grid(cfg.grid_n, Body.of(cfg).n_motors)))
     epoch, saved = ckpt.restore_newest(g, fresh, log)
@@ -183,8 +195,10 @@ def train_group(prog: Program, ckpt: Checkpoints, g: int, runs: list[int], seed:
         bad = ~np.isfinite(losses)
         if bad.any():
             i, j, kk = map(int, np.argwhere(bad)[0])
-            raise Diverged(f"training diverged: run {runs[i]}, mode {cfg.modes[j]}: loss is "
-                           f"{losses[i, j, kk]} at epoch {epoch + kk + 1}")
+            raise Diverged(
+                f"training diverged: run {runs[i]}, mode {cfg.modes[j]}: loss is "
+                f"{losses[i, j, kk]} at epoch {epoch + kk + 1}"
+            )
         curve[..., epoch : epoch + n] = losses
         epoch += n
         if path:
@@ -204,12 +218,18 @@ def train_group(prog: Program, ckpt: Checkpoints, g: int, runs: list[int], seed:
 
 def chosen_components(cfg: Config) -> tuple[tuple[str, str], ...]:
     """Every (kind, name) component a config picks: its network, world, explorations and measures."""
-    return (("network", cfg.network), ("world", cfg.world), *(("exploration", m) for m in cfg.modes),
-            *(("measure", m) for m in cfg.measures))
+    return (
+        ("network", cfg.network),
+        ("world", cfg.world),
+        *(("exploration", m) for m in cfg.modes),
+        *(("measure", m) for m in cfg.measures),
+    )
 
 
 def sources(cfg: Config) -> dict:
-    """The sha256 of the sources a config reads beyond itself (its plugins, its body's MJCF file): a resume refuses a change."""
+    """The sha256 of the sources a config reads beyond itself (its plugins, its body's MJCF file): a resume refuses a
+    change.
+    """
     import hashlib
 
     from mjx_space.body import mjcf_path
@@ -227,7 +247,8 @@ def _warn(line: str) -> None:
 
 
 def check_sweep(cfg: Config, out: Path, sharing: int = 1, warn: Callable[[str], None] = _warn) -> dict[str, float]:
-    """Everything that can refuse a sweep before it writes anything (ConfigError in one line): the devices' grouping, the
+    """Everything that can refuse a sweep before it writes anything (ConfigError in one line): the devices' grouping,
+    the
     memory, the chosen components on small inputs, the body's workspace, the output folder; returns the memory estimate.
     What is allowed but likely unmeant (a joint that moves nothing the camera sees) goes to `warn`, a line each."""
     try:
@@ -238,16 +259,27 @@ def check_sweep(cfg: Config, out: Path, sharing: int = 1, warn: Callable[[str], 
     protocols.check(cfg)
     body = Body.of(cfg)
     for name in check_body(body, motor_grid(cfg.grid_n, body.n_motors), HOP, cfg.hop_z):
-        warn(f"body: joint '{name}' does not move the sensor '{body.mjcf.sensor}' (the camera's orientation is world-fixed): "
-             "its motor moves nothing the agent sees, as a distractor's; leave it out of joints to drop it")
+        warn(
+            f"body: joint '{name}' does not move the sensor '{body.mjcf.sensor}' (the camera's orientation is"
+            " world-fixed): its motor moves nothing the agent sees, as a distractor's; leave it out of joints to"
+            " drop it"
+        )
     if out.exists() and not out.is_dir():
         raise ConfigError(f"--out {out}: exists and is not a folder")
     return need
 
 
-def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0, resume: bool = False,
-              progress: bool = True, log: Callable[[str], None] = print, sharing: int = 1,
-              only: tuple[int, ...] | None = None) -> dict:
+def run_sweep(
+    cfg: Config,
+    out: Path,
+    experiment: str = "custom",
+    seed: int = 0,
+    resume: bool = False,
+    progress: bool = True,
+    log: Callable[[str], None] = print,
+    sharing: int = 1,
+    only: tuple[int, ...] | None = None,
+) -> dict:
     """Run (or resume) a sweep and write its results into out; returns results.json's content.
 
     sharing: how many sweeps run at once on this machine (a study's workers), for the memory check.
@@ -268,8 +300,16 @@ def run_sweep(cfg: Config, out: Path, experiment: str = "custom", seed: int = 0,
         release_lock(lock)
 
 
-def _run_sweep(cfg: Config, out: Path, experiment: str, seed: int, resume: bool, progress: bool,
-               log: Callable[[str], None], only: tuple[int, ...] | None = None) -> dict:
+def _run_sweep(
+    cfg: Config,
+    out: Path,
+    experiment: str,
+    seed: int,
+    resume: bool,
+    progress: bool,
+    log: Callable[[str], None],
+    only: tuple[int, ...] | None = None,
+) -> dict:
     from tqdm.auto import tqdm
 
     t_start = time.perf_counter()
@@ -289,8 +329,14 @@ def _run_sweep(cfg: Config, out: Path, experiment: str, seed: int, resume: bool,
     timings = {"data": 0.0, "train": 0.0, "metric": 0.0}
     prog = program(cfg, group)
     plan = groups(cfg.n_runs, group)
-    bar = tqdm(total=len(plan) * cfg.n_epochs, unit="epoch", desc=experiment, file=sys.stderr, dynamic_ncols=True,
-               disable=not (progress and devices.is_main()))
+    bar = tqdm(
+        total=len(plan) * cfg.n_epochs,
+        unit="epoch",
+        desc=experiment,
+        file=sys.stderr,
+        dynamic_ncols=True,
+        disable=not (progress and devices.is_main()),
+    )
     try:
         for g, (runs, real) in enumerate(plan):
             if all(r in done for r in runs[:real]) or (only is not None and g not in only):
@@ -315,8 +361,10 @@ def _run_sweep(cfg: Config, out: Path, experiment: str, seed: int, resume: bool,
                     atomic_write(embedding_path(ckpt.root, runs[i]), npz_bytes(embedding_arrays(cfg.modes, metrics, i)))
                     if path is not None:
                         lifetime.path_file(ckpt.root, runs[i]).parent.mkdir(exist_ok=True)
-                        atomic_write(lifetime.path_file(ckpt.root, runs[i]),
-                                     npz_bytes(lifetime.path_arrays(cfg, path, i, metrics["grid_p"][i, 0])))
+                        atomic_write(
+                            lifetime.path_file(ckpt.root, runs[i]),
+                            npz_bytes(lifetime.path_arrays(cfg, path, i, metrics["grid_p"][i, 0])),
+                        )
             if only is None:
                 ckpt.save_finished(finished)
             else:
@@ -325,13 +373,17 @@ def _run_sweep(cfg: Config, out: Path, experiment: str, seed: int, resume: bool,
         bar.close()
         ckpt.close()
     if only is not None:
-        return {"runs": [r for r in finished if r["run"] in {run for g in only if g < len(plan) for run in plan[g].runs}]}
+        return {
+            "runs": [r for r in finished if r["run"] in {run for g in only if g < len(plan) for run in plan[g].runs}]
+        }
     for k, v in ckpt.group_timings().items():
         timings[k] += v
     finished.sort(key=lambda r: (r["run"], cfg.modes.index(r["mode"])))
     if bad := non_finite(finished):
-        log(f"warning: {len(bad)} recorded numbers are not finite, written as null: {', '.join(bad[:4])}"
-            + (" ..." if len(bad) > 4 else ""))
+        log(
+            f"warning: {len(bad)} recorded numbers are not finite, written as null: {', '.join(bad[:4])}"
+            + (" ..." if len(bad) > 4 else "")
+        )
     timings["total"] = time.perf_counter() - t_start
     results = {
         **identity,

@@ -1,4 +1,5 @@
-"""How much memory a sweep will need, and how much this process may use: a sweep that cannot fit is refused before it starts.
+"""How much memory a sweep will need, and how much this process may use: a sweep that cannot fit is refused before it
+starts.
 
 A sweep's peak is reached while a group trains: every run's transitions of the group are on the
 host at once, with what the programs make of them. The estimate is linear in those transitions'
@@ -19,15 +20,21 @@ FLOAT = 4
 
 
 def data_bytes(cfg: Config) -> int:
-    """The bytes of one run's transitions, every mode: two motor states, two images, the truth (positions, bases, yaws, turns)."""
+    """The bytes of one run's transitions, every mode: two motor states, two images, the truth (positions, bases, yaws,
+    turns).
+    """
     n_motors = motor_count(dict(cfg))
     dim_p = 2 if cfg.arm == "planar" and cfg.lift == 0 and cfg.body is None else 3
-    per_transition = 2 * n_motors * FLOAT + 2 * cfg.resolution**2 * 3 + 2 * (dim_p + 2 + (cfg.hop_z > 0) + 1 + 1) * FLOAT
+    per_transition = (
+        2 * n_motors * FLOAT + 2 * cfg.resolution**2 * 3 + 2 * (dim_p + 2 + (cfg.hop_z > 0) + 1 + 1) * FLOAT
+    )
     return len(cfg.modes) * cfg.n_rooms * cfg.n_transitions * per_transition
 
 
 def estimate(cfg: Config, group: int) -> dict[str, float]:
-    """The sweep's expected peak resident memory in bytes (`total`), and the transitions of one group it comes from (`data`)."""
+    """The sweep's expected peak resident memory in bytes (`total`), and the transitions of one group it comes from
+    (`data`).
+    """
     data = group * data_bytes(cfg)
     return {"total": BASE + PER_DATA * data, "data": float(data)}
 
@@ -44,7 +51,7 @@ def _cgroup_limit() -> int | None:
 
 
 def available() -> tuple[int, str]:
-    """The memory this process may use, in bytes, and where that limit comes from: the machine, a cgroup or RLIMIT_AS."""
+    """The bytes this process may use, and where that limit comes from: the machine, a cgroup or RLIMIT_AS."""
     limits = []
     try:
         for line in Path("/proc/meminfo").read_text().splitlines():
@@ -70,5 +77,7 @@ def check(cfg: Config, group: int, sharing: int = 1) -> dict[str, float]:
         raise ConfigError(
             f"this sweep needs about {sharing * need['total'] / 1e9:.1f} GB of memory ({group} runs at a time{each}, "
             f"{need['data'] / 1e9:.2f} GB of transitions each), over {where}, {limit / 1e9:.1f} GB: lower n_rooms, "
-            f"n_transitions or runs_per_step, or use fewer devices (--cpu-devices)" + (" or fewer workers" if sharing > 1 else ""))
+            "n_transitions or runs_per_step, or use fewer devices (--cpu-devices)"
+            + (" or fewer workers" if sharing > 1 else "")
+        )
     return need

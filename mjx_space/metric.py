@@ -78,7 +78,8 @@ def dissimilarity(h: jax.Array, p: jax.Array, alpha=0.0, block: int = BLOCK) -> 
 
 
 def dissimilarity_reference_variant(h: jax.Array, p: jax.Array, alpha=0.0, block: int = BLOCK) -> jax.Array:
-    """The reference code's variant (not the paper's formula): mean over pairs of |dh - dq| / max(dh) exp(-alpha dq / max(dq)).
+    """The reference code's variant (not the paper's formula): mean over pairs of |dh - dq| / max(dh) exp(-alpha dq /
+    max(dq)).
 
     dh and dq are the raw distances of h and of the projected positions: the difference is divided
     by the h distances' maximum only, the weight's distance by its own maximum (docs/reference.md).
@@ -98,8 +99,10 @@ def dissimilarity_split(h: jax.Array, p: jax.Array, alpha=0.0) -> jax.Array:
     _check(h, p)
     alpha = jnp.asarray(alpha, jnp.float32)
     if h.shape[0] > WHOLE_MAX or alpha.ndim > 1:
-        raise ValueError(f"dissimilarity_split: up to {WHOLE_MAX} points and a scalar or 1-D alpha, got {h.shape[0]} "
-                         f"points and alpha of shape {alpha.shape}; use dissimilarity")
+        raise ValueError(
+            f"dissimilarity_split: up to {WHOLE_MAX} points and a scalar or 1-D alpha, got {h.shape[0]} "
+            f"points and alpha of shape {alpha.shape}; use dissimilarity"
+        )
     return _split_pairs(h, p, alpha, False, jax.local_device_count())
 
 
@@ -117,11 +120,11 @@ def _pairs_program(reference: bool, n_alphas: int):
     def local(bi, bj, real, hb, qb, vb, alphas):
         b = hb.shape[1]
         upper = jnp.arange(b)[:, None] < jnp.arange(b)[None, :]
-        mask = (real[:, None, None] & vb[bi][:, :, None] & vb[bj][:, None, :]
-                & ((bi < bj)[:, None, None] | upper[None]))
+        mask = real[:, None, None] & vb[bi][:, :, None] & vb[bj][:, None, :] & ((bi < bj)[:, None, None] | upper[None])
         sq = jax.vmap(_sq_dist)
-        m2 = jnp.stack([jnp.max(jnp.where(mask, sq(hb[bi], hb[bj]), 0.0)),
-                        jnp.max(jnp.where(mask, sq(qb[bi], qb[bj]), 0.0))])
+        m2 = jnp.stack(
+            [jnp.max(jnp.where(mask, sq(hb[bi], hb[bj]), 0.0)), jnp.max(jnp.where(mask, sq(qb[bi], qb[bj]), 0.0))]
+        )
         inv_h, inv_q = jax.lax.rsqrt(jnp.maximum(jax.lax.pmax(m2, "d"), 1e-30))
         # Recompute the distances in the second pass (fused into its sum) instead of storing them.
         hb, qb = jax.lax.optimization_barrier((hb, qb))
@@ -129,12 +132,21 @@ def _pairs_program(reference: bool, n_alphas: int):
         if n_alphas == 1:
             s = jnp.sum(jnp.where(mask[None], _terms(dh, dq, inv_h, inv_q, alphas, reference), 0.0), axis=(1, 2, 3))
         else:
-            s = jax.lax.map(lambda a: jnp.sum(jnp.where(mask, _terms(dh, dq, inv_h, inv_q, a, reference)[0], 0.0)), alphas)
+            s = jax.lax.map(
+                lambda a: jnp.sum(jnp.where(mask, _terms(dh, dq, inv_h, inv_q, a, reference)[0], 0.0)), alphas
+            )
         return jax.lax.psum(s, "d")
 
     pair, whole = PartitionSpec("d"), PartitionSpec()
-    return jax.jit(jax.shard_map(local, mesh=local_mesh(), in_specs=(pair, pair, pair, whole, whole, whole, whole),
-                                 out_specs=whole, check_vma=False))
+    return jax.jit(
+        jax.shard_map(
+            local,
+            mesh=local_mesh(),
+            in_specs=(pair, pair, pair, whole, whole, whole, whole),
+            out_specs=whole,
+            check_vma=False,
+        )
+    )
 
 
 @functools.cache

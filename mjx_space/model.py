@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from typing import Any, Callable, NamedTuple, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any, NamedTuple
 
 import flax.linen as nn
 import jax
@@ -38,8 +39,9 @@ def _bf16_matmul_bwd(res, dy):
     xb, wb = res
     dyb = dy.astype(jnp.bfloat16)
     dx = jnp.matmul(dyb, transposed(wb), preferred_element_type=jnp.float32)
-    dw = jnp.matmul(transposed(xb.reshape(-1, xb.shape[-1])), dyb.reshape(-1, dyb.shape[-1]),
-                    preferred_element_type=jnp.float32)
+    dw = jnp.matmul(
+        transposed(xb.reshape(-1, xb.shape[-1])), dyb.reshape(-1, dyb.shape[-1]), preferred_element_type=jnp.float32
+    )
     return dx, dw
 
 
@@ -62,8 +64,6 @@ def matmul(precision: str) -> Callable[[jax.Array, jax.Array], jax.Array]:
     return bf16_matmul if precision == "bfloat16" else jnp.matmul
 
 
-
-
 def kernel_init(init: str, fan_in: int) -> Callable:
     """A dense kernel's initialiser for a layer of fan_in inputs.
 
@@ -75,7 +75,9 @@ def kernel_init(init: str, fan_in: int) -> Callable:
         bound = 1.0 / np.sqrt(fan_in)
         return lambda key, shape, dtype=jnp.float32: jax.random.uniform(key, shape, dtype, -bound, bound)
     if init == "lecun":
-        return lambda key, shape, dtype=jnp.float32: nn.initializers.lecun_normal()(key, (fan_in, shape[-1]), dtype)[: shape[0]]
+        return lambda key, shape, dtype=jnp.float32: nn.initializers.lecun_normal()(key, (fan_in, shape[-1]), dtype)[
+            : shape[0]
+        ]
     raise ValueError(f"init: expected one of {INITS}, got {init!r}")
 
 
@@ -152,7 +154,8 @@ class InputDense(nn.Module):
 
 
 class Predictor(nn.Module):
-    """Encoder [4 or 5 by default] -> 150 -> 100 -> 50 -> [dim_h]; predictor [2 dim_h + 768] -> 200 -> 150 -> 100 -> [768].
+    """Encoder [4 or 5 by default] -> 150 -> 100 -> 50 -> [dim_h]; predictor [2 dim_h + 768] -> 200 -> 150 -> 100 ->
+    [768].
 
     The encoder reads m through `motor_features(m, motor_input)` (5-D for "reference");
     `param_init` (the config's `init`) draws every layer (see `kernel_init`).
@@ -213,7 +216,8 @@ class NetworkBase(nn.Module):
 
 
 class Network(NamedTuple):
-    """The network extension point, registered by name (`plugins.register("network", NAME)`) and picked by a config's `network`.
+    """The network extension point, registered by name (`plugins.register("network", NAME)`) and picked by a config's
+    `network`.
 
     make(cfg, body, dim_s, precision) -> a Flax module with `encode(m) -> h` ((N, n_motors) -> (N, cfg.dim_h)) and
     `__call__(m_t, s_t, m_tp1) -> prediction of s_t+1` ((N, dim_s), sensations scaled to [-1, 1]); precision is
@@ -229,8 +233,15 @@ class Network(NamedTuple):
 
 def make_predictor(cfg, body: Body, dim_s: int, precision: str) -> Predictor:
     """The paper's network for a Config (its dim_h, activation, init and motor input)."""
-    return Predictor(dim_h=cfg.dim_h, dim_s=dim_s, activation=cfg.activation, precision=precision, param_init=cfg.init,
-                     motor_input=cfg.motor_input, body=body)
+    return Predictor(
+        dim_h=cfg.dim_h,
+        dim_s=dim_s,
+        activation=cfg.activation,
+        precision=precision,
+        param_init=cfg.init,
+        motor_input=cfg.motor_input,
+        body=body,
+    )
 
 
 PREDICTOR = register("network", "predictor")(Network(make_predictor, weights_on_h=first_layer_on_h))

@@ -39,7 +39,8 @@ class MjcfBody:
 
 @dataclasses.dataclass(frozen=True)
 class Body:
-    """The agent's body: an arm of n_joints segments (REACH in all), n_distractors motors that change nothing, the camera's yaw.
+    """The agent's body: an arm of n_joints segments (REACH in all), n_distractors motors that change nothing, the
+    camera's yaw.
 
     arm "planar": hinges about the vertical, segments of REACH / n_joints at EYE_HEIGHT; with lift L > 0,
     one more motor slides the sensor vertically by L m_lift. arm "vertical": a yaw shoulder at SHOULDER
@@ -125,7 +126,7 @@ class Body:
 
     @property
     def links(self) -> tuple[float, ...]:
-        """The arm's link lengths, metres: REACH / n_joints each (planar), or 2/3 REACH and the rest shared (vertical)."""
+        """The link lengths, metres: REACH / n_joints each (planar), or 2/3 REACH and the rest shared (vertical)."""
         if self.arm == "planar":
             return (self.segment,) * self.n_joints
         return (2 * REACH / 3,) + (REACH / 3 / (self.n_joints - 1),) * (self.n_joints - 1)
@@ -179,9 +180,11 @@ def motor_features(m: jax.Array, motor_input: str = "reference", body: Body = DE
         extra = jnp.concatenate([jnp.cos(angle), jnp.sin(angle)], axis=-1)
     else:
         raise ValueError(f"motor_input: expected one of {MOTOR_INPUTS}, got {motor_input!r}")
-    return jnp.concatenate([m[..., :n], extra, m[..., n + int(body.turns):]], axis=-1)
+    return jnp.concatenate([m[..., :n], extra, m[..., n + int(body.turns) :]], axis=-1)
 
 
 def pose_embedding(xy: jax.Array, yaw: jax.Array) -> jax.Array:
-    """Poses (..., 2) and (...) embedded as (x, y, r cos(yaw), r sin(yaw)), r = YAW_RADIUS: a flat chart of the turning camera."""
+    """Poses (..., 2) and (...) embedded as (x, y, r cos(yaw), r sin(yaw)), r = YAW_RADIUS: a flat chart of the turning
+    camera.
+    """
     return jnp.concatenate([xy, YAW_RADIUS * jnp.stack([jnp.cos(yaw), jnp.sin(yaw)], -1)], -1)

@@ -62,8 +62,13 @@ FLAT_NOTE = f"flat: h's third centred singular value under {FLAT:g} x its second
 
 
 def _panel_title(rec: dict, with_flat: bool = True) -> str:
-    """'nominal, run 14' over 'D0 0.007, D10 0.0013' and, with h's singular values, whether h is flat (sv3 / sv2 under FLAT)."""
-    title = f"{rec['mode']}, run {rec['run']}{' (retrained)' if rec.get('retrained') else ''}\nD0 {rec['D0']:.3f}, D10 {rec['D10']:.4f}"
+    """'nominal, run 14' over 'D0 0.007, D10 0.0013' and, with h's singular values, whether h is flat (sv3 / sv2 under
+    FLAT).
+    """
+    title = (
+        f"{rec['mode']}, run {rec['run']}{' (retrained)' if rec.get('retrained') else ''}\nD0 {rec['D0']:.3f}, D10"
+        f" {rec['D10']:.4f}"
+    )
     sv = rec.get("sv_h")
     if with_flat and sv is not None and len(sv) >= 3:
         title += f"\n{'flat' if is_flat(sv) else 'not flat'}: sv3 / sv2 = {sv[2] / sv[1]:.3f}"
@@ -88,7 +93,9 @@ def dissimilarity_figure(results: dict):
             body.set_alpha(0.5)
         rng = np.random.default_rng(0)
         for i, m in enumerate(modes):
-            ax.scatter(i + 1 + rng.uniform(-0.06, 0.06, vals[m].size), vals[m], s=6, color=COLOURS.get(m, "k"), zorder=3)
+            ax.scatter(
+                i + 1 + rng.uniform(-0.06, 0.06, vals[m].size), vals[m], s=6, color=COLOURS.get(m, "k"), zorder=3
+            )
         ax.set_xticks(range(1, len(modes) + 1), modes)
         ax.set_title(f"$D_{{{key[1:]}}}$ ({'metric' if key == 'D0' else 'topological'})", fontsize=9)
         ax.set_ylabel(f"{key} (lower: h closer to p)", fontsize=8)
@@ -100,7 +107,8 @@ def dissimilarity_figure(results: dict):
 
 
 def embedding_figure(results: dict, embedding: dict):
-    """Figure 2b: the drawn run's h on the motor grid (dots, coloured by the sensor's x, or its height where it moves in 3-D)
+    """Figure 2b: the drawn run's h on the motor grid (dots, coloured by the sensor's x, or its height where it moves in
+    3-D)
     over the projected positions A p + b (rings); an h of more than 3 dimensions on its first three principal axes."""
     p = embedding["p"]
     colour, colour_label = (p[:, 2], "sensor's height z (m)") if p.shape[1] == 3 else (p[:, 0], "sensor's x (m)")
@@ -117,8 +125,9 @@ def embedding_figure(results: dict, embedding: dict):
             h, q = (h - centre) @ main.T, (q - centre) @ main.T
             names = [f"h's axis {i + 1}" for i in range(cols)]
         ax = fig.add_subplot(1, len(modes), k + 1, projection="3d" if cols == 3 else None)
-        ax.scatter(*[q[:, i] for i in range(cols)], s=45, facecolors="none", edgecolors="0.35", linewidths=0.7,
-                   label="A p + b")
+        ax.scatter(
+            *[q[:, i] for i in range(cols)], s=45, facecolors="none", edgecolors="0.35", linewidths=0.7, label="A p + b"
+        )
         dots = ax.scatter(*[h[:, i] for i in range(cols)], s=3, c=np.asarray(colour), cmap="viridis", label="h")
         ax.set_title(_panel_title(_drawn(results, embedding, mode)), fontsize=9)
         ax.set_xlabel(names[0], fontsize=8, labelpad=-4)
@@ -130,8 +139,10 @@ def embedding_figure(results: dict, embedding: dict):
         if k == 0:
             ax.legend(loc="upper left", fontsize=8)
     fig.colorbar(dots, ax=fig.axes, shrink=0.6, label=colour_label)
-    fig.suptitle(f"{_whose(results, embedding)} h on the {len(p):,}-state grid over the projected positions\n{FLAT_NOTE}",
-                 fontsize=10)
+    fig.suptitle(
+        f"{_whose(results, embedding)} h on the {len(p):,}-state grid over the projected positions\n{FLAT_NOTE}",
+        fontsize=10,
+    )
     return fig
 
 
@@ -143,15 +154,24 @@ def principal_axes(h: np.ndarray, k: int = 2) -> tuple[np.ndarray, np.ndarray]:
 
 
 def embedding_2d_figure(results: dict, embedding: dict):
-    """Figure 2b flat: the drawn run's h on its two main axes (dots) over the projected positions A p + b (rings), same frame.
+    """Figure 2b flat: the drawn run's h on its two main axes (dots) over the projected positions A p + b (rings), same
+    frame.
 
-    A panel says whether its h is flat (results.FLAT): only then do the two axes show all of h. Each panel is scaled so that its projected positions span one unit (their largest distance),
+    A panel says whether its h is flat (results.FLAT): only then do the two axes show all of h. Each panel is scaled so
+    that its projected positions span one unit (their largest distance),
     so the panels share axes whatever the units of each mode's h.
     """
     p = embedding["p"]
     modes = _modes(results, embedding)
-    fig, axes = plt.subplots(1, len(modes), figsize=(max(3.4 * len(modes), 4.6), 4.0), squeeze=False, sharex=True,
-                             sharey=True, layout="constrained")
+    fig, axes = plt.subplots(
+        1,
+        len(modes),
+        figsize=(max(3.4 * len(modes), 4.6), 4.0),
+        squeeze=False,
+        sharex=True,
+        sharey=True,
+        layout="constrained",
+    )
     for ax, mode in zip(axes[0], modes):
         h = np.asarray(embedding[mode], float)
         q = np.asarray(embedding[f"q_{mode}"], float)
@@ -168,13 +188,18 @@ def embedding_2d_figure(results: dict, embedding: dict):
     bar = fig.colorbar(dots, ax=axes[0].tolist(), shrink=0.8, pad=0.01)
     bar.set_label("sensor's true x (m)", fontsize=7)
     bar.ax.tick_params(labelsize=6)
-    fig.suptitle(f"{_whose(results, embedding)} h on its two main axes (dots) and the positions mapped into h (red rings);\n"
-                 f"scale: the positions' largest distance = 1; {FLAT_NOTE}", fontsize=8)
+    fig.suptitle(
+        f"{_whose(results, embedding)} h on its two main axes (dots) and the positions mapped into h (red rings);\n"
+        f"scale: the positions' largest distance = 1; {FLAT_NOTE}",
+        fontsize=8,
+    )
     return fig
 
 
 def yaw_figure(results: dict, embedding: dict):
-    """A turning camera: the drawn run's h on its main axes coloured by the camera's yaw; its third axis against the yaw."""
+    """A turning camera: the drawn run's h on its main axes coloured by the camera's yaw; its third axis against the
+    yaw.
+    """
     yaw = np.asarray(embedding["yaw"], float)
     modes = _modes(results, embedding)
     fig, axes = plt.subplots(2, len(modes), figsize=(3.4 * len(modes), 6.4), squeeze=False)
@@ -186,7 +211,9 @@ def yaw_figure(results: dict, embedding: dict):
         ax.scatter(hh[:, 0], hh[:, 1], s=3, c=yaw, cmap="twilight", vmin=-np.pi, vmax=np.pi, alpha=0.6)
         ax.set_aspect("equal", adjustable="datalim")
         rec = _drawn(results, embedding, mode)
-        ax.set_title(f"{mode}, run {rec['run']}: R2 position {rec['r2_position']:.2f}, pose {rec['r2_pose']:.2f}", fontsize=8)
+        ax.set_title(
+            f"{mode}, run {rec['run']}: R2 position {rec['r2_position']:.2f}, pose {rec['r2_pose']:.2f}", fontsize=8
+        )
         ax.set_xlabel("h, first main axis", fontsize=7)
         ax.set_ylabel("h, second main axis", fontsize=7)
         ax = axes[1, k]
@@ -196,9 +223,11 @@ def yaw_figure(results: dict, embedding: dict):
         ax.set_ylabel("h, third main axis", fontsize=7)
         for a in axes[:, k]:
             a.tick_params(labelsize=6)
-    fig.suptitle(f"A turning camera. {_whose(results, embedding)} h coloured by yaw (top); h's third axis against yaw, "
-                 "coloured by x (bottom)",
-                 fontsize=8)
+    fig.suptitle(
+        f"A turning camera. {_whose(results, embedding)} h coloured by yaw (top); h's third axis against yaw, "
+        "coloured by x (bottom)",
+        fontsize=8,
+    )
     fig.tight_layout()
     return fig
 
@@ -220,29 +249,55 @@ def profiles_figure(results: dict):
 
 
 def spectra_figure(results: dict):
-    """Singular values of the embeddings h (beside the positions p's) and of the predictor's first-layer weights on h_t, h_t+1;
-    the legend gives each mode's median estimated dimension of h (the count over a tenth of the first, the participation ratio)."""
+    """Singular values of the embeddings h (beside the positions p's) and of the predictor's first-layer weights on h_t,
+    h_t+1;
+    the legend gives each mode's median estimated dimension of h (the count over a tenth of the first, the participation
+    ratio).
+    """
     fig, axes = plt.subplots(1, 3, figsize=(9, 2.8))
-    dims = {m: (np.median([r["dim_h_count"] for r in results["runs"] if r["mode"] == m]),
-                np.median([r["dim_h_pr"] for r in results["runs"] if r["mode"] == m]))
-            for m in _by_mode(results, "sv_h") if results["runs"] and "dim_h_pr" in results["runs"][0]}
-    for ax, key, title in zip(axes, ("sv_h", "sv_w_t", "sv_w_tp1"), ("embedding h", "weights on h_t", "weights on h_t+1")):
+    dims = {
+        m: (
+            np.median([r["dim_h_count"] for r in results["runs"] if r["mode"] == m]),
+            np.median([r["dim_h_pr"] for r in results["runs"] if r["mode"] == m]),
+        )
+        for m in _by_mode(results, "sv_h")
+        if results["runs"] and "dim_h_pr" in results["runs"][0]
+    }
+    for ax, key, title in zip(
+        axes, ("sv_h", "sv_w_t", "sv_w_tp1"), ("embedding h", "weights on h_t", "weights on h_t+1")
+    ):
         if not _by_mode(results, key):
-            ax.text(0.5, 0.5, "not recorded: the network\ngives no weights on h", ha="center", va="center", fontsize=8,
-                    transform=ax.transAxes)
+            ax.text(
+                0.5,
+                0.5,
+                "not recorded: the network\ngives no weights on h",
+                ha="center",
+                va="center",
+                fontsize=8,
+                transform=ax.transAxes,
+            )
             x = np.arange(1, 2)
         for mode, sv in _by_mode(results, key).items():
             sv = sv / np.maximum(sv[:, :1], 1e-30)
             x = np.arange(1, sv.shape[1] + 1)
-            label = f"{mode}: dim {dims[mode][0]:.0f}, PR {dims[mode][1]:.2f}" if key == "sv_h" and mode in dims else mode
+            label = (
+                f"{mode}: dim {dims[mode][0]:.0f}, PR {dims[mode][1]:.2f}" if key == "sv_h" and mode in dims else mode
+            )
             ax.plot(x, np.median(sv, 0), "o-", color=COLOURS.get(mode), label=label, ms=3)
             ax.fill_between(x, np.quantile(sv, 0.25, 0), np.quantile(sv, 0.75, 0), color=COLOURS.get(mode), alpha=0.2)
         sv_p = _by_mode(results, "sv_p") if key == "sv_h" else {}
         if sv_p:
             rec = next(r for r in results["runs"] if "sv_p" in r)
             sv = np.asarray(rec["sv_p"]) / max(rec["sv_p"][0], 1e-30)
-            ax.plot(np.arange(1, sv.size + 1), sv, "k--", lw=1, ms=3, marker="s",
-                    label=f"p: dim {rec['dim_p_count']}, PR {rec['dim_p_pr']:.2f}")
+            ax.plot(
+                np.arange(1, sv.size + 1),
+                sv,
+                "k--",
+                lw=1,
+                ms=3,
+                marker="s",
+                label=f"p: dim {rec['dim_p_count']}, PR {rec['dim_p_pr']:.2f}",
+            )
         ax.set_xticks(x)
         ax.set_title(f"singular values: {title}", fontsize=9)
         ax.set_ylim(0, 1.05)
@@ -259,7 +314,9 @@ def distances_figure(results: dict, embedding: dict, n_pairs: int = 20_000):
     """
     p = embedding["p"]
     modes = _modes(results, embedding)
-    fig, axes = plt.subplots(1, len(modes), figsize=(max(3.2 * len(modes), 5.2), 3.6), squeeze=False, layout="constrained")
+    fig, axes = plt.subplots(
+        1, len(modes), figsize=(max(3.2 * len(modes), 5.2), 3.6), squeeze=False, layout="constrained"
+    )
     rng = np.random.default_rng(0)
     n = p.shape[0]
     i, j = rng.integers(0, n, (2, n_pairs))
@@ -280,8 +337,11 @@ def distances_figure(results: dict, embedding: dict, n_pairs: int = 20_000):
     axes[0, 0].set_ylabel("d(h_i, h_j)", fontsize=8)
     whose = _whose(results, embedding).removesuffix(":").removesuffix("'s")
     gap = " " if len(modes) > 1 else "\n"  # one panel: the title in two lines, so that it fits above it
-    fig.suptitle(f"Pairwise distances, {whose[0].lower() + whose[1:]}{gap}({len(i):,} random pairs of grid states), each over its max",
-                 fontsize=8)
+    fig.suptitle(
+        f"Pairwise distances, {whose[0].lower() + whose[1:]}{gap}({len(i):,} random pairs of grid states), each over"
+        " its max",
+        fontsize=8,
+    )
     return fig
 
 
@@ -291,7 +351,9 @@ PATH_FILE = "path_run0.npz"  # lifetime.PATH_RUN0 (this module imports no JAX)
 def _path_d0(runs: list[dict], mode: str) -> tuple[np.ndarray, np.ndarray]:
     """The epochs of a scheduled sweep's path and every run's D0 at them (runs x epochs)."""
     recs = [r for r in runs if r["mode"] == mode and "path_D0" in r]
-    return np.asarray(recs[0]["path_epochs"]), np.array([[np.nan if x is None else x for x in r["path_D0"]] for r in recs], float)
+    return np.asarray(recs[0]["path_epochs"]), np.array(
+        [[np.nan if x is None else x for x in r["path_D0"]] for r in recs], float
+    )
 
 
 def _onto_p(h: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -344,18 +406,23 @@ def lifetime_figure(settings: dict[str, tuple[list[dict], dict]], mode: str = "n
             ax.set_aspect("equal", adjustable="datalim")
             ax.set_xticks([])
             ax.set_yticks([])
-    fig.suptitle("h through the switch of worlds. Top: D0 over the runs. Below: run 0's h mapped onto the sensor's positions by "
-                 "the affine fit\n(dots, coloured by the position's angle about the centre) over the positions themselves (grey "
-                 "rings), seen from above", fontsize=8)
+    fig.suptitle(
+        "h through the switch of worlds. Top: D0 over the runs. Below: run 0's h mapped onto the sensor's positions by "
+        "the affine fit\n(dots, coloured by the position's angle about the centre) over the positions themselves (grey "
+        "rings), seen from above",
+        fontsize=8,
+    )
     fig.tight_layout()
     return fig
 
 
 def save_all(out: Path, results: dict, embedding: dict) -> list[Path]:
     """Write every figure of a sweep into out (path.png too where a schedule left h's path)."""
-    written = [_save(dissimilarity_figure(results), out / "dissimilarity.png"),
-               _save(profiles_figure(results), out / "profiles.png"),
-               _save(spectra_figure(results), out / "spectra.png")]
+    written = [
+        _save(dissimilarity_figure(results), out / "dissimilarity.png"),
+        _save(profiles_figure(results), out / "profiles.png"),
+        _save(spectra_figure(results), out / "spectra.png"),
+    ]
     if _modes(results, embedding) and "p" in embedding:
         written.append(_save(embedding_figure(results, embedding), out / "embedding.png"))
         written.append(_save(embedding_2d_figure(results, embedding), out / "embedding_2d.png"))
@@ -367,7 +434,9 @@ def save_all(out: Path, results: dict, embedding: dict) -> list[Path]:
             path = dict(z)
         if int(path["switch"]) >= 0:
             for mode in results["config"]["modes"][:1]:
-                written.append(_save(lifetime_figure({results["experiment"]: (results["runs"], path)}, mode), out / "path.png"))
+                written.append(
+                    _save(lifetime_figure({results["experiment"]: (results["runs"], path)}, mode), out / "path.png")
+                )
     return written
 
 

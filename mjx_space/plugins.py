@@ -30,8 +30,9 @@ import hashlib
 import importlib
 import importlib.util
 import sys
+from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Callable, Literal, Mapping, Protocol, TypeVar, overload
+from typing import TYPE_CHECKING, Any, Literal, Protocol, TypeVar, overload
 
 if TYPE_CHECKING:
     import jax
@@ -43,8 +44,18 @@ if TYPE_CHECKING:
 
 GROUP = "mjx_space.plugins"
 KINDS = ("network", "exploration", "world", "measure")
-BUILT_IN = {"network": ("predictor",), "exploration": ("nominal", "static", "dynamic"), "world": ("room", "ether"), "measure": ()}
-_HOME = {"network": "mjx_space.model", "exploration": "mjx_space.explore", "world": "mjx_space.worlds", "measure": "mjx_space.measures"}
+BUILT_IN = {
+    "network": ("predictor",),
+    "exploration": ("nominal", "static", "dynamic"),
+    "world": ("room", "ether"),
+    "measure": (),
+}
+_HOME = {
+    "network": "mjx_space.model",
+    "exploration": "mjx_space.explore",
+    "world": "mjx_space.worlds",
+    "measure": "mjx_space.measures",
+}
 _REGISTRY: dict[str, dict[str, Any]] = {kind: {} for kind in KINDS}
 _LOADED: dict[str, dict[str, str]] = {}
 _INSTALLED: dict[str, dict[str, str]] | None = None
@@ -67,7 +78,9 @@ class ExplorationFn(Protocol):
 
 
 class NetworkModule(Protocol):
-    """What a `model.Network`'s make gives: a Flax module with `encode(m) -> h` and `__call__(m_t, s_t, m_tp1) -> s_t+1`."""
+    """What a `model.Network`'s make gives: a Flax module with `encode(m) -> h` and `__call__(m_t, s_t, m_tp1) ->
+    s_t+1`.
+    """
 
     def init(self, rngs: Any, *args: Any, **kwargs: Any) -> Any: ...
 
@@ -85,7 +98,9 @@ class SampleFn(Protocol):
 
 
 class SenseFn(Protocol):
-    """A world's sense: an environment, a `scene.SensorPose` (leading dims L) and the resolution R -> uint8 (*L, R, R, channels)."""
+    """A world's sense: an environment, a `scene.SensorPose` (leading dims L) and the resolution R -> uint8 (*L, R, R,
+    channels).
+    """
 
     def __call__(self, env: Any, pose: SensorPose, resolution: int, /) -> jax.Array: ...
 
@@ -113,7 +128,9 @@ def register(kind: str, name: str) -> Callable[[Any], Any]: ...
 
 
 def register(kind: str, name: str) -> Callable[[Any], Any]:
-    """A decorator that registers a component of `kind` under `name` (a name already taken by another component is refused)."""
+    """A decorator that registers a component of `kind` under `name` (a name already taken by another component is
+    refused).
+    """
     if kind not in KINDS:
         raise PluginError(f"register: kind must be one of {', '.join(KINDS)}, got {kind!r}")
     if not isinstance(name, str) or not name.isidentifier():
@@ -121,22 +138,25 @@ def register(kind: str, name: str) -> Callable[[Any], Any]:
 
     def add(component: Any) -> Any:
         old = _REGISTRY[kind].get(name)
-        same = old is not None and getattr(old, "__qualname__", None) == getattr(component, "__qualname__", None) \
+        same = (
+            old is not None
+            and getattr(old, "__qualname__", None) == getattr(component, "__qualname__", None)
             and getattr(old, "__module__", None) == getattr(component, "__module__", None)
+        )
         if name in BUILT_IN[kind] and not (old is not None and same) and not _home_loading(kind):
             raise PluginError(f"register: '{name}' is a built-in {kind}'s name: give yours another")
         if old is not None and not same:
             raise PluginError(f"register: the {kind} name '{name}' is taken by another plugin's {kind}")
         _REGISTRY[kind][name] = component
         if _LOADING:
-            _ORIGIN[(kind, name)] = _LOADING[-1]
+            _ORIGIN[kind, name] = _LOADING[-1]
         return component
 
     return add
 
 
 def _home_loading(kind: str) -> bool:
-    """Whether the package's own module of `kind` is registering its built-ins (the one place their names may be taken)."""
+    """Whether the package's module of `kind` is registering its built-ins (the one place their names may be used)."""
     frame = sys._getframe(2)
     return frame.f_globals.get("__name__") == _HOME[kind]
 
@@ -147,7 +167,9 @@ def names(kind: str) -> tuple[str, ...]:
 
 
 def known(kind: str, name: str) -> bool:
-    """Whether a config may pick `name` for `kind`: a built-in, a loaded plugin's, or an installed plugin's (loaded then)."""
+    """Whether a config may pick `name` for `kind`: a built-in, a loaded plugin's, or an installed plugin's (loaded
+    then).
+    """
     if name in names(kind):
         return True
     installed()
@@ -155,7 +177,7 @@ def known(kind: str, name: str) -> bool:
 
 
 def get(kind: str, name: str) -> Any:
-    """The component registered as `name` (importing the module that holds the built-in ones, or the installed plugins)."""
+    """The component registered as `name` (importing the built-ins' module or the installed plugins)."""
     if name in BUILT_IN[kind] and name not in _REGISTRY[kind]:
         importlib.import_module(_HOME[kind])
     if name not in _REGISTRY[kind]:
@@ -170,8 +192,10 @@ def _source(path: Path) -> str:
 
 
 def installed() -> dict[str, dict[str, str]]:
-    """Import (once) every plugin installed as a pip package, the entry points of group `mjx_space.plugins`; their records
-    by entry point: name, package and version, file, sha256 of its source (PluginError, one line, if one cannot import)."""
+    """Import (once) every plugin installed as a pip package, the entry points of group `mjx_space.plugins`; their
+    records
+    by entry point: name, package and version, file, sha256 of its source (PluginError, one line, if one cannot import).
+    """
     global _INSTALLED
     if _INSTALLED is not None:
         return _INSTALLED
@@ -186,8 +210,10 @@ def installed() -> dict[str, dict[str, str]]:
             module = importlib.import_module(ep.module)
         except Exception as e:  # a package may fail in any way: say which and how, in one line
             first = str(e).splitlines()[0] if str(e) else ""
-            raise PluginError(f"installed plugin '{ep.name}' ({package}, entry point group {GROUP}): cannot import {ep.module} "
-                              f"({type(e).__name__}: {first}); fix or uninstall that package") from None
+            raise PluginError(
+                f"installed plugin '{ep.name}' ({package}, entry point group {GROUP}): cannot import {ep.module} "
+                f"({type(e).__name__}: {first}); fix or uninstall that package"
+            ) from None
         finally:
             _LOADING.pop()
         path = Path(module.__file__)
@@ -197,7 +223,9 @@ def installed() -> dict[str, dict[str, str]]:
 
 
 def load(plugin: str) -> dict[str, str]:
-    """Import one plugin (a .py file's path, or a module's dotted name) once; its record: name, file, sha256 of its source."""
+    """Import one plugin (a .py file's path, or a module's dotted name) once; its record: name, file, sha256 of its
+    source.
+    """
     if plugin in _LOADED:
         return _LOADED[plugin]
     _LOADING.append(plugin)
@@ -226,7 +254,8 @@ def load(plugin: str) -> dict[str, str]:
 
 
 def records(plugins: tuple[str, ...], chosen: tuple[tuple[str, str], ...] = ()) -> list[dict[str, str]]:
-    """What results.json records of a config's plugins: each one's name, file and source hash (imported if need be), then
+    """What results.json records of a config's plugins: each one's name, file and source hash (imported if need be),
+    then
     each installed plugin that registered one of the `chosen` (kind, name) components, with its package."""
     out = [load(p) for p in plugins]
     from_installed = {_ORIGIN.get(c) for c in chosen} & set(_INSTALLED or {})
@@ -234,13 +263,18 @@ def records(plugins: tuple[str, ...], chosen: tuple[tuple[str, str], ...] = ()) 
 
 
 def _doc(component: Any) -> str:
-    """A component's one-line doc: its own docstring's first line, or its function's (a partial's, a Network's make, a
-    World's sample or sense), else its class's description."""
-    for obj in (getattr(component, "func", None), component, getattr(component, "make", None),
-                getattr(component, "sample", None), getattr(component, "sense", None)):
+    """A component's summary: its own docstring's first paragraph on one line, or its function's (a partial's, a
+    Network's make, a World's sample or sense), else its class's description."""
+    for obj in (
+        getattr(component, "func", None),
+        component,
+        getattr(component, "make", None),
+        getattr(component, "sample", None),
+        getattr(component, "sense", None),
+    ):
         doc = getattr(obj, "__doc__", None) if obj is not None else None
         if doc and doc != type(obj).__doc__ and not doc.startswith(("partial(", "Network(", "World(")):
-            return doc.strip().splitlines()[0]
+            return " ".join(doc.strip().split("\n\n")[0].split())
     return ""
 
 
@@ -256,8 +290,15 @@ def listing(plugins: tuple[str, ...] = ()) -> str:
         lines.append(f"{kind}:")
         for name in names(kind):
             origin = (_INSTALLED or {}).get(_ORIGIN.get((kind, name), ""))
-            where = ("built-in" if name in BUILT_IN[kind] else f"installed: {origin['package']}" if origin
-                     else getattr(_REGISTRY[kind][name], "__module__", "") or "plugin")
+            where = (
+                "built-in"
+                if name in BUILT_IN[kind]
+                else (
+                    f"installed: {origin['package']}"
+                    if origin
+                    else getattr(_REGISTRY[kind][name], "__module__", "") or "plugin"
+                )
+            )
             lines.append(f"  {name:<14} {_doc(_REGISTRY[kind][name]) or '-'}  [{where}]")
         if not names(kind):
             lines.append("  (none registered)")
@@ -265,7 +306,7 @@ def listing(plugins: tuple[str, ...] = ()) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """`python -m mjx_space.plugins [PLUGIN ...]`: list what is registered (exit 2, one line, if a plugin cannot load)."""
+    """`python -m mjx_space.plugins [PLUGIN ...]`: list what is registered (exit 2, one line, if a plugin fails)."""
     import argparse
 
     parser = argparse.ArgumentParser(prog="python -m mjx_space.plugins", description=main.__doc__)

@@ -41,14 +41,19 @@ def _trace(what: str, fn, *args):
 
 
 def _expect(what: str, x, shape: tuple, kind: str) -> None:
-    ok = hasattr(x, "shape") and tuple(x.shape) == shape and (jnp.issubdtype(x.dtype, jnp.floating) if kind == "float"
-                                                               else x.dtype == jnp.dtype(kind))
+    ok = (
+        hasattr(x, "shape")
+        and tuple(x.shape) == shape
+        and (jnp.issubdtype(x.dtype, jnp.floating) if kind == "float" else x.dtype == jnp.dtype(kind))
+    )
     if not ok:
         raise ConfigError(f"{what}: gives {_shape(x)}, expected {shape} {kind}")
 
 
 def _base_in_room(name: str, explore_fn, spec: Exploration) -> None:
-    """ConfigError (one line) when an exploration moves the base beyond the hops the room leaves room for (a few real draws)."""
+    """ConfigError (one line) when an exploration moves the base beyond the hops the room leaves room for (a few real
+    draws).
+    """
     import numpy as np
 
     from mjx_space.explore import HOP
@@ -61,12 +66,14 @@ def _base_in_room(name: str, explore_fn, spec: Exploration) -> None:
         raise ConfigError(f"exploration '{name}': fails on 64 draws ({type(e).__name__}: {first})") from None
     far = float(np.max(np.abs(base))) if base.size else 0.0
     if not np.isfinite(far) or far > HOP + 1e-5:
-        raise ConfigError(f"exploration '{name}': moves the base {far:.2f} m from the room's centre in x or y; a base must "
-                          f"stay within +-{HOP:g} m (the walls are at +-{HALF_SIZE:g} m and the arm reaches {HOP:g} m)")
+        raise ConfigError(
+            f"exploration '{name}': moves the base {far:.2f} m from the room's centre in x or y; a base must "
+            f"stay within +-{HOP:g} m (the walls are at +-{HALF_SIZE:g} m and the arm reaches {HOP:g} m)"
+        )
 
 
 def check(cfg: Config) -> None:
-    """ConfigError (one line) naming the first chosen component that breaks its protocol at the sizes the run gives it."""
+    """ConfigError (one line) naming the first component that breaks its protocol at the sizes the run gives it."""
     body, spec = Body.of(cfg), Exploration.of(cfg)
     key = SHAPE((2,), jnp.uint32)
     w = get("world", cfg.world)
@@ -75,10 +82,15 @@ def check(cfg: Config) -> None:
     dim_s = w.dim_s(cfg.resolution)
     n, b = cfg.n_transitions, cfg.batch_size
     for name in cfg.modes:
-        moves = _trace(f"exploration '{name}' (n = {n:,})",
-                       lambda k: get("exploration", name)(jax.random.wrap_key_data(k), n=n, spec=spec), key)
+        moves = _trace(
+            f"exploration '{name}' (n = {n:,})",
+            lambda k: get("exploration", name)(jax.random.wrap_key_data(k), n=n, spec=spec),
+            key,
+        )
         if not isinstance(moves, Moves):
-            raise ConfigError(f"exploration '{name}': gives a {type(moves).__name__}, expected a mjx_space.explore.Moves")
+            raise ConfigError(
+                f"exploration '{name}': gives a {type(moves).__name__}, expected a mjx_space.explore.Moves"
+            )
         _expect(f"exploration '{name}': m", moves.m, (2, n, body.n_motors), "float32")
         _expect(f"exploration '{name}': base", moves.base, (2, n, 2 + (cfg.hop_z > 0)), "float32")
         if body.turns:
@@ -87,34 +99,57 @@ def check(cfg: Config) -> None:
     env = _trace(f"world '{cfg.world}': sample", lambda k: w.sample(jax.random.wrap_key_data(k), spec), key)
     z = SHAPE((2, n), jnp.float32) if body.dim_p == 3 or cfg.hop_z > 0 else None
     yaw = SHAPE((2, n), jnp.float32) if body.turns else None
-    s = _trace(f"world '{cfg.world}': sense (on 2 x {n:,} poses)", lambda e, pose: w.sense(e, pose, cfg.resolution), env,
-               SensorPose(SHAPE((2, n, 2), jnp.float32), z, yaw))
+    s = _trace(
+        f"world '{cfg.world}': sense (on 2 x {n:,} poses)",
+        lambda e, pose: w.sense(e, pose, cfg.resolution),
+        env,
+        SensorPose(SHAPE((2, n, 2), jnp.float32), z, yaw),
+    )
     _expect(f"world '{cfg.world}': sense", s, (2, n, cfg.resolution, cfg.resolution, w.channels), "uint8")
     network = get("network", cfg.network)
     if not isinstance(network, Network):
-        raise ConfigError(f"network '{cfg.network}': registered a {getattr(network, '__name__', type(network).__name__)}, expected a "
-                          "mjx_space.model.Network (register Network(make=..., ...), not the Flax module itself: docs/extending.md)")
+        raise ConfigError(
+            f"network '{cfg.network}': registered a {getattr(network, '__name__', type(network).__name__)}, expected a "
+            "mjx_space.model.Network (register Network(make=..., ...), not the Flax module itself: docs/extending.md)"
+        )
     model = network.make(cfg, body, dim_s, "float32")
     n_grid = len(motor_grid(cfg.grid_n, body.n_motors))
     m, ss = SHAPE((b, body.n_motors), jnp.float32), SHAPE((b, dim_s), jnp.float32)
     at_b = f"(a batch of {b})"
-    params = _trace(f"network '{cfg.network}': init {at_b}", lambda k, x, y: model.init(jax.random.wrap_key_data(k), x, y, x), key, m, ss)
+    params = _trace(
+        f"network '{cfg.network}': init {at_b}",
+        lambda k, x, y: model.init(jax.random.wrap_key_data(k), x, y, x),
+        key,
+        m,
+        ss,
+    )
     h = _trace(f"network '{cfg.network}': encode {at_b}", lambda p, x: model.apply(p, x, method="encode"), params, m)
     _expect(f"network '{cfg.network}': encode {at_b}", h, (b, cfg.dim_h), "float")
     grid = SHAPE((n_grid, body.n_motors), jnp.float32)
-    h = _trace(f"network '{cfg.network}': encode (the {n_grid:,} grid states)", lambda p, x: model.apply(p, x, method="encode"),
-               params, grid)
+    h = _trace(
+        f"network '{cfg.network}': encode (the {n_grid:,} grid states)",
+        lambda p, x: model.apply(p, x, method="encode"),
+        params,
+        grid,
+    )
     _expect(f"network '{cfg.network}': encode (the {n_grid:,} grid states)", h, (n_grid, cfg.dim_h), "float")
     pred = _trace(f"network '{cfg.network}' {at_b}", lambda p, x, y: model.apply(p, x, y, x), params, m, ss)
     _expect(f"network '{cfg.network}': its prediction of s_t+1 {at_b}", pred, (b, dim_s), "float")
     taken = set(METRICS + POSE_METRICS + SHARES + DIMS) | {"final_loss", "run", "mode"}
     for name in cfg.measures:
-        out = _trace(f"measure '{name}' (on the {n_grid:,} grid states)", measure(name), SHAPE((n_grid, cfg.dim_h), jnp.float32),
-                     SHAPE((n_grid, body.dim_p), jnp.float32), SHAPE((n_grid, body.n_motors), jnp.float32))
+        out = _trace(
+            f"measure '{name}' (on the {n_grid:,} grid states)",
+            measure(name),
+            SHAPE((n_grid, cfg.dim_h), jnp.float32),
+            SHAPE((n_grid, body.dim_p), jnp.float32),
+            SHAPE((n_grid, body.n_motors), jnp.float32),
+        )
         if not isinstance(out, dict) or not out:
             raise ConfigError(f"measure '{name}': gives {type(out).__name__}, expected a dict of named scalars")
         for k, v in out.items():
             _expect(f"measure '{name}': '{k}'", v, (), "float")
             if k in taken:
-                raise ConfigError(f"measure '{name}': the name '{k}' is taken (by a recorded number or another measure)")
+                raise ConfigError(
+                    f"measure '{name}': the name '{k}' is taken (by a recorded number or another measure)"
+                )
             taken.add(k)

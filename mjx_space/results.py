@@ -1,19 +1,19 @@
-"""A sweep's files: results.json, results.csv, the embeddings of run 0 and of each mode's median run; written atomically, read back for figures.
+"""A sweep's files: results.json, results.csv, the embeddings of run 0 and of each mode's median run; written
+atomically, read back for figures.
 
 Nothing here needs JAX: the figures (`mjx_space.plots`) are functions of these files alone.
 """
 
 from __future__ import annotations
 
-import math
-from typing import Any
-
 import csv
 import io
 import json
+import math
 import platform
 from importlib import metadata
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -26,7 +26,14 @@ EMBEDDING = "embedding_run0.npz"
 MEDIAN = "embedding_median.npz"  # each mode's median run by D0: what Figure 2b draws
 FLAT = 0.1  # h is flat when its third centred singular value is under FLAT x its second
 DIM_SHARE = 0.1  # a dimension counts when its centred singular value is over DIM_SHARE x the first
-DIMS = ("dim_h_count", "dim_h_pr", "dim_p_count", "dim_p_pr", "dim_jac_count", "dim_jac_pr")  # per run: h's, p's, dh/dm's
+DIMS = (
+    "dim_h_count",
+    "dim_h_pr",
+    "dim_p_count",
+    "dim_p_pr",
+    "dim_jac_count",
+    "dim_jac_pr",
+)  # per run: h's, p's, dh/dm's
 
 
 def versions() -> dict[str, str]:
@@ -55,7 +62,12 @@ def strict(x: Any) -> Any:
 
 def non_finite(runs: list[dict]) -> list[str]:
     """'NAME (run R, MODE)' for each recorded number of the runs that is NaN or infinite (written as null)."""
-    return [f"{k} (run {r['run']}, {r['mode']})" for r in runs for k, v in r.items() if isinstance(v, float) and not math.isfinite(v)]
+    return [
+        f"{k} (run {r['run']}, {r['mode']})"
+        for r in runs
+        for k, v in r.items()
+        if isinstance(v, float) and not math.isfinite(v)
+    ]
 
 
 def run_records(runs: list[int], modes: tuple[str, ...], metrics: dict, curves: np.ndarray) -> list[dict]:
@@ -63,8 +75,14 @@ def run_records(runs: list[int], modes: tuple[str, ...], metrics: dict, curves: 
     out = []
     for i, run in enumerate(runs):
         for j, mode in enumerate(modes):
-            rec = {"run": run, "mode": mode, "D0": float(metrics["D0"][i, j]), "D10": float(metrics["D10"][i, j]),
-                   "final_loss": float(curves[i, j, -1]), "losses": [float(x) for x in curves[i, j]]}
+            rec = {
+                "run": run,
+                "mode": mode,
+                "D0": float(metrics["D0"][i, j]),
+                "D10": float(metrics["D10"][i, j]),
+                "final_loss": float(curves[i, j, -1]),
+                "losses": [float(x) for x in curves[i, j]],
+            }
             rec |= {key: float(metrics[key][i, j]) for key in POSE_METRICS + SHARES if key in metrics}
             rec |= {key: float(v[i, j]) for key, v in metrics.get("measures", {}).items()}
             for key in ("profile", "sv_h", "sv_p", "sv_jac", "sv_w_t", "sv_w_tp1", "profile_pose"):
@@ -75,7 +93,9 @@ def run_records(runs: list[int], modes: tuple[str, ...], metrics: dict, curves: 
 
 
 def embedding_arrays(modes: tuple[str, ...], metrics: dict, i: int) -> dict[str, np.ndarray]:
-    """What the figures need of a group's run i: h per mode (key: the mode), its projected positions (q_MODE), the grid's m and p (and yaw)."""
+    """What the figures need of a group's run i: h per mode (key: the mode), its projected positions (q_MODE), the
+    grid's m and p (and yaw).
+    """
     out = {mode: np.asarray(metrics["h"][i, j]) for j, mode in enumerate(modes)}
     out |= {f"q_{mode}": np.asarray(metrics["q"][i, j]) for j, mode in enumerate(modes)}
     out["m"], out["p"] = np.asarray(metrics["grid_m"][i, 0]), np.asarray(metrics["grid_p"][i, 0])
@@ -98,7 +118,9 @@ def median_runs(runs: list[dict], modes: tuple[str, ...]) -> dict[str, int]:
 
 
 def median_embedding(per_run: dict[int, dict[str, np.ndarray]], chosen: dict[str, int]) -> dict[str, np.ndarray]:
-    """One embedding file of each mode's chosen run: h and q per mode from that run, run_MODE its index, the grid's m, p (and yaw)."""
+    """One embedding file of each mode's chosen run: h and q per mode from that run, run_MODE its index, the grid's m, p
+    (and yaw).
+    """
     first = per_run[next(iter(chosen.values()))]
     out = {k: first[k] for k in ("m", "p", "yaw") if k in first}
     for mode, run in chosen.items():
@@ -120,7 +142,8 @@ def participation_ratio(sv: list[float] | np.ndarray) -> float:
 
 
 def dimensions(rec: dict) -> dict:
-    """A run's estimated dimensions of h, p and dh/dm from their singular values (`sv_h`, `sv_p`, `sv_jac`, the Jacobian's
+    """A run's estimated dimensions of h, p and dh/dm from their singular values (`sv_h`, `sv_p`, `sv_jac`, the
+    Jacobian's
     averaged over the motor sample): the count and the participation ratio."""
     out = {}
     for name in ("h", "p", "jac"):
@@ -146,10 +169,19 @@ def summarise(runs: list[dict], modes: tuple[str, ...]) -> dict:
     out = {}
     for mode in modes:
         out[mode] = {}
-        for key in METRICS + tuple(k for k in POSE_METRICS + DIMS if runs and k in runs[0]) + measure_keys(runs) + ("final_loss",):
+        for key in (
+            METRICS
+            + tuple(k for k in POSE_METRICS + DIMS if runs and k in runs[0])
+            + measure_keys(runs)
+            + ("final_loss",)
+        ):
             v = np.array([r[key] for r in runs if r["mode"] == mode], float)
-            out[mode][key] = {"median": float(np.median(v)), "q25": float(np.quantile(v, 0.25)),
-                              "q75": float(np.quantile(v, 0.75)), "n": int(v.size)}
+            out[mode][key] = {
+                "median": float(np.median(v)),
+                "q25": float(np.quantile(v, 0.25)),
+                "q75": float(np.quantile(v, 0.75)),
+                "n": int(v.size),
+            }
     return out
 
 
@@ -164,7 +196,9 @@ def format_summary(results: dict) -> str:
             lines.append(f"{'  pose':{w}s} {cell('D0_pose'):>28s} {cell('D10_pose'):>28s}")
     extra = measure_keys(results["runs"])
     for key in extra:
-        lines.append(f"{key:28s} " + "  ".join(f"{mode} {s[key]['median']:.4g}" for mode, s in results["summary"].items()))
+        lines.append(
+            f"{key:28s} " + "  ".join(f"{mode} {s[key]['median']:.4g}" for mode, s in results["summary"].items())
+        )
     first = next(iter(results["summary"].values()), {})
     if "dim_h_pr" in first:
         lines.append(f"{'mode':{w}s} {'dim h: count, PR':>28s} {'dim p: count, PR':>28s}  (medians)")
@@ -178,17 +212,24 @@ def csv_text(results: dict) -> str:
     """results.csv: one row per (run, mode)."""
     buf = io.StringIO()
     w = csv.writer(buf)
-    pose = [k for k in POSE_METRICS + DIMS if results["runs"] and k in results["runs"][0]] + list(measure_keys(results["runs"]))
+    pose = [k for k in POSE_METRICS + DIMS if results["runs"] and k in results["runs"][0]] + list(
+        measure_keys(results["runs"])
+    )
     w.writerow(["run", "mode", "D0", "D10", "final_loss"] + pose)
     for r in results["runs"]:
-        w.writerow([r["run"], r["mode"], f"{r['D0']:.6f}", f"{r['D10']:.6f}", f"{r['final_loss']:.6f}"] + [f"{r[k]:.6f}" if isinstance(r[k], float) else str(r[k]) for k in pose])
+        w.writerow(
+            [r["run"], r["mode"], f"{r['D0']:.6f}", f"{r['D10']:.6f}", f"{r['final_loss']:.6f}"]
+            + [f"{r[k]:.6f}" if isinstance(r[k], float) else str(r[k]) for k in pose]
+        )
     return buf.getvalue()
 
 
 def write_outputs(out: Path, results: dict, embeddings: dict[str, dict]) -> list[Path]:
     """results.json, results.csv and the embedding files ({file name: arrays}), each written atomically."""
-    written = [atomic_write(out / "results.json", json.dumps(strict(results), indent=1, allow_nan=False)),
-               atomic_write(out / "results.csv", csv_text(results))]
+    written = [
+        atomic_write(out / "results.json", json.dumps(strict(results), indent=1, allow_nan=False)),
+        atomic_write(out / "results.csv", csv_text(results)),
+    ]
     for name, arrays in embeddings.items():
         if arrays:
             written.append(atomic_write(out / name, npz_bytes(arrays)))
@@ -196,7 +237,8 @@ def write_outputs(out: Path, results: dict, embeddings: dict[str, dict]) -> list
 
 
 def rederive(folder: Path | str, today: str | None = None) -> tuple[dict, bool]:
-    """A finished sweep's claims tested again with today's `stats.claim_tests` on its recorded runs; where they differ from
+    """A finished sweep's claims tested again with today's `stats.claim_tests` on its recorded runs; where they differ
+    from
     the recorded `tests`, results.json gets the new ones, and `tests_rederived` the date and the tests they replace
     (appended to any earlier re-derivation), and sweep.log a dated section with the new table. Returns the results and
     whether anything changed. Nothing is retrained: the runs' numbers are the recorded ones."""
@@ -214,20 +256,30 @@ def rederive(folder: Path | str, today: str | None = None) -> tuple[dict, bool]:
         return results, False
     today = today or datetime.date.today().isoformat()
     history = list(results.get("tests_rederived", []))
-    history.append({"date": today, "by": "python -m mjx_space.sweep --report-only (stats.claim_tests on the recorded runs)",
-                    "replaced": results.get("tests", [])})
+    history.append(
+        {
+            "date": today,
+            "by": "python -m mjx_space.sweep --report-only (stats.claim_tests on the recorded runs)",
+            "replaced": results.get("tests", []),
+        }
+    )
     results["tests"], results["tests_rederived"] = fresh, history
     atomic_write(path, json.dumps(strict(results), indent=1, allow_nan=False))
     log = folder / "sweep.log"
     if log.is_file():
-        atomic_write(log, log.read_text().rstrip("\n") + f"\n\n# re-derived on {today} by python -m mjx_space.sweep "
-                     "--report-only: the recorded runs, tested with that day's claims (the lines above are the sweep's own)\n"
-                     "paired Wilcoxon signed-rank tests of the paper's claims:\n" + format_tests(fresh) + "\n")
+        atomic_write(
+            log,
+            log.read_text().rstrip("\n") + f"\n\n# re-derived on {today} by python -m mjx_space.sweep "
+            "--report-only: the recorded runs, tested with that day's claims (the lines above are the sweep's own)\n"
+            "paired Wilcoxon signed-rank tests of the paper's claims:\n" + format_tests(fresh) + "\n",
+        )
     return results, True
 
 
 def load(folder: Path | str) -> tuple[dict, dict[str, np.ndarray]]:
-    """A sweep's results.json and the embedding its figures draw: the median runs' if the folder has them, else run 0's ({} if none)."""
+    """A sweep's results.json and the embedding its figures draw: the median runs' if the folder has them, else run 0's
+    ({} if none).
+    """
     folder = Path(folder)
     results = json.loads((folder / "results.json").read_text())
     median = load_embedding(folder / MEDIAN)

@@ -75,11 +75,15 @@ class Style:
             raise ValueError(f"shading: expected one of {SHADINGS}, got {self.shading!r}")
         if self.objects not in OBJECTS:
             raise ValueError(f"objects: expected one of {OBJECTS}, got {self.objects!r}")
-        if not (isinstance(self.texture_detail, (int, float)) and 0 <= self.texture_detail <= 1 / max(DETAIL_AMPLITUDE)):
-            raise ValueError(f"texture_detail: expected a number in [0, {1 / max(DETAIL_AMPLITUDE):g}], got {self.texture_detail!r}")
+        if not (
+            isinstance(self.texture_detail, (int, float)) and 0 <= self.texture_detail <= 1 / max(DETAIL_AMPLITUDE)
+        ):
+            raise ValueError(
+                f"texture_detail: expected a number in [0, {1 / max(DETAIL_AMPLITUDE):g}], got {self.texture_detail!r}"
+            )
 
     @classmethod
-    def of(cls, cfg) -> "Style":
+    def of(cls, cfg) -> Style:
         """The style of a Config."""
         return cls(look=cfg.look, texture_detail=float(cfg.texture_detail), shading=cfg.shading, objects=cfg.objects)
 
@@ -131,7 +135,9 @@ def _uniform(key: jax.Array, lo_hi: tuple[float, float]) -> jax.Array:
     return jax.random.uniform(key, (), minval=lo_hi[0], maxval=lo_hi[1])
 
 
-def _colour(key: jax.Array, hue: jax.Array, saturation: tuple[float, float], brightness: tuple[float, float]) -> jax.Array:
+def _colour(
+    key: jax.Array, hue: jax.Array, saturation: tuple[float, float], brightness: tuple[float, float]
+) -> jax.Array:
     """An RGB colour of the given hue, a uniform saturation and a uniform brightness (mean of R, G, B; clipped to 1)."""
     k_s, k_b = jax.random.split(key)
     c = hsv(hue, _uniform(k_s, saturation), 1.0)
@@ -213,8 +219,13 @@ def object_geom_name(slot: int) -> str:
     return f"object{slot}"
 
 
-_GEOM = {"box": mujoco.mjtGeom.mjGEOM_BOX, "sphere": mujoco.mjtGeom.mjGEOM_SPHERE, "capsule": mujoco.mjtGeom.mjGEOM_CAPSULE,
-         "cylinder": mujoco.mjtGeom.mjGEOM_CYLINDER, "ellipsoid": mujoco.mjtGeom.mjGEOM_ELLIPSOID}
+_GEOM = {
+    "box": mujoco.mjtGeom.mjGEOM_BOX,
+    "sphere": mujoco.mjtGeom.mjGEOM_SPHERE,
+    "capsule": mujoco.mjtGeom.mjGEOM_CAPSULE,
+    "cylinder": mujoco.mjtGeom.mjGEOM_CYLINDER,
+    "ellipsoid": mujoco.mjtGeom.mjGEOM_ELLIPSOID,
+}
 
 
 def room_spec(room: Room, camera_xy: tuple[float, float] = (0.0, 0.0)) -> mujoco.MjSpec:
@@ -234,29 +245,52 @@ def room_spec(room: Room, camera_xy: tuple[float, float] = (0.0, 0.0)) -> mujoco
     spec.visual.headlight.ambient = spec.visual.headlight.diffuse = spec.visual.headlight.specular = [0.0, 0.0, 0.0]
     spec.visual.global_.offwidth = spec.visual.global_.offheight = 1024
     n_tiles = 2 * h / float(r.floor_tile)
-    for name, colours, repeat in (("floor", r.floor_colours, [n_tiles / 2, n_tiles / 2]), ("wall", r.wall_colours, [4, 2])):
-        spec.add_texture(name=name, type=mujoco.mjtTexture.mjTEXTURE_2D, builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
-                         width=64, height=64, rgb1=[float(v) for v in colours[0]], rgb2=[float(v) for v in colours[1]])
+    for name, colours, repeat in (
+        ("floor", r.floor_colours, [n_tiles / 2, n_tiles / 2]),
+        ("wall", r.wall_colours, [4, 2]),
+    ):
+        spec.add_texture(
+            name=name,
+            type=mujoco.mjtTexture.mjTEXTURE_2D,
+            builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
+            width=64,
+            height=64,
+            rgb1=[float(v) for v in colours[0]],
+            rgb2=[float(v) for v in colours[1]],
+        )
         material = spec.add_material(name=name, texrepeat=repeat, texuniform=False)
         material.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = name
     world = spec.worldbody
     light = np.asarray(LIGHT_DIR) / np.linalg.norm(LIGHT_DIR)
-    world.add_light(type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, castshadow=True, dir=list(-light),
-                    ambient=[AMBIENT] * 3, diffuse=[DIFFUSE] * 3, specular=[SPECULAR] * 3)
+    world.add_light(
+        type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
+        castshadow=True,
+        dir=list(-light),
+        ambient=[AMBIENT] * 3,
+        diffuse=[DIFFUSE] * 3,
+        specular=[SPECULAR] * 3,
+    )
     world.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[h, h, 0.1], material="floor")
-    for name, pos, size in [("wall_px", (h + t, 0, wh / 2), (t, h + 2 * t, wh / 2)),
-                            ("wall_nx", (-h - t, 0, wh / 2), (t, h + 2 * t, wh / 2)),
-                            ("wall_py", (0, h + t, wh / 2), (h + 2 * t, t, wh / 2)),
-                            ("wall_ny", (0, -h - t, wh / 2), (h + 2 * t, t, wh / 2))]:
+    for name, pos, size in [
+        ("wall_px", (h + t, 0, wh / 2), (t, h + 2 * t, wh / 2)),
+        ("wall_nx", (-h - t, 0, wh / 2), (t, h + 2 * t, wh / 2)),
+        ("wall_py", (0, h + t, wh / 2), (h + 2 * t, t, wh / 2)),
+        ("wall_ny", (0, -h - t, wh / 2), (h + 2 * t, t, wh / 2)),
+    ]:
         world.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_BOX, pos=list(pos), size=list(size), material="wall")
     for slot in np.flatnonzero(r.active):
         kind = KINDS[int(r.kind[slot])]
         size = np.zeros(3)
         n = {"box": 3, "ellipsoid": 3, "sphere": 1}.get(kind, 2)
         size[:n] = r.size[slot][:n]
-        world.add_geom(name=object_geom_name(slot), type=_GEOM[kind], pos=[float(v) for v in r.centre[slot]],
-                       quat=list(_quat(float(r.yaw[slot]), kind == "capsule")), size=list(size),
-                       rgba=[*(float(v) for v in r.colour[slot]), 1.0])
+        world.add_geom(
+            name=object_geom_name(slot),
+            type=_GEOM[kind],
+            pos=[float(v) for v in r.centre[slot]],
+            quat=list(_quat(float(r.yaw[slot]), kind == "capsule")),
+            size=list(size),
+            rgba=[*(float(v) for v in r.colour[slot]), 1.0],
+        )
     eye = world.add_camera(name="eye", pos=[float(camera_xy[0]), float(camera_xy[1]), EYE_HEIGHT], fovy=FOVY_DEG)
     eye.alt.type = mujoco.mjtOrientation.mjORIENTATION_XYAXES
     eye.alt.xyaxes = [float(v) for v in camera_xyaxes().split()]

@@ -26,7 +26,9 @@ def run_key(seed: int, run: int) -> jax.Array:
 
 
 class Group(NamedTuple):
-    """The runs trained together: `runs` fills every device, its first `real` are the group's own (the rest are padding)."""
+    """The runs trained together: `runs` fills every device, its first `real` are the group's own (the rest are
+    padding).
+    """
 
     runs: list[int]
     real: int
@@ -61,14 +63,18 @@ class Program:
         self._restart = None
 
     def chunk(self, n_epochs: int):
-        """The compiled program for n_epochs more epochs of every (run, mode) of a group: (state, data) -> (state, losses)."""
+        """The compiled program for n_epochs more epochs of every (run, mode) of a group: (state, data) -> (state,
+        losses).
+        """
         if n_epochs not in self._chunks:
             f = jax.vmap(jax.vmap(lambda s, d: self.train.chunk(s, d, n_epochs)))
             self._chunks[n_epochs] = devices.over_runs(lambda sd: f(*sd))
         return self._chunks[n_epochs]
 
     def restart(self, state):
-        """The group's states with Adam started over (its moments and its step count: the learning-rate schedule restarts)."""
+        """The group's states with Adam started over (its moments and its step count: the learning-rate schedule
+        restarts).
+        """
         if self._restart is None:
             tx = self.train.parts.optimizer
             f = jax.vmap(jax.vmap(lambda s: s.replace(opt_state=tx.init(s.params))))
@@ -79,15 +85,23 @@ class Program:
         """D0, D10 and h on the grid of every (run, mode) of a group (the path of h through a schedule), on the host."""
         params = devices.on_first_device(params)
         keep = ("D0", "D10", "h")
-        per_run = [{k: v for k, v in devices.to_host(self._evaluate(jax.tree.map(lambda x: x[i], params))).items() if k in keep}
-                   for i in range(self.group)]
+        per_run = [
+            {
+                k: v
+                for k, v in devices.to_host(self._evaluate(jax.tree.map(lambda x: x[i], params))).items()
+                if k in keep
+            }
+            for i in range(self.group)
+        ]
         return jax.tree.map(lambda *runs: np.stack(runs), *per_run)
 
     def evaluate(self, params) -> dict[str, np.ndarray]:
         """Metrics of every (run, mode) of a group, one run at a time on this process's first device, on the host."""
         params = devices.on_first_device(params)
         one = lambda i: jax.tree.map(lambda x: x[i], params)  # noqa: E731
-        per_run = [devices.to_host(self._evaluate(one(i))) | devices.to_host(self._sample(one(i))) for i in range(self.group)]
+        per_run = [
+            devices.to_host(self._evaluate(one(i))) | devices.to_host(self._sample(one(i))) for i in range(self.group)
+        ]
         return jax.tree.map(lambda *runs: np.stack(runs), *per_run)
 
     def keys(self, runs: list[int], seed: int) -> jax.Array:
@@ -97,5 +111,7 @@ class Program:
 
 @functools.lru_cache(maxsize=4)
 def program(cfg: Config, group: int) -> Program:
-    """The Program of (cfg, group), compiled once while it is among the four most recent (a schedule's phases, a study's settings)."""
+    """The Program of (cfg, group), compiled once while it is among the four most recent (a schedule's phases, a study's
+    settings).
+    """
     return Program(cfg, group)

@@ -1,4 +1,6 @@
-"""Scene constants shared by the body, the camera and the MJCF export: the camera's pose, the light, the sensor pose's type."""
+"""Scene constants shared by the body, the camera and the MJCF export: the camera's pose, the light, the sensor pose's
+type.
+"""
 
 from __future__ import annotations
 
@@ -17,6 +19,7 @@ SKY = (0.78, 0.84, 0.92)
 def camera_xyaxes() -> str:
     """MJCF `xyaxes` of the agent's camera at yaw 0: image x along -y, image y up and forward (pitched down)."""
     return f"0 -1 0 {np.sin(PITCH):.9f} 0 {np.cos(PITCH):.9f}"
+
 
 OBJECT_TOP = 0.9  # metres: the tallest object's top (a sphere of radius 0.45 on the floor)
 WALL_TOP = 2.0  # metres: the walls' top (room.WALL_HEIGHT); a body's sensor stays between OBJECT_TOP and WALL_TOP

@@ -1,5 +1,7 @@
-"""What a run's h holds beyond D, from its embedding on the grid (h, p and m): per principal direction of h, whether it is
-a direction of space (affine in p), a bend (a polynomial in p) or neither; h's dimensions split into its part affine in p
+"""What a run's h holds beyond D, from its embedding on the grid (h, p and m): per principal direction of h, whether it
+is
+a direction of space (affine in p), a bend (a polynomial in p) or neither; h's dimensions split into its part affine in
+p
 and the rest; and, where the first motor turns the sensor a full circle, whether h closes it.
 
 These are per-run measures of a study (`mjx_space.studies`), computed from the embedding files a sweep writes, in numpy.
@@ -29,14 +31,19 @@ MEASURES = {
     "D0_away": f"D0 on the grid's states with |m_1| <= {AWAY:.2g}",
     "D10_away": f"D10 on the grid's states with |m_1| <= {AWAY:.2g}",
     "r2_affine_away": f"R^2 of h on an affine function of p on the states with |m_1| <= {AWAY:.2g}",
-    **{f"id_{e}_{x}": f"{e} intrinsic dimension of {x} on the motor sample" for e in ("twonn", "mle", "lpca") for x in ("h", "p")},
+    **{
+        f"id_{e}_{x}": f"{e} intrinsic dimension of {x} on the motor sample"
+        for e in ("twonn", "mle", "lpca")
+        for x in ("h", "p")
+    },
     "probe_r2": "R^2 of p decoded from h by ridge regression, fitted on one half of the grid, scored on the other",
 }
 RIDGE = 1e-3  # the probe's ridge penalty, on h standardised
 
 
 def probe(h: np.ndarray, p: np.ndarray) -> float:
-    """The linear probe of representation learning: p decoded from h (standardised) by ridge regression fitted on a fixed
+    """The linear probe of representation learning: p decoded from h (standardised) by ridge regression fitted on a
+    fixed
     random half of the grid (numpy seed 0), its R^2 (variance-weighted over p's coordinates) on the other half."""
     from sklearn.linear_model import Ridge
     from sklearn.metrics import r2_score
@@ -62,7 +69,8 @@ def r2(x: np.ndarray, y: np.ndarray) -> float:
 
 
 def directions(h: np.ndarray, p: np.ndarray) -> list[dict]:
-    """Per principal direction of h: its singular value over the first, and the R^2 of its coordinate on an affine function
+    """Per principal direction of h: its singular value over the first, and the R^2 of its coordinate on an affine
+    function
     of p, on a cubic of p and, where p is 3-D, on a cubic of p's (x, y) alone (low: the direction needs the height)."""
     h, p = h - h.mean(0), p - p.mean(0)
     p = p / np.abs(p).max()
@@ -80,7 +88,8 @@ def directions(h: np.ndarray, p: np.ndarray) -> list[dict]:
 
 
 def split(h: np.ndarray, p: np.ndarray) -> dict:
-    """h's part an affine function of p gives and the rest: each one's singular values over h's first and their counts over
+    """h's part an affine function of p gives and the rest: each one's singular values over h's first and their counts
+    over
     DIM_SHARE; and the R^2 of all of h on an affine function of p and on a polynomial of degree FAITHFUL."""
     h, p = h - h.mean(0), p - p.mean(0)
     p = p / np.abs(p).max()
@@ -89,14 +98,21 @@ def split(h: np.ndarray, p: np.ndarray) -> dict:
     first = np.linalg.svd(h, compute_uv=False)[0]
     sv_affine = np.linalg.svd(affine, compute_uv=False) / first
     sv_rest = np.linalg.svd(h - affine, compute_uv=False) / first
-    return {"sv_affine": sv_affine.tolist(), "sv_rest": sv_rest.tolist(),
-            "dim_h_affine": int(np.sum(sv_affine > DIM_SHARE)), "dim_h_rest": int(np.sum(sv_rest > DIM_SHARE)),
-            "r2_h_affine": r2(x, h), "r2_h_poly": r2(polynomial(p, FAITHFUL), h)}
+    return {
+        "sv_affine": sv_affine.tolist(),
+        "sv_rest": sv_rest.tolist(),
+        "dim_h_affine": int(np.sum(sv_affine > DIM_SHARE)),
+        "dim_h_rest": int(np.sum(sv_rest > DIM_SHARE)),
+        "r2_h_affine": r2(x, h),
+        "r2_h_poly": r2(polynomial(p, FAITHFUL), h),
+    }
 
 
 def wrap(h: np.ndarray, p: np.ndarray, m: np.ndarray) -> dict:
-    """Where the first motor turns the sensor a full circle (m_1 = -1 and +1 put it at one place): h's median distance between
-    the grid's states that differ in m_1's end alone over its median distance between grid states; and D0, D10 and the R^2
+    """Where the first motor turns the sensor a full circle (m_1 = -1 and +1 put it at one place): h's median distance
+    between
+    the grid's states that differ in m_1's end alone over its median distance between grid states; and D0, D10 and the
+    R^2
     of h affine in p on the states away from those ends. Empty for another body."""
     from scipy.spatial.distance import pdist
 
@@ -104,19 +120,27 @@ def wrap(h: np.ndarray, p: np.ndarray, m: np.ndarray) -> dict:
 
     rest = [tuple(np.round(row[1:], 4)) for row in m]
     ends = {rest[i]: i for i in np.flatnonzero(np.isclose(m[:, 0], -1))}
-    pairs = np.array([(ends[rest[i]], i) for i in np.flatnonzero(np.isclose(m[:, 0], 1)) if rest[i] in ends], int).reshape(-1, 2)
+    pairs = np.array(
+        [(ends[rest[i]], i) for i in np.flatnonzero(np.isclose(m[:, 0], 1)) if rest[i] in ends], int
+    ).reshape(-1, 2)
     a, b = pairs.T
     if not len(pairs) or np.abs(p[a] - p[b]).max() > 1e-4:
         return {}
     away = np.abs(m[:, 0]) <= AWAY + 1e-6
     d0, d10 = np.asarray(dissimilarity(h[away], p[away], np.array([0.0, 10.0])), np.float64)
-    return {"wrap_gap": float(np.median(np.linalg.norm(h[a] - h[b], axis=1)) / np.median(pdist(h))),
-            "D0_away": float(d0), "D10_away": float(d10), "r2_affine_away": r2(polynomial(p[away], 1), h[away])}
+    return {
+        "wrap_gap": float(np.median(np.linalg.norm(h[a] - h[b], axis=1)) / np.median(pdist(h))),
+        "D0_away": float(d0),
+        "D10_away": float(d10),
+        "r2_affine_away": r2(polynomial(p[away], 1), h[away]),
+    }
 
 
 def height(embedding: Path, modes: tuple[str, ...]) -> dict[str, dict]:
-    """Per mode, how the median run's h (a sweep's embedding_median.npz) holds the sensor's height: R^2 of h on p's (x, y)
-    and on (x, y, z), the height's gain in h (its column of the regression) over x's and y's, and the share of that column
+    """Per mode, how the median run's h (a sweep's embedding_median.npz) holds the sensor's height: R^2 of h on p's (x,
+    y)
+    and on (x, y, z), the height's gain in h (its column of the regression) over x's and y's, and the share of that
+    column
     off the plane of the x and y columns (0: the height folded into h's plane)."""
     out = {}
     with np.load(embedding) as z:
@@ -128,9 +152,13 @@ def height(embedding: Path, modes: tuple[str, ...]) -> dict[str, dict]:
             a = np.linalg.lstsq(p, h, rcond=None)[0]
             a_xy, a_z = a[:2].T, a[2]
             off = a_z - a_xy @ np.linalg.lstsq(a_xy, a_z, rcond=None)[0]
-            out[mode] = {"run": int(z[f"run_{mode}"]), "r2_xy": r2(p[:, :2], h), "r2_xyz": r2(p, h),
-                         "z_gain_over_xy": float(np.linalg.norm(a_z) / np.linalg.norm(a_xy, axis=0).mean()),
-                         "z_off_plane": float(np.linalg.norm(off) / np.linalg.norm(a_z))}
+            out[mode] = {
+                "run": int(z[f"run_{mode}"]),
+                "r2_xy": r2(p[:, :2], h),
+                "r2_xyz": r2(p, h),
+                "z_gain_over_xy": float(np.linalg.norm(a_z) / np.linalg.norm(a_xy, axis=0).mean()),
+                "z_off_plane": float(np.linalg.norm(off) / np.linalg.norm(a_z)),
+            }
     return out
 
 
@@ -147,7 +175,8 @@ def of_embedding(h: np.ndarray, p: np.ndarray, m: np.ndarray, sample_h: np.ndarr
 
 
 def of_sweep(folder: Path, modes: tuple[str, ...]) -> dict[str, dict[str, dict]] | None:
-    """{run: {mode: of_embedding(...)}} of a sweep's folder: as written before (FILE, or LEGACY without the probe and the
+    """{run: {mode: of_embedding(...)}} of a sweep's folder: as written before (FILE, or LEGACY without the probe and
+    the
     sample), else from its checkpoints' embeddings, then written to FILE; None where it has neither."""
     from mjx_space.files import atomic_write
     from mjx_space.intrinsic import estimate
@@ -164,24 +193,29 @@ def of_sweep(folder: Path, modes: tuple[str, ...]) -> dict[str, dict[str, dict]]
     out = {}
     for run, z in sorted(runs.items()):
         ids_p = {f"id_{k}_p": v for k, v in estimate(z["sample_p"]).items()} if "sample_p" in z else {}
-        out[str(run)] = {mode: of_embedding(z[mode], z["p"], z["m"], z.get(f"sample_{mode}")) | ids_p
-                         for mode in modes if mode in z}
+        out[str(run)] = {
+            mode: of_embedding(z[mode], z["p"], z["m"], z.get(f"sample_{mode}")) | ids_p for mode in modes if mode in z
+        }
     if (folder / "results.json").exists():
         atomic_write(folder / FILE, json.dumps(out) + "\n")
     return out
 
 
 PAIRS = "pairs.json"
-PAIR_MEASURES = {"hdist_D0": "D0 of this run's h against the same run's h in the other setting, after the affine fit, both "
-                             "ways averaged", "hdist_D10": "the same with D10",
-                 "procrustes": "the Procrustes disparity of this run's h and the same run's h in the other setting"}
+PAIR_MEASURES = {
+    "hdist_D0": (
+        "D0 of this run's h against the same run's h in the other setting, after the affine fit, both ways averaged"
+    ),
+    "hdist_D10": "the same with D10",
+    "procrustes": "the Procrustes disparity of this run's h and the same run's h in the other setting",
+}
 
 
 RUNS_H = "runs_h.npz"  # every run's h on the grid and on the motor sample, kept beside a finished sweep's results
 
 
 def embeddings(folder: Path) -> dict[int, dict[str, np.ndarray]]:
-    """{run: its embedding's arrays} of a sweep: from its checkpoints, else from its published RUNS_H ({} if neither)."""
+    """{run: its embedding's arrays}: from its checkpoints, else from its published RUNS_H ({} if neither)."""
     files = {int(f.stem[4:]): f for f in (Path(folder) / "checkpoints" / "embeddings").glob("run_*.npz")}
     if files:
         out = {}
@@ -194,11 +228,14 @@ def embeddings(folder: Path) -> dict[int, dict[str, np.ndarray]]:
     with np.load(Path(folder) / RUNS_H) as z:
         shared = {k: z[k] for k in ("m", "p", "sample_p") if k in z.files}
         runs = sorted({int(k.split("_")[1]) for k in z.files if k.startswith("run_")})
-        return {run: shared | {k.split("_", 2)[2]: z[k] for k in z.files if k.startswith(f"run_{run}_")} for run in runs}
+        return {
+            run: shared | {k.split("_", 2)[2]: z[k] for k in z.files if k.startswith(f"run_{run}_")} for run in runs
+        }
 
 
 def publish_runs(folder: Path) -> Path | None:
-    """Write RUNS_H beside a finished sweep's results: every run's h per mode on the grid and on the motor sample, and the
+    """Write RUNS_H beside a finished sweep's results: every run's h per mode on the grid and on the motor sample, and
+    the
     grid's m and p once, so that its shape and pair measures can be computed without its checkpoints."""
     from mjx_space.files import atomic_write, npz_bytes
 
@@ -208,8 +245,11 @@ def publish_runs(folder: Path) -> Path | None:
     first = next(iter(runs.values()))
     arrays = {k: first[k] for k in ("m", "p", "sample_p") if k in first}
     for run, z in runs.items():
-        arrays |= {f"run_{run}_{k}": v for k, v in z.items() if k not in ("m", "p", "sample_p", "sample_m", "yaw")
-                   and not k.startswith("q_")}
+        arrays |= {
+            f"run_{run}_{k}": v
+            for k, v in z.items()
+            if k not in ("m", "p", "sample_p", "sample_m", "yaw") and not k.startswith("q_")
+        }
     return atomic_write(Path(folder) / RUNS_H, npz_bytes(arrays))
 
 
@@ -245,8 +285,11 @@ def of_pair(folder: Path, label: str, other: str, modes: tuple[str, ...]) -> dic
     out = {}
     for run in runs:
         a, b = mine[run], theirs[run]
-        out[str(run)] = {mode: between(a[mode].astype(np.float64), b[mode].astype(np.float64))
-                         for mode in modes if mode in a and mode in b}
+        out[str(run)] = {
+            mode: between(a[mode].astype(np.float64), b[mode].astype(np.float64))
+            for mode in modes
+            if mode in a and mode in b
+        }
     if (Path(folder) / label / "results.json").exists() and (Path(folder) / other / "results.json").exists():
         atomic_write(path, json.dumps(cached | {other: out}) + "\n")
     return out

@@ -32,7 +32,7 @@ def paired(runs: list[dict], measure: str, a: str, b: str) -> tuple[np.ndarray, 
     """The measure of modes a and b over the runs that have both, in run order."""
     by = {(r["run"], r["mode"]): r[measure] for r in runs}
     ids = sorted({r["run"] for r in runs if (r["run"], a) in by and (r["run"], b) in by})
-    return np.array([by[(i, a)] for i in ids]), np.array([by[(i, b)] for i in ids])
+    return np.array([by[i, a] for i in ids]), np.array([by[i, b] for i in ids])
 
 
 def holds(test: dict) -> bool:
@@ -44,7 +44,9 @@ def claim_label(test: dict) -> str:
     """'D0 nominal < static', 'D10 nominal <= 1.25 x static'."""
     if test["claim"] == "as_low_as":
         return f"{test['measure']} {test['a']} <= {test.get('margin', MARGIN):g} x {test['b']}"
-    if test["claim"] not in RELATION:  # a results.json of before 2026-12-17: recompute with claim_tests(results["runs"])
+    if (
+        test["claim"] not in RELATION
+    ):  # a results.json of before 2026-12-17: recompute with claim_tests(results["runs"])
         return f"{test['measure']} {test['a']} {test['claim']} {test['b']} (an earlier version's test)"
     return f"{test['measure']} {test['a']} {RELATION[test['claim']]} {test['b']}"
 
@@ -57,7 +59,8 @@ def _differences(x: np.ndarray, y: np.ndarray, claim: str) -> np.ndarray:
 
 
 def paired_claim(runs: list[dict], measure: str, a: str, b: str, claim: str = "less") -> dict | None:
-    """One claim on any recorded measure (D0, a plugin measure's number...): medians, their ratio, the runs the claim's way, p.
+    """One claim on any recorded measure (D0, a plugin measure's number...): medians, their ratio, the runs the claim's
+    way, p.
 
     claim "less": the one-sided paired test of a < b; "as_low_as": of a <= MARGIN x b. None where no run has both modes.
     """
@@ -68,10 +71,20 @@ def paired_claim(runs: list[dict], measure: str, a: str, b: str, claim: str = "l
         return None
     d = _differences(x, y, claim)
     p = float(wilcoxon(d, alternative="less").pvalue) if x.size >= 2 and np.any(d != 0) else float("nan")
-    test = {"measure": measure, "a": a, "b": b, "claim": claim, "alternative": "less", "n": int(x.size),
-            "median_a": float(np.median(x)), "median_b": float(np.median(y)),
-            "ratio": float(np.median(x) / np.median(y)), "median_diff": float(np.median(x - y)),
-            "n_way": int(np.sum(d < 0)), "p": p}
+    test = {
+        "measure": measure,
+        "a": a,
+        "b": b,
+        "claim": claim,
+        "alternative": "less",
+        "n": int(x.size),
+        "median_a": float(np.median(x)),
+        "median_b": float(np.median(y)),
+        "ratio": float(np.median(x) / np.median(y)),
+        "median_diff": float(np.median(x - y)),
+        "n_way": int(np.sum(d < 0)),
+        "p": p,
+    }
     if claim == "as_low_as":
         test["margin"] = MARGIN
         test["median_run_ratio"] = float(np.median(x / y))
@@ -80,7 +93,8 @@ def paired_claim(runs: list[dict], measure: str, a: str, b: str, claim: str = "l
 
 
 def claim_tests(runs: list[dict]) -> list[dict]:
-    """Every claim whose two modes are present: medians, their ratio, the count of runs that go the claim's way, p, whether it holds.
+    """Every claim whose two modes are present: medians, their ratio, the count of runs that go the claim's way, p,
+    whether it holds.
 
     Runs with a turning camera also have D0_pose and D10_pose: the claims are tested on them too.
     """
@@ -91,7 +105,7 @@ def claim_tests(runs: list[dict]) -> list[dict]:
 
 
 def verdict(test: dict) -> str:
-    """'yes' where the claim is shown at ALPHA, else 'not shown at N runs' (never 'no' or 'equal': absence of evidence)."""
+    """'yes' where the claim is shown at ALPHA, else 'not shown at N runs' (never 'no' or 'equal')."""
     if test.get("holds") is None:
         return "-"
     return "yes" if test["holds"] else f"not shown at {test['n']} runs"
@@ -104,15 +118,23 @@ def way(test: dict) -> str:
 
 
 def format_tests(tests: list[dict]) -> str:
-    """The tests as a small table: medians, their ratio, the runs that go the claim's way, one-sided p, the verdict at ALPHA."""
+    """The tests as a small table: medians, their ratio, the runs that go the claim's way, one-sided p, the verdict at
+    ALPHA.
+    """
     if not tests:
         return "(no claim of the paper compares these modes)"
-    lines = [f"{'claim':34s} {'n':>3s} {'median a':>9s} {'median b':>9s} {'a / b':>6s} {'runs':>5s} {'p':>9s}  "
-             f"verdict at p < {ALPHA}"]
+    lines = [
+        f"{'claim':34s} {'n':>3s} {'median a':>9s} {'median b':>9s} {'a / b':>6s} {'runs':>5s} {'p':>9s}  "
+        f"verdict at p < {ALPHA}"
+    ]
     for t in tests:
-        lines.append(f"{claim_label(t):34s} {t['n']:3d} {t['median_a']:9.4f} {t['median_b']:9.4f} "
-                     f"{t['ratio']:6.2f} {t.get('n_way', ''):>5} {t['p']:9.2g}  {verdict(t)}")
+        lines.append(
+            f"{claim_label(t):34s} {t['n']:3d} {t['median_a']:9.4f} {t['median_b']:9.4f} "
+            f"{t['ratio']:6.2f} {t.get('n_way', ''):>5} {t['p']:9.2g}  {verdict(t)}"
+        )
     if any(t["claim"] == "as_low_as" for t in tests):
-        lines.append(f"('a <= {MARGIN:g} x b': non-inferiority, the one-sided test of log(a / b) < log({MARGIN:g}); "
-                     "'runs': how many go the claim's way)")
+        lines.append(
+            f"('a <= {MARGIN:g} x b': non-inferiority, the one-sided test of log(a / b) < log({MARGIN:g}); "
+            "'runs': how many go the claim's way)"
+        )
     return "\n".join(lines)

@@ -26,7 +26,7 @@ import hashlib
 import json
 import re
 from dataclasses import dataclass, field
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
@@ -38,16 +38,20 @@ from mjx_space.results import DIMS, METRICS, POSE_METRICS, SHARES
 
 REGISTRATION = "registration.json"
 RECORDED = METRICS + DIMS + ("final_loss",)
-DERIVED = {"sv3_sv2": "h's third centred singular value over its second (0 for h of 2 dimensions)",
-           "sv3_sv2_p": "p's third centred singular value over its second"}
+DERIVED = {
+    "sv3_sv2": "h's third centred singular value over its second (0 for h of 2 dimensions)",
+    "sv3_sv2_p": "p's third centred singular value over its second",
+}
 COUNT_AT = re.compile(r"^dim_(h|p)_count@(0?\.\d+)$")
 PAIR = re.compile(r"^(hdist_D0|hdist_D10|procrustes)@(.+)$")  # this run's h against the same run's h in setting \2
 STUDY_KEYS = ("baseline", "runs", "seed", "settings", "claims", "explore", "description", "tables", "figure")
-TABLES = {"changes": "each setting's median paired change of D0 and D10 against the first setting",
-          "directions": "what h's principal directions past the second hold (space, a bend, neither)",
-          "split": "h's dimensions split into its part affine in p and the rest",
-          "wrap": "the first motor's circle: h's gap between its ends, D away from them",
-          "height": "how the median run's h holds the sensor's height (a 3-D p)"}
+TABLES = {
+    "changes": "each setting's median paired change of D0 and D10 against the first setting",
+    "directions": "what h's principal directions past the second hold (space, a bend, neither)",
+    "split": "h's dimensions split into its part affine in p and the rest",
+    "wrap": "the first motor's circle: h's gap between its ends, D away from them",
+    "height": "how the median run's h holds the sensor's height (a 3-D p)",
+}
 FIGURE = ("D0", "D10")  # runs.png's measures unless a study's figure: names others
 CLAIM_KEYS = ("measure", "a", "b", "direction", "margin", "setting", "text")
 
@@ -66,13 +70,23 @@ class Claim:
     @property
     def label(self) -> str:
         """'D0 h4/nominal <= 1.25 x default/nominal'."""
-        rel = f"<= {self.margin:g} x" if self.direction == "at_most" else {"less": "<", "greater": ">", "differs": "vs"}[self.direction]
+        rel = (
+            f"<= {self.margin:g} x"
+            if self.direction == "at_most"
+            else {"less": "<", "greater": ">", "differs": "vs"}[self.direction]
+        )
         return f"{self.measure} {'/'.join(self.a)} {rel} {'/'.join(self.b)}"
 
     def as_dict(self) -> dict:
         """Plain data, the hash's input."""
-        return {"measure": self.measure, "a": "/".join(self.a), "b": "/".join(self.b), "direction": self.direction,
-                "margin": self.margin, "text": self.text}
+        return {
+            "measure": self.measure,
+            "a": "/".join(self.a),
+            "b": "/".join(self.b),
+            "direction": self.direction,
+            "margin": self.margin,
+            "text": self.text,
+        }
 
     @property
     def sha256(self) -> str:
@@ -134,7 +148,9 @@ def _side(text: Any, setting: str | None, where: str) -> tuple[str, str]:
         label, _, mode = text.rpartition("/")
         return label, mode
     if setting is None:
-        raise ConfigError(f"{where}: side {text!r} names no setting: write 'SETTING/{text}' or give the claim a setting:")
+        raise ConfigError(
+            f"{where}: side {text!r} names no setting: write 'SETTING/{text}' or give the claim a setting:"
+        )
     return setting, text
 
 
@@ -157,8 +173,10 @@ def _claims(raw: Any, settings: dict[str, Setting], where: str, explore: bool = 
         if direction not in DIRECTIONS:
             raise ConfigError(f"{at}: direction must be one of {', '.join(DIRECTIONS)}, got {direction!r}")
         if direction == "differs" and not explore:
-            raise ConfigError(f"{at}: direction differs (two-sided) is for explore: entries; a claim says which way, "
-                              "or at_most with a margin for 'no worse'")
+            raise ConfigError(
+                f"{at}: direction differs (two-sided) is for explore: entries; a claim says which way, "
+                "or at_most with a margin for 'no worse'"
+            )
         margin = c.get("margin")
         if direction == "at_most" and (not isinstance(margin, (int, float)) or isinstance(margin, bool) or margin <= 0):
             raise ConfigError(f"{at}: direction at_most needs margin: a ratio > 0 (e.g. 1.25), got {margin!r}")
@@ -168,7 +186,16 @@ def _claims(raw: Any, settings: dict[str, Setting], where: str, explore: bool = 
         labels = list(settings) if chosen == "all" else chosen if isinstance(chosen, list) else [chosen]
         for label in labels:
             a, b = _side(c["a"], label, at), _side(c["b"], label, at)
-            out.append(Claim(str(c["measure"]), a, b, direction, None if margin is None else float(margin), str(c.get("text", ""))))
+            out.append(
+                Claim(
+                    str(c["measure"]),
+                    a,
+                    b,
+                    direction,
+                    None if margin is None else float(margin),
+                    str(c.get("text", "")),
+                )
+            )
     return out
 
 
@@ -183,7 +210,9 @@ def parse_study(name: str, raw: Any, path: Path) -> Study:
     if isinstance(base, str):
         base = {"experiment": base}
     if not isinstance(base, dict) or "experiment" not in base or set(base) - {"experiment", "set"}:
-        raise ConfigError(f"{where}: baseline must be an experiment's name or {{experiment: NAME, set: {{KEY: VALUE}}}}")
+        raise ConfigError(
+            f"{where}: baseline must be an experiment's name or {{experiment: NAME, set: {{KEY: VALUE}}}}"
+        )
     experiments = load_experiments(path)
     runs, seed = raw.get("runs"), raw.get("seed", 0)
     for key, value, low in (("runs", runs, 1), ("seed", seed, 0)):
@@ -199,7 +228,9 @@ def parse_study(name: str, raw: Any, path: Path) -> Study:
             raise ConfigError(f"{where}: setting label {label!r} may not contain '/'")
         experiment = over.pop("experiment", base["experiment"])
         if experiment not in experiments:
-            raise ConfigError(f"{where}: setting '{label}': no experiment '{experiment}' (available: {', '.join(experiments)})")
+            raise ConfigError(
+                f"{where}: setting '{label}': no experiment '{experiment}' (available: {', '.join(experiments)})"
+            )
         s_seed, s_runs = over.pop("seed", seed), over.pop("n_runs", runs)
         settings[label] = Setting(label, experiment, {**(base.get("set") or {}), **over}, s_runs, s_seed)
     claims = _claims(raw.get("claims"), settings, f"{where}: claims")
@@ -208,11 +239,22 @@ def parse_study(name: str, raw: Any, path: Path) -> Study:
         raise ConfigError(f"{where}: no claims and nothing to explore")
     tables, figure = raw.get("tables") or [], raw.get("figure") or list(FIGURE)
     if not isinstance(tables, list) or (bad := [t for t in tables if t not in TABLES]):
-        raise ConfigError(f"{where}: tables must be a list of {', '.join(TABLES)}, got {bad[0] if isinstance(tables, list) else tables!r}")
+        raise ConfigError(
+            f"{where}: tables must be a list of {', '.join(TABLES)}, got"
+            f" {bad[0] if isinstance(tables, list) else tables!r}"
+        )
     if not isinstance(figure, list) or not all(isinstance(f, str) for f in figure):
         raise ConfigError(f"{where}: figure must be a list of measures, got {figure!r}")
-    study = Study(name, Path(path), settings, tuple(claims), tuple(explore), str(raw.get("description", "")),
-                  tuple(tables), tuple(figure))
+    study = Study(
+        name,
+        Path(path),
+        settings,
+        tuple(claims),
+        tuple(explore),
+        str(raw.get("description", "")),
+        tuple(tables),
+        tuple(figure),
+    )
     for label in settings:
         try:
             study.config(label)
@@ -221,8 +263,11 @@ def parse_study(name: str, raw: Any, path: Path) -> Study:
     _check_claims(study, where)
     for f in study.figure:
         pair = PAIR.match(f)
-        known = (pair[2] in settings) if pair else any(f in measures_of(study.config(label)) or COUNT_AT.match(f)
-                                                       for label in settings)
+        known = (
+            (pair[2] in settings)
+            if pair
+            else any(f in measures_of(study.config(label)) or COUNT_AT.match(f) for label in settings)
+        )
         if not known:
             raise ConfigError(f"{where}: figure: unknown measure '{f}' (a per-run measure, as a claim's)")
     return study
@@ -235,24 +280,36 @@ def _check_claims(study: Study, where: str) -> None:
     for c in study.claims + study.explore:
         for label, mode in (c.a, c.b):
             if label not in study.settings:
-                raise ConfigError(f"{where}: claim '{c.label}': no setting '{label}' (settings: {', '.join(study.settings)})")
+                raise ConfigError(
+                    f"{where}: claim '{c.label}': no setting '{label}' (settings: {', '.join(study.settings)})"
+                )
             modes = study.config(label).modes
             if mode not in modes:
-                raise ConfigError(f"{where}: claim '{c.label}': setting '{label}' has no mode '{mode}' (modes: {', '.join(modes)})")
+                raise ConfigError(
+                    f"{where}: claim '{c.label}': setting '{label}' has no mode '{mode}' (modes: {', '.join(modes)})"
+                )
             known = measures_of(study.config(label))
             if pair := PAIR.match(c.measure):
                 if pair[2] not in study.settings:
-                    raise ConfigError(f"{where}: claim '{c.label}': measure '{c.measure}' names no setting '{pair[2]}' "
-                                      f"(settings: {', '.join(study.settings)})")
+                    raise ConfigError(
+                        f"{where}: claim '{c.label}': measure '{c.measure}' names no setting '{pair[2]}' "
+                        f"(settings: {', '.join(study.settings)})"
+                    )
                 if mode not in study.config(pair[2]).modes:
-                    raise ConfigError(f"{where}: claim '{c.label}': setting '{pair[2]}' has no mode '{mode}' to compare with")
+                    raise ConfigError(
+                        f"{where}: claim '{c.label}': setting '{pair[2]}' has no mode '{mode}' to compare with"
+                    )
             elif c.measure not in known and not COUNT_AT.match(c.measure):
-                raise ConfigError(f"{where}: claim '{c.label}': unknown measure '{c.measure}' (known: {', '.join(sorted(known))}, "
-                                  "dim_h_count@T, hdist_D0@SETTING, hdist_D10@SETTING, procrustes@SETTING)")
+                raise ConfigError(
+                    f"{where}: claim '{c.label}': unknown measure '{c.measure}' (known: {', '.join(sorted(known))}, "
+                    "dim_h_count@T, hdist_D0@SETTING, hdist_D10@SETTING, procrustes@SETTING)"
+                )
         sa, sb = study.settings[c.a[0]], study.settings[c.b[0]]
         if (sa.seed, sa.runs) != (sb.seed, sb.runs):
-            raise ConfigError(f"{where}: claim '{c.label}': settings '{sa.label}' and '{sb.label}' cannot pair: "
-                              f"seed {sa.seed} with {sa.runs} runs against seed {sb.seed} with {sb.runs}")
+            raise ConfigError(
+                f"{where}: claim '{c.label}': settings '{sa.label}' and '{sb.label}' cannot pair: "
+                f"seed {sa.seed} with {sa.runs} runs against seed {sb.seed} with {sb.runs}"
+            )
         if c.a == c.b:
             raise ConfigError(f"{where}: claim '{c.label}' compares a side with itself")
 
@@ -284,8 +341,12 @@ def plugin_measure_names(cfg: Config) -> set[str]:
     dim_p = 2 if cfg.arm == "planar" and cfg.lift == 0 and cfg.body is None else 3
     names = set()
     for name in cfg.measures:
-        shapes = jax.eval_shape(measure(name), jax.ShapeDtypeStruct((64, cfg.dim_h), jnp.float32),
-                                jax.ShapeDtypeStruct((64, dim_p), jnp.float32), jax.ShapeDtypeStruct((64, n_motors), jnp.float32))
+        shapes = jax.eval_shape(
+            measure(name),
+            jax.ShapeDtypeStruct((64, cfg.dim_h), jnp.float32),
+            jax.ShapeDtypeStruct((64, dim_p), jnp.float32),
+            jax.ShapeDtypeStruct((64, n_motors), jnp.float32),
+        )
         names |= set(shapes)
     return names
 
@@ -301,7 +362,7 @@ def get_study(name: str, path: Path | str | None = None) -> Study:
 
 def now() -> str:
     """UTC now, to the second, ISO 8601."""
-    return datetime.now(timezone.utc).replace(microsecond=0).isoformat()
+    return datetime.now(UTC).replace(microsecond=0).isoformat()
 
 
 def read_registration(folder: Path) -> dict | None:
@@ -311,7 +372,8 @@ def read_registration(folder: Path) -> dict | None:
 
 
 def register(study: Study, folder: Path, labels: list[str] | tuple[str, ...] = ()) -> dict:
-    """Write the study's claims (text and hash) into its folder before its first run, and the time each of labels starts;
+    """Write the study's claims (text and hash) into its folder before its first run, and the time each of labels
+    starts;
     a later call appends the claims added or changed since, each with its time, so the report can tell them apart."""
     from mjx_space.files import atomic_write
 
@@ -332,7 +394,8 @@ def register(study: Study, folder: Path, labels: list[str] | tuple[str, ...] = (
 
 
 def registration_status(claim: Claim, reg: dict | None) -> tuple[bool, str]:
-    """Whether a claim counts as registered (confirmatory): registered before the later of its two settings started (before
+    """Whether a claim counts as registered (confirmatory): registered before the later of its two settings started
+    (before
     any data of that side existed); and the words the report gives: when, or why not."""
     if reg is None:
         return False, "exploratory: no registration in the study's folder"
@@ -350,16 +413,31 @@ def registration_status(claim: Claim, reg: dict | None) -> tuple[bool, str]:
     return True, f"registered {when}"
 
 
-def backfill(study: Study, folder: Path, registered: dict[str, tuple[str, str]], started: dict[str, tuple[str, str]],
-             note: str) -> dict:
-    """The registration of a study that ran before this tool, from the record git keeps: each claim's time and evidence by
+def backfill(
+    study: Study, folder: Path, registered: dict[str, tuple[str, str]], started: dict[str, tuple[str, str]], note: str
+) -> dict:
+    """The registration of a study that ran before this tool, from the record git keeps: each claim's time and evidence
+    by
     its `text` (registered[text] = (ISO time, evidence)), each setting's start (started[label] = (ISO time, evidence)),
     and a note saying how it was made; the report prints the evidence beside each claim."""
     from mjx_space.files import atomic_write
 
-    reg = {"study": study.name, "backfilled": note, "first_run_at": min(t for t, _ in started.values()),
-           "started": {k: t for k, (t, _) in started.items()}, "started_evidence": {k: e for k, (_, e) in started.items()},
-           "claims": [{"label": c.label, **c.as_dict(), "sha256": c.sha256, "registered_at": registered[c.text][0],
-                       "evidence": registered[c.text][1]} for c in study.claims]}
+    reg = {
+        "study": study.name,
+        "backfilled": note,
+        "first_run_at": min(t for t, _ in started.values()),
+        "started": {k: t for k, (t, _) in started.items()},
+        "started_evidence": {k: e for k, (_, e) in started.items()},
+        "claims": [
+            {
+                "label": c.label,
+                **c.as_dict(),
+                "sha256": c.sha256,
+                "registered_at": registered[c.text][0],
+                "evidence": registered[c.text][1],
+            }
+            for c in study.claims
+        ],
+    }
     atomic_write(Path(folder) / REGISTRATION, json.dumps(reg, indent=1) + "\n")
     return reg

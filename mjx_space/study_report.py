@@ -18,13 +18,44 @@ from mjx_space.results import dimension_count, strict
 from mjx_space.studies import COUNT_AT, PAIR, TABLES, Claim, Study, read_registration, registration_status
 
 THRESHOLDS = (0.05, 0.1, 0.2)  # the count of h's singular values over each share of the first, side by side
-ESTIMATES = ("dim_jac_count", "id_twonn_h", "id_mle_h", "id_lpca_h", "probe_r2", "id_twonn_p")  # beside the counts, where recorded
+ESTIMATES = (
+    "dim_jac_count",
+    "id_twonn_h",
+    "id_mle_h",
+    "id_lpca_h",
+    "probe_r2",
+    "id_twonn_p",
+)  # beside the counts, where recorded
 UNFINISHED = "unfinished_runs.json"
-NICE = (0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 0.8, 0.9, 1, 1.1, 1.25, 1.5, 2, 3, 5, 10, 20, 50, 100)  # study.png's ticks
+NICE = (
+    0.01,
+    0.02,
+    0.05,
+    0.1,
+    0.2,
+    0.3,
+    0.5,
+    0.7,
+    0.8,
+    0.9,
+    1,
+    1.1,
+    1.25,
+    1.5,
+    2,
+    3,
+    5,
+    10,
+    20,
+    50,
+    100,
+)  # study.png's ticks
 
 
 def setting_runs(folder: Path) -> tuple[list[dict], bool]:
-    """A setting's run records and whether it is finished (results.json), from its checkpoints or as published otherwise."""
+    """A setting's run records and whether it is finished (results.json), from its checkpoints or as published
+    otherwise.
+    """
     if (folder / "results.json").exists():
         return json.loads((folder / "results.json").read_text())["runs"], True
     from mjx_space.checkpoints import finished_runs  # orbax's import only where a report reads checkpoints
@@ -37,7 +68,9 @@ def setting_runs(folder: Path) -> tuple[list[dict], bool]:
 
 
 def value(rec: dict, measure: str, shapes: dict | None) -> float:
-    """One run and mode's value of a measure: recorded, derived, a count at a threshold or a shape measure (NaN if absent)."""
+    """One run and mode's value of a measure: recorded, derived, a count at a threshold or a shape measure (NaN if
+    absent).
+    """
     if measure in rec and isinstance(rec[measure], (int, float)):
         return float(rec[measure])
     if measure in ("sv3_sv2", "sv3_sv2_p"):
@@ -52,13 +85,17 @@ def value(rec: dict, measure: str, shapes: dict | None) -> float:
 
 
 def side_values(data: dict, side: tuple[str, str], measure: str) -> dict[int, float]:
-    """{run: value} of one (setting, mode); for a pair measure (NAME@OTHER), each run's h against the same run's in OTHER."""
+    """{run: value} of one (setting, mode); for a pair measure (NAME@OTHER), each run's h against the same run's in
+    OTHER.
+    """
     label, mode = side
     runs, shapes = data[label]["runs"], data[label]["shapes"]
     if pair := PAIR.match(measure):
         found = data[label]["pairs"].get(pair[2])
         if found is None:
-            found = data[label]["pairs"][pair[2]] = shape.of_pair(data["_folder"], label, pair[2], data["_modes"][label]) or {}
+            found = data[label]["pairs"][pair[2]] = (
+                shape.of_pair(data["_folder"], label, pair[2], data["_modes"][label]) or {}
+            )
         return {int(run): v[mode][pair[1]] for run, v in found.items() if mode in v and pair[1] in v[mode]}
     return {r["run"]: value(r, measure, shapes) for r in runs if r["mode"] == mode}
 
@@ -70,7 +107,9 @@ def test_claim(data: dict, c: Claim) -> dict:
     out = {"label": c.label, **c.as_dict(), "runs": runs}
     if len(runs) < 1:
         return out | {"pairs": 0, "n": 0, "p": None, "testable": False, "smallest_p": 1.0, "missing": True}
-    return out | inference.paired_test(np.array([a[r] for r in runs]), np.array([b[r] for r in runs]), c.direction, c.margin)
+    return out | inference.paired_test(
+        np.array([a[r] for r in runs]), np.array([b[r] for r in runs]), c.direction, c.margin
+    )
 
 
 def load_data(study: Study, folder: Path) -> dict:
@@ -79,13 +118,19 @@ def load_data(study: Study, folder: Path) -> dict:
     for label in study.settings:
         runs, done = setting_runs(folder / label)
         shapes = shape.of_sweep(folder / label, study.config(label).modes) if runs else None
-        data[label] = {"runs": runs, "finished": done, "n_runs": len({r["run"] for r in runs}), "shapes": shapes, "pairs": {}}
+        data[label] = {
+            "runs": runs,
+            "finished": done,
+            "n_runs": len({r["run"] for r in runs}),
+            "shapes": shapes,
+            "pairs": {},
+        }
     data["_folder"], data["_modes"] = folder, {label: study.config(label).modes for label in study.settings}
     return data
 
 
 def ran_as(study: Study, folder: Path, label: str) -> dict:
-    """The keys whose recorded value (the setting's results.json, read in today's keys) differs from the entry's config."""
+    """The keys whose recorded value (the setting's results.json in today's keys) differs from the entry's config."""
     from mjx_space.config import make_config, upgrade_recorded
 
     path = folder / label / "results.json"
@@ -97,7 +142,7 @@ def ran_as(study: Study, folder: Path, label: str) -> dict:
 
 
 def analyse(study: Study, folder: Path) -> dict:
-    """report.json's content: per setting its state and dimension counts, the family's tests and the exploratory ones."""
+    """report.json's content: per setting its state and counts, the family's tests and the exploratory ones."""
     folder = Path(folder)
     reg = read_registration(folder)
     data = load_data(study, folder)
@@ -109,6 +154,7 @@ def analyse(study: Study, folder: Path) -> dict:
     explore += [test_claim(data, c) | {"registration": "exploratory: an explore: entry"} for c in study.explore]
     complete = [t for t in confirm if not t.get("missing")]
     corrected = inference.correct(complete)
+
     def absent(t: dict) -> str:
         ran = all(data[side.split("/")[0]]["runs"] for side in (t["a"], t["b"]))
         return "no value of this measure on both sides" if ran else "not run yet"
@@ -122,34 +168,58 @@ def analyse(study: Study, folder: Path) -> dict:
     settings = {}
     for label in study.settings:
         d, s = data[label], study.settings[label]
-        entry = {"experiment": s.experiment, "overrides": s.overrides, "seed": s.seed, "runs_planned": s.runs,
-                 "runs_done": d["n_runs"], "finished": d["finished"], "ran_as": ran_as(study, folder, label),
-                 "dimension_counts": {}}
+        entry = {
+            "experiment": s.experiment,
+            "overrides": s.overrides,
+            "seed": s.seed,
+            "runs_planned": s.runs,
+            "runs_done": d["n_runs"],
+            "finished": d["finished"],
+            "ran_as": ran_as(study, folder, label),
+            "dimension_counts": {},
+        }
         for mode in study.config(label).modes:
             recs = [r for r in d["runs"] if r["mode"] == mode and "sv_h" in r]
             if recs:
                 entry["dimension_counts"][mode] = {
-                    f"{t:g}": float(np.median([dimension_count(r["sv_h"], t) for r in recs])) for t in THRESHOLDS}
-                entry["dimension_counts"][mode]["p"] = (float(np.median([dimension_count(r["sv_p"], 0.1) for r in recs]))
-                                                        if all("sv_p" in r for r in recs) else None)
+                    f"{t:g}": float(np.median([dimension_count(r["sv_h"], t) for r in recs])) for t in THRESHOLDS
+                }
+                entry["dimension_counts"][mode]["p"] = (
+                    float(np.median([dimension_count(r["sv_p"], 0.1) for r in recs]))
+                    if all("sv_p" in r for r in recs)
+                    else None
+                )
                 entry["dimension_counts"][mode]["runs_each"] = {
-                    f"{t:g}": [dimension_count(r["sv_h"], t) for r in recs] for t in THRESHOLDS}
+                    f"{t:g}": [dimension_count(r["sv_h"], t) for r in recs] for t in THRESHOLDS
+                }
                 for key in ESTIMATES:
                     v = [value(r, key, d["shapes"]) for r in recs]
                     if all(np.isfinite(v)):
                         entry["dimension_counts"][mode][key] = float(np.median(v))
         settings[label] = entry
+
     def per_run(label: str, mode: str, measure: str) -> dict[int, float]:
         pair = PAIR.match(measure)
         return {} if pair and pair[2] == label else side_values(data, (label, mode), measure)
 
-    tables = {"medians": study_tables.medians(data), "within_registered": study_tables.within(confirm, True, list(study.settings)),
-              "within_explored": study_tables.within(explore, False, list(study.settings))}
+    tables = {
+        "medians": study_tables.medians(data),
+        "within_registered": study_tables.within(confirm, True, list(study.settings)),
+        "within_explored": study_tables.within(explore, False, list(study.settings)),
+    }
     tables |= {name: study_tables.named(name, data, per_run) for name in study.tables}
-    out = {"study": study.name, "description": study.description, "alpha": inference.ALPHA, "level": inference.LEVEL,
-           "registration": reg, "settings": settings, "claims": confirm, "explore": explore,
-           "family_size": sum(t.get("p") is not None for t in confirm),
-           "tables": {name: found for name, (found, _) in tables.items()}}
+    out = {
+        "study": study.name,
+        "description": study.description,
+        "alpha": inference.ALPHA,
+        "level": inference.LEVEL,
+        "registration": reg,
+        "settings": settings,
+        "claims": confirm,
+        "explore": explore,
+        "family_size": sum(t.get("p") is not None for t in confirm),
+        "tables": {name: found for name, (found, _) in tables.items()},
+    }
     out["_lines"] = {name: lines for name, (_, lines) in tables.items()}
     out["_per_run"], out["_data"] = per_run, data
     return out
@@ -173,9 +243,22 @@ def _interval(t: dict) -> str:
 
 def _row(t: dict, adjusted: bool) -> str:
     if t.get("missing"):
-        return f"| {t['label']} | {t['registration']} | - | - | - | - | - | - | - |" + (" - |" if adjusted else "") + f" {t['verdict']} |"
-    cells = [t["label"], t["registration"], str(t["n"]), _num(t["median_a"], ".4g"), _num(t["median_b"], ".4g"),
-             _num(t["ratio"], ".3g"), f"{t['n_way']} of {t['pairs']}", _interval(t), _num(t["p"])]
+        return (
+            f"| {t['label']} | {t['registration']} | - | - | - | - | - | - | - |"
+            + (" - |" if adjusted else "")
+            + f" {t['verdict']} |"
+        )
+    cells = [
+        t["label"],
+        t["registration"],
+        str(t["n"]),
+        _num(t["median_a"], ".4g"),
+        _num(t["median_b"], ".4g"),
+        _num(t["ratio"], ".3g"),
+        f"{t['n_way']} of {t['pairs']}",
+        _interval(t),
+        _num(t["p"]),
+    ]
     if adjusted:
         cells.append(_num(t.get("p_adjusted")))
     return "| " + " | ".join(cells + [t["verdict"]]) + " |"
@@ -188,60 +271,114 @@ def markdown(res: dict) -> str:
     if res["description"]:
         lines += [res["description"].strip(), ""]
     reg = res["registration"]
-    lines += [f"Registration: {'none in this folder' if reg is None else 'first run at ' + reg['first_run_at'] + ', ' + str(len(reg['claims'])) + ' claims'}.", "",
-              "| setting | experiment | overrides | seed | runs | ran as (where the files differ from the entry) |",
-              "|---|---|---|---|---|---|"]
+    lines += [
+        "Registration: "
+        + (
+            "none in this folder."
+            if reg is None
+            else f"first run at {reg['first_run_at']}, {len(reg['claims'])} claims."
+        ),
+        "",
+        "| setting | experiment | overrides | seed | runs | ran as (where the files differ from the entry) |",
+        "|---|---|---|---|---|---|",
+    ]
     for label, s in res["settings"].items():
-        state = f"{s['runs_done']} of {s['runs_planned']}" + ("" if s["finished"] else " (unfinished)" if s["runs_done"] else " (not run)")
+        state = f"{s['runs_done']} of {s['runs_planned']}" + (
+            "" if s["finished"] else " (unfinished)" if s["runs_done"] else " (not run)"
+        )
         over = ", ".join(f"{k}: {v}" for k, v in s["overrides"].items()) or "-"
         ran = ", ".join(f"{k}: {v}" for k, v in s["ran_as"].items()) or "-"
         lines.append(f"| {label} | {s['experiment']} | {over} | {s['seed']} | {state} | {ran} |")
-    head = ("| claim | registration | pairs | median a | median b | a / b | runs its way | Hodges-Lehmann a / b [95% CI] | p |")
-    lines += ["", f"## Registered claims: one family of {res['family_size']}, Holm-Bonferroni, shown at adjusted p < {a:g}", "",
-              "One-sided paired Wilcoxon signed-rank tests, ties dropped ('pairs': the non-tied ones; 'cannot be shown at N pairs': "
-              f"2^-N, the smallest p N pairs can give, is not under {a:g}, so the claim is not tested). The interval is the "
-              "Hodges-Lehmann estimate of the paired ratio a / b (the exponential of the paired log-ratio's) with its 95% "
-              "interval from the signed-rank distribution: the effect sizes the data leave possible.", "",
-              head + " Holm p | verdict |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    head = (
+        "| claim | registration | pairs | median a | median b | a / b | runs its way | Hodges-Lehmann a / b [95% CI]"
+        " | p |"
+    )
+    lines += [
+        "",
+        f"## Registered claims: one family of {res['family_size']}, Holm-Bonferroni, shown at adjusted p < {a:g}",
+        "",
+        (
+            "One-sided paired Wilcoxon signed-rank tests, ties dropped ('pairs': the non-tied ones; 'cannot be shown"
+            f" at N pairs': 2^-N, the smallest p N pairs can give, is not under {a:g}, so the claim is not tested). The"
+            " interval is the Hodges-Lehmann estimate of the paired ratio a / b (the exponential of the paired"
+            " log-ratio's) with its 95% interval from the signed-rank distribution: the effect sizes the data leave"
+            " possible."
+        ),
+        "",
+        head + " Holm p | verdict |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     if res["family_size"]:
         n = max(t["n"] for t in res["claims"] if t.get("p") is not None)
         reach = res["family_size"] * inference.smallest_p(n)
-        lines[-2:-2] = [f"In a family of {res['family_size']}, a claim at {n} pairs can reach an adjusted p of "
-                        f"{min(reach, 1):.2g} at best ({res['family_size']} x 2^-{n}): "
-                        + ("none can be shown at this count." if reach >= a else f"under {a:g} only with every pair its way."), ""]
+        lines[-2:-2] = [
+            f"In a family of {res['family_size']}, a claim at {n} pairs can reach an adjusted p of "
+            f"{min(reach, 1):.2g} at best ({res['family_size']} x 2^-{n}): "
+            + ("none can be shown at this count." if reach >= a else f"under {a:g} only with every pair its way."),
+            "",
+        ]
     lines += [_row(t, True) for t in res["claims"]] or ["| (none) |"]
-    lines += ["", "## Exploratory comparisons (raw p; never a verdict)", "", head + " |", "|---|---|---|---|---|---|---|---|---|---|"]
+    lines += [
+        "",
+        "## Exploratory comparisons (raw p; never a verdict)",
+        "",
+        head + " |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     lines += [_row(t, False) for t in res["explore"]] or ["| (none) |"]
     tl = res["_lines"]
     lines += ["", "## Medians per setting", "", *tl["medians"]]
     if tl["within_registered"]:
-        lines += ["", "## The registered claims within each setting", "",
-                  "Each cell: the verdict and Holm's adjusted p (**bold**: not shown at adjusted p < "
-                  f"{a:g}); the rows above give each one's medians, runs and interval:", "", *tl["within_registered"]]
+        lines += [
+            "",
+            "## The registered claims within each setting",
+            "",
+            (
+                "Each cell: the verdict and Holm's adjusted p (**bold**: not shown at adjusted p < "
+                f"{a:g}); the rows above give each one's medians, runs and interval:"
+            ),
+            "",
+            *tl["within_registered"],
+        ]
     if tl["within_explored"]:
-        lines += ["", "## The exploratory comparisons within each setting", "",
-                  "Each cell: the raw one-sided p (two-sided for 'vs'); never a verdict:", "", *tl["within_explored"]]
+        lines += [
+            "",
+            "## The exploratory comparisons within each setting",
+            "",
+            "Each cell: the raw one-sided p (two-sided for 'vs'); never a verdict:",
+            "",
+            *tl["within_explored"],
+        ]
     for name in TABLES:
         if tl.get(name) and len(tl[name]) > 2:
             head = TABLES[name] if TABLES[name].startswith("h'") else TABLES[name][0].upper() + TABLES[name][1:]
             lines += ["", f"## {head}", "", study_tables.INTRO[name], "", *tl[name]]
-    lines += ["", "## h's dimension at three thresholds, and without one", "",
-              "Medians over the runs: the count of h's centred singular values on the grid over 0.05, 0.1 and 0.2 of the first; "
-              "the count (over 0.1 of the first) of the singular values of dh/dm averaged over the motor sample; TwoNN, MLE and "
-              "local PCA on h over the motor sample; the linear probe's R^2 (p from h, held-out half of the grid); p's count at 0.1 "
-              "and its TwoNN ('-': not recorded by that sweep's version):",
-              "", "| setting | mode | 0.05 | 0.1 | 0.2 | dh/dm | TwoNN | MLE | lPCA | probe R^2 | p: count | p: TwoNN |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines += [
+        "",
+        "## h's dimension at three thresholds, and without one",
+        "",
+        (
+            "Medians over the runs: the count of h's centred singular values on the grid over 0.05, 0.1 and 0.2 of the"
+            " first; the count (over 0.1 of the first) of the singular values of dh/dm averaged over the motor sample;"
+            " TwoNN, MLE and local PCA on h over the motor sample; the linear probe's R^2 (p from h, held-out half of"
+            " the grid); p's count at 0.1 and its TwoNN ('-': not recorded by that sweep's version):"
+        ),
+        "",
+        "| setting | mode | 0.05 | 0.1 | 0.2 | dh/dm | TwoNN | MLE | lPCA | probe R^2 | p: count | p: TwoNN |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for label, s in res["settings"].items():
         for mode, c in s["dimension_counts"].items():
             est = " | ".join(_num(c.get(k), ".3g") for k in ESTIMATES[:5])
-            lines.append(f"| {label} | {mode} | {c['0.05']:g} | {c['0.1']:g} | {c['0.2']:g} | {est} | {_num(c['p'], 'g')} | "
-                         f"{_num(c.get('id_twonn_p'), '.3g')} |")
+            lines.append(
+                f"| {label} | {mode} | {c['0.05']:g} | {c['0.1']:g} | {c['0.2']:g} | {est} | {_num(c['p'], 'g')} | "
+                f"{_num(c.get('id_twonn_p'), '.3g')} |"
+            )
     return "\n".join(lines) + "\n"
 
 
 def figure(res: dict, path: Path) -> None:
-    """study.png: every claim's Hodges-Lehmann ratio with its 95% interval on a log scale, the null's line, the verdict."""
+    """study.png: every claim's Hodges-Lehmann ratio with its 95% interval (log scale), the null's line, the verdict."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -263,8 +400,16 @@ def figure(res: dict, path: Path) -> None:
     n_confirm = sum(t in res["claims"] for t in rows)
     if 0 < n_confirm < len(rows):
         ax.axhline(len(rows) - n_confirm - 0.5, color="0.3", ls="--", lw=0.8)
-        ax.text(0.99, len(rows) - n_confirm - 0.35, "registered above, exploratory below", ha="right", va="bottom",
-                fontsize=7, color="0.3", transform=ax.get_yaxis_transform())
+        ax.text(
+            0.99,
+            len(rows) - n_confirm - 0.35,
+            "registered above, exploratory below",
+            ha="right",
+            va="bottom",
+            fontsize=7,
+            color="0.3",
+            transform=ax.get_yaxis_transform(),
+        )
     ax.set_yticks(range(len(rows)), [t["label"] for t in reversed(rows)], fontsize=7)
     from matplotlib.ticker import FixedLocator, FuncFormatter, LogLocator, NullFormatter
 
@@ -278,7 +423,10 @@ def figure(res: dict, path: Path) -> None:
     ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
     ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_xlabel("a / b, paired: Hodges-Lehmann estimate and 95% interval (black tick: the claim's bound)")
-    ax.set_title(f"{res['study']}: green shown, red not shown (Holm, p < {res['alpha']:g}), grey exploratory or not testable", fontsize=9)
+    ax.set_title(
+        f"{res['study']}: green shown, red not shown (Holm, p < {res['alpha']:g}), grey exploratory or not testable",
+        fontsize=9,
+    )
     ax.grid(axis="x", alpha=0.3, which="both")
     _save(fig, path)
 
@@ -294,14 +442,21 @@ def write(study: Study, folder: Path) -> dict:
     atomic_write(folder / "report.json", json.dumps(strict(plain), indent=1, allow_nan=False) + "\n")
     atomic_write(folder / "report.md", markdown(res))
     figure(res, folder / "study.png")
-    study_tables.runs_figure(res["_data"], study.figure, res["_per_run"], folder / "runs.png",
-                             f"{study.name}: every run (dots; a run's values joined across the settings), medians as bars")
+    study_tables.runs_figure(
+        res["_data"],
+        study.figure,
+        res["_per_run"],
+        folder / "runs.png",
+        f"{study.name}: every run (dots; a run's values joined across the settings), medians as bars",
+    )
     path_figure(study, folder, res["_data"])
     return plain
 
 
 def path_figure(study: Study, folder: Path, data: dict) -> None:
-    """path.png: h through the switch of worlds in every setting whose schedule left run 0's path (`plots.lifetime_figure`)."""
+    """path.png: h through the switch of worlds in every setting whose schedule left run 0's path
+    (`plots.lifetime_figure`).
+    """
     import numpy as np
 
     from mjx_space.plots import PATH_FILE, _save, lifetime_figure

@@ -12,7 +12,8 @@ same pieces in chunks (`mjx_space.run`), so both give the same numbers.
 
 from __future__ import annotations
 
-from typing import Any, Callable, NamedTuple
+from collections.abc import Callable
+from typing import Any, NamedTuple
 
 import jax
 import jax.numpy as jnp
@@ -23,8 +24,8 @@ from mjx_space.body import Body, pose_embedding, sensor_position
 from mjx_space.config import Config
 from mjx_space.devices import precision_for
 from mjx_space.explore import Exploration, Transitions, explore_program, grid_poses, grid_positions, motor_sample
-from mjx_space.metric import dissimilarity, explained, project_positions, singular_values
 from mjx_space.measures import measure
+from mjx_space.metric import dissimilarity, explained, project_positions, singular_values
 from mjx_space.model import Network, scale_sensation
 from mjx_space.plugins import get as get_component
 from mjx_space.worlds import world
@@ -75,7 +76,7 @@ def network_of(cfg: Config) -> Network:
 
 
 def make_evaluate(cfg: Config) -> Callable:
-    """The evaluation protocol: h of the motor grid (float32 products, whatever trained it) against the true positions."""
+    """The evaluation: h of the motor grid (float32 products whatever trained it) against the true positions."""
     body = Body.of(cfg)
     network = network_of(cfg)
     exact = network.make(cfg, body, world(cfg.world).dim_s(cfg.resolution), "float32")
@@ -88,7 +89,8 @@ def make_evaluate(cfg: Config) -> Callable:
     alphas = alphas_profile(cfg)
 
     def evaluate(params) -> dict[str, jax.Array]:
-        """h on the motor grid against the true positions: D0, D10, the profile, singular values (of h, p, the first layer's
+        """h on the motor grid against the true positions: D0, D10, the profile, singular values (of h, p, the first
+        layer's
         weights on h); h, A p + b and the grid.
 
         With a turning camera also against the egocentric configuration (x, y, r cos yaw, r sin yaw):
@@ -100,30 +102,46 @@ def make_evaluate(cfg: Config) -> Callable:
         pose, extra = {}, {}
         if network.weights_on_h is not None:
             w_t, w_tp1 = network.weights_on_h(params, cfg.dim_h)
-            extra = {"sv_w_t": jnp.linalg.svd(w_t, compute_uv=False), "sv_w_tp1": jnp.linalg.svd(w_tp1, compute_uv=False)}
+            extra = {
+                "sv_w_t": jnp.linalg.svd(w_t, compute_uv=False),
+                "sv_w_tp1": jnp.linalg.svd(w_tp1, compute_uv=False),
+            }
         if measures:
-            extra["measures"] = {k: jnp.asarray(v, jnp.float32) for f in measures for k, v in f(h, grid_p, grid_m).items()}
+            extra["measures"] = {
+                k: jnp.asarray(v, jnp.float32) for f in measures for k, v in f(h, grid_p, grid_m).items()
+            }
         if body.turns:
             profile_pose = dissimilarity(h, grid_c, alphas)
-            pose = {"D0_pose": profile_pose[0], "D10_pose": profile_pose[-1], "profile_pose": profile_pose,
-                    "r2_position": explained(h, grid_p), "r2_pose": explained(h, grid_c), "grid_yaw": grid_pose[:, 2]}
-        return pose | extra | {
-            "D0": profile[0],
-            "D10": profile[-1],
-            "profile": profile,
-            "sv_h": singular_values(h),
-            "sv_p": singular_values(grid_p),
-            "h": h,
-            "q": project_positions(h, grid_p),
-            "grid_m": grid_m,
-            "grid_p": grid_p,
-        }
+            pose = {
+                "D0_pose": profile_pose[0],
+                "D10_pose": profile_pose[-1],
+                "profile_pose": profile_pose,
+                "r2_position": explained(h, grid_p),
+                "r2_pose": explained(h, grid_c),
+                "grid_yaw": grid_pose[:, 2],
+            }
+        return (
+            pose
+            | extra
+            | {
+                "D0": profile[0],
+                "D10": profile[-1],
+                "profile": profile,
+                "sv_h": singular_values(h),
+                "sv_p": singular_values(grid_p),
+                "h": h,
+                "q": project_positions(h, grid_p),
+                "grid_m": grid_m,
+                "grid_p": grid_p,
+            }
+        )
 
     return evaluate
 
 
 def jacobian_singular_values(encode: Callable, m: jax.Array) -> jax.Array:
-    """The singular values of dh/dm at each motor state of m, averaged over them: the directions in which h moves when the
+    """The singular values of dh/dm at each motor state of m, averaged over them: the directions in which h moves when
+    the
     motors do, which the agent itself could compute."""
     jac = jax.vmap(jax.jacfwd(lambda x: encode(x[None])[0]))(m)
     return jnp.mean(jnp.linalg.svd(jac, compute_uv=False), axis=0)
@@ -139,14 +157,20 @@ def make_evaluate_sample(cfg: Config) -> Callable:
 
     def evaluate_sample(params) -> dict[str, jax.Array]:
         encode = lambda m: exact.apply(params, m, method="encode")  # noqa: E731
-        return {"sample_h": encode(sample_m), "sample_m": sample_m, "sample_p": sample_p,
-                "sv_jac": jacobian_singular_values(encode, sample_m)}
+        return {
+            "sample_h": encode(sample_m),
+            "sample_m": sample_m,
+            "sample_p": sample_p,
+            "sv_jac": jacobian_singular_values(encode, sample_m),
+        }
 
     return evaluate_sample
 
 
 def make_train(cfg: Config) -> Train:
-    """Build the model, optimiser and the pure training functions for cfg (precision "auto": this machine's, `precision_for`)."""
+    """Build the model, optimiser and the pure training functions for cfg (precision "auto": this machine's,
+    `precision_for`).
+    """
     body = Body.of(cfg)
     network = network_of(cfg)
     dim_s = world(cfg.world).dim_s(cfg.resolution)
@@ -155,8 +179,9 @@ def make_train(cfg: Config) -> Train:
     steps = n_samples // cfg.batch_size
     if steps < 1:
         raise ValueError(f"batch_size: {cfg.batch_size} is larger than the {n_samples} transitions of a run")
-    schedule = optax.exponential_decay(cfg.lr, transition_steps=steps, decay_rate=cfg.lr_final_ratio ** (1 / cfg.n_epochs),
-                                       staircase=True)
+    schedule = optax.exponential_decay(
+        cfg.lr, transition_steps=steps, decay_rate=cfg.lr_final_ratio ** (1 / cfg.n_epochs), staircase=True
+    )
     tx = optax.adam(schedule)
     evaluate = make_evaluate(cfg)
     exploration = Exploration.of(cfg)
@@ -173,7 +198,9 @@ def make_train(cfg: Config) -> Train:
         return jax.tree.map(lambda x: jnp.broadcast_to(x, (len(cfg.modes),) + x.shape), state)
 
     def loss_fn(params, m_t, s_t, m_tp1, s_tp1):
-        """The network's loss (the mean squared error unless it brings its own) of the predicted s_t+1 on one batch, sensations scaled."""
+        """The network's loss (the mean squared error unless it brings its own) of the predicted s_t+1 on one batch,
+        sensations scaled.
+        """
         pred = model.apply(params, m_t, s_t, m_tp1)
         return network.loss(pred, s_tp1) if network.loss is not None else jnp.mean((pred - s_tp1) ** 2)
 
@@ -191,8 +218,12 @@ def make_train(cfg: Config) -> Train:
             return m_t, s_t, m_tp1, s_tp1
         k = jax.random.split(key, 4)
         add = lambda x, std, kk: x + std * jax.random.normal(kk, x.shape, x.dtype) if std > 0 else x
-        return (add(m_t, cfg.noise_motor, k[0]), add(s_t, cfg.noise_sensor, k[1]),
-                add(m_tp1, cfg.noise_motor, k[2]), add(s_tp1, cfg.noise_sensor, k[3]))
+        return (
+            add(m_t, cfg.noise_motor, k[0]),
+            add(s_t, cfg.noise_sensor, k[1]),
+            add(m_tp1, cfg.noise_motor, k[2]),
+            add(s_tp1, cfg.noise_sensor, k[3]),
+        )
 
     def batch_step(carry, xs, data: Transitions):
         params, opt_state = carry
@@ -212,7 +243,9 @@ def make_train(cfg: Config) -> Train:
 
     def epoch(state: TrainState, data: Transitions) -> tuple[TrainState, jax.Array]:
         xs = (batches(state), noise_keys(state)) if noisy else batches(state)
-        (params, opt_state), losses = jax.lax.scan(lambda c, x: batch_step(c, x, data), (state.params, state.opt_state), xs)
+        (params, opt_state), losses = jax.lax.scan(
+            lambda c, x: batch_step(c, x, data), (state.params, state.opt_state), xs
+        )
         return state.replace(params=params, opt_state=opt_state, epoch=state.epoch + 1), jnp.mean(losses)
 
     def chunk(state: TrainState, data: Transitions, n_epochs: int) -> tuple[TrainState, jax.Array]:
@@ -228,4 +261,6 @@ def make_train(cfg: Config) -> Train:
         states, losses = jax.vmap(chunk, in_axes=(0, 0, None))(start(key), data(key), cfg.n_epochs)
         return losses, jax.vmap(evaluate)(states.params)
 
-    return Train(data, start, chunk, evaluate, experiment, steps, Parts(model, init, batches, batch, loss_fn, tx, schedule))
+    return Train(
+        data, start, chunk, evaluate, experiment, steps, Parts(model, init, batches, batch, loss_fn, tx, schedule)
+    )

@@ -2,7 +2,8 @@
 
 A world is a `World(sample, sense, channels, batched)`, registered by name (`plugins.register("world", NAME)`):
   sample(key, spec) -> env        one room's environment, pure in key (spec: the run's `explore.Exploration`);
-  sense(env, pose, resolution) -> uint8 (*L, R, R, channels)   for a SensorPose of leading dims L (a run asks for (2, n));
+  sense(env, pose, resolution) -> uint8 (*L, R, R, channels)   for a SensorPose of leading dims L (a run asks for (2,
+  n));
   channels: the values per pixel (dim_s = channels * R^2, the network's sensation);
   batched(spec): whether rooms may be vmapped (False: they are made one after the other, with lax.map).
 The room (our ray-cast camera) and the ether (a smooth random field, no pictures) are the two built in.
@@ -11,7 +12,8 @@ The room (our ray-cast camera) and the ether (a smooth random field, no pictures
 from __future__ import annotations
 
 import functools
-from typing import Any, Callable, NamedTuple
+from collections.abc import Callable
+from typing import Any, NamedTuple
 
 from mjx_space.camera import render
 from mjx_space.ether import sample_ether, sense
@@ -32,15 +34,21 @@ class World(NamedTuple):
         return self.channels * resolution**2
 
 
-ROOM = register("world", "room")(World(
-    sample=lambda key, spec: sample_room(key, style=spec.style),
-    sense=lambda room, pose, resolution: render(room, pose, resolution=resolution),
-    batched=lambda spec: spec.style.objects != "replacement",  # the camera branches on each object's kind: one room at a time
-))
-ETHER = register("world", "ether")(World(
-    sample=lambda key, spec: sample_ether(key, dim_s=3 * spec.resolution**2),
-    sense=lambda ether, pose, resolution: sense(ether, pose, resolution=resolution),
-))
+ROOM = register("world", "room")(
+    World(
+        sample=lambda key, spec: sample_room(key, style=spec.style),
+        sense=lambda room, pose, resolution: render(room, pose, resolution=resolution),
+        batched=lambda spec: (
+            spec.style.objects != "replacement"
+        ),  # the camera branches on each object's kind: one room at a time
+    )
+)
+ETHER = register("world", "ether")(
+    World(
+        sample=lambda key, spec: sample_ether(key, dim_s=3 * spec.resolution**2),
+        sense=lambda ether, pose, resolution: sense(ether, pose, resolution=resolution),
+    )
+)
 
 
 @functools.cache

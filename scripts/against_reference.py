@@ -22,7 +22,6 @@ import numpy as np
 from scipy.stats import wilcoxon
 
 import mjx_space
-
 from mjx_space.config import MODES
 from mjx_space.results import is_flat
 from mjx_space.stats import MARGIN, claim_label, claim_tests, verdict, way
@@ -76,32 +75,64 @@ def paired(now: list[dict], before: list[dict]) -> list[dict]:
             if len(ids) < 2:
                 continue
             x, y = np.array([a[i] for i in ids]), np.array([b[i] for i in ids])
-            rows.append({"mode": mode, "measure": key, "n": len(ids), "before": float(np.median(x)), "now": float(np.median(y)),
-                         "median_diff": float(np.median(y - x)), "lower_now": int(np.sum(y < x)),
-                         "p": float(wilcoxon(x, y).pvalue) if np.any(x != y) else 1.0})
+            rows.append(
+                {
+                    "mode": mode,
+                    "measure": key,
+                    "n": len(ids),
+                    "before": float(np.median(x)),
+                    "now": float(np.median(y)),
+                    "median_diff": float(np.median(y - x)),
+                    "lower_now": int(np.sum(y < x)),
+                    "p": float(wilcoxon(x, y).pvalue) if np.any(x != y) else 1.0,
+                }
+            )
     return rows
 
 
 def markdown(s: dict, tests: list[dict], pairs: list[dict] | None, runs: list[dict]) -> str:
     q = lambda v: f"{v[0]:.4f} [{v[1]:.4f}, {v[2]:.4f}]"
-    lines = ["| mode | runs | D0 | D0 / reference's | D10 | D10 / reference's | final loss | h: centred singular values | h flat (reference's) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        (
+            "| mode | runs | D0 | D0 / reference's | D10 | D10 / reference's | final loss | h: centred singular values"
+            " | h flat (reference's) |"
+        ),
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for mode, r in s.items():
         ref = REFERENCE[mode]
-        lines.append(f"| {mode} | {r['n']} | {q(r['D0'])} | {r['D0_ratio']:.2f} (target within {TARGET_D0[mode]}x: "
-                     f"{'yes' if r['D0_within_target'] else '**no**'}) | {q(r['D10'])} | {r['D10_ratio']:.2f} | {r['final_loss']:.3f} | "
-                     f"{', '.join(f'{x:.0f}' for x in r['sv_h'])} | {r['flat']} of {r['n']} ({ref['flat'][0]} of {ref['flat'][1]}) |")
-    lines += ["", f"One-sided paired Wilcoxon tests; `<= {MARGIN:g} x`: non-inferiority with that margin (the test of "
-              f"log(a / b) < log({MARGIN:g})).", "",
-              "| claim of the paper | median a | median b | a / b | p | verdict (p < 0.01) |", "|---|---|---|---|---|---|"]
+        lines.append(
+            f"| {mode} | {r['n']} | {q(r['D0'])} | {r['D0_ratio']:.2f} (target within {TARGET_D0[mode]}x:"
+            f" {'yes' if r['D0_within_target'] else '**no**'}) | {q(r['D10'])} | {r['D10_ratio']:.2f} |"
+            f" {r['final_loss']:.3f} | {', '.join(f'{x:.0f}' for x in r['sv_h'])} | {r['flat']} of {r['n']}"
+            f" ({ref['flat'][0]} of {ref['flat'][1]}) |"
+        )
+    lines += [
+        "",
+        (
+            f"One-sided paired Wilcoxon tests; `<= {MARGIN:g} x`: non-inferiority with that margin (the test of "
+            f"log(a / b) < log({MARGIN:g}))."
+        ),
+        "",
+        "| claim of the paper | median a | median b | a / b | p | verdict (p < 0.01) |",
+        "|---|---|---|---|---|---|",
+    ]
     for t in tests:
-        lines.append(f"| {claim_label(t)} | {t['median_a']:.4f} | {t['median_b']:.4f} | {t['ratio']:.2f} | {t['p']:.2g} | "
-                     f"{verdict(t) if t['holds'] else '**' + verdict(t) + '**'} ({way(t)}) |")
+        lines.append(
+            f"| {claim_label(t)} | {t['median_a']:.4f} | {t['median_b']:.4f} | {t['ratio']:.2f} | {t['p']:.2g} | "
+            f"{verdict(t) if t['holds'] else '**' + verdict(t) + '**'} ({way(t)}) |"
+        )
     if pairs:
-        lines += ["", "| mode | measure | before | now | median paired change | lower now in | p (two-sided) |", "|---|---|---|---|---|---|---|"]
+        lines += [
+            "",
+            "| mode | measure | before | now | median paired change | lower now in | p (two-sided) |",
+            "|---|---|---|---|---|---|---|",
+        ]
         for r in pairs:
-            lines.append(f"| {r['mode']} | {r['measure']} | {r['before']:.4f} | {r['now']:.4f} | {r['median_diff']:+.4f} | "
-                         f"{r['lower_now']} of {r['n']} | {r['p']:.2g} |")
+            lines.append(
+                f"| {r['mode']} | {r['measure']} | {r['before']:.4f} | {r['now']:.4f} | {r['median_diff']:+.4f} | "
+                f"{r['lower_now']} of {r['n']} | {r['p']:.2g} |"
+            )
     return "\n".join(lines)
 
 
@@ -121,7 +152,9 @@ def main(argv: list[str] | None = None) -> int:
     pairs = paired(runs, before) if before is not None else None
     print(markdown(s, tests, pairs, runs))
     if args.json:
-        args.json.write_text(json.dumps({"sweep": str(args.sweep), "summary": s, "tests": tests, "paired": pairs}, indent=1) + "\n")
+        args.json.write_text(
+            json.dumps({"sweep": str(args.sweep), "summary": s, "tests": tests, "paired": pairs}, indent=1) + "\n"
+        )
     return 0
 
 

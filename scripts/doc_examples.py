@@ -49,7 +49,10 @@ def run(files: dict[str, str], command: str, folder: Path) -> str:
     """Write the files into folder, run the command there; its stdout but the wall time (ValueError if it fails)."""
     for name, text in files.items():
         (folder / name).write_text(text)
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, [str(Path(__file__).parents[1]), os.environ.get("PYTHONPATH")]))}
+    env = {
+        **os.environ,
+        "PYTHONPATH": os.pathsep.join(filter(None, [str(Path(__file__).parents[1]), os.environ.get("PYTHONPATH")])),
+    }
     argv = command.split()
     argv[0] = sys.executable if argv[0] == "python" else argv[0]
     proc = subprocess.run(argv, cwd=folder, env=env, capture_output=True, text=True, timeout=900)
@@ -84,7 +87,12 @@ def main(argv: list[str] | None = None) -> int:
             name = name_of(command)
             printed = run(files, command, Path(tmp))
             if args.write:
-                page = re.sub(rf"(```text output={name}\n).*?(^```)", lambda m: m.group(1) + printed + m.group(2), page, flags=re.M | re.S)
+                page = re.sub(
+                    rf"(```text output={name}\n).*?(^```)",
+                    lambda m: m.group(1) + printed + m.group(2),
+                    page,
+                    flags=re.M | re.S,
+                )
             ok = matches(outputs.get(name, ""), printed)
             stale += not ok
             print(f"{name}: {'as recorded' if ok else 'differs from the page'}", flush=True)

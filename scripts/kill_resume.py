@@ -26,8 +26,10 @@ from pathlib import Path
 
 import numpy as np
 
-EXPERIMENT = ("experiments:\n  kill:\n    n_runs: 3\n    n_rooms: 1\n    n_transitions: 256\n    n_epochs: 6\n"
-              "    batch_size: 64\n    chunk_epochs: 1\n    grid_n: 3\n    n_alphas: 3\n    runs_per_step: 2\n")
+EXPERIMENT = (
+    "experiments:\n  kill:\n    n_runs: 3\n    n_rooms: 1\n    n_transitions: 256\n    n_epochs: 6\n"
+    "    batch_size: 64\n    chunk_epochs: 1\n    grid_n: 3\n    n_alphas: 3\n    runs_per_step: 2\n"
+)
 
 
 def numbers(path: Path) -> list:
@@ -41,8 +43,10 @@ def state(out: Path) -> str:
     if not (ckpt / "meta.json").exists():
         return "nothing yet"
     runs = json.loads((ckpt / "runs.json").read_text()) if (ckpt / "runs.json").exists() else []
-    saved = {d.name: sorted(int(e.name) for e in d.iterdir() if e.name.isdigit())
-             for d in sorted((ckpt / "state").glob("group_*"))}
+    saved = {
+        d.name: sorted(int(e.name) for e in d.iterdir() if e.name.isdigit())
+        for d in sorted((ckpt / "state").glob("group_*"))
+    }
     return f"runs finished {sorted({r['run'] for r in runs})}, checkpoints (epochs) {saved or 'none'}"
 
 
@@ -64,8 +68,19 @@ def main() -> int:
     work = Path(tempfile.mkdtemp(prefix="kill_resume_"))
     (work / "exp.yaml").write_text(EXPERIMENT)
     env = {**os.environ, "JAX_COMPILATION_CACHE_DIR": str(work / "jax_cache")}
-    cmd = [sys.executable, "-m", "mjx_space.sweep", "--experiment", "kill", "--config", str(work / "exp.yaml"), "--no-progress"]
-    subprocess.run(cmd + ["--out", str(work / "warm")], env=env, capture_output=True, check=True)  # fills the compile cache
+    cmd = [
+        sys.executable,
+        "-m",
+        "mjx_space.sweep",
+        "--experiment",
+        "kill",
+        "--config",
+        str(work / "exp.yaml"),
+        "--no-progress",
+    ]
+    subprocess.run(
+        cmd + ["--out", str(work / "warm")], env=env, capture_output=True, check=True
+    )  # fills the compile cache
     t0 = time.perf_counter()
     subprocess.run(cmd + ["--out", str(work / "ref")], env=env, capture_output=True, check=True)
     wall = time.perf_counter() - t0
@@ -74,7 +89,9 @@ def main() -> int:
     for k in range(args.kills):
         out = work / f"killed{k}"
         target, delay = int(rng.integers(1, 13)), float(rng.uniform(0.0, 1.0))
-        proc = subprocess.Popen(cmd + ["--out", str(out)], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        proc = subprocess.Popen(
+            cmd + ["--out", str(out)], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+        )
         while progress(out) < target and proc.poll() is None:
             time.sleep(0.01)
         time.sleep(delay)
@@ -96,9 +113,15 @@ def main() -> int:
             rows.append((k, at, left, resumes, "identical" if numbers(out / "results.json") == ref else "**differs**"))
         print(rows[-1], flush=True)
     args.out.mkdir(parents=True, exist_ok=True)
-    lines = [f"Uninterrupted sweep: {wall:.1f} s (compiled programs cached). `python scripts/kill_resume.py "
-             f"--kills {args.kills} --seed {args.seed}`.", "",
-             "| kill | killed at | left on disk at the kill | resumes | results against the uninterrupted sweep |", "|---|---|---|---|---|"]
+    lines = [
+        (
+            f"Uninterrupted sweep: {wall:.1f} s (compiled programs cached). `python scripts/kill_resume.py "
+            f"--kills {args.kills} --seed {args.seed}`."
+        ),
+        "",
+        "| kill | killed at | left on disk at the kill | resumes | results against the uninterrupted sweep |",
+        "|---|---|---|---|---|",
+    ]
     lines += [f"| {k} | {at} | {left} | {n} | {verdict} |" for k, at, left, n, verdict in rows]
     (args.out / "kills.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -43,26 +43,35 @@ def main(argv: list[str] | None = None) -> int:
     group = devices.group_size(cfg.runs_per_step)
     prog = program(cfg, group)
     plan = groups(len(todo), group)
-    ckpt = Checkpoints(args.folder / "median_checkpoints", {"folder": str(args.folder), "runs": todo,
-                                                           "config": cfg.to_dict(), "seed": results["seed"]})
+    ckpt = Checkpoints(
+        args.folder / "median_checkpoints",
+        {"folder": str(args.folder), "runs": todo, "config": cfg.to_dict(), "seed": results["seed"]},
+    )
     ckpt.check_identity()
     recorded = {(r["run"], r["mode"]): r for r in results["runs"]}
     per_run, compared = {}, {}
     bar = tqdm(total=len(plan) * cfg.n_epochs, unit="epoch", desc="median runs", file=sys.stderr)
     for g, (slots, real) in enumerate(plan):
         runs = [todo[i] for i in slots]
-        metrics, curve, _ = train_group(prog, ckpt, g, runs, results["seed"], bar, lambda line: print(line, file=sys.stderr))
+        metrics, curve, _ = train_group(
+            prog, ckpt, g, runs, results["seed"], bar, lambda line: print(line, file=sys.stderr)
+        )
         for i in range(real):
             per_run[runs[i]] = embedding_arrays(cfg.modes, metrics, i)
             for rec in run_records([runs[i]], cfg.modes, {k: v[[i]] for k, v in metrics.items()}, curve[[i]]):
-                old = recorded[(rec["run"], rec["mode"])]
+                old = recorded[rec["run"], rec["mode"]]
                 compared.setdefault(str(rec["run"]), {})[rec["mode"]] = {
-                    k: {"recorded": old[k], "retrained": rec[k], "ratio": rec[k] / old[k]} for k in ("D0", "D10")}
+                    k: {"recorded": old[k], "retrained": rec[k], "ratio": rec[k] / old[k]} for k in ("D0", "D10")
+                }
     bar.close()
     ckpt.close()
     results["median_runs"] = chosen
-    results["median_runs_retrained"] = {"cpu": devices.cpu_info()["model"], "precision": cfg.precision,
-                                        "devices": group, "runs": compared}
+    results["median_runs_retrained"] = {
+        "cpu": devices.cpu_info()["model"],
+        "precision": cfg.precision,
+        "devices": group,
+        "runs": compared,
+    }
     embedding = median_embedding(per_run, chosen)
     atomic_write(args.folder / "results.json", json.dumps(results, indent=1))
     atomic_write(args.folder / MEDIAN, npz_bytes(embedding))
@@ -70,8 +79,13 @@ def main(argv: list[str] | None = None) -> int:
         print(path)
     for run, modes in compared.items():
         for mode, d in modes.items():
-            print(f"run {run} {mode}: " + ", ".join(f"{k} recorded {v['recorded']:.5f}, retrained {v['retrained']:.5f} "
-                                                   f"({v['ratio']:.3f}x)" for k, v in d.items()))
+            print(
+                f"run {run} {mode}: "
+                + ", ".join(
+                    f"{k} recorded {v['recorded']:.5f}, retrained {v['retrained']:.5f} ({v['ratio']:.3f}x)"
+                    for k, v in d.items()
+                )
+            )
     shutil.rmtree(args.folder / "median_checkpoints")
     return 0
 

@@ -40,7 +40,7 @@ def main() -> int:
     states = {p: jax.block_until_ready(chunks[p]((g.state, data)))[0] for p, g in groups.items()}
     times = {p: [] for p in groups}
     for e in range(args.epochs):
-        for p in (PRECISIONS if e % 2 else PRECISIONS[::-1]):
+        for p in PRECISIONS if e % 2 else PRECISIONS[::-1]:
             t0 = time.perf_counter()
             states[p], _ = jax.block_until_ready(chunks[p]((states[p], data)))
             times[p].append(round(time.perf_counter() - t0, 2))
@@ -48,10 +48,21 @@ def main() -> int:
     for p, g in groups.items():
         leaves = [x for x in jax.tree.leaves(devices.to_host(states[p].opt_state)) if x.dtype == np.float32]
         samples = g.prog.group * len(g.prog.cfg.modes) * g.prog.train.steps_per_epoch * g.prog.cfg.batch_size
-        print(json.dumps({"precision": p, "experiment": args.at, "epoch_s": times[p], "median_s": float(np.median(times[p])),
-                          "samples_per_s": round(samples / np.median(times[p])),
-                          "subnormal_in_adam_state": sum(int(np.sum((np.abs(x) < tiny) & (x != 0))) for x in leaves),
-                          "cpu": devices.cpu_info()["model"], "cpu_flags": devices.cpu_info()["flags"]}), flush=True)
+        print(
+            json.dumps(
+                {
+                    "precision": p,
+                    "experiment": args.at,
+                    "epoch_s": times[p],
+                    "median_s": float(np.median(times[p])),
+                    "samples_per_s": round(samples / np.median(times[p])),
+                    "subnormal_in_adam_state": sum(int(np.sum((np.abs(x) < tiny) & (x != 0))) for x in leaves),
+                    "cpu": devices.cpu_info()["model"],
+                    "cpu_flags": devices.cpu_info()["flags"],
+                }
+            ),
+            flush=True,
+        )
     return 0
 
 

@@ -19,8 +19,10 @@ def main(pairs: int = 15) -> int:
         a, b = bench_render(repeats=5), bench_render_3d(repeats=5)
         rows.append((a, b))
         print(f"planar {a:,.0f}  3-D {b:,.0f} images/s  ratio {b / a:.3f}", flush=True)
-    print(f"median: planar {statistics.median(a for a, _ in rows):,.0f}, 3-D {statistics.median(b for _, b in rows):,.0f} images/s, "
-          f"ratio {statistics.median(b / a for a, b in rows):.3f} ({devices.cpu_info()['model']})")
+    print(
+        f"median: planar {statistics.median(a for a, _ in rows):,.0f}, 3-D {statistics.median(b for _, b in rows):,.0f}"
+        f" images/s, ratio {statistics.median(b / a for a, b in rows):.3f} ({devices.cpu_info()['model']})"
+    )
     return 0
 
 

@@ -49,8 +49,10 @@ def main() -> None:
     print("|---|---:|---:|---:|---:|---:|---:|---:|")
     for r in rows:
         base = next(b for b in rows if b["axis"] == r["axis"] and b["size"] == AXES[r["axis"]][0])
-        print(f"| {r['axis']} | {r['size']:,} | {r['data']:.1f} | {r['train']:.1f} | {r['metric']:.1f} | "
-              f"{r['total']:.1f} | {r['size'] / base['size']:.0f}x | {r['total'] / base['total']:.2f}x |")
+        print(
+            f"| {r['axis']} | {r['size']:,} | {r['data']:.1f} | {r['train']:.1f} | {r['metric']:.1f} | "
+            f"{r['total']:.1f} | {r['size'] / base['size']:.0f}x | {r['total'] / base['total']:.2f}x |"
+        )
 
 
 if __name__ == "__main__":

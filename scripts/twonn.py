@@ -1,4 +1,5 @@
-"""TwoNN (Facco et al. 2017) on a sweep's embedding: is an intrinsic-dimension estimator worth adding beside the spectra?
+"""TwoNN (Facco et al. 2017) on a sweep's embedding: is an intrinsic-dimension estimator worth adding beside the
+spectra?
 
     python scripts/twonn.py docs/quick/embedding_median.npz docs/dimension/quick_jaco/embedding_median.npz
 
@@ -27,7 +28,7 @@ def distinct(x: np.ndarray) -> np.ndarray:
 
 
 def twonn(x: np.ndarray, discard: float = DISCARD) -> float:
-    """The TwoNN estimate of the intrinsic dimension of the points x (n, D); nan where the neighbours tie (a lattice)."""
+    """The TwoNN estimate of the intrinsic dimension of the points x (n, D); nan where neighbours tie (a lattice)."""
     x = distinct(x)
     dist, _ = cKDTree(x).query(x, k=3)
     mu = np.sort(dist[:, 2] / dist[:, 1])
@@ -37,7 +38,7 @@ def twonn(x: np.ndarray, discard: float = DISCARD) -> float:
     log_tail = -np.log(1 - np.arange(1, keep + 1) / n)
     if not np.any(log_mu > 0):
         return float("nan")  # every kept point's two nearest neighbours are equally far: a lattice, no slope to fit
-    return float(np.sum(log_mu * log_tail) / np.sum(log_mu ** 2))
+    return float(np.sum(log_mu * log_tail) / np.sum(log_mu**2))
 
 
 def report(path: str) -> list[str]:
@@ -46,13 +47,17 @@ def report(path: str) -> list[str]:
     p = z["p"]
     positions, which = np.unique(np.round(p.astype(np.float64), DECIMALS), axis=0, return_inverse=True)
     which = which.ravel()
-    lines = [f"{path}: {len(p)} states, {len(positions)} distinct positions p in {p.shape[1]}-D",
-             f"  p: {twonn(p):.2f}"]
+    lines = [
+        f"{path}: {len(p)} states, {len(positions)} distinct positions p in {p.shape[1]}-D",
+        f"  p: {twonn(p):.2f}",
+    ]
     for mode in ("nominal", "static", "dynamic"):
         if mode in z.files:
             h = z[mode]
             per_position = np.stack([h[which == i].mean(0) for i in range(len(positions))])
-            lines.append(f"  h {mode}: {twonn(h):.2f} (its {len(positions)} means per position: {twonn(per_position):.2f})")
+            lines.append(
+                f"  h {mode}: {twonn(h):.2f} (its {len(positions)} means per position: {twonn(per_position):.2f})"
+            )
     return lines
 
 

@@ -21,7 +21,19 @@ import sys
 import jax
 import numpy as np
 
-EXACT = ("m_t", "m_tp1", "base_t", "base_tp1", "room_centre", "room_yaw", "room_colour", "room_floor", "room_wall", "grid_m", "params")
+EXACT = (
+    "m_t",
+    "m_tp1",
+    "base_t",
+    "base_tp1",
+    "room_centre",
+    "room_yaw",
+    "room_colour",
+    "room_floor",
+    "room_wall",
+    "grid_m",
+    "params",
+)
 CLOSE = ("p_t", "p_tp1", "grid_p")  # metres
 PIXELS = ("s_t", "s_tp1")  # uint8
 PARAM_STRIDE, N_IMAGES = 37, 32  # a sample of the initial weights, of the images per mode: tests/data stays small
@@ -44,10 +56,21 @@ def fingerprint(cfg, seed: int = 0, run: int = 0) -> dict[str, np.ndarray]:
     grid_m, grid_p = grid_positions(cfg.grid_n)
     leaves = jax.tree.leaves(first.params)
     out = {
-        "m_t": data.m_t, "m_tp1": data.m_tp1, "base_t": data.base_t, "base_tp1": data.base_tp1,
-        "p_t": data.p_t, "p_tp1": data.p_tp1, "s_t": data.s_t, "s_tp1": data.s_tp1,
-        "room_centre": rooms.centre, "room_yaw": rooms.yaw, "room_colour": rooms.colour, "room_floor": rooms.floor_colours, "room_wall": rooms.wall_colours,
-        "grid_m": grid_m, "grid_p": grid_p,
+        "m_t": data.m_t,
+        "m_tp1": data.m_tp1,
+        "base_t": data.base_t,
+        "base_tp1": data.base_tp1,
+        "p_t": data.p_t,
+        "p_tp1": data.p_tp1,
+        "s_t": data.s_t,
+        "s_tp1": data.s_tp1,
+        "room_centre": rooms.centre,
+        "room_yaw": rooms.yaw,
+        "room_colour": rooms.colour,
+        "room_floor": rooms.floor_colours,
+        "room_wall": rooms.wall_colours,
+        "grid_m": grid_m,
+        "grid_p": grid_p,
         "params": np.concatenate([np.ravel(x) for x in leaves])[::PARAM_STRIDE],
         "first_loss": loss,
     }

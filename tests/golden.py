@@ -60,8 +60,12 @@ def main() -> int:
     use_cpu_cores()
     with tempfile.TemporaryDirectory() as tmp:
         res = run_sweep(load_config("smoke"), Path(tmp), "smoke", seed=0, progress=False, log=lambda *_: None)
-    record = {"cpu": cpu_info()["model"], "cpu_flags": cpu_info()["flags"], "exploration": exploration_digests(),
-              "smoke": smoke_numbers(res)}
+    record = {
+        "cpu": cpu_info()["model"],
+        "cpu_flags": cpu_info()["flags"],
+        "exploration": exploration_digests(),
+        "smoke": smoke_numbers(res),
+    }
     DIR.mkdir(parents=True, exist_ok=True)
     path().write_text(json.dumps(record, indent=1) + "\n")
     print(path())

@@ -17,7 +17,9 @@ def test_projection_of_smoke_counts_what_the_config_says(capsys):
     p = json.loads(capsys.readouterr().out)
     assert p["groups"] == -(-cfg.n_runs // p["runs_per_group"])
     assert all(p["seconds"][k] > 0 for k in ("data", "epoch", "metric"))
-    samples = p["runs_per_group"] * len(cfg.modes) * (cfg.n_rooms * cfg.n_transitions // cfg.batch_size) * cfg.batch_size
+    samples = (
+        p["runs_per_group"] * len(cfg.modes) * (cfg.n_rooms * cfg.n_transitions // cfg.batch_size) * cfg.batch_size
+    )
     assert p["train_samples_per_s"] == pytest.approx(samples / p["seconds"]["epoch"], rel=0.05)
     assert_records_the_machine(p)
 
@@ -47,8 +49,10 @@ def test_profile_sorts_instructions_by_the_jax_operation_they_came_from():
     from mjx_space.bench import _hlo_ops, _part
 
     def step(w, x):
-        loss = lambda w: jnp.sum(jnp.tanh(jnp.matmul(x.astype(jnp.bfloat16), w.astype(jnp.bfloat16),
-                                                     preferred_element_type=jnp.float32)) ** 2)
+        loss = lambda w: jnp.sum(
+            jnp.tanh(jnp.matmul(x.astype(jnp.bfloat16), w.astype(jnp.bfloat16), preferred_element_type=jnp.float32))
+            ** 2
+        )
         return w - 0.1 * jnp.sqrt(jnp.abs(jax.grad(loss)(w)))
 
     w, x = jnp.ones((64, 32)), jnp.ones((16, 64))
@@ -61,7 +65,9 @@ def test_profile_sorts_instructions_by_the_jax_operation_they_came_from():
 
 @pytest.mark.slow
 def test_floor_has_the_models_layers_and_its_bound_follows_from_its_timings():
-    """The floor's layer shapes and parameter count are the paper model's; the bound is devices x 384 / (products + pass)."""
+    """The floor's layer shapes and parameter count are the paper model's; the bound is devices x 384 / (products +
+    pass).
+    """
     import jax
 
     from mjx_space.bench import ENCODER, PREDICTOR, floor
@@ -69,7 +75,9 @@ def test_floor_has_the_models_layers_and_its_bound_follows_from_its_timings():
     from mjx_space.train import make_train
 
     params = make_train(load_config("paper")).parts.init(jax.random.key(0)).params["params"]
-    kernels = sorted(x.shape for path, x in jax.tree_util.tree_leaves_with_path(params) if "kernel" in jax.tree_util.keystr(path))
+    kernels = sorted(
+        x.shape for path, x in jax.tree_util.tree_leaves_with_path(params) if "kernel" in jax.tree_util.keystr(path)
+    )
     assert kernels == sorted(ENCODER + PREDICTOR)
     f = floor(repeats=1, steps=2)
     assert f["parameters_per_device"] == 3 * sum(x.size for x in jax.tree.leaves(params))

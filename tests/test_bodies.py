@@ -1,4 +1,6 @@
-"""The robustness study's knobs: n-joint arms, distractors, a turning camera and the ether, against independent computations."""
+"""The robustness study's knobs: n-joint arms, distractors, a turning camera and the ether, against independent
+computations.
+"""
 
 import json
 
@@ -99,11 +101,15 @@ def test_exploring_with_a_turning_camera_renders_from_the_turned_pose():
     assert np.std(np.asarray(data.turn_t[i_nom])) > 1.0  # uniform over the circle: std pi / sqrt(3)
     room = jax.tree.map(lambda x: x[0], rooms)
     for mode in range(3):
-        t, p, b, yaw = (np.asarray(x[mode, :5], np.float64) for x in (data.turn_tp1, data.p_tp1, data.base_tp1, data.yaw_tp1))
+        t, p, b, yaw = (
+            np.asarray(x[mode, :5], np.float64) for x in (data.turn_tp1, data.p_tp1, data.base_tp1, data.yaw_tp1)
+        )
         eye = b + np.stack([np.cos(t) * p[:, 0] - np.sin(t) * p[:, 1], np.sin(t) * p[:, 0] + np.cos(t) * p[:, 1]], -1)
         img = ms.render(room, eye.astype(np.float32), yaw=(t + yaw).astype(np.float32))
         assert np.mean(np.asarray(img).reshape(5, -1) == np.asarray(data.s_tp1[mode, :5])) > 0.99
-        np.testing.assert_allclose(wrap(data.yaw_t[mode] - np.asarray(sensor_pose(data.m_t[mode], np.zeros(2), body))[:, 2]), 0, atol=1e-6)
+        np.testing.assert_allclose(
+            wrap(data.yaw_t[mode] - np.asarray(sensor_pose(data.m_t[mode], np.zeros(2), body))[:, 2]), 0, atol=1e-6
+        )
     _, fixed = explore(jax.random.key(3), n_rooms=1, n_transitions=8)
     assert not np.any(np.asarray(fixed.turn_t)) and not np.any(np.asarray(fixed.yaw_tp1))
     _, still = explore(jax.random.key(3), n_rooms=2, n_transitions=40, body=body, turn_base=False)
@@ -139,13 +145,29 @@ def test_ether_is_smooth_differs_between_rooms_and_sees_the_turn():
 def test_a_sweep_with_every_new_knob_reports_the_pose_metric(tmp_path):
     """A turning camera on a 2-joint arm in the ether: the sweep runs and reports D against the configuration too."""
     out = tmp_path / "o"
-    code = main(["--experiment", "smoke", "--out", str(out), "--no-progress", "--set", "camera_yaw=motor",
-                          "world=ether", "n_joints=2", "n_distractors=2", "grid_n=3", "n_runs=2"])
+    code = main(
+        [
+            "--experiment",
+            "smoke",
+            "--out",
+            str(out),
+            "--no-progress",
+            "--set",
+            "camera_yaw=motor",
+            "world=ether",
+            "n_joints=2",
+            "n_distractors=2",
+            "grid_n=3",
+            "n_runs=2",
+        ]
+    )
     assert code == 0
     res = json.loads((out / "results.json").read_text())
     assert all("D0_pose" in r and "D10_pose" in r for r in res["runs"])
     assert any(t["measure"] == "D0_pose" for t in res["tests"])
-    assert all(0 <= r["r2_position"] <= r["r2_pose"] + 1e-5 <= 1 + 1e-5 for r in res["runs"])  # more regressors explain no less
+    assert all(
+        0 <= r["r2_position"] <= r["r2_pose"] + 1e-5 <= 1 + 1e-5 for r in res["runs"]
+    )  # more regressors explain no less
     assert (out / "embedding_yaw.png").stat().st_size > 10_000
     m, pose = grid_poses(3, Body(n_joints=2, n_distractors=2, camera_yaw="motor"))
     emb = load_embedding(out / "embedding_run0.npz")
@@ -154,8 +176,14 @@ def test_a_sweep_with_every_new_knob_reports_the_pose_metric(tmp_path):
     np.testing.assert_allclose(emb["yaw"], pose[:, 2], atol=1e-6)
 
 
-@pytest.mark.parametrize("kwargs, match", [(dict(n_joints=0), "n_joints"), (dict(n_distractors=-1), "n_distractors"),
-                                           (dict(camera_yaw="free"), "camera_yaw")])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(n_joints=0), "n_joints"),
+        (dict(n_distractors=-1), "n_distractors"),
+        (dict(camera_yaw="free"), "camera_yaw"),
+    ],
+)
 def test_bad_bodies_are_refused(kwargs, match):
     with pytest.raises(ValueError, match=match):
         Body(**kwargs)

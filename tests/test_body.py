@@ -26,7 +26,9 @@ def test_sensor_position_equals_closed_form():
 def test_known_postures():
     np.testing.assert_allclose(ms.sensor_position(np.zeros(4), np.zeros(2)), [1.5, 0.0], atol=1e-6)
     np.testing.assert_allclose(ms.sensor_position(np.array([0.5, 0, 0, 0]), np.zeros(2)), [0.0, 1.5], atol=1e-6)
-    np.testing.assert_allclose(ms.sensor_position(np.array([0, 1, 0, 0.3]), np.array([1.0, 2.0])), [0.5, 2.0], atol=1e-6)
+    np.testing.assert_allclose(
+        ms.sensor_position(np.array([0, 1, 0, 0.3]), np.array([1.0, 2.0])), [0.5, 2.0], atol=1e-6
+    )
 
 
 def test_distractor_changes_nothing():

@@ -17,7 +17,8 @@ POSES_PER_ROOM = 6
 
 
 def mujoco_views(room, eyes, res=RES, yaws=None, znear=None):
-    """Depth along each ray and segmentation from MuJoCo's renderer, camera `eye` moved to each pose ((x, y) or (x, y, z)),
+    """Depth along each ray and segmentation from MuJoCo's renderer, camera `eye` moved to each pose ((x, y) or (x, y,
+    z)),
     turned by yaw; znear (metres) moves MuJoCo's near clipping plane (by default 1% of the model's extent)."""
     model = mujoco.MjModel.from_xml_string(ms.room_to_mjcf(room))
     if znear is not None:
@@ -63,7 +64,7 @@ def our_ids_as_geoms(ids, names):
 def comparisons():
     key = jax.random.key(123)
     out = []
-    for i in range(N_ROOMS):
+    for _ in range(N_ROOMS):
         k_room, k_eye, key = jax.random.split(key, 3)
         room = ms.sample_room(k_room)
         eyes = np.asarray(jax.random.uniform(k_eye, (POSES_PER_ROOM, 2), minval=-3.0, maxval=3.0))
@@ -86,9 +87,7 @@ def test_depth_agrees_per_pose(comparisons):
 
 
 def test_segmentation_agrees_with_mujoco(comparisons):
-    agree = np.concatenate(
-        [(our_ids_as_geoms(ids, names) == seg).ravel() for _, ids, _, seg, names in comparisons]
-    )
+    agree = np.concatenate([(our_ids_as_geoms(ids, names) == seg).ravel() for _, ids, _, seg, names in comparisons])
     assert agree.mean() >= 0.9998, f"segmentation agrees on {agree.mean():.5f} of pixels"  # docs/world.md
 
 
@@ -156,7 +155,9 @@ def test_image_orientation_rows_and_columns():
     depth = np.asarray(ms.render_depth(room, np.zeros(2), resolution=16))
     ids = np.asarray(ms.render_ids(room, np.zeros(2), resolution=16))
     assert depth[0].mean() > depth[-1].mean()
-    np.testing.assert_allclose(depth[-1, 8], 1.6 / np.sin(PITCH + np.arctan(np.tan(np.deg2rad(35)) * 15 / 16)), rtol=0.02)
+    np.testing.assert_allclose(
+        depth[-1, 8], 1.6 / np.sin(PITCH + np.arctan(np.tan(np.deg2rad(35)) * 15 / 16)), rtol=0.02
+    )
     assert np.all(ids[-1] == FLOOR_ID)
     # A sphere on the agent's left (+y) shows in the left half of the image.
     room = room.replace(active=room.active.at[4].set(True), centre=room.centre.at[4].set(jnp.array([2.0, 1.0, 0.45])))
@@ -192,7 +193,9 @@ def _room_with_one_box(style):
 
 
 def test_reference_shading_is_the_closed_form():
-    """Floor pixels: albedo x (0.6 + v (0.35 l_z + 0.05 l_z^2)), v = 1 lit, 0.8 in the box's shadow; the same from every view."""
+    """Floor pixels: albedo x (0.6 + v (0.35 l_z + 0.05 l_z^2)), v = 1 lit, 0.8 in the box's shadow; the same from every
+    view.
+    """
     room = _room_with_one_box(ms.Style(texture_detail=0.0))
     eyes = np.array([[0.0, 0.0], [-0.5, 0.7], [0.3, -1.0]])
     img = np.asarray(ms.render(room, eyes, resolution=32)).astype(float)
@@ -235,7 +238,8 @@ def test_phong_shading_keeps_only_ambient_in_shadow_and_depends_on_the_view():
 @pytest.mark.parametrize("z", [1.0, 1.45, 1.95])
 def test_eyes_at_any_height_agree_with_mujoco(z):
     """A SensorPose with heights between the objects' tops (0.9 m) and the walls' (2 m): depth and segmentation against
-    MuJoCo's camera at the same height, with the thresholds of the eyes at 1.6 m. An eye 10 cm above an object sees its top
+    MuJoCo's camera at the same height, with the thresholds of the eyes at 1.6 m. An eye 10 cm above an object sees its
+    top
     closer than MuJoCo's default near plane (15 cm here: 1% of the model's extent), so MuJoCo's is moved to 1 cm."""
     key = jax.random.key(int(z * 100))
     rel, agree = [], []
@@ -244,7 +248,9 @@ def test_eyes_at_any_height_agree_with_mujoco(z):
         room = ms.sample_room(k_room)
         xy = np.asarray(jax.random.uniform(k_eye, (POSES_PER_ROOM, 2), minval=-3.0, maxval=3.0))
         pose = ms.SensorPose(xy, np.full(POSES_PER_ROOM, z))
-        theirs_t, theirs_seg, names = mujoco_views(room, np.concatenate([xy, np.full((POSES_PER_ROOM, 1), z)], 1), znear=0.01)
+        theirs_t, theirs_seg, names = mujoco_views(
+            room, np.concatenate([xy, np.full((POSES_PER_ROOM, 1), z)], 1), znear=0.01
+        )
         ours_t = np.asarray(ms.render_depth(room, pose, resolution=RES))
         ours_id = np.asarray(ms.render_ids(room, pose, resolution=RES))
         rel.append((np.abs(ours_t - theirs_t) / theirs_t).ravel())

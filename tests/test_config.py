@@ -57,7 +57,10 @@ def write(tmp_path: Path, text: str) -> Path:
         ("experiments:\n  tiny:\n    hop_z: -1\n", "hop_z"),
         ("experiments:\n  tiny:\n    body: {mjcf: a.xml, sensor: s}\n", "body.joints"),
         ("experiments:\n  tiny:\n    body: {mjcf: a.xml, sensor: s, joints: [j], colour: red}\n", "body.colour"),
-        ("experiments:\n  tiny:\n    body: {mjcf: a.xml, sensor: s, joints: [j], ranges: [[0, 1], [0, 1]]}\n", "2 ranges for 1 joints"),
+        (
+            "experiments:\n  tiny:\n    body: {mjcf: a.xml, sensor: s, joints: [j], ranges: [[0, 1], [0, 1]]}\n",
+            "2 ranges for 1 joints",
+        ),
         ("experiments:\n  tiny:\n    noise_sensor: loud\n", "noise_sensor"),
         ("experiments:\n  tiny:\n    batch_size: 100000\n    n_rooms: 1\n    n_transitions: 10\n", "batch_size"),
         ("experiments:\n  tiny: [1, 2]\n", "tiny"),
@@ -86,17 +89,34 @@ def test_missing_experiment_and_file(tmp_path, capsys):
 
 
 def test_resume_without_checkpoints(tmp_path, capsys):
-    assert main(["--experiment", "tiny", "--config", str(write(tmp_path, GOOD)), "--out", str(tmp_path / "o"), "--resume"]) == 2
+    assert (
+        main(["--experiment", "tiny", "--config", str(write(tmp_path, GOOD)), "--out", str(tmp_path / "o"), "--resume"])
+        == 2
+    )
     assert "--resume" in capsys.readouterr().err
 
 
 def test_exit_code_from_the_command_line(tmp_path):
     path = write(tmp_path, "experiments:\n  tiny:\n    n_epoch: 3\n")
-    r = subprocess.run([sys.executable, "-m", "mjx_space.sweep", "--experiment", "tiny", "--config", str(path),
-                        "--out", str(tmp_path / "o")], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "mjx_space.sweep",
+            "--experiment",
+            "tiny",
+            "--config",
+            str(path),
+            "--out",
+            str(tmp_path / "o"),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 2
     assert [line for line in r.stderr.splitlines() if line.startswith("error:")] == [
-        line for line in r.stderr.splitlines() if "n_epoch" in line]
+        line for line in r.stderr.splitlines() if "n_epoch" in line
+    ]
 
 
 def test_shipped_experiments_are_valid():
@@ -107,7 +127,13 @@ def test_shipped_experiments_are_valid():
     for name in names:
         assert isinstance(load_config(name), Config), name
     paper = load_config("paper")
-    assert (paper.n_runs, paper.n_rooms, paper.n_transitions, paper.n_epochs, paper.batch_size) == (30, 10, 10_000, 50, 128)
+    assert (paper.n_runs, paper.n_rooms, paper.n_transitions, paper.n_epochs, paper.batch_size) == (
+        30,
+        10,
+        10_000,
+        50,
+        128,
+    )
     assert paper.modes == ("nominal", "static", "dynamic")
 
 
@@ -123,7 +149,14 @@ def test_set_overrides_keys_and_is_validated_the_same_way(tmp_path, capsys):
     cfg = load_config("quick", overrides=parse_set(["n_runs=4", "dim_h=4", "modes=[nominal, static]", "lr=1e-3"]))
     assert (cfg.n_runs, cfg.dim_h, cfg.modes, cfg.lr) == (4, 4, ("nominal", "static"), 1e-3)
     assert cfg.n_transitions == load_config("quick").n_transitions
-    for bad, needle in ((["dim_h=0"], "dim_h"), (["n_run=4"], "n_run"), (["dim_h"], "KEY=VALUE"), (["look=stripes"], "look"), (["texture_detail=-1"], "texture_detail"), (["shading=flat"], "shading")):
+    for bad, needle in (
+        (["dim_h=0"], "dim_h"),
+        (["n_run=4"], "n_run"),
+        (["dim_h"], "KEY=VALUE"),
+        (["look=stripes"], "look"),
+        (["texture_detail=-1"], "texture_detail"),
+        (["shading=flat"], "shading"),
+    ):
         out = tmp_path / "o"
         assert main(["--experiment", "smoke", "--out", str(out), "--set", *bad]) == 2
         err = capsys.readouterr().err.strip()
@@ -144,7 +177,8 @@ def test_the_experiments_ship_in_the_package_and_a_local_file_wins(tmp_path, mon
 
 
 def test_the_top_level_experiments_file_is_the_packages():
-    """./experiments.yaml (what a run from the repository reads) and the package's (what an installed one reads) are one file:
+    """./experiments.yaml (what a run from the repository reads) and the package's (what an installed one reads) are one
+    file:
     two copies drifted once, and an installed dim_* experiment lost its precision and quick_jaco went missing."""
     from mjx_space.config import PACKAGE_FILE
 
@@ -170,7 +204,9 @@ def test_bad_out_is_one_line_and_exit_2(tmp_path, capsys, kind):
             locked = tmp_path / "locked"
             locked.mkdir(mode=0o500)
             out = locked / "out"
-    assert main(["--experiment", "tiny", "--config", str(write(tmp_path, GOOD)), "--out", str(out), "--no-progress"]) == 2
+    assert (
+        main(["--experiment", "tiny", "--config", str(write(tmp_path, GOOD)), "--out", str(out), "--no-progress"]) == 2
+    )
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and err.startswith("error: --out")
 
@@ -199,27 +235,55 @@ def test_check_says_a_sweep_can_run_and_writes_nothing(tmp_path):
     import subprocess
     import sys
 
-    ok = subprocess.run([sys.executable, "-m", "mjx_space.sweep", "--experiment", "smoke", "--check", "--out", str(tmp_path / "o")],
-                        capture_output=True, text=True, timeout=300)
-    assert ok.returncode == 0 and ok.stdout.startswith("ok: smoke can run here") and not (tmp_path / "o").exists(), ok.stderr
-    bad = subprocess.run([sys.executable, "-m", "mjx_space.sweep", "--experiment", "smoke", "--check", "--set", "n_rooms=100000000",
-                          "--out", str(tmp_path / "o")], capture_output=True, text=True, timeout=300)
+    ok = subprocess.run(
+        [sys.executable, "-m", "mjx_space.sweep", "--experiment", "smoke", "--check", "--out", str(tmp_path / "o")],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert ok.returncode == 0 and ok.stdout.startswith("ok: smoke can run here") and not (tmp_path / "o").exists(), (
+        ok.stderr
+    )
+    bad = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "mjx_space.sweep",
+            "--experiment",
+            "smoke",
+            "--check",
+            "--set",
+            "n_rooms=100000000",
+            "--out",
+            str(tmp_path / "o"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     err = bad.stderr.strip().splitlines()
     assert bad.returncode == 2 and len(err) == 1 and "memory" in err[0] and not (tmp_path / "o").exists()
 
 
 def test_an_experiment_extends_another(tmp_path):
-    """`extends: smoke` in a user's file is the package's smoke with the keys the experiment changes; they chain; a cycle
+    """`extends: smoke` in a user's file is the package's smoke with the keys the experiment changes; they chain; a
+    cycle
     or an unknown base is one line."""
     from mjx_space.config import load_config
 
     path = tmp_path / "mine.yaml"
     path.write_text("experiments:\n  mine: {extends: smoke, dim_h: 4}\n  mine2: {extends: mine, n_runs: 3}\n")
-    smoke, mine, mine2 = load_config("smoke").to_dict(), load_config("mine", path).to_dict(), load_config("mine2", path).to_dict()
+    smoke, mine, mine2 = (
+        load_config("smoke").to_dict(),
+        load_config("mine", path).to_dict(),
+        load_config("mine2", path).to_dict(),
+    )
     assert {k for k in mine if mine[k] != smoke[k]} == {"dim_h"}
     assert {k for k in mine2 if mine2[k] != smoke[k]} == {"dim_h", "n_runs"} and mine2["n_runs"] == 3
-    for text, needle in (("  a: {extends: b}\n  b: {extends: a}\n", "not a cycle (a -> b -> a)"),
-                         ("  a: {extends: nothing}\n", "extends 'nothing': no experiment of this file or of the package")):
+    for text, needle in (
+        ("  a: {extends: b}\n  b: {extends: a}\n", "not a cycle (a -> b -> a)"),
+        ("  a: {extends: nothing}\n", "extends 'nothing': no experiment of this file or of the package"),
+    ):
         path.write_text("experiments:\n" + text)
         with pytest.raises(ConfigError, match=re.escape(needle)):
             load_config("a", path)

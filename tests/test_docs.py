@@ -11,7 +11,9 @@ TOP = ("mjx_space/", "docs/", "results/", "scripts/", "tests/", "notebooks/", ".
 
 
 def named_paths(page: Path) -> list[tuple[str, Path]]:
-    """(as written, resolved) for the page's markdown links and images, and backticked paths under the repository's folders."""
+    """(as written, resolved) for the page's markdown links and images, and backticked paths under the repository's
+    folders.
+    """
     text = page.read_text()
     out = []
     for target in re.findall(r"\]\(([^)#\s]+)", text):

@@ -37,7 +37,9 @@ def test_static_base_one_hop_per_room(run):
 @pytest.mark.slow
 def test_static_bases_spread_like_hops():
     """Over many rooms the static bases cover [-1.5, 1.5]^2 evenly (mean 0, variance 3^2 / 12)."""
-    _, data = explore(jax.random.key(1), n_rooms=400, n_transitions=1, modes=("static",), resolution=1, static_base="room")
+    _, data = explore(
+        jax.random.key(1), n_rooms=400, n_transitions=1, modes=("static",), resolution=1, static_base="room"
+    )
     b = np.asarray(data.base_t[0])
     assert np.all(np.abs(b) <= 1.5)
     np.testing.assert_allclose(b.mean(0), 0, atol=0.2)
@@ -81,7 +83,9 @@ def test_rooms_with_objects_drawn_with_replacement_are_explored_one_by_one_to_th
     for mode in range(3):
         for r in range(2):
             room = jax.tree.map(lambda x: x[r], rooms)
-            eye = np.asarray(data.base_t[mode][20 * r : 20 * r + 4]) + np.asarray(ms.sensor_position(data.m_t[mode][20 * r : 20 * r + 4]))
+            eye = np.asarray(data.base_t[mode][20 * r : 20 * r + 4]) + np.asarray(
+                ms.sensor_position(data.m_t[mode][20 * r : 20 * r + 4])
+            )
             ours = np.asarray(ms.render(room, eye)).reshape(4, -1).astype(int)
             diff = np.abs(ours - np.asarray(data.s_t[mode][20 * r : 20 * r + 4]).astype(int))
             assert np.mean(diff == 0) > 0.99

@@ -1,4 +1,5 @@
-"""Bring your own: every example in examples/ runs and prints what docs/extending.md says, the page shows the folder's files,
+"""Bring your own: every example in examples/ runs and prints what docs/extending.md says, the page shows the folder's
+files,
 mypy checks a plugin against the protocols; bad plugins are refused."""
 
 import hashlib
@@ -23,7 +24,11 @@ FILES = doc_examples.folder()
 
 
 def test_the_page_has_an_example_of_each_extension_point_and_shows_the_folders_files():
-    assert {doc_examples.name_of(c) for c in COMMANDS} == set(OUTPUTS) == {"wide", "walk", "depth", "procrustes", "template"}
+    assert (
+        {doc_examples.name_of(c) for c in COMMANDS}
+        == set(OUTPUTS)
+        == {"wide", "walk", "depth", "procrustes", "template"}
+    )
     assert {"wide_net.py", "walk.py", "depth.py", "procrustes.py"} <= set(SHOWN)
     assert {name: FILES.get(name) for name in SHOWN} == SHOWN
     assert set(FILES) == set(SHOWN) | {"template.py", "template.yaml"}
@@ -46,7 +51,9 @@ def test_the_procrustes_example_is_scipys_disparity():
     rng = np.random.default_rng(0)
     for _ in range(3):
         p = rng.normal(size=(200, 2))
-        h = np.concatenate([p @ rng.normal(size=(2, 2)), 0.1 * rng.normal(size=(200, 1))], 1) + rng.normal(size=(200, 3))
+        h = np.concatenate([p @ rng.normal(size=(2, 2)), 0.1 * rng.normal(size=(200, 1))], 1) + rng.normal(
+            size=(200, 3)
+        )
         got = float(namespace["procrustes"](h.astype(np.float32), p.astype(np.float32), None)["procrustes"])
         _, _, want = scipy_procrustes(np.concatenate([p, np.zeros((200, 1))], 1), h)
         assert got == pytest.approx(want, rel=1e-4)
@@ -92,71 +99,138 @@ def test_mypy_checks_a_plugin_against_the_protocols(tmp_path):
 
     pytest.importorskip("mypy")
     (tmp_path / "wrong.py").write_text(
-        "import jax\nimport jax.numpy as jnp\nfrom mjx_space.explore import Moves\nfrom mjx_space.plugins import register\n\n\n"
-        "@register('measure', 'spread')\ndef spread(h: jax.Array, p: jax.Array) -> dict[str, jax.Array]:\n"
-        "    return {'spread': h.std()}\n\n\n@register('exploration', 'walk2')\n"
-        "def walk2(key: jax.Array, size: int, spec) -> Moves:\n    return Moves(jnp.zeros((2, size, 4)), jnp.zeros((2, size, 2)))\n")
+        "import jax\nimport jax.numpy as jnp\nfrom mjx_space.explore import Moves\nfrom mjx_space.plugins import"
+        " register\n\n\n@register('measure', 'spread')\ndef spread(h: jax.Array, p: jax.Array) -> dict[str,"
+        " jax.Array]:\n    return {'spread': h.std()}\n\n\n@register('exploration', 'walk2')\ndef walk2(key: jax.Array,"
+        " size: int, spec) -> Moves:\n    return Moves(jnp.zeros((2, size, 4)), jnp.zeros((2, size, 2)))\n"
+    )
     files = [str(ROOT / "examples" / name) for name in FILES if name.endswith(".py")] + [str(tmp_path / "wrong.py")]
     env = {**os.environ, "MYPYPATH": str(ROOT)}
-    done = subprocess.run([sys.executable, "-m", "mypy", "--follow-imports=silent", "--ignore-missing-imports", "--no-error-summary",
-                           "--cache-dir", str(tmp_path / "cache"), *files], capture_output=True, text=True, env=env, timeout=600)
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "mypy",
+            "--follow-imports=silent",
+            "--ignore-missing-imports",
+            "--no-error-summary",
+            "--cache-dir",
+            str(tmp_path / "cache"),
+            *files,
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=600,
+    )
     errors = [line for line in done.stdout.splitlines() if ": error:" in line]
-    assert [(Path(e.split(":")[0]).name, int(e.split(":")[1])) for e in errors] == [("wrong.py", 7), ("wrong.py", 12)], done.stdout
+    assert [(Path(e.split(":")[0]).name, int(e.split(":")[1])) for e in errors] == [
+        ("wrong.py", 7),
+        ("wrong.py", 12),
+    ], done.stdout
 
 
 BAD = {
     "raises.py": "raise RuntimeError('no GPU here')\n",
     "flat_net.py": (
-        "import flax.linen as nn\nimport jax.numpy as jnp\nfrom mjx_space.model import Network\nfrom mjx_space.plugins import register\n"
-        "class Flat(nn.Module):\n    dim_s: int\n    def setup(self):\n        self.e, self.p = nn.Dense(2), nn.Dense(self.dim_s)\n"
-        "    def encode(self, m):\n        return self.e(m)\n    def __call__(self, m_t, s_t, m_tp1):\n        return self.p(jnp.concatenate([self.encode(m_t), s_t], -1))\n"
-        "register('network', 'flat')(Network(lambda cfg, body, dim_s, precision: Flat(dim_s)))\n"),
-    "vector.py": ("import jax.numpy as jnp\nfrom mjx_space.plugins import register\n"
-                  "@register('measure', 'vector')\ndef vector(h, p, m):\n    return {'vector': h.mean(0)}\n"),
-    "raw_flax.py": ("import flax.linen as nn\nfrom mjx_space.plugins import register\n"
-                    "@register('network', 'raw')\nclass Raw(nn.Module):\n    @nn.compact\n    def __call__(self, m_t, s_t, m_tp1):\n"
-                    "        return nn.Dense(s_t.shape[-1])(s_t)\n"),
-    "taken.py": ("from mjx_space.plugins import register\n@register('measure', 'taken')\ndef taken(h, p, m):\n    return {'D0': h.sum()}\n"),
-    "floaty.py": ("import jax.numpy as jnp\nfrom mjx_space.plugins import register\nfrom mjx_space.room import sample_room\n"
-                  "from mjx_space.worlds import World\n"
-                  "register('world', 'floaty')(World(lambda key, spec: sample_room(key), lambda env, pose, r: jnp.zeros(pose.xy.shape[:-1] + (r, r, 3))))\n"),
+        "import flax.linen as nn\nimport jax.numpy as jnp\nfrom mjx_space.model import Network\nfrom mjx_space.plugins"
+        " import register\nclass Flat(nn.Module):\n    dim_s: int\n    def setup(self):\n        self.e, self.p ="
+        " nn.Dense(2), nn.Dense(self.dim_s)\n    def encode(self, m):\n        return self.e(m)\n    def __call__(self,"
+        " m_t, s_t, m_tp1):\n        return self.p(jnp.concatenate([self.encode(m_t), s_t], -1))\nregister('network',"
+        " 'flat')(Network(lambda cfg, body, dim_s, precision: Flat(dim_s)))\n"
+    ),
+    "vector.py": (
+        "import jax.numpy as jnp\nfrom mjx_space.plugins import register\n"
+        "@register('measure', 'vector')\ndef vector(h, p, m):\n    return {'vector': h.mean(0)}\n"
+    ),
+    "raw_flax.py": (
+        "import flax.linen as nn\nfrom mjx_space.plugins import register\n@register('network', 'raw')\nclass"
+        " Raw(nn.Module):\n    @nn.compact\n    def __call__(self, m_t, s_t, m_tp1):\n        return"
+        " nn.Dense(s_t.shape[-1])(s_t)\n"
+    ),
+    "taken.py": (
+        "from mjx_space.plugins import register\n@register('measure', 'taken')\ndef taken(h, p, m):\n    return {'D0':"
+        " h.sum()}\n"
+    ),
+    "floaty.py": (
+        "import jax.numpy as jnp\nfrom mjx_space.plugins import register\nfrom mjx_space.room import sample_room\nfrom"
+        " mjx_space.worlds import World\nregister('world', 'floaty')(World(lambda key, spec: sample_room(key), lambda"
+        " env, pose, r: jnp.zeros(pose.xy.shape[:-1] + (r, r, 3))))\n"
+    ),
     "fixed_net.py": (
-        "import flax.linen as nn\nimport jax.numpy as jnp\nfrom mjx_space.model import Network\nfrom mjx_space.plugins import register\n"
-        "class Fixed(nn.Module):\n    dim_s: int\n    def setup(self):\n        self.e, self.p = nn.Dense(3), nn.Dense(self.dim_s)\n"
-        "    def encode(self, m):\n        return self.e(m)\n    def __call__(self, m_t, s_t, m_tp1):\n"
-        "        return self.p(jnp.concatenate([self.encode(m_t), s_t], -1)).reshape(4, -1, self.dim_s).mean(1)\n"
-        "register('network', 'fixed')(Network(lambda cfg, body, dim_s, precision: Fixed(dim_s)))\n"),
-    "far.py": ("import jax\nfrom mjx_space.explore import Moves\nfrom mjx_space.plugins import register\n"
-               "@register('exploration', 'far')\ndef far(key, n, spec):\n"
-               "    return Moves(jax.random.uniform(key, (2, n, 4), minval=-1, maxval=1), jax.numpy.full((2, n, 2), 20.0))\n"),
-    "short.py": ("import jax\nfrom mjx_space.explore import Moves\nfrom mjx_space.plugins import register\n"
-                 "@register('exploration', 'short')\ndef short(key, n, spec):\n"
-                 "    return Moves(jax.random.uniform(key, (2, n, 3)), jax.numpy.zeros((2, n, 2)))\n"),
+        "import flax.linen as nn\nimport jax.numpy as jnp\nfrom mjx_space.model import Network\nfrom mjx_space.plugins"
+        " import register\nclass Fixed(nn.Module):\n    dim_s: int\n    def setup(self):\n        self.e, self.p ="
+        " nn.Dense(3), nn.Dense(self.dim_s)\n    def encode(self, m):\n        return self.e(m)\n    def __call__(self,"
+        " m_t, s_t, m_tp1):\n        return self.p(jnp.concatenate([self.encode(m_t), s_t], -1)).reshape(4, -1,"
+        " self.dim_s).mean(1)\nregister('network', 'fixed')(Network(lambda cfg, body, dim_s, precision:"
+        " Fixed(dim_s)))\n"
+    ),
+    "far.py": (
+        "import jax\nfrom mjx_space.explore import Moves\nfrom mjx_space.plugins import register\n"
+        "@register('exploration', 'far')\ndef far(key, n, spec):\n"
+        "    return Moves(jax.random.uniform(key, (2, n, 4), minval=-1, maxval=1), jax.numpy.full((2, n, 2), 20.0))\n"
+    ),
+    "short.py": (
+        "import jax\nfrom mjx_space.explore import Moves\nfrom mjx_space.plugins import register\n"
+        "@register('exploration', 'short')\ndef short(key, n, spec):\n"
+        "    return Moves(jax.random.uniform(key, (2, n, 3)), jax.numpy.zeros((2, n, 2)))\n"
+    ),
 }
 
 
-@pytest.mark.parametrize("keys, needle", [
-    ("plugins: [missing.py]", "plugins: missing.py: no such file"),
-    ("plugins: [raises.py]", "plugins: raises.py: cannot import it (RuntimeError: no GPU here)"),
-    ("plugins: [no_such_module_here]", "cannot import it (ModuleNotFoundError"),
-    ("network: wider", "no network named 'wider'"),
-    ("modes: [nominal, wander]", "no exploration named 'wander'"),
-    ("plugins: [flat_net.py]\n    network: flat", "network 'flat': encode (a batch of 32): gives (32, 2) float32, expected (32, 3) float"),
-    ("plugins: [vector.py]\n    measures: [vector]", "measure 'vector': 'vector': gives (3,) float32, expected () float"),
-    ("plugins: [taken.py]\n    measures: [taken]", "measure 'taken': the name 'D0' is taken"),
-    ("plugins: [raw_flax.py]\n    network: raw", "network 'raw': registered a Raw, expected a mjx_space.model.Network"),
-    ("plugins: [floaty.py]\n    world: floaty", "world 'floaty': sense: gives (2, 64, 16, 16, 3) float32, expected (2, 64, 16, 16, 3) uint8"),
-    ("plugins: [short.py]\n    modes: [short]", "exploration 'short': m: gives (2, 64, 3) float32, expected (2, 64, 4) float32"),
-    ("plugins: [fixed_net.py]\n    network: fixed",
-     "network 'fixed': its prediction of s_t+1 (a batch of 32): gives (4, 768) float32, expected (32, 768) float"),
-    ("plugins: [far.py]\n    modes: [far]", "exploration 'far': moves the base 20.00 m from the room's centre in x or y; a base must stay within +-1.5 m"),
-])
+@pytest.mark.parametrize(
+    "keys, needle",
+    [
+        ("plugins: [missing.py]", "plugins: missing.py: no such file"),
+        ("plugins: [raises.py]", "plugins: raises.py: cannot import it (RuntimeError: no GPU here)"),
+        ("plugins: [no_such_module_here]", "cannot import it (ModuleNotFoundError"),
+        ("network: wider", "no network named 'wider'"),
+        ("modes: [nominal, wander]", "no exploration named 'wander'"),
+        (
+            "plugins: [flat_net.py]\n    network: flat",
+            "network 'flat': encode (a batch of 32): gives (32, 2) float32, expected (32, 3) float",
+        ),
+        (
+            "plugins: [vector.py]\n    measures: [vector]",
+            "measure 'vector': 'vector': gives (3,) float32, expected () float",
+        ),
+        ("plugins: [taken.py]\n    measures: [taken]", "measure 'taken': the name 'D0' is taken"),
+        (
+            "plugins: [raw_flax.py]\n    network: raw",
+            "network 'raw': registered a Raw, expected a mjx_space.model.Network",
+        ),
+        (
+            "plugins: [floaty.py]\n    world: floaty",
+            "world 'floaty': sense: gives (2, 64, 16, 16, 3) float32, expected (2, 64, 16, 16, 3) uint8",
+        ),
+        (
+            "plugins: [short.py]\n    modes: [short]",
+            "exploration 'short': m: gives (2, 64, 3) float32, expected (2, 64, 4) float32",
+        ),
+        (
+            "plugins: [fixed_net.py]\n    network: fixed",
+            (
+                "network 'fixed': its prediction of s_t+1 (a batch of 32): gives (4, 768) float32, expected (32, 768)"
+                " float"
+            ),
+        ),
+        (
+            "plugins: [far.py]\n    modes: [far]",
+            (
+                "exploration 'far': moves the base 20.00 m from the room's centre in x or y; a base must stay within"
+                " +-1.5 m"
+            ),
+        ),
+    ],
+)
 def test_bad_plugins_one_line_exit_2_nothing_written(tmp_path, capsys, monkeypatch, keys, needle):
     monkeypatch.chdir(tmp_path)
     for name, text in BAD.items():
         (tmp_path / name).write_text(text)
-    (tmp_path / "e.yaml").write_text(f"experiments:\n  tiny:\n    {keys}\n    n_runs: 1\n    n_rooms: 1\n    n_transitions: 64\n"
-                                     "    n_epochs: 1\n    batch_size: 32\n    grid_n: 3\n")
+    (tmp_path / "e.yaml").write_text(
+        f"experiments:\n  tiny:\n    {keys}\n    n_runs: 1\n    n_rooms: 1\n    n_transitions: 64\n"
+        "    n_epochs: 1\n    batch_size: 32\n    grid_n: 3\n"
+    )
     code = main(["--experiment", "tiny", "--config", "e.yaml", "--out", "out", "--no-progress"])
     err = capsys.readouterr().err.strip()
     assert code == 2 and len(err.splitlines()) == 1 and needle in err, err
@@ -186,38 +260,50 @@ def test_the_notebooks_plugins_are_the_pages():
 
 
 def test_a_measure_is_checked_on_the_grids_size_and_a_nan_is_written_as_null(tmp_path, capsys, monkeypatch):
-    """A k-nearest-neighbour measure (k = 8) needs more than a handful of states: the pre-check traces it on the grid's 81;
+    """A k-nearest-neighbour measure (k = 8) needs more than a handful of states: the pre-check traces it on the grid's
+    81;
     a measure that gives NaN is recorded as null (strict JSON) and the sweep says so in one warning line."""
     import json
 
     monkeypatch.chdir(tmp_path)
     (tmp_path / "knn.py").write_text(
-        "import jax, jax.numpy as jnp\nfrom mjx_space.plugins import register\n@register('measure', 'knn8')\ndef knn8(h, p, m):\n"
-        "    d = jnp.sum((h[:, None] - h[None]) ** 2, -1)\n    near = -jax.lax.top_k(-d, 9)[0][:, 1:]\n"
-        "    return {'knn8': jnp.mean(near), 'always_nan': jnp.nan * jnp.sum(h)}\n")
-    (tmp_path / "e.yaml").write_text("experiments:\n  tiny:\n    plugins: [knn.py]\n    measures: [knn8]\n    n_runs: 1\n    n_rooms: 1\n"
-                                     "    n_transitions: 64\n    n_epochs: 1\n    batch_size: 32\n    grid_n: 3\n    modes: [nominal]\n")
+        "import jax, jax.numpy as jnp\nfrom mjx_space.plugins import register\n@register('measure', 'knn8')\ndef"
+        " knn8(h, p, m):\n    d = jnp.sum((h[:, None] - h[None]) ** 2, -1)\n    near = -jax.lax.top_k(-d, 9)[0][:,"
+        " 1:]\n    return {'knn8': jnp.mean(near), 'always_nan': jnp.nan * jnp.sum(h)}\n"
+    )
+    (tmp_path / "e.yaml").write_text(
+        "experiments:\n  tiny:\n    plugins: [knn.py]\n    measures: [knn8]\n    n_runs: 1\n    n_rooms: 1\n"
+        "    n_transitions: 64\n    n_epochs: 1\n    batch_size: 32\n    grid_n: 3\n    modes: [nominal]\n"
+    )
     assert main(["--experiment", "tiny", "--config", "e.yaml", "--out", "out", "--no-progress"]) == 0
     text = (tmp_path / "out" / "results.json").read_text()
     rec = json.loads(text, parse_constant=lambda c: pytest.fail(f"results.json holds {c}"))["runs"][0]
     assert rec["always_nan"] is None and rec["knn8"] > 0
-    assert "warning: 1 recorded numbers are not finite, written as null: always_nan (run 0, nominal)" in capsys.readouterr().err
+    assert (
+        "warning: 1 recorded numbers are not finite, written as null: always_nan (run 0, nominal)"
+        in capsys.readouterr().err
+    )
 
 
 def test_python_m_plugins_lists_every_component_with_its_doc(tmp_path):
     import subprocess
     import sys
 
-    (tmp_path / "spread.py").write_text("from mjx_space.plugins import register\n@register('measure', 'spread')\n"
-                                        "def spread(h, p, m):\n    \"\"\"The mean spread of h's coordinates.\"\"\"\n"
-                                        "    return {'spread': h.std(0).mean()}\n")
-    run = lambda *a: subprocess.run([sys.executable, "-m", "mjx_space.plugins", *a], cwd=tmp_path, capture_output=True,
-                                    text=True, timeout=120)
+    (tmp_path / "spread.py").write_text(
+        "from mjx_space.plugins import register\n@register('measure', 'spread')\n"
+        'def spread(h, p, m):\n    """The mean spread of h\'s coordinates."""\n'
+        "    return {'spread': h.std(0).mean()}\n"
+    )
+    run = lambda *a: subprocess.run(
+        [sys.executable, "-m", "mjx_space.plugins", *a], cwd=tmp_path, capture_output=True, text=True, timeout=120
+    )
     done = run("spread.py")
     assert done.returncode == 0, done.stderr
     lines = done.stdout.splitlines()
     assert lines[0] == "network:" and lines[1].split()[0] == "predictor" and "[built-in]" in lines[1]
-    assert {"nominal", "static", "dynamic", "room", "ether", "spread"} <= {line.split()[0] for line in lines if line.startswith("  ")}
+    assert {"nominal", "static", "dynamic", "room", "ether", "spread"} <= {
+        line.split()[0] for line in lines if line.startswith("  ")
+    }
     assert any(line.split()[0] == "spread" and "The mean spread of h's coordinates." in line for line in lines)
     missing = run("nothere.py")
     assert missing.returncode == 2 and missing.stderr.strip() == "error: plugins: nothere.py: no such file"
@@ -240,12 +326,17 @@ def test_a_failure_inside_a_run_is_one_line_and_traceback_shows_it(tmp_path, cap
 
 
 def _installed_package(root: Path, broken: bool = False) -> None:
-    """A plugin as pip installs one: a module and its dist-info, whose entry point in group mjx_space.plugins names it."""
+    """A plugin as pip installs it: a module and its dist-info, whose entry point (group mjx_space.plugins) names it."""
     (root / "mylab_plugins").mkdir()
     (root / "mylab_plugins" / "__init__.py").write_text(
-        "raise ImportError('needs mylab-core')\n" if broken else
-        "from mjx_space.plugins import register\n@register('measure', 'mylab_spread')\ndef mylab_spread(h, p, m):\n"
-        "    \"\"\"The mean spread of h's coordinates (from an installed package).\"\"\"\n    return {'mylab_spread': h.std(0).mean()}\n")
+        "raise ImportError('needs mylab-core')\n"
+        if broken
+        else (
+            "from mjx_space.plugins import register\n@register('measure', 'mylab_spread')\ndef mylab_spread(h, p, m):\n"
+            '    """The mean spread of h\'s coordinates (from an installed package)."""\n    return'
+            " {'mylab_spread': h.std(0).mean()}\n"
+        )
+    )
     info = root / "mylab_plugins-0.3.dist-info"
     info.mkdir()
     (info / "METADATA").write_text("Metadata-Version: 2.1\nName: mylab-plugins\nVersion: 0.3\n")
@@ -254,7 +345,9 @@ def _installed_package(root: Path, broken: bool = False) -> None:
 
 def test_a_plugin_installed_as_a_package_is_found_by_its_entry_point_and_recorded(tmp_path):
     """No `plugins:` key: the sweep finds the measure through the entry point, results.json records the package and its
-    source's sha256, and `python -m mjx_space.plugins` lists it as installed (fresh processes: the registry is per process)."""
+    source's sha256, and `python -m mjx_space.plugins` lists it as installed (fresh processes: the registry is per
+    process).
+    """
     import os
     import subprocess
     import sys
@@ -263,15 +356,25 @@ def test_a_plugin_installed_as_a_package_is_found_by_its_entry_point_and_recorde
     site.mkdir()
     _installed_package(site)
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(site), str(ROOT)])}
-    (tmp_path / "e.yaml").write_text("experiments:\n  tiny:\n    measures: [mylab_spread]\n    n_runs: 1\n    n_rooms: 1\n"
-                                     "    n_transitions: 64\n    n_epochs: 1\n    batch_size: 32\n    grid_n: 3\n    modes: [nominal]\n")
-    run = lambda *a: subprocess.run([sys.executable, "-m", *a], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
+    (tmp_path / "e.yaml").write_text(
+        "experiments:\n  tiny:\n    measures: [mylab_spread]\n    n_runs: 1\n    n_rooms: 1\n"
+        "    n_transitions: 64\n    n_epochs: 1\n    batch_size: 32\n    grid_n: 3\n    modes: [nominal]\n"
+    )
+    run = lambda *a: subprocess.run(
+        [sys.executable, "-m", *a], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600
+    )
     done = run("mjx_space.sweep", "--config", "e.yaml", "--experiment", "tiny", "--out", "out", "--no-progress")
     assert done.returncode == 0, done.stderr
     res = json.loads((tmp_path / "out" / "results.json").read_text())
     source = site / "mylab_plugins" / "__init__.py"
-    assert res["plugins"] == [{"plugin": "mylab = mylab_plugins", "package": "mylab-plugins 0.3", "file": str(source),
-                               "sha256": hashlib.sha256(source.read_bytes()).hexdigest()}]
+    assert res["plugins"] == [
+        {
+            "plugin": "mylab = mylab_plugins",
+            "package": "mylab-plugins 0.3",
+            "file": str(source),
+            "sha256": hashlib.sha256(source.read_bytes()).hexdigest(),
+        }
+    ]
     assert res["runs"][0]["mylab_spread"] > 0
     listed = run("mjx_space.plugins")
     assert listed.returncode == 0, listed.stderr
@@ -286,8 +389,12 @@ def test_an_installed_plugin_that_cannot_import_is_one_line_naming_its_package(t
 
     _installed_package(tmp_path, broken=True)
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(tmp_path), str(ROOT)])}
-    done = subprocess.run([sys.executable, "-m", "mjx_space.plugins"], cwd=tmp_path, env=env, capture_output=True, text=True,
-                          timeout=300)
-    assert done.returncode == 2 and done.stderr.strip() == (
-        "error: installed plugin 'mylab' (mylab-plugins 0.3, entry point group mjx_space.plugins): cannot import mylab_plugins "
-        "(ImportError: needs mylab-core); fix or uninstall that package"), done.stderr
+    done = subprocess.run(
+        [sys.executable, "-m", "mjx_space.plugins"], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300
+    )
+    assert (
+        done.returncode == 2
+        and done.stderr.strip()
+        == "error: installed plugin 'mylab' (mylab-plugins 0.3, entry point group mjx_space.plugins): cannot import"
+        " mylab_plugins (ImportError: needs mylab-core); fix or uninstall that package"
+    ), done.stderr

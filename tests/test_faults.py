@@ -1,4 +1,5 @@
-"""Faults made with the operating system: a full disk (a size-limited tmpfs), a folder made read-only (a remount) or removed, too little memory (RLIMIT_AS).
+"""Faults made with the operating system: a full disk (a size-limited tmpfs), a folder made read-only (a remount) or
+removed, too little memory (RLIMIT_AS).
 
 Each sweep is the command line's `main`, its stderr captured at the file-descriptor level (so that
 Orbax's threads' output counts too), and a second thread makes the fault at the moment it
@@ -22,8 +23,16 @@ import pytest
 
 pytestmark = pytest.mark.slow
 
-TINY = {"n_runs": 2, "n_rooms": 1, "n_transitions": 256, "n_epochs": 2, "batch_size": 64, "chunk_epochs": 1,
-        "grid_n": 3, "n_alphas": 3}
+TINY = {
+    "n_runs": 2,
+    "n_rooms": 1,
+    "n_transitions": 256,
+    "n_epochs": 2,
+    "batch_size": 64,
+    "chunk_epochs": 1,
+    "grid_n": 3,
+    "n_alphas": 3,
+}
 
 
 def _cannot(reason: str) -> None:
@@ -65,10 +74,13 @@ def experiments(tmp_path_factory) -> Path:
 
 
 ARGS = ["--experiment", "tiny", "--no-progress"]
+SIZES = ["--set", "n_transitions=10000", "n_rooms=10"]
 
 
 def sweep(experiments: Path, out: Path, capfd, *extra: str, fault=None) -> tuple[int, str]:
-    """`python -m mjx_space.sweep` on the tiny experiment, in this process: (exit code, stderr); fault runs beside it in a thread."""
+    """`python -m mjx_space.sweep` on the tiny experiment, in this process: (exit code, stderr); fault runs beside it in
+    a thread.
+    """
     from mjx_space.sweep import main
 
     worker = threading.Thread(target=fault, daemon=True) if fault else None
@@ -83,11 +95,13 @@ def sweep(experiments: Path, out: Path, capfd, *extra: str, fault=None) -> tuple
 
 def when(path_test, action, timeout: float = 300):
     """A fault: wait until path_test() holds, then act (polling every millisecond)."""
+
     def run():
         deadline = time.time() + timeout
         while time.time() < deadline and not path_test():
             time.sleep(0.001)
         action()
+
     return run
 
 
@@ -146,14 +160,17 @@ LOG = ("results: ", "figures: ", "resume: ")  # the sweep's own lines about what
 def one_line(err: str, *words: str) -> str:
     """The one error line of stderr (after any of the sweep's own LOG lines, nothing else), holding words."""
     lines = [line for line in err.strip().splitlines() if not line.startswith(LOG)]
-    assert len(lines) == 1 and lines[0].startswith("error: "), f"{len(lines)} lines on stderr besides the log:\n{err[:3000]}"
+    assert len(lines) == 1 and lines[0].startswith("error: "), (
+        f"{len(lines)} lines on stderr besides the log:\n{err[:3000]}"
+    )
     for w in words:
         assert w in lines[0], lines[0]
     return lines[0]
 
 
-def test_a_full_disk_is_found_before_a_checkpoint_is_written_and_resume_gives_the_same_numbers(tmpfs, experiments,
-                                                                                              reference, capfd):
+def test_a_full_disk_is_found_before_a_checkpoint_is_written_and_resume_gives_the_same_numbers(
+    tmpfs, experiments, reference, capfd
+):
     ref, size = reference
     disk = tmpfs(int(1.6 * size))  # room for the first checkpoint, not for the second
     out = disk / "out"
@@ -168,8 +185,9 @@ def test_a_full_disk_is_found_before_a_checkpoint_is_written_and_resume_gives_th
     assert numbers(out) == numbers(ref)
 
 
-def test_a_disk_full_inside_orbaxs_save_is_one_line_and_leaves_the_unfinished_checkpoint_as_orbaxs_temporary(tmpfs, experiments,
-                                                                                             reference, capfd, monkeypatch):
+def test_a_disk_full_inside_orbaxs_save_is_one_line_and_leaves_the_unfinished_checkpoint_as_orbaxs_temporary(
+    tmpfs, experiments, reference, capfd, monkeypatch
+):
     """The save itself meets the full disk (our check before it is turned off: the fault is still the kernel's)."""
     import mjx_space.checkpoints
 
@@ -183,9 +201,10 @@ def test_a_disk_full_inside_orbaxs_save_is_one_line_and_leaves_the_unfinished_ch
     assert steps(out) == ["1", "2.orbax-checkpoint-tmp"]  # a resume takes 1 and replaces the unfinished one (as below)
 
 
-def test_a_disk_that_fills_at_the_end_of_a_sweep_is_one_line_and_resume_gives_the_same_numbers(tmpfs, experiments,
-                                                                                             reference, capfd):
-    """Another program fills the disk as the last checkpoint is being written: that save, or the files after it, fail."""
+def test_a_disk_that_fills_at_the_end_of_a_sweep_is_one_line_and_resume_gives_the_same_numbers(
+    tmpfs, experiments, reference, capfd
+):
+    """Another program fills the disk as the last checkpoint is written: that save, or the files after it, fail."""
     ref, size = reference
     disk = tmpfs(8 * size)
     out = disk / "out"
@@ -240,9 +259,11 @@ def test_a_full_disk_at_the_start_is_one_line_and_nothing_is_written(tmpfs, expe
 def test_a_sweep_that_cannot_fit_in_memory_is_refused_before_it_starts(tmp_path, experiments):
     """Under a 3 GiB address-space limit (set in a subprocess) a sweep of the paper's data is refused in one line."""
     out = tmp_path / "out"
-    code = ("import resource, sys\nresource.setrlimit(resource.RLIMIT_AS, (3 << 30, 3 << 30))\n"
-            "from mjx_space.sweep import main\n"
-            f"sys.exit(main({[*ARGS, '--config', str(experiments), '--out', str(out), '--set', 'n_transitions=10000', 'n_rooms=10']!r}))")
+    code = (
+        "import resource, sys\nresource.setrlimit(resource.RLIMIT_AS, (3 << 30, 3 << 30))\n"
+        "from mjx_space.sweep import main\n"
+        f"sys.exit(main({[*ARGS, '--config', str(experiments), '--out', str(out), *SIZES]!r}))"
+    )
     t0 = time.time()
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert r.returncode == 2, r.stderr

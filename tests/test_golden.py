@@ -2,9 +2,8 @@
 
 import json
 
-import pytest
-
 import golden
+import pytest
 
 
 def recorded() -> dict:

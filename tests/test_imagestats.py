@@ -17,12 +17,16 @@ LUM_MEAN_BAND = 0.15
 
 
 def test_measures_of_a_closed_form_world():
-    """Images whose every value is a x (eye's x) + c: var = a^2 var(x), dx_D = (a D)^2, dy_D = 0, no contrast inside an image."""
+    """Images whose every value is a x (eye's x) + c: var = a^2 var(x), dx_D = (a D)^2, dy_D = 0, no contrast inside an
+    image.
+    """
     rng = np.random.default_rng(0)
     eyes = rng.uniform(-2.4, 2.4, (500, 2))
     a = 40.0  # uint8 units per metre
     value = lambda xy: np.broadcast_to(np.round(128 + a * xy[..., 0])[..., None, None, None], xy.shape[:-1] + (4, 4, 3))
-    moved = np.stack([np.stack([value(np.minimum(eyes + d * np.eye(2)[axis], 2.45)) for d in MOVES]) for axis in range(2)])
+    moved = np.stack(
+        [np.stack([value(np.minimum(eyes + d * np.eye(2)[axis], 2.45)) for d in MOVES]) for axis in range(2)]
+    )
     got = room_statistics(value(eyes).astype(np.uint8), moved.astype(np.uint8), eyes)
     s = np.round(128 + a * eyes[:, 0]) / 127.5 - 1
     assert got["var"] == pytest.approx(np.var(s), rel=1e-5)
@@ -55,8 +59,20 @@ def test_the_plain_look_is_not():
 
 @pytest.mark.slow
 def test_stats_command_writes_every_measure(tmp_path):
-    cmd = [sys.executable, "-m", "mjx_space.world", "--stats", "--rooms", "2", "--positions", "20", "--out", str(tmp_path),
-           "--look", "checker"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "mjx_space.world",
+        "--stats",
+        "--rooms",
+        "2",
+        "--positions",
+        "20",
+        "--out",
+        str(tmp_path),
+        "--look",
+        "checker",
+    ]
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     stats = json.loads((tmp_path / "image_stats.json").read_text())

@@ -83,11 +83,13 @@ def test_directions_test_the_claims_side():
     a, b = np.array([1.0, 2, 3, 4, 5, 6, 7, 8, 9, 10]), np.array([2.0, 3, 4, 5, 6, 7, 8, 9, 10, 11])
     less = inference.paired_test(a, b, "less")
     greater = inference.paired_test(b, a, "greater")
-    assert less["p"] == pytest.approx(greater["p"]) == pytest.approx(2.0 ** -10)
+    assert less["p"] == pytest.approx(greater["p"]) == pytest.approx(2.0**-10)
     assert inference.paired_test(a, b, "greater")["p"] == pytest.approx(1.0)
     # a <= 1.25 x b: log(a / b) - log(1.25) < 0 in every run
     t = inference.paired_test(1.2 * b, b, "at_most", 1.25)
-    assert t["p"] == pytest.approx(wilcoxon(np.log(1.2 / 1.25) + np.zeros(10) + np.linspace(0, 1e-9, 10), alternative="less").pvalue)
+    assert t["p"] == pytest.approx(
+        wilcoxon(np.log(1.2 / 1.25) + np.zeros(10) + np.linspace(0, 1e-9, 10), alternative="less").pvalue
+    )
     assert t["hl"] == pytest.approx(math.log(1.2)) and t["ratio"] == pytest.approx(1.2)
     with pytest.raises(ValueError, match="direction"):
         inference.differences(a, b, "equal")
@@ -99,8 +101,11 @@ def test_a_measure_not_positive_is_estimated_as_a_difference():
 
 
 def test_the_verdict_comes_from_the_adjusted_p():
-    tests = [{"p": 0.004, "testable": True, "n": 10}, {"p": 0.006, "testable": True, "n": 10},
-             {"p": None, "testable": False, "n": 5}]
+    tests = [
+        {"p": 0.004, "testable": True, "n": 10},
+        {"p": 0.006, "testable": True, "n": 10},
+        {"p": None, "testable": False, "n": 5},
+    ]
     out = inference.correct(tests)
     assert [t["p_adjusted"] for t in out[:2]] == pytest.approx([0.008, 0.008]) and out[2]["p_adjusted"] is None
     assert [t["verdict"] for t in out] == ["shown", "shown", "cannot be shown at 5 pairs"]

@@ -16,8 +16,11 @@ def manifolds(seed: int) -> dict[str, tuple[np.ndarray, int]]:
     u3 = np.asarray(motor_sample(3))
     a = np.random.default_rng(seed).normal(size=(2, 3))
     t = 3 * np.pi * (0.5 + u2[:, 0])
-    return {"plane": (u2 @ a, 2), "bent sheet": (np.c_[t * np.cos(t), 10 * u2[:, 1], t * np.sin(t)], 2),
-            "ball": (u3[np.linalg.norm(u3, axis=1) <= 1], 3)}
+    return {
+        "plane": (u2 @ a, 2),
+        "bent sheet": (np.c_[t * np.cos(t), 10 * u2[:, 1], t * np.sin(t)], 2),
+        "ball": (u3[np.linalg.norm(u3, axis=1) <= 1], 3),
+    }
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
@@ -48,7 +51,9 @@ def test_the_sample_is_fixed_and_uniform():
 def test_jacobian_singular_values_against_closed_forms():
     m = motor_sample(2)
     a = jnp.array([[3.0, 0.0], [1.0, 2.0], [0.0, 1.0]])
-    np.testing.assert_allclose(jacobian_singular_values(lambda x: x @ a.T, m), np.linalg.svd(np.asarray(a), compute_uv=False), rtol=1e-5)
+    np.testing.assert_allclose(
+        jacobian_singular_values(lambda x: x @ a.T, m), np.linalg.svd(np.asarray(a), compute_uv=False), rtol=1e-5
+    )
     # h = (m1^2, m1 m2): dh/dm = [[2 m1, 0], [m2, m1]]
     mm = np.asarray(m, np.float64)
     jac = np.stack([np.stack([2 * mm[:, 0], np.zeros(len(mm))], -1), np.stack([mm[:, 1], mm[:, 0]], -1)], 1)
@@ -62,4 +67,6 @@ def test_local_pca_is_scikit_dimensions_pointwise_count():
 
     for name, (x, _) in manifolds(0).items():
         x = x[::4]
-        np.testing.assert_array_equal(local_pca(x), skdim.id.lPCA().fit_pw(x, n_neighbors=50, n_jobs=1).dimension_pw_, err_msg=name)
+        np.testing.assert_array_equal(
+            local_pca(x), skdim.id.lPCA().fit_pw(x, n_neighbors=50, n_jobs=1).dimension_pw_, err_msg=name
+        )

@@ -1,4 +1,5 @@
-"""A world that changes during training (`schedule:`): a schedule of one world twice is the run without one, bit for bit;
+"""A world that changes during training (`schedule:`): a schedule of one world twice is the run without one, bit for
+bit;
 a phase's world changes its pictures and not its motor draws; Adam starts over where a phase says so; a run stopped in
 the second world resumes to the same numbers; a bad schedule is one line and exit 2, nothing written."""
 
@@ -18,8 +19,18 @@ from mjx_space.loop import run_sweep
 from mjx_space.run import run_key
 from mjx_space.train import make_train
 
-TINY = {"n_runs": 2, "n_rooms": 2, "n_transitions": 128, "n_epochs": 8, "batch_size": 64, "chunk_epochs": 2, "grid_n": 3,
-        "n_alphas": 3, "precision": "float32", "modes": ["nominal"]}
+TINY = {
+    "n_runs": 2,
+    "n_rooms": 2,
+    "n_transitions": 128,
+    "n_epochs": 8,
+    "batch_size": 64,
+    "chunk_epochs": 2,
+    "grid_n": 3,
+    "n_alphas": 3,
+    "precision": "float32",
+    "modes": ["nominal"],
+}
 SWITCH = [{"epochs": 4}, {"epochs": 4, "set": {"look": "plain"}, "restart_lr": True}]
 
 
@@ -44,7 +55,9 @@ def test_one_world_twice_is_the_run_without_a_schedule_and_its_path_ends_at_the_
         assert a["D0"] != b["D0"] and b["drift_D0"] > 0
     with np.load(tmp_path / "switched" / lifetime.PATH_RUN0) as z:
         assert list(z["epochs"]) == [2, 4, 5, 6, 7, 8] and int(z["switch"]) == 4 and z["nominal"].shape == (6, 81, 3)
-    assert (tmp_path / "switched" / "path.png").stat().st_size > 10_000 and not (tmp_path / "plain" / "path.png").exists()
+    assert (tmp_path / "switched" / "path.png").stat().st_size > 10_000 and not (
+        tmp_path / "plain" / "path.png"
+    ).exists()
 
 
 def test_the_path_figure_maps_h_onto_p_by_the_affine_fit():
@@ -69,12 +82,13 @@ def test_a_phases_world_changes_the_pictures_and_not_the_motor_draws():
 
 
 def test_adam_starts_over_with_a_learning_rate_that_decays_over_the_phase():
-    """The restarted phase's optimiser: lr at its first step, lr x lr_final_ratio after its 4 epochs (optax's closed form:
+    """The restarted phase's optimiser: lr at its first step, lr x lr_final_ratio after its 4 epochs (optax's closed
+    form:
     exponential decay by epochs), and a restart sets Adam's step count and moments to zero."""
     cfg = make_config({**TINY, "schedule": SWITCH})
     whole, phase = make_train(cfg), make_train(lifetime.segments(cfg)[1].optimiser)
     steps = whole.steps_per_epoch
-    assert float(whole.parts.schedule(4 * steps)) == pytest.approx(cfg.lr * cfg.lr_final_ratio ** 0.5)
+    assert float(whole.parts.schedule(4 * steps)) == pytest.approx(cfg.lr * cfg.lr_final_ratio**0.5)
     assert float(phase.parts.schedule(0)) == pytest.approx(cfg.lr)
     assert float(phase.parts.schedule(4 * steps)) == pytest.approx(cfg.lr * cfg.lr_final_ratio)
     from mjx_space.run import Program
@@ -86,8 +100,11 @@ def test_adam_starts_over_with_a_learning_rate_that_decays_over_the_phase():
     counts = [x for x in jax.tree.leaves(state.opt_state) if np.asarray(x).dtype == np.int32]
     assert all(np.all(np.asarray(c) == steps) for c in counts)
     fresh = prog.restart(state)
-    adam = [s for s in jax.tree.leaves(fresh.opt_state, is_leaf=lambda x: isinstance(x, optax.ScaleByAdamState))
-            if isinstance(s, optax.ScaleByAdamState)][0]
+    adam = [
+        s
+        for s in jax.tree.leaves(fresh.opt_state, is_leaf=lambda x: isinstance(x, optax.ScaleByAdamState))
+        if isinstance(s, optax.ScaleByAdamState)
+    ][0]
     assert np.all(np.asarray(adam.count) == 0)
     assert all(np.all(np.asarray(x) == 0) for x in jax.tree.leaves((adam.mu, adam.nu)))
     jax.tree.map(np.testing.assert_array_equal, fresh.params, state.params)
@@ -132,8 +149,12 @@ def test_a_bad_schedule_on_the_command_line_is_exit_2_and_nothing_written(tmp_pa
     path = tmp_path / "my.yaml"
     path.write_text(json.dumps({"experiments": {"bad": {**TINY, "schedule": BAD[2][0]}}}))
     out = tmp_path / "out"
-    done = subprocess.run([sys.executable, "-m", "mjx_space.sweep", "--experiment", "bad", "--config", str(path), "--out", str(out)],
-                          capture_output=True, text=True, timeout=300)
+    done = subprocess.run(
+        [sys.executable, "-m", "mjx_space.sweep", "--experiment", "bad", "--config", str(path), "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1 and "phase 2" in done.stderr
     assert not out.exists()
 
@@ -146,8 +167,19 @@ def test_resume_refuses_a_body_file_changed_since_its_checkpoints(tmp_path, monk
 
     xml = tmp_path / "arm.xml"
     shutil.copy(mjcf_path("package:mjx_space/bodies/vertical_arm.xml"), xml)
-    cfg = make_config({**TINY, "n_epochs": 4, "body": {"mjcf": str(xml), "sensor": "sensor", "joints": ["theta1", "theta2", "theta3"],
-                                                       "ranges": [[-2.5, 2.5], [-1, 1], [-1, 1]]}, "modes": ["nominal"]})
+    cfg = make_config(
+        {
+            **TINY,
+            "n_epochs": 4,
+            "body": {
+                "mjcf": str(xml),
+                "sensor": "sensor",
+                "joints": ["theta1", "theta2", "theta3"],
+                "ranges": [[-2.5, 2.5], [-1, 1], [-1, 1]],
+            },
+            "modes": ["nominal"],
+        }
+    )
     save = Checkpoints.save
 
     def stop(self, g, epoch, tree):
@@ -169,10 +201,17 @@ def test_a_lifetime_study_draws_h_through_the_switch_in_every_setting(tmp_path):
 
     from mjx_space.study import main as study_main
 
-    life = {"baseline": "tiny", "runs": 2, "settings": {
-        "same": {"schedule": [{"epochs": 4}, {"epochs": 4, "restart_lr": True}]},
-        "plain": {"schedule": SWITCH}},
-        "claims": [{"measure": "drift_D0", "a": "plain/nominal", "b": "same/nominal", "direction": "at_most", "margin": 1.25}]}
+    life = {
+        "baseline": "tiny",
+        "runs": 2,
+        "settings": {
+            "same": {"schedule": [{"epochs": 4}, {"epochs": 4, "restart_lr": True}]},
+            "plain": {"schedule": SWITCH},
+        },
+        "claims": [
+            {"measure": "drift_D0", "a": "plain/nominal", "b": "same/nominal", "direction": "at_most", "margin": 1.25}
+        ],
+    }
     path = tmp_path / "my.yaml"
     path.write_text(yaml.safe_dump({"experiments": {"tiny": {**TINY, "n_runs": 2}}, "studies": {"life": life}}))
     assert study_main(["life", "--config", str(path), "--out", str(tmp_path / "out"), "--no-progress"]) == 0

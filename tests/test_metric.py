@@ -19,7 +19,9 @@ def paper_D(h, p, alpha):
 
 
 def reference_D(h, p, alpha):
-    """The reference code's variant, transcribed: |dh - dq| over max dh only, the weight's distance over max dq, plain mean."""
+    """The reference code's variant, transcribed: |dh - dq| over max dh only, the weight's distance over max dq, plain
+    mean.
+    """
     x = np.c_[p, np.ones(len(p))]
     q = x @ np.linalg.lstsq(x, h, rcond=None)[0]
     dh, dq = pdist(h), pdist(q)
@@ -40,8 +42,9 @@ def test_matches_numpy(n, k, alpha, traced):
     np.testing.assert_allclose(float(wrap(dissimilarity)(h, p, alpha)), paper_D(h, p, alpha), rtol=2e-4)
     if not traced:
         np.testing.assert_allclose(float(dissimilarity_split(h, p, alpha)), paper_D(h, p, alpha), rtol=2e-4)
-    np.testing.assert_allclose(float(wrap(dissimilarity_reference_variant)(h, p, alpha)), reference_D(h, p, alpha),
-                               rtol=2e-4)
+    np.testing.assert_allclose(
+        float(wrap(dissimilarity_reference_variant)(h, p, alpha)), reference_D(h, p, alpha), rtol=2e-4
+    )
 
 
 def test_blocked_path_for_large_n_matches_numpy():

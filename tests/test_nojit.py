@@ -33,7 +33,9 @@ def test_sensor_position_without_jit():
 
 @pytest.mark.slow
 def test_explore_and_its_rendering_without_jit():
-    """The exploration renders every image it returns: its pixels under disable_jit are the compiled ones (to one level)."""
+    """The exploration renders every image it returns: its pixels under disable_jit are the compiled ones (to one
+    level).
+    """
     compiled, eager = both(lambda: explore(KEY, n_rooms=1, n_transitions=3, resolution=8)[1])
     for a, b in zip(jax.tree.leaves(compiled), jax.tree.leaves(eager)):
         if a.dtype == np.uint8:
@@ -44,8 +46,17 @@ def test_explore_and_its_rendering_without_jit():
 
 @pytest.mark.slow
 def test_a_training_chunk_and_the_metric_without_jit():
-    cfg = make_config({"n_rooms": 1, "n_transitions": 128, "n_epochs": 1, "batch_size": 128, "grid_n": 3, "n_alphas": 3,
-                       "precision": "float32"})  # bfloat16 rounds differently when products are fused
+    cfg = make_config(
+        {
+            "n_rooms": 1,
+            "n_transitions": 128,
+            "n_epochs": 1,
+            "batch_size": 128,
+            "grid_n": 3,
+            "n_alphas": 3,
+            "precision": "float32",
+        }
+    )  # bfloat16 rounds differently when products are fused
     t = make_train(cfg)
     data = synthetic(128)
     state = t.parts.init(KEY)

@@ -10,8 +10,11 @@ NOTEBOOKS = sorted((Path(__file__).parent.parent / "notebooks").glob("*.ipynb"))
 
 
 def _images(cell) -> int:
-    return sum(1 for o in cell.get("outputs", []) if o.output_type in ("display_data", "execute_result")
-               and "image/png" in o.get("data", {}))
+    return sum(
+        1
+        for o in cell.get("outputs", [])
+        if o.output_type in ("display_data", "execute_result") and "image/png" in o.get("data", {})
+    )
 
 
 def _drawing(cell) -> bool:
@@ -20,7 +23,7 @@ def _drawing(cell) -> bool:
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
 def test_committed_outputs(path):
-    """Committed with outputs (scripts/execute_notebooks.py): run in order, no error, a picture from every drawing cell."""
+    """Committed with outputs (scripts/execute_notebooks.py): run in order, no error, a picture from each plot."""
     nb = nbformat.read(path, as_version=4)
     code = [c for c in nb.cells if c.cell_type == "code"]
     counts = [c.get("execution_count") for c in code]

@@ -1,4 +1,5 @@
-"""The README's and docs/results.md's numbers are read back from the files they name, and no page states a difference not shown as equality.
+"""The README's and docs/results.md's numbers are read back from the files they name, and no page states a difference
+not shown as equality.
 
 Each expected row or phrase is computed here from the committed results (medians with numpy, flat
 counts from the singular values, the claims from `mjx_space.stats`, timings from the sweeps'
@@ -26,9 +27,23 @@ REFERENCE = json.loads((ROOT / "mjx_space" / "reference.json").read_text())
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
 
 # How pages once stated a difference that was not shown as if there were none; none of them may come back.
-AS_EQUALITY = ("no effect", "change no ", "changes nothing", "change nothing", "nothing significant", "no excess",
-               "not > ", "no difference", "nothing measurable", "nothing else moves", ": none (`", "| none", "is unchanged (",
-               "no measure moves", "no change of any measure")
+AS_EQUALITY = (
+    "no effect",
+    "change no ",
+    "changes nothing",
+    "change nothing",
+    "nothing significant",
+    "no excess",
+    "not > ",
+    "no difference",
+    "nothing measurable",
+    "nothing else moves",
+    ": none (`",
+    "| none",
+    "is unchanged (",
+    "no measure moves",
+    "no change of any measure",
+)
 
 
 def fmt_p(p: float) -> str:
@@ -51,8 +66,10 @@ def flat_count(runs: list[dict], mode: str) -> int:
 def wall_and_peak(log: Path) -> tuple[str, float]:
     """'1 h 40 min' and the peak RSS in GB from a `/usr/bin/time -v` log."""
     text = log.read_text()
-    h, m, s = (int(float(x)) for x in re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (\S+)", text)
-               .group(1).split(":"))
+    h, m, s = (
+        int(float(x))
+        for x in re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (\S+)", text).group(1).split(":")
+    )
     minutes = round(h * 60 + m + s / 60)
     kb = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", text).group(1))
     return f"{minutes // 60} h {minutes % 60} min", kb * 1024 / 1e9
@@ -64,11 +81,16 @@ def test_figure_2_table_is_results_paper():
     for mode in MODES:
         r = ref["medians"][mode]
         flat_ref = ref["flat"][mode]
-        row = (f"| {mode} | {np.median(d0[mode]):.4f} ({r['D0']:.4f}) | {np.median(d10[mode]):.4f} ({r['D10']:.4f}) | "
-               f"{flat_count(PAPER['runs'], mode)} of {d0[mode].size} ({flat_ref[0]} of {flat_ref[1]}) |")
+        row = (
+            f"| {mode} | {np.median(d0[mode]):.4f} ({r['D0']:.4f}) | {np.median(d10[mode]):.4f} ({r['D10']:.4f}) | "
+            f"{flat_count(PAPER['runs'], mode)} of {d0[mode].size} ({flat_ref[0]} of {flat_ref[1]}) |"
+        )
         assert row in README, row
-    worst = max(max(np.median(v[m]) / ref["medians"][m][k], ref["medians"][m][k] / np.median(v[m]))
-                for k, v in (("D0", d0), ("D10", d10)) for m in MODES)
+    worst = max(
+        max(np.median(v[m]) / ref["medians"][m][k], ref["medians"][m][k] / np.median(v[m]))
+        for k, v in (("D0", d0), ("D10", d10))
+        for m in MODES
+    )
     assert f"within {np.ceil(worst * 100) / 100:.2f}x of the reference's" in README
 
 
@@ -77,8 +99,10 @@ def test_claims_table_is_results_paper():
     for t in PAPER["tests"]:
         verdict = "yes" if t["p"] < 0.01 else f"not shown at {t['n']} runs"
         extra = f"; ratio of medians {t['ratio']:.2f}" if t["claim"] == "as_low_as" else ""
-        row = (f"| {claim_label(t)} | {t['median_a']:.4f}, {t['median_b']:.4f} | {verdict}, p = {fmt_p(t['p'])} "
-               f"({t['n_way']} of {t['n']} runs{extra}) |")
+        row = (
+            f"| {claim_label(t)} | {t['median_a']:.4f}, {t['median_b']:.4f} | {verdict}, p = {fmt_p(t['p'])} "
+            f"({t['n_way']} of {t['n']} runs{extra}) |"
+        )
         assert row in README, row
 
 
@@ -89,8 +113,10 @@ def test_the_readmes_times_and_sizes_are_their_logs():
     assert f"ran the paper's experiment in {wall} on two AMX Xeon cores (`docs/vector_width/paper_width512/`)" in README
     quick = (ROOT / "docs" / "quick" / "sweep.log").read_text()
     m, sec = re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (\d+):(\d+)", quick).groups()
-    assert f"{int(m)} min {int(sec)} s on two AVX2 EPYC cores" in README and "AMD EPYC" in json.loads(
-        (ROOT / "docs" / "quick" / "results.json").read_text())["cpu"]
+    assert (
+        f"{int(m)} min {int(sec)} s on two AVX2 EPYC cores" in README
+        and "AMD EPYC" in json.loads((ROOT / "docs" / "quick" / "results.json").read_text())["cpu"]
+    )
     speed = REFERENCE["speed"]
     assert f"({speed['render_paper_h']:g} h rendering, {speed['train_paper_h_90_trainings']:g} h training" in README
     assert round(speed["render_paper_h"] + speed["train_paper_h_90_trainings"]) == 12 and "about 12 hours" in README
@@ -104,8 +130,10 @@ def test_figure_2b_names_the_median_runs_it_draws():
     retrained = PAPER["median_runs_retrained"]
     off = max(abs(retrained["runs"][str(run)][mode]["D0"]["ratio"] - 1) for mode, run in chosen.items())
     cpu = {"AMD EPYC": "an EPYC"}.get(retrained["cpu"], retrained["cpu"])
-    assert (f"(runs {chosen['nominal']}, {chosen['static']}, {chosen['dynamic']}, retrained from their seeds on {cpu}: "
-            f"D0 within {np.ceil(off * 100):.0f}% of the recorded)") in README
+    assert (
+        f"(runs {chosen['nominal']}, {chosen['static']}, {chosen['dynamic']}, retrained from their seeds on {cpu}: "
+        f"D0 within {np.ceil(off * 100):.0f}% of the recorded)"
+    ) in README
     with np.load(ROOT / "results" / "paper" / "embedding_median.npz") as z:
         assert {m: int(z[f"run_{m}"]) for m in MODES} == chosen
 
@@ -119,7 +147,9 @@ def _paired(a: Path, b: Path, mode: str, key: str) -> tuple[np.ndarray, np.ndarr
 
 
 def test_the_defaults_tables_effects_are_the_ablations_and_sweeps():
-    """docs/reference.md's table of where our defaults follow the reference: its effects are the ablation's and the sweeps'."""
+    """docs/reference.md's table of where our defaults follow the reference: its effects are the ablation's and the
+    sweeps'.
+    """
     from scipy.stats import wilcoxon
 
     four_d = json.loads((ROOT / "results" / "paper_4d" / "results.json").read_text())
@@ -127,23 +157,40 @@ def test_the_defaults_tables_effects_are_the_ablations_and_sweeps():
     assert f"4-D: static D0 {s4:.4f} against {s5:.4f}" in REFERENCE_PAGE
     abl = Path("docs/ablation")
     x, y = _paired(abl / "no_look", abl / "defaults", "dynamic", "D0")
-    assert f"without the colours dynamic's D0 is {np.median(x) / np.median(y):.2f}x (medians; p = " \
-           f"{wilcoxon(x, y).pvalue:.2g})" in REFERENCE_PAGE
+    assert (
+        f"without the colours dynamic's D0 is {np.median(x) / np.median(y):.2f}x (medians; p = "
+        f"{wilcoxon(x, y).pvalue:.2g})" in REFERENCE_PAGE
+    )
     x, y = _paired(abl / "no_detail", abl / "defaults", "static", "D10")
-    assert f"static's D10 is lower in {np.sum(x < y)} of {x.size} ({np.median(x):.4f} against {np.median(y):.4f}, " \
-           f"p = {wilcoxon(x, y).pvalue:.2g})" in REFERENCE_PAGE
+    assert (
+        f"static's D10 is lower in {np.sum(x < y)} of {x.size} ({np.median(x):.4f} against {np.median(y):.4f}, "
+        f"p = {wilcoxon(x, y).pvalue:.2g})" in REFERENCE_PAGE
+    )
     ps = [wilcoxon(*_paired(abl / "no_shading", abl / "defaults", m, k)).pvalue for m in MODES for k in ("D0", "D10")]
     assert f"no change shown in 8 paired runs (every p >= {np.floor(min(ps) * 100) / 100:.2f}" in REFERENCE_PAGE
     x, y = _paired(abl / "static_base_room", abl / "defaults", "static", "D0")
-    assert f"static D0 {np.median(x):.4f} against {np.median(y):.4f}, not shown at {x.size} runs " \
-           f"(p = {wilcoxon(x, y).pvalue:.2g}" in REFERENCE_PAGE
+    assert (
+        f"static D0 {np.median(x):.4f} against {np.median(y):.4f}, not shown at {x.size} runs "
+        f"(p = {wilcoxon(x, y).pvalue:.2g}" in REFERENCE_PAGE
+    )
 
 
 def test_results_md_tables_are_what_against_reference_prints():
     """docs/results.md: its tables are the script's output on the committed sweeps, row for row."""
     page = (ROOT / "docs" / "results.md").read_text()
-    out = subprocess.run([sys.executable, str(ROOT / "scripts" / "against_reference.py"), "results/paper", "--before",
-                          "docs/paper_plain_look"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    out = subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "scripts" / "against_reference.py"),
+            "results/paper",
+            "--before",
+            "docs/paper_plain_look",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
     rows = [line for line in out.splitlines() if line.startswith("| ") and not line.startswith(("| mode |", "| claim"))]
     assert len(rows) >= 3 + 5 + 6
     missing = [row for row in rows if row not in page]
@@ -159,7 +206,8 @@ def test_no_page_states_a_difference_not_shown_as_none(page):
 
 def test_the_readmes_sizes_knob_defaults_and_projection_are_the_configs_and_files():
     """The README's smoke and quick sizes, its knobs table's defaults (read from `Config`), the EPYC's projected paper
-    sweep (the bench's file) and the smoke output's shape (what `python -m mjx_space.sweep --experiment smoke` prints)."""
+    sweep (the bench's file) and the smoke output's shape (what `python -m mjx_space.sweep --experiment smoke` prints).
+    """
     from mjx_space.config import Config, load_config
 
     smoke, quick, paper = load_config("smoke"), load_config("quick"), load_config("paper")
@@ -168,18 +216,27 @@ def test_the_readmes_sizes_knob_defaults_and_projection_are_the_configs_and_file
     assert f"`quick` ({quick.n_runs} runs x {len(quick.modes)}\nmodes, half the paper's data" in README
     assert f"`paper` ({paper.n_runs} runs x {len(paper.modes)} modes)" in README
     d = Config()
-    rows = {"`dim_h`": str(d.dim_h), "`modes`": f"[{', '.join(d.modes)}]", "`look`, `world`": f"{d.look}, {d.world}",
-            "`arm`, `lift`, `hop_z`, `body`": f"{d.arm}, {d.lift:g}, {d.hop_z:g}, {'none' if d.body is None else d.body}",
-            "`schedule`": "[]" if not d.schedule else "?"}
+    rows = {
+        "`dim_h`": str(d.dim_h),
+        "`modes`": f"[{', '.join(d.modes)}]",
+        "`look`, `world`": f"{d.look}, {d.world}",
+        "`arm`, `lift`, `hop_z`, `body`": f"{d.arm}, {d.lift:g}, {d.hop_z:g}, {'none' if d.body is None else d.body}",
+        "`schedule`": "[]" if not d.schedule else "?",
+    }
     for key, default in rows.items():
         assert f"| {key} | {default} |" in README, key
     projected = json.loads((ROOT / "docs" / "bench" / "epyc_2026-12-17" / "project_float32.json").read_text())
-    assert projected["precision"] == "float32" and f"about {projected['projected_s']['total'] / 3600:.1f} h (the bench's projection)" in README
+    assert (
+        projected["precision"] == "float32"
+        and f"about {projected['projected_s']['total'] / 3600:.1f} h (the bench's projection)" in README
+    )
     block = README.split("```text\n", 1)[1].split("```", 1)[0].splitlines()
-    assert block[0].startswith(f"smoke: 100%|") and f"{smoke.n_epochs}/{smoke.n_epochs}" in block[0]
+    assert block[0].startswith("smoke: 100%|") and f"{smoke.n_epochs}/{smoke.n_epochs}" in block[0]
     assert [line.split()[0] for line in block[2:5]] == list(smoke.modes)
-    assert [line[:28].strip() for line in block[6:11]] == [claim_label(t) for t in claim_tests(
-        [{"run": r, "mode": m, "D0": 1.0, "D10": 1.0} for r in range(2) for m in MODES])]
+    assert [line[:28].strip() for line in block[6:11]] == [
+        claim_label(t)
+        for t in claim_tests([{"run": r, "mode": m, "D0": 1.0, "D10": 1.0} for r in range(2) for m in MODES])
+    ]
 
 
 @pytest.mark.parametrize("prefix, study", [("- **Content**", "content_same_h"), ("- **Lifetime**", "content_lifetime")])
@@ -192,7 +249,9 @@ def test_the_readmes_content_lines_are_their_studys_reports(prefix, study):
     shown = sum(c["verdict"] == "shown" for c in tested)
     registered = len(json.loads((ROOT / "docs" / study / "registration.json").read_text())["claims"])
     so_far = " tested so far" if len(tested) < registered else ""
-    assert f"{shown} of the {len(tested)} registered claims{so_far} shown" in line and report["family_size"] == len(tested)
+    assert f"{shown} of the {len(tested)} registered claims{so_far} shown" in line and report["family_size"] == len(
+        tested
+    )
     for c in tested:
         if c["verdict"] == "not shown":
             world = c["a"].split("/")[0].replace("_", " ")

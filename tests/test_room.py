@@ -32,8 +32,13 @@ def test_sixteen_objects_one_per_cell_on_the_floor():
         assert len(cells) == 16
         assert np.all(np.abs(xy[:, None] - grid[None, :, None]).min(1) <= 0.3 + 1e-6)
         # every object rests on the floor: its lowest point is at z = 0
-        low = {"box": r.size[:, 2], "sphere": r.size[:, 0], "cylinder": r.size[:, 1],
-               "capsule": r.size[:, 0], "ellipsoid": r.size[:, 2]}
+        low = {
+            "box": r.size[:, 2],
+            "sphere": r.size[:, 0],
+            "cylinder": r.size[:, 1],
+            "capsule": r.size[:, 0],
+            "ellipsoid": r.size[:, 2],
+        }
         bottoms = np.array([r.centre[i, 2] - low[KINDS[SLOT_KIND[i]]][i] for i in range(N_SLOTS)])
         np.testing.assert_allclose(bottoms, 0.0, atol=1e-6)
 
@@ -57,8 +62,10 @@ CHECKER_LOOK = ms.Style(look="checker", texture_detail=0.0)
 
 @pytest.mark.slow
 def test_objects_drawn_with_replacement_count_as_binomials():
-    """Each room's 16 kinds drawn uniformly: a kind's count is Binomial(16, 1/5) (mean 3.2, variance 2.56) over rooms."""
-    rooms = jax.vmap(lambda k: ms.sample_room(k, ms.Style(objects="replacement")))(jax.random.split(jax.random.key(0), 400))
+    """Each room's 16 kinds drawn uniformly: a kind's count is Binomial(16, 1/5) (mean 3.2, variance 2.56)."""
+    rooms = jax.vmap(lambda k: ms.sample_room(k, ms.Style(objects="replacement")))(
+        jax.random.split(jax.random.key(0), 400)
+    )
     kind, active = np.asarray(rooms.kind), np.asarray(rooms.active)
     assert np.all(active.sum(1) == 16)
     counts = np.stack([((kind == k) & active).sum(1) for k in range(len(KINDS))], 1)
@@ -83,8 +90,13 @@ def albedo_at(room, surface_id: int, points: np.ndarray) -> np.ndarray:
     """The surface colour (before lighting) of a floor or wall at world points (n, 3)."""
     n = len(points)
     zero = jnp.zeros(n)
-    hit = Hit(zero, jnp.full(n, surface_id), tuple(jnp.asarray(points[:, i], jnp.float32) for i in range(3)),
-              (zero, zero, zero + 1), (zero, zero, zero))
+    hit = Hit(
+        zero,
+        jnp.full(n, surface_id),
+        tuple(jnp.asarray(points[:, i], jnp.float32) for i in range(3)),
+        (zero, zero, zero + 1),
+        (zero, zero, zero),
+    )
     return np.stack([np.asarray(c) for c in _albedo(room, hit)], -1)
 
 
@@ -147,7 +159,7 @@ def test_reference_look_spans_the_reference_brightness_ranges():
 
 @pytest.mark.parametrize("surface, amplitude", [(FLOOR_ID, 0.14), (WALL_IDS[2], 0.25)])
 def test_fine_detail_is_fixed_in_the_world_uniform_and_of_the_asked_amplitude(surface, amplitude):
-    """The detail's gain is uniform in 1 +- amplitude per 2 cm cell: constant inside a cell, independent between cells."""
+    """The detail's gain is uniform in 1 +- amplitude per 2 cm cell: constant in a cell, independent between cells."""
     rng = np.random.default_rng(2)
     n = 20000
     i, k = rng.integers(-170, 170, n), rng.integers(1, 99, n)
@@ -173,12 +185,22 @@ def test_fine_detail_is_fixed_in_the_world_uniform_and_of_the_asked_amplitude(su
 def test_style_changes_only_the_look():
     """The same key gives the same objects whatever the style; bad styles are refused in one line."""
     a = ms.sample_room(jax.random.key(4))
-    for style in (PLAIN_LOOK, CHECKER_LOOK, ms.Style(shading="phong"), ms.Style(texture_detail=2.0)):  # objects: balanced
+    for style in (
+        PLAIN_LOOK,
+        CHECKER_LOOK,
+        ms.Style(shading="phong"),
+        ms.Style(texture_detail=2.0),
+    ):  # objects: balanced
         b = ms.sample_room(jax.random.key(4), style)
         for field in ("active", "centre", "yaw", "size", "colour", "floor_tile", "wall_panel"):
             np.testing.assert_array_equal(getattr(a, field), getattr(b, field))
-    for bad, match in ((dict(look="marble"), "look"), (dict(shading="flat"), "shading"), (dict(objects="some"), "objects"),
-                       (dict(texture_detail=-1.0), "texture_detail"), (dict(texture_detail=5.0), "texture_detail")):
+    for bad, match in (
+        (dict(look="marble"), "look"),
+        (dict(shading="flat"), "shading"),
+        (dict(objects="some"), "objects"),
+        (dict(texture_detail=-1.0), "texture_detail"),
+        (dict(texture_detail=5.0), "texture_detail"),
+    ):
         with pytest.raises(ValueError, match=match):
             ms.Style(**bad)
     with pytest.raises(ValueError, match="style"):

@@ -22,7 +22,7 @@ BASE = RNG.uniform(-1.5, 1.5, (300, 2))
 
 
 def study_copy(tmp_path, base: str, name: str):
-    """The committed dim_planar and BASE (docs/dimension/) copied into tmp_path, and BASE once more as NAME, to doctor."""
+    """The committed dim_planar and BASE (docs/dimension/) copied into tmp_path, and BASE again as NAME, to doctor."""
     import shutil
 
     for setting in ("dim_planar", base):
@@ -61,9 +61,14 @@ def test_the_vertical_arm_follows_its_closed_form_and_its_distractor_moves_nothi
         ms.sensor_pose(M, BASE, body)
 
 
-@pytest.mark.parametrize("body, joints", [(Body(), ("theta1", "theta2", "theta3")),
-                                          (Body(arm="vertical"), ("theta1", "theta2", "theta3")),
-                                          (Body(n_distractors=0, lift=0.3), ("theta1", "theta2", "theta3", "lift"))])
+@pytest.mark.parametrize(
+    "body, joints",
+    [
+        (Body(), ("theta1", "theta2", "theta3")),
+        (Body(arm="vertical"), ("theta1", "theta2", "theta3")),
+        (Body(n_distractors=0, lift=0.3), ("theta1", "theta2", "theta3", "lift")),
+    ],
+)
 def test_a_body_written_as_mjcf_and_read_back_gives_its_positions(tmp_path, body, joints):
     """body_xml's file as `body: {mjcf, sensor, joints}`: the same positions to float32 rounding (the file's ranges: the
     hinges unlimited (+-pi), the pitches' and the lift's as written)."""
@@ -78,8 +83,10 @@ def test_a_body_written_as_mjcf_and_read_back_gives_its_positions(tmp_path, body
 
 
 def test_dim_vertical_arcs_body_is_the_vertical_arm_with_its_yaw_short_of_a_turn():
-    """The shipped MJCF of dim_vertical_arc (the package's bodies/vertical_arm.xml, read with the experiment's ranges) puts
-    the sensor where the vertical arm's closed form does with the yaw 2.5 m_1 instead of pi m_1, with the same 4 motors."""
+    """The shipped MJCF of dim_vertical_arc (the package's bodies/vertical_arm.xml, read with the experiment's ranges)
+    puts
+    the sensor where the vertical arm's closed form does with the yaw 2.5 m_1 instead of pi m_1, with the same 4 motors.
+    """
     from mjx_space.config import PACKAGE_FILE, load_config
 
     cfg, paired = (load_config(name, path=PACKAGE_FILE).model_dump() for name in ("dim_vertical_arc", "dim_vertical"))
@@ -97,11 +104,15 @@ def test_an_exploration_in_3d_renders_from_the_bodys_pose_and_a_flying_base_from
     room = jax.tree.map(lambda x: x[0], rooms)
     assert data.p_t.shape == (3, 24, 3) and data.base_t.shape == (3, 24, 3)
     z_base = np.asarray(data.base_t[..., 2])
-    assert np.all(z_base[1] == 0) and np.abs(z_base[0]).max() > 0.05 and np.abs(z_base).max() <= 0.15  # static on the floor
+    assert (
+        np.all(z_base[1] == 0) and np.abs(z_base[0]).max() > 0.05 and np.abs(z_base).max() <= 0.15
+    )  # static on the floor
     np.testing.assert_array_equal(data.base_t[0], data.base_tp1[0])  # nominal: one hop for both
     assert np.all(data.base_t[2, :, 2] != data.base_tp1[2, :, 2])  # dynamic: another height at t+1
     for mode in range(3):
-        pose = ms.SensorPose(data.p_t[mode, :, :2] + data.base_t[mode, :, :2], data.p_t[mode, :, 2] + data.base_t[mode, :, 2])
+        pose = ms.SensorPose(
+            data.p_t[mode, :, :2] + data.base_t[mode, :, :2], data.p_t[mode, :, 2] + data.base_t[mode, :, 2]
+        )
         np.testing.assert_array_equal(np.asarray(ms.render(room, pose)).reshape(24, -1), data.s_t[mode])
     _, flat = explore(jax.random.PRNGKey(3), 1, 24, body=body)
     np.testing.assert_array_equal(flat.m_t, data.m_t)  # the heights have their own key: the motor draws stay
@@ -109,7 +120,9 @@ def test_an_exploration_in_3d_renders_from_the_bodys_pose_and_a_flying_base_from
 
 
 def test_beyond_50000_states_the_grid_is_a_balanced_sobol_set():
-    """7^6 states would be 117,649: 4096 scrambled Sobol' points instead, each coordinate's 8 equal bins holding 512 exactly."""
+    """7^6 states would be 117,649: 4096 scrambled Sobol' points instead, each coordinate's 8 equal bins holding 512
+    exactly.
+    """
     g = np.asarray(motor_grid(7, 6))
     assert g.shape == (QMC_POINTS, 6) and np.all(np.abs(g) <= 1)
     for k in range(6):
@@ -138,32 +151,53 @@ def test_a_workspace_that_leaves_the_room_is_refused_with_its_share(tmp_path):
         check_body(Body(n_distractors=0, lift=0.3), motor_grid(4, 4), 1.5, hop_z=0.2)
 
 
-BAD = '<mujoco><worldbody><body name="b" pos="0 0 1.5"><joint name="ball" type="ball"/><joint name="slide" type="slide"/>' \
-      '<geom size="0.1"/><site name="s"/></body></worldbody></mujoco>'
+BAD = (
+    '<mujoco><worldbody><body name="b" pos="0 0 1.5"><joint name="ball" type="ball"/><joint name="slide" type="slide"/>'
+    '<geom size="0.1"/><site name="s"/></body></worldbody></mujoco>'
+)
 
 
-@pytest.mark.parametrize("body, needle", [
-    ("{mjcf: missing.xml, sensor: s, joints: [j]}", "missing.xml: no such file"),
-    ("{mjcf: bad.xml, sensor: nowhere, joints: [slide]}", "sensor 'nowhere' is neither a site nor a body"),
-    ("{mjcf: bad.xml, sensor: s, joints: [elbow]}", "joint 'elbow' is not in"),
-    ("{mjcf: bad.xml, sensor: s, joints: [ball]}", "joint 'ball' is a ball joint"),
-    ("{mjcf: bad.xml, sensor: s, joints: [slide]}", "slide joint 'slide' has no range"),
-    ("{mjcf: broken.xml, sensor: s, joints: [slide]}", "MuJoCo cannot read it"),
-    ("{mjcf: bad.xml, sensor: s, joints: [slide], ranges: [[-0.1, 0.1]], height: 1.0}", "100.0% of the evaluation grid"),
-    ("{mjcf: bad.xml, sensor: nowhere, joints: [slide]}", "(sites: s; bodies: b)"),
-    ("{mjcf: broken.xml, sensor: s, joints: [slide]}", "Line number=1"),
-    ("{mjcf: bad.xml, sensor: s, joints: [slide, slide], ranges: [[-0.1, 0.1], [-0.1, 0.1]]}", "joint 'slide' is listed twice"),
-    ("{mjcf: massless.xml, sensor: s, joints: [yaw]}", "MuJoCo cannot compile it (Error: mass and inertia of moving bodies must be larger than mjMINVAL; Element name 'arm', id 1, line 1)"),
-    ("{mjcf: mesh.xml, sensor: s, joints: [yaw]}", "MuJoCo cannot"),
-])
+@pytest.mark.parametrize(
+    "body, needle",
+    [
+        ("{mjcf: missing.xml, sensor: s, joints: [j]}", "missing.xml: no such file"),
+        ("{mjcf: bad.xml, sensor: nowhere, joints: [slide]}", "sensor 'nowhere' is neither a site nor a body"),
+        ("{mjcf: bad.xml, sensor: s, joints: [elbow]}", "joint 'elbow' is not in"),
+        ("{mjcf: bad.xml, sensor: s, joints: [ball]}", "joint 'ball' is a ball joint"),
+        ("{mjcf: bad.xml, sensor: s, joints: [slide]}", "slide joint 'slide' has no range"),
+        ("{mjcf: broken.xml, sensor: s, joints: [slide]}", "MuJoCo cannot read it"),
+        (
+            "{mjcf: bad.xml, sensor: s, joints: [slide], ranges: [[-0.1, 0.1]], height: 1.0}",
+            "100.0% of the evaluation grid",
+        ),
+        ("{mjcf: bad.xml, sensor: nowhere, joints: [slide]}", "(sites: s; bodies: b)"),
+        ("{mjcf: broken.xml, sensor: s, joints: [slide]}", "Line number=1"),
+        (
+            "{mjcf: bad.xml, sensor: s, joints: [slide, slide], ranges: [[-0.1, 0.1], [-0.1, 0.1]]}",
+            "joint 'slide' is listed twice",
+        ),
+        (
+            "{mjcf: massless.xml, sensor: s, joints: [yaw]}",
+            (
+                "MuJoCo cannot compile it (Error: mass and inertia of moving bodies must be larger than mjMINVAL;"
+                " Element name 'arm', id 1, line 1)"
+            ),
+        ),
+        ("{mjcf: mesh.xml, sensor: s, joints: [yaw]}", "MuJoCo cannot"),
+    ],
+)
 def test_bad_mjcf_bodies_one_line_exit_2_nothing_written(tmp_path, capsys, monkeypatch, body, needle):
     code, err = _sweep_with_body(tmp_path, capsys, monkeypatch, body)
     assert code == 2 and len(err.splitlines()) == 1 and needle in err, err
     assert not (tmp_path / "out").exists()
 
 
-def test_a_joint_that_never_moves_the_sensor_is_a_named_warning_and_the_body_passes_its_check(tmp_path, capsys, monkeypatch):
-    code, err = _sweep_with_body(tmp_path, capsys, monkeypatch, "{mjcf: still.xml, sensor: s, joints: [yaw, tip]}", "--check")
+def test_a_joint_that_never_moves_the_sensor_is_a_named_warning_and_the_body_passes_its_check(
+    tmp_path, capsys, monkeypatch
+):
+    code, err = _sweep_with_body(
+        tmp_path, capsys, monkeypatch, "{mjcf: still.xml, sensor: s, joints: [yaw, tip]}", "--check"
+    )
     assert code == 0 and not (tmp_path / "out").exists(), err
     warned = [line for line in err.splitlines() if line.startswith("warning:")]
     assert len(warned) == 1 and "joint 'tip' does not move the sensor 's'" in warned[0] and "yaw" not in warned[0], err
@@ -174,20 +208,31 @@ def _sweep_with_body(tmp_path, capsys, monkeypatch, body: str, *flags: str) -> t
     monkeypatch.chdir(tmp_path)
     (tmp_path / "bad.xml").write_text(BAD)
     (tmp_path / "broken.xml").write_text("<mujoco><worldbody><body>")
-    arm = '<body name="arm" pos="0 0 1.5"><joint name="yaw" axis="0 0 1"/>{geom}<site name="s" pos="0.5 0 0"/>{tip}</body>'
+    arm = (
+        '<body name="arm" pos="0 0 1.5"><joint name="yaw" axis="0 0 1"/>{geom}<site name="s" pos="0.5 0'
+        ' 0"/>{tip}</body>'
+    )
     tip = '<body name="tip" pos="0.5 0 0"><joint name="tip" axis="0 0 1"/><geom size="0.05"/></body>'
-    for name, geom, extra, child in (("massless", "", "", ""), ("mesh", '<geom type="mesh" mesh="m"/>',
-                                     '<asset><mesh name="m" file="nothere.stl"/></asset>', ""),
-                                    ("still", '<geom size="0.1"/>', "", tip)):
-        (tmp_path / f"{name}.xml").write_text(f"<mujoco>{extra}<worldbody>{arm.format(geom=geom, tip=child)}</worldbody></mujoco>")
-    (tmp_path / "e.yaml").write_text(f"experiments:\n  tiny:\n    n_runs: 1\n    n_rooms: 1\n    n_transitions: 64\n    n_epochs: 1\n"
-                                     f"    batch_size: 32\n    grid_n: 3\n    body: {body}\n")
+    for name, geom, extra, child in (
+        ("massless", "", "", ""),
+        ("mesh", '<geom type="mesh" mesh="m"/>', '<asset><mesh name="m" file="nothere.stl"/></asset>', ""),
+        ("still", '<geom size="0.1"/>', "", tip),
+    ):
+        (tmp_path / f"{name}.xml").write_text(
+            f"<mujoco>{extra}<worldbody>{arm.format(geom=geom, tip=child)}</worldbody></mujoco>"
+        )
+    (tmp_path / "e.yaml").write_text(
+        "experiments:\n  tiny:\n    n_runs: 1\n    n_rooms: 1\n    n_transitions: 64\n    n_epochs: 1\n"
+        f"    batch_size: 32\n    grid_n: 3\n    body: {body}\n"
+    )
     code = main(["--experiment", "tiny", "--config", "e.yaml", "--out", "out", "--no-progress", *flags])
     return code, capsys.readouterr().err.strip()
 
 
 def test_twonn_finds_the_dimension_of_uniform_points_and_none_on_a_lattice():
-    """scripts/twonn.py (the check behind docs/dimension.md's TwoNN paragraph): d of uniform points in a flat subspace, spread over 5 seeds."""
+    """scripts/twonn.py (the check behind docs/dimension.md's TwoNN paragraph): d of uniform points in a flat subspace,
+    spread over 5 seeds.
+    """
     import importlib.util
     from pathlib import Path
 
@@ -204,7 +249,9 @@ def test_twonn_finds_the_dimension_of_uniform_points_and_none_on_a_lattice():
 
 def test_hs_directions_past_the_second_are_told_apart_as_space_bend_or_neither():
     """shape.directions() and shape.split(): on closed-form h, a bowl over the plane is a bend (affine R^2 0, cubic 1,
-    sv ratio sqrt(0.25 var(x^2 + y^2) / var(x))), a scaled height a direction of space, independent noise neither (its bounds: 10x and 2x the largest of 50 seeds, 0.0021 and 0.028)."""
+    sv ratio sqrt(0.25 var(x^2 + y^2) / var(x))), a scaled height a direction of space, independent noise neither (its
+    bounds: 10x and 2x the largest of 50 seeds, 0.0021 and 0.028).
+    """
     from mjx_space import shape as dimension
 
     rng = np.random.default_rng(1)
@@ -234,7 +281,8 @@ def test_hs_directions_past_the_second_are_told_apart_as_space_bend_or_neither()
 
 def test_the_first_motors_circle_is_measured_closed_open_or_absent():
     """shape.wrap(): h = p closes the circle (gap 0, D0 0); h the first motor's value unrolled opens it,
-    gap 2 over the median pair distance 2/3 of 7 x 2 states (pairs at 0..6 steps of 1/3: 7, 24, 20, 16, 12, 8, 4); a body
+    gap 2 over the median pair distance 2/3 of 7 x 2 states (pairs at 0..6 steps of 1/3: 7, 24, 20, 16, 12, 8, 4); a
+    body
     whose ends do not meet has no circle."""
     from mjx_space import shape as dimension
 
@@ -257,8 +305,10 @@ def dimension_report(folder: Path) -> dict:
 
 
 def test_an_arc_setting_is_paired_with_its_full_turn_one(tmp_path):
-    """The dimension study pairs dim_vertical_arc with dim_vertical run by run: here the committed dim_vertical with every D
-    halved and every affine R^2 raised by 0.01 stands for the arc, so each D is half the full turn's in 10 of 10 runs."""
+    """The dimension study pairs dim_vertical_arc with dim_vertical run by run: here the committed dim_vertical with
+    every D
+    halved and every affine R^2 raised by 0.01 stands for the arc, so each D is half the full turn's in 10 of 10 runs.
+    """
     import json
 
     arc = study_copy(tmp_path, "dim_vertical", "dim_vertical_arc")
@@ -275,15 +325,19 @@ def test_an_arc_setting_is_paired_with_its_full_turn_one(tmp_path):
     for mode in ("nominal", "static", "dynamic"):
         for measure in ("D0", "D10"):
             t = by[f"{measure} dim_vertical_arc/{mode} < dim_vertical/{mode}"]
-            assert t["ratio"] == pytest.approx(0.5) and t["n_way"] == 10 and t["p"] == pytest.approx(2.0 ** -10)
+            assert t["ratio"] == pytest.approx(0.5) and t["n_way"] == 10 and t["p"] == pytest.approx(2.0**-10)
         t = by[f"r2_h_affine dim_vertical_arc/{mode} > dim_vertical/{mode}"]
-        assert t["n_way"] == 10 and t["p"] == pytest.approx(2.0 ** -10)
-    assert by["D0 dim_vertical_arc/nominal < dim_vertical/nominal"]["registration"].startswith("exploratory: no registration")
+        assert t["n_way"] == 10 and t["p"] == pytest.approx(2.0**-10)
+    assert by["D0 dim_vertical_arc/nominal < dim_vertical/nominal"]["registration"].startswith(
+        "exploratory: no registration"
+    )
 
 
 def test_a_flying_setting_is_paired_with_the_lifts(tmp_path):
-    """The dimension study pairs dim_flying with dim_lift run by run: the committed dim_lift with nominal's third singular
-    value doubled and its D halved stands for the flying base, so each goes the flying base's way in 10 of 10 runs; static
+    """The dimension study pairs dim_flying with dim_lift run by run: the committed dim_lift with nominal's third
+    singular
+    value doubled and its D halved stands for the flying base, so each goes the flying base's way in 10 of 10 runs;
+    static
     (the same runs in both) ties in every run and is not tested."""
     import json
 
@@ -296,15 +350,19 @@ def test_a_flying_setting_is_paired_with_the_lifts(tmp_path):
     (fly / "results.json").write_text(json.dumps(res))
     by = dimension_report(tmp_path)
     t = by["sv3_sv2 dim_flying/nominal > dim_lift/nominal"]
-    assert t["ratio"] == pytest.approx(2.0) and t["n_way"] == 10 and t["p"] == pytest.approx(2.0 ** -10)
+    assert t["ratio"] == pytest.approx(2.0) and t["n_way"] == 10 and t["p"] == pytest.approx(2.0**-10)
     for measure in ("D0", "D10"):
         t = by[f"{measure} dim_flying/nominal < dim_lift/nominal"]
-        assert t["ratio"] == pytest.approx(0.5) and t["n_way"] == 10 and t["p"] == pytest.approx(2.0 ** -10)
-        assert by[f"{measure} dim_flying/static < dim_lift/static"]["verdict"] == "exploratory; cannot be shown at 0 pairs"
+        assert t["ratio"] == pytest.approx(0.5) and t["n_way"] == 10 and t["p"] == pytest.approx(2.0**-10)
+        assert (
+            by[f"{measure} dim_flying/static < dim_lift/static"]["verdict"] == "exploratory; cannot be shown at 0 pairs"
+        )
 
 
 def test_an_h_of_five_dimensions_is_drawn_on_its_first_three_principal_axes():
-    """plots.embedding_figure: a 5-D h whose variance lies in coordinates 3-5 shows those, not its first three coordinates."""
+    """plots.embedding_figure: a 5-D h whose variance lies in coordinates 3-5 shows those, not its first three
+    coordinates.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -313,8 +371,11 @@ def test_an_h_of_five_dimensions_is_drawn_on_its_first_three_principal_axes():
     axis = np.linspace(-1, 1, 5)
     p = np.stack(np.meshgrid(axis, axis, axis), -1).reshape(-1, 3)
     h = np.c_[np.zeros((len(p), 2)), 3 * p[:, 0], 2 * p[:, 1], p[:, 2]]
-    results = {"experiment": "t", "config": {"modes": ["nominal"]},
-               "runs": [{"run": 0, "mode": "nominal", "D0": 0.1, "D10": 0.01, "sv_h": [3.0, 2.0, 1.0, 0.01, 0.01]}]}
+    results = {
+        "experiment": "t",
+        "config": {"modes": ["nominal"]},
+        "runs": [{"run": 0, "mode": "nominal", "D0": 0.1, "D10": 0.01, "sv_h": [3.0, 2.0, 1.0, 0.01, 0.01]}],
+    }
     fig = plots.embedding_figure(results, {"p": p, "nominal": h, "q_nominal": h, "run_nominal": np.asarray(0)})
     drawn = np.stack(fig.axes[0].collections[1]._offsets3d, -1)
     centred = h - h.mean(0)

@@ -14,7 +14,9 @@ def runs_from(values: dict[str, list[float]]) -> list[dict]:
 def test_pairs_by_run_and_tests_each_claim():
     rng = np.random.default_rng(0)
     base = rng.uniform(0.1, 0.2, 12)
-    runs = runs_from({"nominal": list(base - 0.05), "static": list(base), "dynamic": list(base + 0.02 * rng.random(12))})
+    runs = runs_from(
+        {"nominal": list(base - 0.05), "static": list(base), "dynamic": list(base + 0.02 * rng.random(12))}
+    )
     rng.shuffle(runs)
     tests = claim_tests(runs)
     assert [(t["measure"], t["a"], t["b"], t["claim"]) for t in tests] == list(CLAIMS)
@@ -24,18 +26,20 @@ def test_pairs_by_run_and_tests_each_claim():
     assert first["p"] == wilcoxon(base - 0.05, base, alternative="less").pvalue and first["p"] < 0.001
     assert first["median_diff"] == np.median(x - y)
     assert first["holds"] is True
-    as_low = tests[-1]  # D10 nominal <= 1.25 x static: every run's nominal / static is 0.5-0.75, so 12 of 12 go the claim's way
+    as_low = tests[
+        -1
+    ]  # D10 nominal <= 1.25 x static: every run's nominal / static is 0.5-0.75, so 12 of 12 go the claim's way
     assert as_low["claim"] == "as_low_as" and as_low["margin"] == MARGIN == 1.25
-    assert as_low["n_way"] == 12 and as_low["p"] == pytest.approx(0.5 ** 12) and as_low["holds"] is True
+    assert as_low["n_way"] == 12 and as_low["p"] == pytest.approx(0.5**12) and as_low["holds"] is True
     assert as_low["ratio"] == pytest.approx(np.median(x) / np.median(y))
 
 
 def test_as_low_as_is_a_non_inferiority_test_with_its_margin():
-    """A ratio just under the margin in every run is shown; a ratio of 1.2 in half the runs and 1.3 in the rest is not."""
+    """A ratio under the margin in each run is shown; a ratio of 1.2 in half the runs and 1.3 in the rest is not."""
     rng = np.random.default_rng(1)
     base = rng.uniform(0.1, 0.2, 10)
     under = claim_tests(runs_from({"nominal": list(base * 1.2), "static": list(base)}))[-1]
-    assert under["p"] == pytest.approx(0.5 ** 10) and under["holds"] is True and verdict(under) == "yes"
+    assert under["p"] == pytest.approx(0.5**10) and under["holds"] is True and verdict(under) == "yes"
     ratio = np.where(np.arange(10) % 2 == 0, 1.2, 1.3) * np.exp(rng.normal(0, 0.001, 10))
     mixed = claim_tests(runs_from({"nominal": list(base * ratio), "static": list(base)}))[-1]
     assert mixed["p"] == pytest.approx(wilcoxon(np.log(ratio) - np.log(1.25), alternative="less").pvalue)
@@ -60,7 +64,8 @@ def test_missing_modes_are_skipped():
 
 
 def test_report_only_rederives_a_sweeps_tests_keeps_what_they_replace_and_is_idempotent(tmp_path, capsys):
-    """An old results.json (a retired 'not greater' test) gets today's claims, scipy's p, the date and the replaced tests;
+    """An old results.json (a retired 'not greater' test) gets today's claims, scipy's p, the date and the replaced
+    tests;
     its sweep.log a dated section; a second pass writes nothing."""
     import json
 
@@ -68,8 +73,20 @@ def test_report_only_rederives_a_sweeps_tests_keeps_what_they_replace_and_is_ide
 
     rng = np.random.default_rng(2)
     base = rng.uniform(0.1, 0.2, 10)
-    runs = runs_from({"nominal": list(base * 0.5), "static": list(base), "dynamic": list(base * 1.5 + 0.01 * rng.random(10))})
-    old = [{"measure": "D10", "a": "nominal", "b": "static", "claim": "not_greater", "alternative": "greater", "n": 10, "p": 0.99}]
+    runs = runs_from(
+        {"nominal": list(base * 0.5), "static": list(base), "dynamic": list(base * 1.5 + 0.01 * rng.random(10))}
+    )
+    old = [
+        {
+            "measure": "D10",
+            "a": "nominal",
+            "b": "static",
+            "claim": "not_greater",
+            "alternative": "greater",
+            "n": 10,
+            "p": 0.99,
+        }
+    ]
     (tmp_path / "results.json").write_text(json.dumps({"runs": runs, "tests": old}))
     (tmp_path / "sweep.log").write_text("D10 nominal not > static ... no excess\n")
     assert main(["--out", str(tmp_path), "--report-only"]) == 0

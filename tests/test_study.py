@@ -1,5 +1,7 @@
-"""`python -m mjx_space.study`: a bad study is one line and exit 2 before anything runs; claims are registered before the
-first run and a claim changed later is exploratory; a study on a local Dask cluster of two single-device worker processes
+"""`python -m mjx_space.study`: a bad study is one line and exit 2 before anything runs; claims are registered before
+the
+first run and a claim changed later is exploratory; a study on a local Dask cluster of two single-device worker
+processes
 gives bit for bit the local runner's numbers with one device, a worker killed (SIGKILL) mid-run included."""
 
 import json
@@ -17,16 +19,32 @@ import yaml
 from mjx_space import studies
 from mjx_space.study import main as study_main
 
-TINY = {"n_runs": 2, "n_rooms": 2, "n_transitions": 128, "n_epochs": 2, "batch_size": 64, "chunk_epochs": 1,
-        "grid_n": 3, "n_alphas": 3, "precision": "float32"}
-CLAIMS = [{"measure": "D0", "a": "h4/nominal", "b": "default/nominal", "direction": "at_most", "margin": 1.25},
-          {"measure": "D0", "setting": "all", "a": "nominal", "b": "dynamic", "direction": "less"}]
+TINY = {
+    "n_runs": 2,
+    "n_rooms": 2,
+    "n_transitions": 128,
+    "n_epochs": 2,
+    "batch_size": 64,
+    "chunk_epochs": 1,
+    "grid_n": 3,
+    "n_alphas": 3,
+    "precision": "float32",
+}
+CLAIMS = [
+    {"measure": "D0", "a": "h4/nominal", "b": "default/nominal", "direction": "at_most", "margin": 1.25},
+    {"measure": "D0", "setting": "all", "a": "nominal", "b": "dynamic", "direction": "less"},
+]
 
 
 def study_file(tmp_path: Path, **changes) -> Path:
     """A user's experiments file with one tiny study, `demo`, changed by `changes` (None removes a key)."""
-    demo = {"baseline": "tiny", "runs": 2, "settings": {"default": {}, "h4": {"dim_h": 4}}, "claims": CLAIMS,
-            "explore": [{"measure": "sv3_sv2", "a": "h4/nominal", "b": "default/nominal", "direction": "greater"}]}
+    demo = {
+        "baseline": "tiny",
+        "runs": 2,
+        "settings": {"default": {}, "h4": {"dim_h": 4}},
+        "claims": CLAIMS,
+        "explore": [{"measure": "sv3_sv2", "a": "h4/nominal", "b": "default/nominal", "direction": "greater"}],
+    }
     for k, v in changes.items():
         demo.pop(k) if v is None else demo.__setitem__(k, v)
     path = tmp_path / "my.yaml"
@@ -39,11 +57,26 @@ def run(*args: str) -> subprocess.CompletedProcess:
 
 
 BAD = [
-    ({"claims": [{"measure": "D7", "a": "h4/nominal", "b": "default/nominal", "direction": "less"}]}, "unknown measure 'D7'"),
-    ({"claims": [{"measure": "D0", "a": "h5/nominal", "b": "default/nominal", "direction": "less"}]}, "no setting 'h5'"),
-    ({"claims": [{"measure": "D0", "a": "h4/sideways", "b": "default/nominal", "direction": "less"}]}, "no mode 'sideways'"),
-    ({"claims": [{"measure": "D0", "a": "h4/nominal", "b": "default/nominal", "direction": "at_most"}]}, "needs margin"),
-    ({"claims": [{"measure": "D0", "a": "h4/nominal", "b": "default/nominal", "direction": "equal"}]}, "direction must be"),
+    (
+        {"claims": [{"measure": "D7", "a": "h4/nominal", "b": "default/nominal", "direction": "less"}]},
+        "unknown measure 'D7'",
+    ),
+    (
+        {"claims": [{"measure": "D0", "a": "h5/nominal", "b": "default/nominal", "direction": "less"}]},
+        "no setting 'h5'",
+    ),
+    (
+        {"claims": [{"measure": "D0", "a": "h4/sideways", "b": "default/nominal", "direction": "less"}]},
+        "no mode 'sideways'",
+    ),
+    (
+        {"claims": [{"measure": "D0", "a": "h4/nominal", "b": "default/nominal", "direction": "at_most"}]},
+        "needs margin",
+    ),
+    (
+        {"claims": [{"measure": "D0", "a": "h4/nominal", "b": "default/nominal", "direction": "equal"}]},
+        "direction must be",
+    ),
     ({"claims": [{"measure": "D0", "a": "nominal", "b": "default/nominal", "direction": "less"}]}, "names no setting"),
     ({"settings": {"default": {}, "h4": {"dim_h": 4, "seed": 3}}}, "cannot pair: seed 3"),
     ({"settings": {"default": {}, "h4": {"dim_h": 4, "n_runs": 3}}}, "cannot pair"),
@@ -68,9 +101,17 @@ def test_check_passes_every_setting_or_names_the_one_that_fails_and_writes_nothi
     assert study_main(["demo", "--config", str(path), "--out", str(tmp_path / "out"), "--check"]) == 0
     out = capsys.readouterr().out.splitlines()
     assert [line.split(":")[1].strip() for line in out[:2]] == ["default", "h4"] and "nothing was written" in out[-1]
-    (tmp_path / "low.xml").write_text('<mujoco><worldbody><body name="b"><joint name="slide" type="slide"/><geom size="0.1"/>'
-                                      '<site name="s"/></body></worldbody></mujoco>')
-    low = {"mjcf": str(tmp_path / "low.xml"), "sensor": "s", "joints": ["slide"], "ranges": [[-0.1, 0.1]], "height": 0.1}
+    (tmp_path / "low.xml").write_text(
+        '<mujoco><worldbody><body name="b"><joint name="slide" type="slide"/><geom size="0.1"/>'
+        '<site name="s"/></body></worldbody></mujoco>'
+    )
+    low = {
+        "mjcf": str(tmp_path / "low.xml"),
+        "sensor": "s",
+        "joints": ["slide"],
+        "ranges": [[-0.1, 0.1]],
+        "height": 0.1,
+    }
     path = study_file(tmp_path, settings={"default": {}, "h4": {"dim_h": 4, "body": low}})
     assert study_main(["demo", "--config", str(path), "--out", str(tmp_path / "out"), "--check"]) == 2
     err = capsys.readouterr().err.strip()
@@ -95,8 +136,11 @@ def test_list_names_every_study_of_the_package():
 
 def test_setting_all_makes_one_claim_per_setting(tmp_path):
     s = studies.get_study("demo", study_file(tmp_path))
-    assert [c.label for c in s.claims] == ["D0 h4/nominal <= 1.25 x default/nominal", "D0 default/nominal < default/dynamic",
-                                            "D0 h4/nominal < h4/dynamic"]
+    assert [c.label for c in s.claims] == [
+        "D0 h4/nominal <= 1.25 x default/nominal",
+        "D0 default/nominal < default/dynamic",
+        "D0 h4/nominal < h4/dynamic",
+    ]
 
 
 def test_registration_is_written_once_and_a_changed_claim_is_exploratory(tmp_path):
@@ -122,10 +166,15 @@ def test_a_folder_with_another_configs_results_is_refused(tmp_path, capsys):
     folder.mkdir(parents=True)
     from mjx_space.config import make_config
 
-    (folder / "results.json").write_text(json.dumps({"config": make_config({**TINY, "dim_h": 7}).to_dict(), "seed": 0, "runs": []}))
+    (folder / "results.json").write_text(
+        json.dumps({"config": make_config({**TINY, "dim_h": 7}).to_dict(), "seed": 0, "runs": []})
+    )
     assert study_main(["demo", "--config", str(path), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
-    assert "holds the results of another config (differs in dim_h)" in err and not (tmp_path / "out" / "registration.json").exists()
+    assert (
+        "holds the results of another config (differs in dim_h)" in err
+        and not (tmp_path / "out" / "registration.json").exists()
+    )
 
 
 def numbers(folder: Path) -> dict:
@@ -137,7 +186,8 @@ def numbers(folder: Path) -> dict:
 
 @pytest.mark.slow
 def test_a_local_cluster_gives_the_local_runners_numbers_even_with_a_worker_killed(tmp_path):
-    """Two settings on a 127.0.0.1 LocalCluster of two single-device worker processes, each group of runs a task of its own
+    """Two settings on a 127.0.0.1 LocalCluster of two single-device worker processes, each group of runs a task of its
+    own
     and each setting's results a task after them; the worker of one setting's group is killed (SIGKILL) after its first
     checkpoint and its task resumes from the checkpoints on the replacement worker."""
     from distributed import Client
@@ -158,7 +208,9 @@ def test_a_local_cluster_gives_the_local_runners_numbers_even_with_a_worker_kill
                 deadline = time.time() + 300
                 while time.time() < deadline and not killed:
                     steps = [p for p in ckpt.glob("state/group_*/*") if p.name.isdigit()] if ckpt.exists() else []
-                    busy = {w: keys for w, keys in client.processing().items() if any("default" in str(k) for k in keys)}
+                    busy = {
+                        w: keys for w, keys in client.processing().items() if any("default" in str(k) for k in keys)
+                    }
                     if steps and busy:
                         worker = next(iter(busy))
                         pid = client.run(os.getpid, workers=[worker])[worker]
@@ -168,7 +220,9 @@ def test_a_local_cluster_gives_the_local_runners_numbers_even_with_a_worker_kill
 
             watcher = threading.Thread(target=kill_after_first_checkpoint, daemon=True)
             watcher.start()
-            out = run("demo", "--config", str(path), "--out", str(tmp_path / "dask"), "--dask", cluster.scheduler_address)
+            out = run(
+                "demo", "--config", str(path), "--out", str(tmp_path / "dask"), "--dask", cluster.scheduler_address
+            )
             watcher.join(5)
             assert out.returncode == 0, out.stderr[-2000:]
     finally:
@@ -179,8 +233,10 @@ def test_a_local_cluster_gives_the_local_runners_numbers_even_with_a_worker_kill
         assert numbers(tmp_path / "dask" / label) == numbers(tmp_path / "local" / label), label
         groups = sorted(p.name for p in (tmp_path / "dask" / label / "checkpoints").glob("runs_group_*.json"))
         assert groups == ["runs_group_0.json", "runs_group_1.json"], groups  # each group of runs a task of its own
-    tests = lambda where: [{k: v for k, v in t.items() if k != "registration"}  # noqa: E731
-                           for t in json.loads((tmp_path / where / "report.json").read_text())["claims"]]
+    tests = lambda where: [
+        {k: v for k, v in t.items() if k != "registration"}  # noqa: E731
+        for t in json.loads((tmp_path / where / "report.json").read_text())["claims"]
+    ]
     assert tests("dask") == tests("local")
 
 
@@ -189,8 +245,10 @@ def committed(name: str) -> dict:
 
 
 def test_the_dimension_study_regenerated_gives_the_committed_numbers(tmp_path):
-    """The study entry's report, from the committed files alone, gives the medians, ratios, runs its way and raw p that the
-    study's first report (dimension.json) gave for the same comparisons; every verdict now comes from Holm's adjusted p."""
+    """The study entry's report, from the committed files alone, gives the medians, ratios, runs its way and raw p that
+    the
+    study's first report (dimension.json) gave for the same comparisons; every verdict now comes from Holm's adjusted p.
+    """
     import shutil
 
     from mjx_space.study_report import analyse
@@ -206,18 +264,35 @@ def test_the_dimension_study_regenerated_gives_the_committed_numbers(tmp_path):
             label = f"{t['measure']} {name}/{t['a']} {rel.get(t['claim'], '?')} {name}/{t['b']}"
             if label in by:
                 new = by[label]
-                assert (new["median_a"], new["median_b"], new["n_way"]) == pytest.approx((t["median_a"], t["median_b"], t["n_way"]))
+                assert (new["median_a"], new["median_b"], new["n_way"]) == pytest.approx(
+                    (t["median_a"], t["median_b"], t["n_way"])
+                )
                 assert new["p"] == pytest.approx(t["p"]), label
                 checked += 1
-    measures = {"sv3 / sv2": "sv3_sv2", "dim h (count)": "dim_h_count", "dim h (PR)": "dim_h_pr", "dim h (affine in p)": "dim_h_affine"}
-    tables = [(f"{measures[what]} {pair.replace(' > ', '/nominal > ')}/nominal", t, 1) for key, t in old["third_dimension"].items()
-              for pair, what in [key.split(": ")]]
-    tables += [(f"{m} {a}/{mode} > {b}/{mode}", t, 1) for key, t in old["dim_h"].items() for pair, what in [key.split(": ")]
-               for (a, b), (mode, m) in [(pair.split(" > "), what.split(" "))]]
+    measures = {
+        "sv3 / sv2": "sv3_sv2",
+        "dim h (count)": "dim_h_count",
+        "dim h (PR)": "dim_h_pr",
+        "dim h (affine in p)": "dim_h_affine",
+    }
+    tables = [
+        (f"{measures[what]} {pair.replace(' > ', '/nominal > ')}/nominal", t, 1)
+        for key, t in old["third_dimension"].items()
+        for pair, what in [key.split(": ")]
+    ]
+    tables += [
+        (f"{m} {a}/{mode} > {b}/{mode}", t, 1)
+        for key, t in old["dim_h"].items()
+        for pair, what in [key.split(": ")]
+        for (a, b), (mode, m) in [(pair.split(" > "), what.split(" "))]
+    ]
     for key, t in old["flying"].items():  # "dim_flying > dim_lift: MODE sv3 / sv2", "dim_lift > dim_flying: MODE D0"
         (high, low), (mode, what) = key.split(": ")[0].split(" > "), key.split(": ")[1].split(" ", 1)
-        tables.append((f"sv3_sv2 {high}/{mode} > {low}/{mode}", t, 1) if what == "sv3 / sv2" else
-                      (f"{what} {low}/{mode} < {high}/{mode}", t, -1))  # now the flying base's D over the lift's
+        tables.append(
+            (f"sv3_sv2 {high}/{mode} > {low}/{mode}", t, 1)
+            if what == "sv3 / sv2"
+            else (f"{what} {low}/{mode} < {high}/{mode}", t, -1)
+        )  # now the flying base's D over the lift's
     assert len(tables) == 28 + 24 + 18  # every row of the first report's third-dimension, dim_h and flying tables
     for label, t, way in tables:
         new = by[label]
@@ -236,14 +311,18 @@ def test_the_dimension_study_regenerated_gives_the_committed_numbers(tmp_path):
         assert by[label]["p"] == pytest.approx(t["p"]), label
         checked += 1
     assert checked == 32 + 70 + 9  # the orderings per setting, the three tables, the arc
-    assert res["family_size"] == 38 and {t["verdict"] for t in res["claims"]} == {"not shown", "cannot be shown at 6 pairs"}
+    assert res["family_size"] == 38 and {t["verdict"] for t in res["claims"]} == {
+        "not shown",
+        "cannot be shown at 6 pairs",
+    }
     smallest = min(t["p_adjusted"] for t in res["claims"] if t["p_adjusted"] is not None)
-    assert smallest == pytest.approx(38 * 2.0 ** -10)
+    assert smallest == pytest.approx(38 * 2.0**-10)
     assert all(t["registration"].startswith("registered 2026-12-1") for t in res["claims"])
 
 
 def test_the_dimension_reports_tables_are_the_first_reports(tmp_path):
-    """The first report's (table.md, dimension.json; written by the script this study replaced) height, directions, split
+    """The first report's (table.md, dimension.json; written by the script this study replaced) height, directions,
+    split
     and circle tables are rows of the study's report verbatim, and its medians per setting are the study's."""
     import shutil
 
@@ -253,8 +332,12 @@ def test_the_dimension_reports_tables_are_the_first_reports(tmp_path):
     shutil.copytree(docs, tmp_path / "dimension", ignore=shutil.ignore_patterns("report.*", "study.png", "runs.png"))
     res = write(studies.get_study("dimension"), tmp_path / "dimension")
     report = set((tmp_path / "dimension" / "report.md").read_text().splitlines())
-    heads = ("| setting | mode | run | R^2 on (x, y)", "| setting | mode | direction |", "| setting | mode | dim h (count) |",
-             "| setting | mode | gap between the ends |")
+    heads = (
+        "| setting | mode | run | R^2 on (x, y)",
+        "| setting | mode | direction |",
+        "| setting | mode | dim h (count) |",
+        "| setting | mode | gap between the ends |",
+    )
     rows = 0
     for block in (docs / "table.md").read_text().split("\n\n"):
         if block.startswith(heads):
@@ -266,8 +349,11 @@ def test_the_dimension_reports_tables_are_the_first_reports(tmp_path):
         for mode, e in s["medians"].items():
             got = res["tables"]["medians"][label][mode]
             assert (got["D0"]["median"], got["D10"]["median"]) == (e["D0"], e["D10"])
-            assert [got[k] for k in ("sv3_sv2", "dim_h_count", "dim_h_pr", "dim_p_count", "dim_p_pr", "dim_h_is_dim_p")] == \
-                pytest.approx([e[k] for k in ("sv3_sv2", "dim_h_count", "dim_h_pr", "dim_p_count", "dim_p_pr", "dim_h_is_dim_p")])
+            assert [
+                got[k] for k in ("sv3_sv2", "dim_h_count", "dim_h_pr", "dim_p_count", "dim_p_pr", "dim_h_is_dim_p")
+            ] == pytest.approx(
+                [e[k] for k in ("sv3_sv2", "dim_h_count", "dim_h_pr", "dim_p_count", "dim_p_pr", "dim_h_is_dim_p")]
+            )
 
 
 def test_the_committed_dimension_report_is_what_the_study_gives_from_its_files(tmp_path):
@@ -276,16 +362,23 @@ def test_the_committed_dimension_report_is_what_the_study_gives_from_its_files(t
     from mjx_space.study_report import write
 
     docs = Path(__file__).parent.parent / "docs" / "dimension"
-    shutil.copytree(docs, tmp_path / "dimension", ignore=shutil.ignore_patterns("report.md", "report.json", "study.png", "runs.png"))
+    shutil.copytree(
+        docs, tmp_path / "dimension", ignore=shutil.ignore_patterns("report.md", "report.json", "study.png", "runs.png")
+    )
     write(studies.get_study("dimension"), tmp_path / "dimension")
     assert (tmp_path / "dimension" / "report.md").read_text() == (docs / "report.md").read_text()
-    assert json.loads((tmp_path / "dimension" / "report.json").read_text()) == json.loads((docs / "report.json").read_text())
+    assert json.loads((tmp_path / "dimension" / "report.json").read_text()) == json.loads(
+        (docs / "report.json").read_text()
+    )
 
 
 def table_rows(path: Path) -> list[list[str]]:
     """The cells of every markdown table row of a committed page."""
-    return [[c.strip().strip("*") for c in line.strip().strip("|").split("|")] for line in path.read_text().splitlines()
-            if line.startswith("| ") and not line.startswith("|---")]
+    return [
+        [c.strip().strip("*") for c in line.strip().strip("|").split("|")]
+        for line in path.read_text().splitlines()
+        if line.startswith("| ") and not line.startswith("|---")
+    ]
 
 
 def report_of(name: str, folder: str) -> dict:
@@ -307,7 +400,9 @@ def test_the_robustness_study_regenerated_gives_the_committed_numbers():
             assert new["p"] == pytest.approx(t["p"]) and new["median_a"] == pytest.approx(t["median_a"])
             assert new["ratio"] == pytest.approx(t["ratio"]) and new["n_way"] == t["n_way"]
             checked += 1
-    assert checked == 16 * 5 + 2 * 3 * 5  # the turning camera's pose claims recorded twice, in NAME and in "NAME (pose)"
+    assert (
+        checked == 16 * 5 + 2 * 3 * 5
+    )  # the turning camera's pose claims recorded twice, in NAME and in "NAME (pose)"
     res = by["_"]
     assert res["family_size"] == 64 and all(t["registration"].startswith("registered") for t in res["claims"])
     assert all(not s["ran_as"] for s in res["settings"].values())  # the entry is what ran
@@ -315,12 +410,22 @@ def test_the_robustness_study_regenerated_gives_the_committed_numbers():
 
 def test_the_ablation_study_regenerated_gives_the_committed_numbers():
     by = report_of("ablation", "ablation")
-    names = {"defaults (all parts)": "defaults", "without look": "no_look", "without fine detail": "no_detail",
-             "without shading": "no_shading", "static base per room": "static_base_room",
-             "before: the earlier defaults, every part set back": "before"}
+    names = {
+        "defaults (all parts)": "defaults",
+        "without look": "no_look",
+        "without fine detail": "no_detail",
+        "without shading": "no_shading",
+        "static base per room": "static_base_room",
+        "before: the earlier defaults, every part set back": "before",
+    }
     rows = table_rows(Path(__file__).parent.parent / "docs" / "ablation" / "table.md")
-    claims = ["D0 {s}/nominal < {s}/static", "D0 {s}/static < {s}/dynamic", "D10 {s}/nominal < {s}/dynamic",
-              "D10 {s}/static < {s}/dynamic", "D10 {s}/nominal <= 1.25 x {s}/static"]
+    claims = [
+        "D0 {s}/nominal < {s}/static",
+        "D0 {s}/static < {s}/dynamic",
+        "D10 {s}/nominal < {s}/dynamic",
+        "D10 {s}/static < {s}/dynamic",
+        "D10 {s}/nominal <= 1.25 x {s}/static",
+    ]
     checked = 0
     for row in rows:
         if row[0] in names and len(row) == 6 and row[1] != "nominal":  # the claims table: five one-sided p
@@ -331,7 +436,9 @@ def test_the_ablation_study_regenerated_gives_the_committed_numbers():
             s, mode = names[row[0]], row[1]
             for measure, p in (("D0", row[3]), ("D10", row[5])):
                 t = by[f"{measure} {s}/{mode} vs defaults/{mode}"]
-                assert (t["verdict"].endswith("cannot be shown at 0 pairs") if p == "same runs" else f"{t['p']:.2g}" == p), (s, mode, measure)
+                assert (
+                    t["verdict"].endswith("cannot be shown at 0 pairs") if p == "same runs" else f"{t['p']:.2g}" == p
+                ), (s, mode, measure)
                 checked += 1
     assert checked == 30 + 30
     late = [t["label"] for t in by["_"]["explore"] if "after its settings had started" in t["registration"]]
@@ -357,6 +464,9 @@ def test_report_only_without_a_folder_and_an_unreachable_scheduler_are_one_line(
     with socket.socket() as s:  # a port on 127.0.0.1 that nothing listens on
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
-    assert study_main(["demo", "--config", str(path), "--out", str(tmp_path / "out"), "--dask", f"tcp://127.0.0.1:{port}"]) == 2
+    assert (
+        study_main(["demo", "--config", str(path), "--out", str(tmp_path / "out"), "--dask", f"tcp://127.0.0.1:{port}"])
+        == 2
+    )
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "cannot reach the scheduler" in err[0] and not (tmp_path / "out").exists()

@@ -1,5 +1,7 @@
 """The report's tables beyond the claims (mjx_space.study_tables), on synthetic runs against numpy and scipy, and the
-committed studies' entries: the ablation's settings change one part each, the robustness variants run at the paper's size."""
+committed studies' entries: the ablation's settings change one part each, the robustness variants run at the paper's
+size.
+"""
 
 import json
 from pathlib import Path
@@ -12,24 +14,52 @@ from mjx_space import studies, study_tables
 from mjx_space.config import MODES, load_config
 from mjx_space.study_report import analyse
 
-TINY = {"n_runs": 8, "n_rooms": 2, "n_transitions": 128, "n_epochs": 2, "batch_size": 64, "grid_n": 3, "n_alphas": 3,
-        "precision": "float32"}
+TINY = {
+    "n_runs": 8,
+    "n_rooms": 2,
+    "n_transitions": 128,
+    "n_epochs": 2,
+    "batch_size": 64,
+    "grid_n": 3,
+    "n_alphas": 3,
+    "precision": "float32",
+}
 
 
 def synthetic(shift: float, flat: bool, seed: int) -> list[dict]:
     """Eight runs per mode: D0 rising by shift x (run + 1), h flat (third singular value 8 of 400) or not (200)."""
     rng = np.random.default_rng(seed)
-    return [{"run": run, "mode": mode, "D0": d0 + shift * (run + 1) + 1e-4 * rng.random(), "D10": d0 / 5 + 1e-5 * rng.random(),
-             "sv_h": [500.0, 400.0, 8.0 if flat else 200.0], "sv_p": [1.0, 0.9]}
-            for run in range(8) for mode, d0 in zip(MODES, (0.007, 0.02, 0.04))]
+    return [
+        {
+            "run": run,
+            "mode": mode,
+            "D0": d0 + shift * (run + 1) + 1e-4 * rng.random(),
+            "D10": d0 / 5 + 1e-5 * rng.random(),
+            "sv_h": [500.0, 400.0, 8.0 if flat else 200.0],
+            "sv_p": [1.0, 0.9],
+        }
+        for run in range(8)
+        for mode, d0 in zip(MODES, (0.007, 0.02, 0.04))
+    ]
 
 
-def study_folder(tmp_path: Path, runs: dict[str, list[dict]], claims: list[dict], explore: list[dict] | None = None,
-                 tables: list[str] | None = None):
+def study_folder(
+    tmp_path: Path,
+    runs: dict[str, list[dict]],
+    claims: list[dict],
+    explore: list[dict] | None = None,
+    tables: list[str] | None = None,
+):
     """A study of tiny settings whose folders hold only the given runs (as an unfinished sweep's published runs), its
     claims registered as its settings start."""
-    entry = {"baseline": "tiny", "runs": 8, "settings": {label: {} for label in runs}, "claims": claims,
-             **({"explore": explore} if explore else {}), **({"tables": tables} if tables else {})}
+    entry = {
+        "baseline": "tiny",
+        "runs": 8,
+        "settings": {label: {} for label in runs},
+        "claims": claims,
+        **({"explore": explore} if explore else {}),
+        **({"tables": tables} if tables else {}),
+    }
     path = tmp_path / "my.yaml"
     path.write_text(yaml.safe_dump({"experiments": {"tiny": TINY}, "studies": {"demo": entry}}, sort_keys=False))
     for label, recs in runs.items():
@@ -42,8 +72,12 @@ def study_folder(tmp_path: Path, runs: dict[str, list[dict]], claims: list[dict]
 
 def test_medians_and_changes_are_numpys_and_flat_sheets_are_counted(tmp_path):
     runs = {"defaults": synthetic(0.0, True, 0), "no_look": synthetic(0.001, False, 1)}
-    res = study_folder(tmp_path, runs, [{"measure": "D0", "setting": "all", "a": "nominal", "b": "static", "direction": "less"}],
-                       tables=["changes"])
+    res = study_folder(
+        tmp_path,
+        runs,
+        [{"measure": "D0", "setting": "all", "a": "nominal", "b": "static", "direction": "less"}],
+        tables=["changes"],
+    )
     a = np.array([r["D0"] for r in runs["no_look"] if r["mode"] == "static"])
     b = np.array([r["D0"] for r in runs["defaults"] if r["mode"] == "static"])
     med = res["tables"]["medians"]["no_look"]["static"]
@@ -57,8 +91,12 @@ def test_medians_and_changes_are_numpys_and_flat_sheets_are_counted(tmp_path):
 def test_a_setting_that_does_not_touch_a_mode_says_same_runs(tmp_path):
     base = synthetic(0.0, True, 0)
     moved = [{**r, "D0": r["D0"] * 2} if r["mode"] == "static" else r for r in base]
-    res = study_folder(tmp_path, {"defaults": base, "static_only": moved},
-                       [{"measure": "D0", "setting": "all", "a": "nominal", "b": "static", "direction": "less"}], tables=["changes"])
+    res = study_folder(
+        tmp_path,
+        {"defaults": base, "static_only": moved},
+        [{"measure": "D0", "setting": "all", "a": "nominal", "b": "static", "direction": "less"}],
+        tables=["changes"],
+    )
     row = res["tables"]["changes"]["static_only"]
     assert row["nominal D0"]["same_runs"] and row["dynamic D10"]["same_runs"] and not row["static D0"]["same_runs"]
     assert "| static_only | same runs | same runs |" in "\n".join(res["_lines"]["changes"])
@@ -70,20 +108,29 @@ def test_the_grid_of_claims_within_a_setting_gives_holms_verdicts_and_bolds_what
     good = synthetic(0.0, True, 0)
     bad = [{**r, "D0": 0.05 + 0.001 * r["run"]} if r["mode"] == "nominal" else r for r in good]
     claims = [{"measure": "D0", "setting": "all", "a": "nominal", "b": "static", "direction": "less"}]
-    res = study_folder(tmp_path, {"good": good, "bad": bad}, claims,
-                       explore=[{"measure": "D10", "setting": "all", "a": "nominal", "b": "dynamic", "direction": "less"}])
+    res = study_folder(
+        tmp_path,
+        {"good": good, "bad": bad},
+        claims,
+        explore=[{"measure": "D10", "setting": "all", "a": "nominal", "b": "dynamic", "direction": "less"}],
+    )
     rows = res["_lines"]["within_registered"]
     assert rows[0] == "| setting | D0 nominal < static |"
-    assert rows[2] == f"| good | shown ({2 * 2.0 ** -8:.2g}) |" and rows[3] == "| bad | **not shown** (1) |"
-    assert res["_lines"]["within_explored"][2] == f"| good | {2.0 ** -8:.2g} |"
+    assert rows[2] == f"| good | shown ({2 * 2.0**-8:.2g}) |" and rows[3] == "| bad | **not shown** (1) |"
+    assert res["_lines"]["within_explored"][2] == f"| good | {2.0**-8:.2g} |"
 
 
 def test_the_ablations_settings_change_one_part_each_at_the_papers_size():
     study = studies.get_study("ablation")
     paper = load_config("paper").to_dict()
-    parts = {"no_look": {"look"}, "no_detail": {"texture_detail"}, "no_shading": {"shading"},
-             "static_base_room": {"static_base"}, "defaults": set(),
-             "before": {"look", "texture_detail", "shading", "static_base"}}
+    parts = {
+        "no_look": {"look"},
+        "no_detail": {"texture_detail"},
+        "no_shading": {"shading"},
+        "static_base_room": {"static_base"},
+        "defaults": set(),
+        "before": {"look", "texture_detail", "shading", "static_base"},
+    }
     for label, changed in parts.items():
         cfg = study.config(label).to_dict()
         assert {k for k in cfg if cfg[k] != paper[k]} - {"n_runs", "precision"} == changed, label
@@ -102,11 +149,18 @@ def test_the_robustness_variants_change_one_knob_at_the_papers_size():
 def test_a_study_names_only_known_tables_and_measures_for_its_figure(tmp_path):
     from mjx_space.config import ConfigError
 
-    for changes, needle in (({"tables": ["nothing"]}, "tables must be a list of changes"),
-                            ({"figure": ["D7"]}, "figure: unknown measure 'D7'"),
-                            ({"figure": ["hdist_D0@elsewhere"]}, "figure: unknown measure")):
-        entry = {"baseline": "tiny", "runs": 2, "settings": {"a": {}, "b": {"dim_h": 4}},
-                 "claims": [{"measure": "D0", "a": "b/nominal", "b": "a/nominal", "direction": "less"}], **changes}
+    for changes, needle in (
+        ({"tables": ["nothing"]}, "tables must be a list of changes"),
+        ({"figure": ["D7"]}, "figure: unknown measure 'D7'"),
+        ({"figure": ["hdist_D0@elsewhere"]}, "figure: unknown measure"),
+    ):
+        entry = {
+            "baseline": "tiny",
+            "runs": 2,
+            "settings": {"a": {}, "b": {"dim_h": 4}},
+            "claims": [{"measure": "D0", "a": "b/nominal", "b": "a/nominal", "direction": "less"}],
+            **changes,
+        }
         path = tmp_path / "my.yaml"
         path.write_text(yaml.safe_dump({"experiments": {"tiny": {**TINY, "n_runs": 2}}, "studies": {"demo": entry}}))
         with pytest.raises(ConfigError, match=needle):

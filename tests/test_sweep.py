@@ -1,4 +1,6 @@
-"""The sweep end to end on `smoke` settings: outputs, determinism, resume after SIGKILL or from a damaged checkpoint, divergence."""
+"""The sweep end to end on `smoke` settings: outputs, determinism, resume after SIGKILL or from a damaged checkpoint,
+divergence.
+"""
 
 import json
 import os
@@ -40,15 +42,25 @@ def numbers(results):
 @pytest.mark.slow
 def test_outputs(smoke):
     out, res = smoke
-    for name in ("results.json", "results.csv", "dissimilarity.png", "embedding.png", "embedding_2d.png", "profiles.png", "spectra.png",
-                 "distances.png"):
+    for name in (
+        "results.json",
+        "results.csv",
+        "dissimilarity.png",
+        "embedding.png",
+        "embedding_2d.png",
+        "profiles.png",
+        "spectra.png",
+        "distances.png",
+    ):
         assert (out / name).stat().st_size > 0
     on_disk = json.loads((out / "results.json").read_text())
     for key in ("experiment", "config", "seed", "versions", "timings_s", "runs", "summary", "tests", "devices"):
         assert key in on_disk
     assert on_disk["xla_flags"] == os.environ.get("XLA_FLAGS", "")  # the flags use_cpu_cores wrote, for the record
     assert on_disk["cpu"] == cpu_info()["model"] and on_disk["cpu_flags"] == cpu_info()["flags"]
-    assert on_disk["precision"] == on_disk["config"]["precision"] == precision_for(SMOKE.precision)  # auto, resolved here
+    assert (
+        on_disk["precision"] == on_disk["config"]["precision"] == precision_for(SMOKE.precision)
+    )  # auto, resolved here
     assert {(r["run"], r["mode"]) for r in on_disk["runs"]} == {(i, m) for i in range(2) for m in SMOKE.modes}
     assert set(on_disk["summary"]) == set(SMOKE.modes)
     assert len((out / "results.csv").read_text().splitlines()) == 1 + 2 * 3
@@ -86,7 +98,8 @@ TRAINED_REL = {"D0": 0.015, "D10": 0.06, "final_loss": 1e-3}
 @pytest.mark.slow
 @pytest.mark.parametrize("setting", ["smoke_seed0", "smoke_seed0_reference_look"])
 def test_smoke_gives_the_numbers_recorded_on_every_cpu(smoke, tmp_path, setting):
-    """A smoke sweep's D0, D10 and final loss are within TRAINED_REL of those recorded on each CPU we know (a refactoring
+    """A smoke sweep's D0, D10 and final loss are within TRAINED_REL of those recorded on each CPU we know (a
+    refactoring
     that changes behaviour moves them further; the exact part is test_smoke_is_made_of_what_was_recorded).
 
     smoke_seed0 holds the numbers of the earlier look (plain, no detail, Phong, one static base per room),
@@ -101,14 +114,14 @@ def test_smoke_gives_the_numbers_recorded_on_every_cpu(smoke, tmp_path, setting)
     got = {(r["run"], r["mode"]): r for r in res["runs"]}
     for cpu, rec in recorded.items():
         for want in rec["runs"]:
-            r = got[(want["run"], want["mode"])]
+            r = got[want["run"], want["mode"]]
             for key, rel in TRAINED_REL.items():
                 assert r[key] == pytest.approx(want[key], rel=rel), (cpu, want["run"], want["mode"], key)
 
 
 @pytest.mark.slow
 def test_smoke_gives_this_cpus_recorded_numbers_bit_for_bit(smoke):
-    """On the CPU that recorded tests/data/golden (tests/golden.py), smoke's D0, D10 and final loss are the same bits."""
+    """On the CPU that recorded tests/data/golden (tests/golden.py), smoke's D0, D10 and final loss are bit-equal."""
     import golden
 
     if not golden.path().is_file():
@@ -119,8 +132,10 @@ def test_smoke_gives_this_cpus_recorded_numbers_bit_for_bit(smoke):
 def test_the_cpus_records_are_as_close_as_the_tolerance_says():
     """The recorded CPUs' numbers are within half of TRAINED_REL of each other: the margin the tolerance claims."""
     for setting in ("smoke_seed0", "smoke_seed0_reference_look"):
-        a, b = ({(r["run"], r["mode"]): r for r in json.loads((DATA / f"{setting}.{cpu}.json").read_text())["runs"]}
-                for cpu in CPUS)
+        a, b = (
+            {(r["run"], r["mode"]): r for r in json.loads((DATA / f"{setting}.{cpu}.json").read_text())["runs"]}
+            for cpu in CPUS
+        )
         for k, r in a.items():
             for key, rel in TRAINED_REL.items():
                 assert b[k][key] == pytest.approx(r[key], rel=rel / 2), (setting, k, key)
@@ -164,7 +179,7 @@ def test_one_definition_of_a_run_the_whole_program_gives_the_sweeps_numbers(smok
     by_run = {(r["run"], r["mode"]): r for r in res["runs"]}
     losses, metrics = jax.jit(make_train(cfg).experiment)(run_key(0, 1))
     for j, mode in enumerate(cfg.modes):
-        rec, other = by_run[(1, mode)], by_run[(0, mode)]
+        rec, other = by_run[1, mode], by_run[0, mode]
         assert abs(other["D0"] / rec["D0"] - 1) > 1e-2  # another key: far apart
         assert float(metrics["D0"][j]) == pytest.approx(rec["D0"], rel=1e-4)
         assert float(metrics["D10"][j]) == pytest.approx(rec["D10"], rel=1e-4)
@@ -212,20 +227,28 @@ def _free_port() -> int:
 
 @pytest.mark.slow
 def test_two_devices_and_two_processes_give_the_numbers_of_one_device(tmp_path):
-    """The runs axis sharded over 2 XLA devices, or over 2 processes joined by jax.distributed, changes no number beyond rounding.
+    """The runs axis sharded over 2 XLA devices, or over 2 processes joined by jax.distributed, changes no number beyond
+    rounding.
 
     Not bit for bit: one device runs the same per-run program with other threading. Measured over
     seeds 0-4 (docs/distributed.md): D differs by up to 0.66%, losses by up to 6.5e-5 (relative);
     the bounds here are three times that.
     """
     one = _smoke_in_subprocess(tmp_path / "one", {"MJX_SPACE_CPU_DEVICES": "1"})
-    two = _smoke_in_subprocess(tmp_path / "two", {"MJX_SPACE_CPU_DEVICES": "2"})  # at once: one compiles while the other runs
+    two = _smoke_in_subprocess(
+        tmp_path / "two", {"MJX_SPACE_CPU_DEVICES": "2"}
+    )  # at once: one compiles while the other runs
     _finish(one)
     _finish(two)
     port = _free_port()
-    procs = [_smoke_in_subprocess(tmp_path / "procs", {"MJX_SPACE_CPU_DEVICES": "1"},
-                                  ("--coordinator", f"127.0.0.1:{port}", "--num-processes", "2", "--process-id", str(i)))
-             for i in range(2)]
+    procs = [
+        _smoke_in_subprocess(
+            tmp_path / "procs",
+            {"MJX_SPACE_CPU_DEVICES": "1"},
+            ("--coordinator", f"127.0.0.1:{port}", "--num-processes", "2", "--process-id", str(i)),
+        )
+        for i in range(2)
+    ]
     for p in procs:
         _finish(p)
     ref = json.loads((tmp_path / "one" / "results.json").read_text())
@@ -322,8 +345,18 @@ def test_unfinished_sweep_is_not_overwritten_without_resume(tmp_path, capsys):
     assert (out / "checkpoints" / "meta.json").exists()
 
 
-TINY = make_config({"n_runs": 2, "n_rooms": 1, "n_transitions": 256, "n_epochs": 4, "batch_size": 64,
-                    "chunk_epochs": 1, "grid_n": 3, "n_alphas": 3})
+TINY = make_config(
+    {
+        "n_runs": 2,
+        "n_rooms": 1,
+        "n_transitions": 256,
+        "n_epochs": 4,
+        "batch_size": 64,
+        "chunk_epochs": 1,
+        "grid_n": 3,
+        "n_alphas": 3,
+    }
+)
 
 
 @pytest.fixture(scope="module")
@@ -346,7 +379,10 @@ def _stopped_after_epoch(tmp_path, monkeypatch, stop: int) -> Path:
     with pytest.raises(KeyboardInterrupt):
         run_sweep(TINY, out, "tiny", progress=False, log=lambda *_: None)
     monkeypatch.undo()
-    assert sorted(int(d.name) for d in (out / "checkpoints" / "state" / "group_0").iterdir() if d.name.isdigit()) == [stop - 1, stop]
+    assert sorted(int(d.name) for d in (out / "checkpoints" / "state" / "group_0").iterdir() if d.name.isdigit()) == [
+        stop - 1,
+        stop,
+    ]
     return out
 
 
@@ -378,7 +414,9 @@ def test_resume_with_no_readable_checkpoint_is_one_line_and_exit_2(tmp_path, mon
     cfg_file = tmp_path / "exp.yaml"
     cfg_file.write_text("experiments:\n  tiny: " + json.dumps(TINY.to_dict()) + "\n")
     capsys.readouterr()
-    assert main(["--experiment", "tiny", "--config", str(cfg_file), "--out", str(out), "--resume", "--no-progress"]) == 2
+    assert (
+        main(["--experiment", "tiny", "--config", str(cfg_file), "--out", str(out), "--resume", "--no-progress"]) == 2
+    )
     err = [line for line in capsys.readouterr().err.splitlines() if not line.startswith("resume:")]
     assert len(err) == 1 and err[0].startswith("error: ") and "no readable checkpoint" in err[0]
 
@@ -400,14 +438,19 @@ def test_checkpoints_from_before_a_key_existed_resume_at_its_default(tmp_path):
 
 
 def test_a_checkpoint_of_another_structure_is_an_error_and_nothing_is_deleted(tmp_path, monkeypatch):
-    """State written by other code (a leaf more): CheckpointMismatch naming the leaf; the checkpoints stay where they were."""
+    """State written by other code (a leaf more): CheckpointMismatch naming the leaf; the checkpoints stay where they
+    were.
+    """
     from mjx_space.checkpoints import CheckpointMismatch
 
     out = _stopped_after_epoch(tmp_path, monkeypatch, stop=2)
     before = sorted(p.relative_to(out) for p in (out / "checkpoints").rglob("*"))
     restore = Checkpoints.restore_newest
-    monkeypatch.setattr(Checkpoints, "restore_newest",
-                        lambda self, g, like, log: restore(self, g, {**like, "extra": np.zeros(3, np.float32)}, log))
+    monkeypatch.setattr(
+        Checkpoints,
+        "restore_newest",
+        lambda self, g, like, log: restore(self, g, {**like, "extra": np.zeros(3, np.float32)}, log),
+    )
     with pytest.raises(CheckpointMismatch, match="extra missing"):
         run_sweep(TINY, out, "tiny", resume=True, progress=False, log=lambda *_: None)
     assert sorted(p.relative_to(out) for p in (out / "checkpoints").rglob("*")) == before
@@ -415,7 +458,9 @@ def test_a_checkpoint_of_another_structure_is_an_error_and_nothing_is_deleted(tm
 
 @pytest.mark.slow
 def test_checkpoints_of_the_earlier_layout_are_adopted(tmp_path, monkeypatch, tiny_ref):
-    """An earlier version's steps (group * 1,000,000 + epoch in one folder) resume as group_G/epoch, to the same numbers."""
+    """An earlier version's steps (group * 1,000,000 + epoch in one folder) resume as group_G/epoch, to the same
+    numbers.
+    """
     ref = tiny_ref
     out = _stopped_after_epoch(tmp_path, monkeypatch, stop=2)
     state = out / "checkpoints" / "state"

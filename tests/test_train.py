@@ -62,7 +62,9 @@ def test_torch_init_is_uniform_within_one_over_sqrt_fan_in_biases_included():
 
 
 def test_torch_init_of_the_split_input_layer_uses_the_whole_fan_in():
-    p = InputDense(200, param_init="torch").init(jax.random.PRNGKey(5), jnp.zeros((1, 6)), jnp.zeros((1, 768)))["params"]
+    p = InputDense(200, param_init="torch").init(jax.random.PRNGKey(5), jnp.zeros((1, 6)), jnp.zeros((1, 768)))[
+        "params"
+    ]
     bound = 1 / np.sqrt(774)
     for name in ("kernel_x", "kernel_data", "bias"):
         a = np.asarray(p[name])
@@ -79,7 +81,9 @@ def test_lecun_init_has_zero_biases_and_variance_one_over_fan_in():
 def test_predictor_init_reaches_every_layer():
     """The model's `param_init` is used by all seven layers: every bias is non-zero under torch, zero under lecun."""
     for init, nonzero in (("torch", True), ("lecun", False)):
-        params = Predictor(param_init=init).init(jax.random.PRNGKey(0), jnp.zeros((1, 4)), jnp.zeros((1, 768)), jnp.zeros((1, 4)))
+        params = Predictor(param_init=init).init(
+            jax.random.PRNGKey(0), jnp.zeros((1, 4)), jnp.zeros((1, 768)), jnp.zeros((1, 4))
+        )
         biases = [v["bias"] for part in params["params"].values() for v in part.values()]
         assert len(biases) == 8 and all(bool(np.any(np.asarray(b))) == nonzero for b in biases)
 
@@ -115,7 +119,9 @@ def test_variants_of_the_wrist_reading():
         np.testing.assert_allclose(f, np.concatenate([m[:, :3], extra, m[:, 3:]], 1), atol=2e-6)
     # the reference's reading is cos_sin's angle, wrapped
     cs = np.asarray(motor_features(jnp.asarray(m), "cos_sin"))[:, 3:5]
-    np.testing.assert_allclose(np.arctan2(cs[:, 1], cs[:, 0]) / np.pi, np.asarray(wrist_reading(jnp.asarray(m)))[:, 0], atol=1e-5)
+    np.testing.assert_allclose(
+        np.arctan2(cs[:, 1], cs[:, 0]) / np.pi, np.asarray(wrist_reading(jnp.asarray(m)))[:, 0], atol=1e-5
+    )
     with pytest.raises(ValueError, match="motor_input"):
         motor_features(jnp.asarray(m), "polar")
 
@@ -222,8 +228,9 @@ def test_the_metric_sees_h_from_float32_products_at_any_training_precision():
     cfg = make_config({**CFG.to_dict(), "precision": "bfloat16"})
     params = Predictor().init(jax.random.PRNGKey(0), jnp.zeros((1, 4)), jnp.zeros((1, 768)), jnp.zeros((1, 4)))
     grid_m, _ = grid_positions(cfg.grid_n)
-    np.testing.assert_array_equal(make_train(cfg).evaluate(params)["h"],
-                                  Predictor().apply(params, grid_m, method=Predictor.encode))
+    np.testing.assert_array_equal(
+        make_train(cfg).evaluate(params)["h"], Predictor().apply(params, grid_m, method=Predictor.encode)
+    )
 
 
 def test_schedule_falls_to_ratio_after_n_epochs():
@@ -231,9 +238,13 @@ def test_schedule_falls_to_ratio_after_n_epochs():
     n = t.steps_per_epoch
     assert n == 300 // 64  # the last partial batch is dropped
     np.testing.assert_allclose(t.parts.schedule(n * CFG.n_epochs), CFG.lr * CFG.lr_final_ratio, rtol=1e-5)
-    np.testing.assert_allclose([t.parts.schedule(0), t.parts.schedule(n - 1)], [CFG.lr, CFG.lr], rtol=1e-6)  # constant within an epoch
+    np.testing.assert_allclose(
+        [t.parts.schedule(0), t.parts.schedule(n - 1)], [CFG.lr, CFG.lr], rtol=1e-6
+    )  # constant within an epoch
     ratio = CFG.lr_final_ratio ** (1 / CFG.n_epochs)
-    np.testing.assert_allclose([t.parts.schedule(e * n) for e in range(CFG.n_epochs)], CFG.lr * ratio ** np.arange(CFG.n_epochs), rtol=1e-5)
+    np.testing.assert_allclose(
+        [t.parts.schedule(e * n) for e in range(CFG.n_epochs)], CFG.lr * ratio ** np.arange(CFG.n_epochs), rtol=1e-5
+    )
 
 
 def test_adam_steps_follow_the_schedule():
@@ -244,7 +255,12 @@ def test_adam_steps_follow_the_schedule():
     t1 = make_train(one)
     data = synthetic(64)
     s1, _ = t1.chunk(state, data, 1)
-    step = np.abs(np.asarray(s1.params["params"]["predictor"]["dense1"]["kernel"] - state.params["params"]["predictor"]["dense1"]["kernel"]))
+    step = np.abs(
+        np.asarray(
+            s1.params["params"]["predictor"]["dense1"]["kernel"]
+            - state.params["params"]["predictor"]["dense1"]["kernel"]
+        )
+    )
     moved = step[step > 0]
     np.testing.assert_allclose(np.median(moved), one.lr, rtol=1e-2)
     assert int(jax.tree.leaves(s1.opt_state)[0]) == 1
@@ -267,7 +283,9 @@ def test_the_schedule_reaches_the_optimiser():
         steps[ratio] = (kernel(s1), kernel(s2) - kernel(s1))
     np.testing.assert_array_equal(steps[1.0][0], steps[1e-2][0])
     big = np.abs(steps[1.0][1]) > 1e-4
-    np.testing.assert_allclose(np.median(steps[1e-2][1][big] / steps[1.0][1][big]), 1e-2 ** (1 / CFG.n_epochs), rtol=1e-3)
+    np.testing.assert_allclose(
+        np.median(steps[1e-2][1][big] / steps[1.0][1][big]), 1e-2 ** (1 / CFG.n_epochs), rtol=1e-3
+    )
 
 
 def synthetic(n=300, seed=0):
@@ -277,7 +295,9 @@ def synthetic(n=300, seed=0):
     proj = rng.normal(size=(4, 768))
     img = lambda m: np.clip(127.5 + 60 * np.tanh(m @ proj), 0, 255).astype(np.uint8)
     z, a = np.zeros((n, 2)), np.zeros(n)
-    return Transitions(jnp.asarray(m_t), jnp.asarray(img(m_t)), jnp.asarray(m_tp1), jnp.asarray(img(m_tp1)), z, z, z, z, a, a, a, a)
+    return Transitions(
+        jnp.asarray(m_t), jnp.asarray(img(m_t)), jnp.asarray(m_tp1), jnp.asarray(img(m_tp1)), z, z, z, z, a, a, a, a
+    )
 
 
 @pytest.mark.slow
@@ -318,8 +338,9 @@ def test_evaluate_gives_metrics_of_the_grid():
     On a grid of 4 values per motor: with 3 the positions lie on a line, and the regression of h on
     them is rank-deficient (its solution then turns on float rounding).
     """
-    from mjx_space.body import Body, body_model
     from test_metric import paper_D
+
+    from mjx_space.body import Body, body_model
 
     cfg = CFG.replace(grid_n=4)
     t = make_train(cfg)
