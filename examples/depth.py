@@ -5,7 +5,7 @@ import jax.numpy as jnp
 from mjx_space.camera import render_depth
 from mjx_space.plugins import register
 from mjx_space.room import sample_room
-from mjx_space.worlds import World
+from mjx_space.types import World
 
 
 def sense(room, pose, resolution):

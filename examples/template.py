@@ -2,23 +2,23 @@
 
 Copy this file and template.yaml, rename the components and change their bodies. Then
 `python -m mjx_space.sweep --config template.yaml --experiment template --check` tries them at the run's sizes, and
-`mypy --follow-imports=silent template.py` checks them against their protocols (`mjx_space.plugins`).
+`mypy --follow-imports=silent template.py` checks them against their types (`mjx_space.types`), the only module
+of the package a plugin needs beside the registry (`mjx_space.plugins`).
 docs/extending.md says what each one receives and gives.
 """
 
 from __future__ import annotations
 
+from typing import Any
+
 import flax.linen as nn
 import jax
 import jax.numpy as jnp
 
-from mjx_space.camera import render
-from mjx_space.explore import HOP, Exploration, Moves
-from mjx_space.model import Network, NetworkBase
-from mjx_space.plugins import register
-from mjx_space.room import Room, sample_room
-from mjx_space.scene import SensorPose
-from mjx_space.worlds import World
+from mjx_space.plugins import get, register
+from mjx_space.types import HOP, Exploration, Moves, Network, NetworkBase, SensorPose, World
+
+ROOM: World = get("world", "room")  # the built-in world, reused: its rooms and our camera
 
 
 class Small(NetworkBase):
@@ -53,18 +53,18 @@ def my_exploration(key: jax.Array, n: int, spec: Exploration) -> Moves:
     return Moves(m, base, turn)
 
 
-def grey(room: Room, pose: SensorPose, resolution: int) -> jax.Array:
+def grey(room: Any, pose: SensorPose, resolution: int) -> jax.Array:
     """The room as our camera sees it, in grey levels: one channel, the mean of red, green and blue."""
-    rgb = render(room, pose, resolution=resolution)
+    rgb = ROOM.sense(room, pose, resolution)
     return jnp.round(rgb.astype(jnp.float32).mean(-1, keepdims=True)).astype(jnp.uint8)
 
 
 register("world", "my_world")(
     World(
-        sample=lambda key, spec: sample_room(key, style=spec.style),
+        sample=ROOM.sample,
         sense=grey,
         channels=1,
-        batched=lambda spec: spec.style.objects != "replacement",
+        batched=ROOM.batched,
     )
 )
 

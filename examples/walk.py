@@ -3,8 +3,8 @@
 import jax
 import jax.numpy as jnp
 
-from mjx_space.explore import HOP, Moves
 from mjx_space.plugins import register
+from mjx_space.types import HOP, Moves
 
 
 @register("exploration", "walk")

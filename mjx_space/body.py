@@ -17,7 +17,7 @@ with contextlib.redirect_stdout(io.StringIO()):  # MJX prints its optional warp 
     from mujoco import mjx
 
 from mjx_space.checks import check_last_dim, check_range
-from mjx_space.config import ConfigError
+from mjx_space.choices import ConfigError
 from mjx_space.motors import (  # noqa: F401  (the body's API: its description and motor features live in motors)
     DEFAULT,
     N_MOTORS,

@@ -1,9 +1,9 @@
 """Experiment configuration: a frozen pydantic model, loaded from YAML (and `--set KEY=VALUE`) and validated.
 
-This module imports neither JAX nor the rest of the package but the plugin registry (`mjx_space.plugins`,
-which imports no JAX either): it is the root of the layout, and the other modules take their choices
-(modes, looks, ...) from it. A config's `plugins` are imported when it is validated, so that the names
-they register are valid in it.
+This module imports no JAX, and of the package only the leaf `choices` and the plugin registry (which imports no JAX
+either): a config is validated where JAX is not installed. `make_config` imports a config's `plugins` before it
+validates the rest, so that the names they register are valid in it; whether the chosen components fit together at
+the run's sizes (the schedule's worlds among them) is the pre-run check's job (`mjx_space.precheck`).
 """
 
 from __future__ import annotations
@@ -14,30 +14,33 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import yaml
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, ValidationInfo, field_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from mjx_space.choices import (  # noqa: F401  (the choices and ConfigError: this module's API too)
+    ACTIVATIONS,
+    ARMS,
+    CAMERA_YAWS,
+    HOP_Z_MAX,
+    INITS,
+    LIFT_MAX,
+    LOOKS,
+    MAX_GRID,
+    MODES,
+    MOTOR_INPUTS,
+    OBJECTS,
+    PRECISION_CHOICES,
+    PRECISIONS,
+    QMC_POINTS,
+    SHADINGS,
+    STATIC_BASES,
+    WORLD_KEYS,
+    WORLDS,
+    ConfigError,
+)
+from mjx_space.plugins import PluginError
 from mjx_space.plugins import known as plugin_known
 from mjx_space.plugins import load as load_plugin
 from mjx_space.plugins import names as plugin_names
-
-MODES = ("nominal", "static", "dynamic")
-ACTIVATIONS = ("selu", "relu")
-PRECISIONS = ("float32", "bfloat16")
-PRECISION_CHOICES = ("auto", *PRECISIONS)  # auto: the faster of the two on this machine (devices.precision_for)
-INITS = ("torch", "lecun")
-MOTOR_INPUTS = ("reference", "paper", "unwrapped", "cos_sin")
-STATIC_BASES = ("room", "origin")
-LOOKS = ("reference", "plain", "checker")
-SHADINGS = ("reference", "phong")
-OBJECTS = ("balanced", "replacement")
-CAMERA_YAWS = ("fixed", "motor")
-WORLDS = ("room", "ether")
-ARMS = ("planar", "vertical")
-
-MAX_GRID = 50_000  # evaluation grid states of a lattice: the metric's pairs grow as the square
-QMC_POINTS = 4096  # beyond MAX_GRID, the grid is this many scrambled Sobol' points (a power of 2)
-LIFT_MAX = 0.4  # metres: a lift keeps the sensor between the objects' tops (0.9 m) and the walls' (2 m) around 1.6 m
-HOP_Z_MAX = 0.4  # metres: as the lift, for a flying base's heights
 
 PACKAGE_FILE = Path(str(resources.files("mjx_space") / "experiments.yaml"))
 
@@ -48,8 +51,12 @@ def default_file() -> Path:
     return local if local.is_file() else PACKAGE_FILE
 
 
-class ConfigError(ValueError):
-    """A configuration that cannot be run; the message names the key and what it accepts."""
+class _Conflict(ValueError):
+    """A rule between keys broken: the key it is reported under, and why."""
+
+    def __init__(self, key: str, why: str):
+        super().__init__(why)
+        self.key = key
 
 
 def _tuple(value: Any) -> Any:
@@ -94,16 +101,6 @@ class BodyFile(BaseModel):
 def _items(value: Any) -> Any:
     """A phase's `set:` mapping as sorted (key, value) pairs (hashable: a Config is a cache key)."""
     return tuple(sorted((str(k), v) for k, v in value.items())) if isinstance(value, dict) else value
-
-
-WORLD_KEYS = (
-    "look",
-    "texture_detail",
-    "shading",
-    "objects",
-    "room_seed",
-    "world",
-)  # what a schedule's phase may change
 
 
 class Phase(BaseModel):
@@ -312,13 +309,6 @@ class Config(BaseModel):
         0, "an integer >= 0 (runs trained together, a multiple of the device count; 0: one per device)", 0
     )
 
-    @field_validator("plugins")
-    @classmethod
-    def _load(cls, plugins: tuple[str, ...]) -> tuple[str, ...]:
-        for plugin in plugins:
-            load_plugin(plugin)
-        return plugins
-
     @field_validator("modes")
     @classmethod
     def _distinct(cls, modes: tuple[str, ...]) -> tuple[str, ...]:
@@ -341,65 +331,47 @@ class Config(BaseModel):
         _known("measure", measures)
         return measures
 
-    @field_validator("arm")
+    @field_validator("world")
     @classmethod
-    def _arm_fits(cls, arm: str, info: ValidationInfo) -> str:
-        if arm != "planar" and info.data.get("camera_yaw") == "motor":
-            raise ValueError("camera_yaw motor turns the planar arm's camera only")
-        return arm
-
-    @field_validator("lift")
-    @classmethod
-    def _lift_fits(cls, lift: float, info: ValidationInfo) -> float:
-        if lift > 0 and info.data.get("arm") != "planar":
-            raise ValueError("a lift only on the planar arm")
-        return lift
+    def _world(cls, world: str) -> str:
+        _known("world", (world,))
+        return world
 
     @field_validator("body")
     @classmethod
-    def _body_fits(cls, body: BodyFile | None, info: ValidationInfo) -> BodyFile | None:
-        d = info.data
-        if body is None:
-            return body
-        if d.get("arm") != "planar" or d.get("lift", 0) > 0 or d.get("camera_yaw") != "fixed":
-            raise ValueError("a body from a file takes neither arm, lift nor camera_yaw motor")
-        if body.ranges is not None and len(body.ranges) != len(body.joints):
-            raise ValueError(f"{len(body.ranges)} ranges for {len(body.joints)} joints")
-        if body.ranges is not None and any(lo >= hi for lo, hi in body.ranges):
-            raise ValueError("a range's low is not below its high")
+    def _ranges(cls, body: BodyFile | None) -> BodyFile | None:
+        if body is not None and body.ranges is not None:
+            if len(body.ranges) != len(body.joints):
+                raise ValueError(f"{len(body.ranges)} ranges for {len(body.joints)} joints")
+            if any(lo >= hi for lo, hi in body.ranges):
+                raise ValueError("a range's low is not below its high")
         return body
-
-    @field_validator("world")
-    @classmethod
-    def _world_fits(cls, world: str, info: ValidationInfo) -> str:
-        _known("world", (world,))
-        d = info.data
-        if world == "ether" and (
-            d.get("arm") != "planar" or d.get("lift", 0) > 0 or d.get("hop_z", 0) > 0 or d.get("body") is not None
-        ):
-            raise ValueError("the ether is a field over (x, y): a sensor that moves in 3-D needs world room")
-        return world
 
     @field_validator("schedule")
     @classmethod
-    def _schedule_fits(cls, schedule: tuple[Phase, ...], info: ValidationInfo) -> tuple[Phase, ...]:
-        if not schedule:
-            return schedule
-        total = sum(ph.epochs for ph in schedule)
-        if total != info.data.get("n_epochs"):
-            raise ValueError(f"its phases' epochs add up to {total}, not n_epochs {info.data.get('n_epochs')}")
+    def _world_keys(cls, schedule: tuple[Phase, ...]) -> tuple[Phase, ...]:
         for i, ph in enumerate(schedule):
             if bad := [k for k, _ in ph.set if k not in WORLD_KEYS]:
                 raise ValueError(f"phase {i + 1} sets '{bad[0]}', not a world key ({', '.join(WORLD_KEYS)})")
         return schedule
 
-    @field_validator("batch_size")
-    @classmethod
-    def _fits(cls, batch_size: int, info: ValidationInfo) -> int:
-        n = info.data.get("n_rooms", 1) * info.data.get("n_transitions", 1)
-        if batch_size > n:
-            raise ValueError("batch larger than the data")
-        return batch_size
+    @model_validator(mode="after")
+    def _fits(self) -> Config:
+        """The rules between keys, once every key is valid alone (so that no rule depends on the fields' order)."""
+        if self.batch_size > self.n_rooms * self.n_transitions:
+            raise _Conflict("batch_size", "batch larger than the data")
+        if self.arm != "planar" and self.camera_yaw == "motor":
+            raise _Conflict("arm", "camera_yaw motor turns the planar arm's camera only")
+        if self.lift > 0 and self.arm != "planar":
+            raise _Conflict("lift", "a lift only on the planar arm")
+        if self.body is not None and (self.arm != "planar" or self.lift > 0 or self.camera_yaw != "fixed"):
+            raise _Conflict("body", "a body from a file takes neither arm, lift nor camera_yaw motor")
+        if self.world == "ether" and (self.arm != "planar" or self.lift > 0 or self.hop_z > 0 or self.body is not None):
+            raise _Conflict("world", "the ether is a field over (x, y): a sensor that moves in 3-D needs world room")
+        total = sum(ph.epochs for ph in self.schedule)
+        if self.schedule and total != self.n_epochs:
+            raise _Conflict("schedule", f"its phases' epochs add up to {total}, not n_epochs {self.n_epochs}")
+        return self
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data (for results.json)."""
@@ -454,52 +426,44 @@ def make_config(overrides: dict[str, Any], where: str = "config", set_keys: froz
     """
     if not isinstance(overrides, dict):
         raise ConfigError(f"{where}: expected a mapping of keys to values, got {type(overrides).__name__}")
+    plugins = overrides.get("plugins", ())
+    if isinstance(plugins, list | tuple) and all(isinstance(x, str) for x in plugins):
+        try:  # before the schema, so that the names they register are valid in it
+            for plugin in plugins:
+                load_plugin(plugin)
+        except PluginError as e:
+            raise ConfigError(f"{'--set' if 'plugins' in set_keys else where}: {e}") from None
     try:
         cfg = Config(**overrides)
     except ValidationError as e:
-        err = e.errors()[0]
-        key = str(err["loc"][0]) if err["loc"] else "?"
-        at = "--set" if key in set_keys else where
-        if err["type"] == "extra_forbidden" and key == "schedule" and len(err["loc"]) == 3:
-            raise ConfigError(
-                f"{at}: unknown key 'schedule[{err['loc'][1]}].{err['loc'][2]}' "
-                f"(accepted: {', '.join(Phase.model_fields)})"
-            ) from None
-        if err["type"] == "extra_forbidden" and len(err["loc"]) == 2 and key == "body":
-            raise ConfigError(
-                f"{at}: unknown key 'body.{err['loc'][1]}' (accepted: {', '.join(BodyFile.model_fields)})"
-            ) from None
-        if err["type"] == "extra_forbidden":
-            raise ConfigError(
-                f"{at}: unknown key '{key}' (accepted: {', '.join(sorted(Config.model_fields))})"
-            ) from None
-        help_ = Config.model_fields[key].description if key in Config.model_fields else err["msg"]
-        got = overrides.get(key, Config.model_fields[key].default if key in Config.model_fields else None)
-        why = (
-            f" ({err['msg'].removeprefix('Value error, ')})"
-            if err["type"] == "value_error"
-            and key in ("arm", "lift", "body", "world", "modes", "network", "measures", "schedule")
-            else ""
-        )
-        if err["type"] == "value_error" and key == "plugins":
-            raise ConfigError(f"{at}: {err['msg'].removeprefix('Value error, ')}") from None
-        if len(err["loc"]) > 1:
-            why = f" ({'.'.join(str(x) for x in err['loc'])}: {err['msg']})"
-        raise ConfigError(f"{at}: key '{key}' must be {help_}, got {got!r}{why}") from None
+        raise _config_error(e.errors()[0], overrides, where, set_keys) from None
     if cfg.schedule:
         try:
-            phases = cfg.phases()
+            cfg.phases()
         except ConfigError as e:
             raise ConfigError(f"{where}: {e}") from None
-        from mjx_space.worlds import world
-
-        dims = {world(c.world).dim_s(c.resolution) for _, c, _ in phases}
-        if len(dims) > 1:
-            raise ConfigError(
-                f"{where}: schedule: its worlds' sensations differ in size ({', '.join(map(str, sorted(dims)))} "
-                "values): the network's input cannot change during training"
-            )
     return cfg
+
+
+def _config_error(err: Any, overrides: dict[str, Any], where: str, set_keys: frozenset[str]) -> ConfigError:
+    """A pydantic error as the one line a user reads: the key, what it accepts, what it got and why not."""
+    conflict = (err.get("ctx") or {}).get("error")
+    key = conflict.key if isinstance(conflict, _Conflict) else str(err["loc"][0]) if err["loc"] else "?"
+    at = "--set" if key in set_keys else where
+    if err["type"] == "extra_forbidden" and key == "schedule" and len(err["loc"]) == 3:
+        return ConfigError(
+            f"{at}: unknown key 'schedule[{err['loc'][1]}].{err['loc'][2]}' (accepted: {', '.join(Phase.model_fields)})"
+        )
+    if err["type"] == "extra_forbidden" and len(err["loc"]) == 2 and key == "body":
+        return ConfigError(f"{at}: unknown key 'body.{err['loc'][1]}' (accepted: {', '.join(BodyFile.model_fields)})")
+    if err["type"] == "extra_forbidden":
+        return ConfigError(f"{at}: unknown key '{key}' (accepted: {', '.join(sorted(Config.model_fields))})")
+    help_ = Config.model_fields[key].description if key in Config.model_fields else err["msg"]
+    got = overrides.get(key, Config.model_fields[key].default if key in Config.model_fields else None)
+    why = f" ({err['msg'].removeprefix('Value error, ')})" if err["type"] == "value_error" else ""
+    if len(err["loc"]) > 1:
+        why = f" ({'.'.join(str(x) for x in err['loc'])}: {err['msg']})"
+    return ConfigError(f"{at}: key '{key}' must be {help_}, got {got!r}{why}")
 
 
 def upgrade_recorded(config: dict[str, Any]) -> dict[str, Any]:

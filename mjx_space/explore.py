@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 
 import jax
@@ -12,15 +11,14 @@ from flax import struct
 
 from mjx_space.body import DEFAULT, N_MOTORS, Body, sensor_pose, sensor_position
 from mjx_space.checks import check_positive_int
-from mjx_space.config import HOP_Z_MAX, MAX_GRID, MODES, QMC_POINTS, STATIC_BASES
+from mjx_space.choices import HOP_Z_MAX, MAX_GRID, MODES, QMC_POINTS, STATIC_BASES
 from mjx_space.plugins import get as get_component
 from mjx_space.plugins import names as plugin_names
 from mjx_space.plugins import register
 from mjx_space.room import Style
 from mjx_space.scene import EYE_HEIGHT, SensorPose
+from mjx_space.types import HOP, Exploration, Moves
 from mjx_space.worlds import world
-
-HOP = 1.5  # base hops uniform in [-HOP, HOP]^2: the arm's reach
 
 
 def mode_index(mode: str | int) -> int:
@@ -121,19 +119,6 @@ def heights(key: jax.Array, mode: jax.Array | int, n: int, hop_z: float) -> tupl
     return z_t, jnp.where(mode == MODES.index("dynamic"), z_tp1, z_t)
 
 
-@struct.dataclass
-class Moves:
-    """What an exploration decides for n transitions in one room: the motor states and the base, at t and t+1.
-
-    m (2, n, n_motors) in [-1, 1]; base (2, n, 2) world (x, y), (2, n, 3) with the flying base's height
-    when the spec's hop_z > 0; turn (2, n) the base's yaw when the camera turns (else None).
-    """
-
-    m: jax.Array
-    base: jax.Array
-    turn: jax.Array | None = None
-
-
 def hops(key: jax.Array, mode: int, n: int, spec: Exploration) -> Moves:
     """A built-in mode's moves: motor states uniform in [-1, 1], the base by the mode's rule (`bases`, `turns`,
     `heights`).
@@ -195,62 +180,6 @@ def explore_room(key: jax.Array, env, spec: Exploration) -> Transitions:
     return jax.vmap(lambda mv: sense_moves(mv, env, spec))(stacked)
 
 
-@dataclasses.dataclass(frozen=True)
-class Exploration:
-    """How a run explores, as one frozen, hashable spec (a static argument of the compiled program).
-
-    `Exploration.of(cfg)` takes a validated Config's choices as they are; `explore` checks a spec
-    built by hand.
-    """
-
-    n_rooms: int = 10
-    n_transitions: int = 10_000
-    modes: tuple[str, ...] = MODES
-    resolution: int = 16
-    static_base: str = "origin"
-    style: Style = Style()
-    body: Body = DEFAULT
-    world: str = "room"
-    turn_base: bool = True
-    hop_z: float = 0.0
-    room_seed: int = 0
-
-    @classmethod
-    def of(cls, cfg) -> Exploration:
-        """The exploration of a (validated) Config."""
-        return cls(
-            cfg.n_rooms,
-            cfg.n_transitions,
-            tuple(cfg.modes),
-            cfg.resolution,
-            cfg.static_base,
-            Style.of(cfg),
-            Body.of(cfg),
-            cfg.world,
-            bool(cfg.turn_base),
-            float(cfg.hop_z),
-            int(cfg.room_seed),
-        )
-
-    def check(self) -> Exploration:
-        """This spec, if every choice is one that exists (ValueError naming the first that is not)."""
-        check_explore_args(self.n_rooms, self.n_transitions, self.modes)
-        check_positive_int("resolution", self.resolution)
-        if self.static_base not in STATIC_BASES:
-            raise ValueError(f"static_base: expected one of {STATIC_BASES}, got {self.static_base!r}")
-        if not isinstance(self.style, Style):
-            raise ValueError(f"style: expected a mjx_space.room.Style, got {self.style!r}")
-        if self.world not in plugin_names("world"):
-            raise ValueError(f"world: expected one of {plugin_names('world')}, got {self.world!r}")
-        if not isinstance(self.body, Body):
-            raise ValueError(f"body: expected a mjx_space.body.Body, got {self.body!r}")
-        if not 0.0 <= self.hop_z < HOP_Z_MAX:
-            raise ValueError(f"hop_z: expected metres in [0, {HOP_Z_MAX}), got {self.hop_z!r}")
-        if not isinstance(self.room_seed, int) or self.room_seed < 0:
-            raise ValueError(f"room_seed: expected an integer >= 0, got {self.room_seed!r}")
-        return self
-
-
 def explore(
     key: jax.Array,
     n_rooms: int = 10,
@@ -281,7 +210,7 @@ def explore(
         bool(turn_base),
         float(hop_z),
     )
-    return explore_program(key, spec.check())
+    return explore_program(key, check_spec(spec))
 
 
 @functools.partial(jax.jit, static_argnames=("spec",))
@@ -306,6 +235,25 @@ def check_explore_args(n_rooms: int, n_transitions: int, modes) -> tuple[int, ..
     check_positive_int("n_rooms", n_rooms)
     check_positive_int("n_transitions", n_transitions)
     return tuple(mode_name(m) for m in modes)
+
+
+def check_spec(spec: Exploration) -> Exploration:
+    """This spec, if every choice is one that exists (ValueError naming the first that is not)."""
+    check_explore_args(spec.n_rooms, spec.n_transitions, spec.modes)
+    check_positive_int("resolution", spec.resolution)
+    if spec.static_base not in STATIC_BASES:
+        raise ValueError(f"static_base: expected one of {STATIC_BASES}, got {spec.static_base!r}")
+    if not isinstance(spec.style, Style):
+        raise ValueError(f"style: expected a mjx_space.room.Style, got {spec.style!r}")
+    if spec.world not in plugin_names("world"):
+        raise ValueError(f"world: expected one of {plugin_names('world')}, got {spec.world!r}")
+    if not isinstance(spec.body, Body):
+        raise ValueError(f"body: expected a mjx_space.body.Body, got {spec.body!r}")
+    if not 0.0 <= spec.hop_z < HOP_Z_MAX:
+        raise ValueError(f"hop_z: expected metres in [0, {HOP_Z_MAX}), got {spec.hop_z!r}")
+    if not isinstance(spec.room_seed, int) or spec.room_seed < 0:
+        raise ValueError(f"room_seed: expected an integer >= 0, got {spec.room_seed!r}")
+    return spec
 
 
 SAMPLE_POINTS = 4096  # the motor sample's size (`motor_sample`)

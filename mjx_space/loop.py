@@ -22,7 +22,7 @@ from pathlib import Path
 import jax
 import numpy as np
 
-from mjx_space import devices, lifetime, memory, protocols
+from mjx_space import devices, lifetime, memory, precheck
 from mjx_space.body import Body, check_body
 from mjx_space.checkpoints import Checkpoints
 from mjx_space.config import Config, ConfigError
@@ -256,7 +256,7 @@ def check_sweep(cfg: Config, out: Path, sharing: int = 1, warn: Callable[[str], 
     except ValueError as e:
         raise ConfigError(str(e)) from None
     need = memory.check(cfg, group // jax.process_count(), sharing)
-    protocols.check(cfg)
+    precheck.check(cfg)
     body = Body.of(cfg)
     for name in check_body(body, motor_grid(cfg.grid_n, body.n_motors), HOP, cfg.hop_z):
         warn(

@@ -10,13 +10,12 @@ D10, the singular values and the dimension estimates are always recorded.
 
 from __future__ import annotations
 
-from mjx_space.plugins import MeasureFn
+from mjx_space.plugins import get
+from mjx_space.types import MeasureFn
 
 Measure = MeasureFn
 
 
 def measure(name: str) -> Measure:
     """The measure registered as name."""
-    from mjx_space.plugins import get
-
     return get("measure", name)

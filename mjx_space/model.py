@@ -3,16 +3,16 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any, NamedTuple
 
 import flax.linen as nn
 import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjx_space.config import INITS
+from mjx_space.choices import INITS
 from mjx_space.motors import DEFAULT, Body, motor_features
-from mjx_space.plugins import NetworkModule, register
+from mjx_space.plugins import register
+from mjx_space.types import Network, NetworkBase, NetworkModule  # noqa: F401  (NetworkBase: API)
 
 ACTIVATIONS: dict[str, Callable] = {"selu": nn.selu, "relu": nn.relu}
 ENCODER_HIDDEN = (150, 100, 50)
@@ -196,39 +196,6 @@ def first_layer_on_h(params, dim_h: int) -> tuple[jax.Array, jax.Array]:
     """The predictor's first-layer weights on h_t and on h_t+1, each (dim_h, 200)."""
     w = params["params"]["predictor"]["dense0"]["kernel_x"]
     return w[:dim_h], w[dim_h : 2 * dim_h]
-
-
-class NetworkBase(nn.Module):
-    """A documented base for a plugin's network (`examples/template.py`): override `encode` and `__call__`.
-
-    encode(m) -> h: motor states (N, n_motors) in [-1, 1] -> the motor representation (N, dim_h), read by the metric;
-    __call__(m_t, s_t, m_tp1) -> the prediction of s_t+1 (N, dim_s), sensations scaled to [-1, 1]. N is the batch's size
-    in training and the evaluation grid's in the metric; both are checked before a sweep runs (`mjx_space.protocols`).
-    """
-
-    def encode(self, m: jax.Array) -> jax.Array:
-        """m (N, n_motors) -> h (N, dim_h)."""
-        raise NotImplementedError(f"{type(self).__name__}.encode: a network must say how it encodes m")
-
-    def __call__(self, m_t: jax.Array, s_t: jax.Array, m_tp1: jax.Array) -> jax.Array:
-        """(m_t, s_t, m_t+1) -> the prediction of s_t+1 (N, dim_s)."""
-        raise NotImplementedError(f"{type(self).__name__}: a network must say how it predicts s_t+1")
-
-
-class Network(NamedTuple):
-    """The network extension point, registered by name (`plugins.register("network", NAME)`) and picked by a config's
-    `network`.
-
-    make(cfg, body, dim_s, precision) -> a Flax module with `encode(m) -> h` ((N, n_motors) -> (N, cfg.dim_h)) and
-    `__call__(m_t, s_t, m_tp1) -> prediction of s_t+1` ((N, dim_s), sensations scaled to [-1, 1]); precision is
-    "float32" or "bfloat16" (the evaluation asks for float32). loss(prediction, s_tp1) -> scalar replaces the mean
-    squared error; weights_on_h(params, dim_h) -> (w_t, w_tp1), where the network has them, gives the spectra of
-    the weights that read h (`spectra.png`).
-    """
-
-    make: Callable[[Any, Body, int, str], NetworkModule]
-    loss: Callable[[jax.Array, jax.Array], jax.Array] | None = None
-    weights_on_h: Callable[[Any, int], tuple[jax.Array, jax.Array]] | None = None
 
 
 def make_predictor(cfg, body: Body, dim_s: int, precision: str) -> Predictor:

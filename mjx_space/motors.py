@@ -11,7 +11,7 @@ import dataclasses
 import jax
 import jax.numpy as jnp
 
-from mjx_space.config import ARMS, CAMERA_YAWS, LIFT_MAX, MOTOR_INPUTS
+from mjx_space.choices import ARMS, CAMERA_YAWS, LIFT_MAX, MOTOR_INPUTS
 
 REACH = 1.5  # metres: the arm's length, whatever its number of segments
 YAW_RADIUS = 0.5  # metres: in a pose's embedding, a turn counts as a move on a circle of this radius

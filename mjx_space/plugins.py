@@ -15,13 +15,14 @@ components are found by name without a config listing it (`installed`), and resu
 A config names its plugins under `plugins` and picks components by name (`network`, `modes`, `world`,
 `measures`). Today's components are registered the same way by the modules that define them
 (`model`, `explore`, `worlds`, `measures`); their names are known here without importing them, so
-that `mjx_space.config` can validate a config without JAX. The protocols are in docs/extending.md and
-in the docstrings of `network`, `explore.explore_room`, `worlds` and `measures`; `check` tries the
-chosen components at the run's sizes before a sweep does any work. This module imports no JAX.
+that `mjx_space.config` can validate a config without JAX. This module imports no JAX and nothing of the package but
+`choices`.
 
-For a type checker, `register` is typed per kind: a measure must be a `MeasureFn`, an exploration an `ExplorationFn`,
-a network a `model.Network` whose `make` gives a `NetworkModule` (`model.NetworkBase` is a documented Flax base), a
-world a `worlds.World` of a `SampleFn` and a `SenseFn`; mypy then checks a plugin (`examples/template.py`).
+The types a component receives and gives are in `mjx_space.types` (docs/extending.md): for a type checker, `register`
+is typed per kind (a measure must be a `MeasureFn`, an exploration an `ExplorationFn`, a network a `Network` whose
+`make` gives a `NetworkModule`, `NetworkBase` a documented Flax base, a world a `World` of a `SampleFn` and a
+`SenseFn`); mypy then checks a plugin (`examples/template.py`). `mjx_space.precheck` tries the chosen components at the
+run's sizes before a sweep does any work.
 """
 
 from __future__ import annotations
@@ -30,17 +31,14 @@ import hashlib
 import importlib
 import importlib.util
 import sys
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Literal, Protocol, TypeVar, overload
+from typing import TYPE_CHECKING, Any, Literal, TypeVar, overload
+
+from mjx_space.choices import first_line
 
 if TYPE_CHECKING:
-    import jax
-
-    from mjx_space.explore import Exploration, Moves
-    from mjx_space.model import Network
-    from mjx_space.scene import SensorPose
-    from mjx_space.worlds import World
+    from mjx_space.types import ExplorationFn, MeasureFn, Network, World
 
 GROUP = "mjx_space.plugins"
 KINDS = ("network", "exploration", "world", "measure")
@@ -63,50 +61,8 @@ _ORIGIN: dict[tuple[str, str], str] = {}
 _LOADING: list[str] = []
 
 
-class MeasureFn(Protocol):
-    """A measure: h on the evaluation grid (n, dim_h), the sensor's positions there (n, dim_p) and the grid's motor
-    states (n, n_motors) -> {name: scalar}, each name a number recorded per run."""
-
-    def __call__(self, h: jax.Array, p: jax.Array, grid_m: jax.Array, /) -> Mapping[str, jax.Array]: ...
-
-
-class ExplorationFn(Protocol):
-    """An exploration: a PRNG key, n transitions and the run's `explore.Exploration` -> the `explore.Moves` of one room
-    (the pipeline passes n and spec by name)."""
-
-    def __call__(self, key: jax.Array, /, n: int, spec: Exploration) -> Moves: ...
-
-
-class NetworkModule(Protocol):
-    """What a `model.Network`'s make gives: a Flax module with `encode(m) -> h` and `__call__(m_t, s_t, m_tp1) ->
-    s_t+1`.
-    """
-
-    def init(self, rngs: Any, *args: Any, **kwargs: Any) -> Any: ...
-
-    def apply(self, variables: Any, *args: Any, **kwargs: Any) -> Any: ...
-
-    def encode(self, m: jax.Array, /) -> jax.Array: ...
-
-    def __call__(self, m_t: jax.Array, s_t: jax.Array, m_tp1: jax.Array, /) -> jax.Array: ...
-
-
-class SampleFn(Protocol):
-    """A world's sample: a PRNG key and the run's `explore.Exploration` -> one room's environment (a pytree)."""
-
-    def __call__(self, key: jax.Array, spec: Exploration, /) -> Any: ...
-
-
-class SenseFn(Protocol):
-    """A world's sense: an environment, a `scene.SensorPose` (leading dims L) and the resolution R -> uint8 (*L, R, R,
-    channels).
-    """
-
-    def __call__(self, env: Any, pose: SensorPose, resolution: int, /) -> jax.Array: ...
-
-
-M = TypeVar("M", bound=MeasureFn)
-E = TypeVar("E", bound=ExplorationFn)
+M = TypeVar("M", bound="MeasureFn")
+E = TypeVar("E", bound="ExplorationFn")
 N = TypeVar("N", bound="Network")
 W = TypeVar("W", bound="World")
 
@@ -209,10 +165,9 @@ def installed() -> dict[str, dict[str, str]]:
         try:
             module = importlib.import_module(ep.module)
         except Exception as e:  # a package may fail in any way: say which and how, in one line
-            first = str(e).splitlines()[0] if str(e) else ""
             raise PluginError(
                 f"installed plugin '{ep.name}' ({package}, entry point group {GROUP}): cannot import {ep.module} "
-                f"({type(e).__name__}: {first}); fix or uninstall that package"
+                f"({first_line(e)}); fix or uninstall that package"
             ) from None
         finally:
             _LOADING.pop()
@@ -245,8 +200,7 @@ def load(plugin: str) -> dict[str, str]:
     except PluginError:
         raise
     except Exception as e:  # a plugin may fail in any way: say which and how, in one line
-        first = str(e).splitlines()[0] if str(e) else ""
-        raise PluginError(f"plugins: {plugin}: cannot import it ({type(e).__name__}: {first})") from None
+        raise PluginError(f"plugins: {plugin}: cannot import it ({first_line(e)})") from None
     finally:
         _LOADING.pop()
     _LOADED[plugin] = {"plugin": plugin, "file": str(path), "sha256": _source(path)}

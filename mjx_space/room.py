@@ -10,7 +10,7 @@ import mujoco
 import numpy as np
 from flax import struct
 
-from mjx_space.config import LOOKS, OBJECTS, SHADINGS
+from mjx_space.choices import LOOKS, OBJECTS, SHADINGS
 from mjx_space.scene import AMBIENT, DIFFUSE, EYE_HEIGHT, FOVY_DEG, LIGHT_DIR, SPECULAR, WALL_TOP, camera_xyaxes
 
 HALF_SIZE = 3.5

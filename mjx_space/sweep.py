@@ -12,6 +12,7 @@ from pathlib import Path
 import jax
 
 from mjx_space import devices
+from mjx_space.choices import first_line
 from mjx_space.config import ConfigError, default_file, load_config, parse_set
 from mjx_space.loop import Diverged, run_sweep
 from mjx_space.results import format_summary
@@ -177,10 +178,8 @@ def main(argv: list[str] | None = None) -> int:
     except Exception as e:  # anything else (a plugin failing inside a run, a bug): one line, the traceback on request
         if args.traceback:
             raise
-        first = str(e).splitlines()[0] if str(e) else ""
         print(
-            f"error: {type(e).__name__}: {first} (the checkpoints in {out / 'checkpoints'} are kept; "
-            "--traceback shows where)",
+            f"error: {first_line(e)} (the checkpoints in {out / 'checkpoints'} are kept; --traceback shows where)",
             file=sys.stderr,
         )
         return EXIT_FAILED

@@ -14,7 +14,7 @@ import numpy as np
 
 from mjx_space.body import Body
 from mjx_space.camera import render_view
-from mjx_space.config import CAMERA_YAWS, LOOKS, MODES, SHADINGS, WORLDS
+from mjx_space.choices import CAMERA_YAWS, LOOKS, MODES, SHADINGS, WORLDS
 from mjx_space.devices import use_cpu_cores
 from mjx_space.ether import sense
 from mjx_space.explore import explore

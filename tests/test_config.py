@@ -187,9 +187,31 @@ def test_the_top_level_experiments_file_is_the_packages():
 
 
 def test_config_needs_no_jax():
-    code = "import sys, mjx_space.config as c; c.load_config('paper'); assert 'jax' not in sys.modules, 'jax imported'"
+    """In a process where `import jax` fails, every shipped experiment and study setting validates, the schedules'
+    phases included."""
+    code = (
+        "import sys\n"
+        "class NoJax:\n"
+        "    def find_spec(self, name, path=None, target=None):\n"
+        "        if name.split('.')[0] in ('jax', 'jaxlib', 'flax', 'mujoco'):\n"
+        "            raise ImportError(f'{name} is not installed here')\n"
+        "sys.meta_path.insert(0, NoJax())\n"
+        "import mjx_space.config as c, mjx_space.studies as st\n"
+        "names = list(c.load_experiments())\n"
+        "cfgs = [c.load_config(n) for n in names]\n"
+        "for name in st.load_studies():\n"
+        "    study = st.get_study(name)\n"
+        "    cfgs += [study.config(label) for label in study.settings]\n"
+        "scheduled = [cfg for cfg in cfgs if cfg.schedule]\n"
+        "assert scheduled, 'no shipped experiment has a schedule'\n"
+        "assert all(len(cfg.phases()) == len(cfg.schedule) for cfg in scheduled)\n"
+        "assert not any(m.split('.')[0] in ('jax', 'flax', 'mujoco') for m in sys.modules)\n"
+        "print(len(cfgs), len(scheduled))\n"
+    )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
+    n, scheduled = map(int, r.stdout.split())
+    assert n > 20 and scheduled >= 1
 
 
 @pytest.mark.parametrize("kind", ["file", "unwritable"])

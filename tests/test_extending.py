@@ -197,7 +197,7 @@ BAD = {
         ("plugins: [taken.py]\n    measures: [taken]", "measure 'taken': the name 'D0' is taken"),
         (
             "plugins: [raw_flax.py]\n    network: raw",
-            "network 'raw': registered a Raw, expected a mjx_space.model.Network",
+            "network 'raw': registered a Raw, expected a mjx_space.types.Network",
         ),
         (
             "plugins: [floaty.py]\n    world: floaty",

@@ -1,27 +1,27 @@
 """The chosen components tried at the sizes the run gives them before a sweep does any work: a plugin that breaks its
-protocol is one line, exit 2.
+protocol, or a schedule whose worlds' sensations differ in size, is one line, exit 2.
 
 Every check traces the component with `jax.eval_shape` (nothing is computed, so the real sizes cost nothing): an
 exploration at a room's n_transitions, the world's sense on both ends of those moves, the network at the batch's size
 and its encoder on the evaluation grid, each measure on the grid. The shapes and dtypes it gives are compared with what
-the pipeline reads; an exception raised while tracing it is reported the same way. The protocols: `model.Network`,
-`explore.Moves` (explorations), `worlds.World`, `measures` (and their `typing.Protocol` types in `mjx_space.types`).
+the pipeline reads; an exception raised while tracing it is reported the same way. The types are `mjx_space.types`.
 """
 
 from __future__ import annotations
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 
 from mjx_space.body import Body
-from mjx_space.config import Config, ConfigError
-from mjx_space.explore import Exploration, Moves, motor_grid
+from mjx_space.choices import ConfigError, first_line
+from mjx_space.config import Config
+from mjx_space.explore import motor_grid
 from mjx_space.measures import measure
-from mjx_space.model import Network
 from mjx_space.plugins import get
 from mjx_space.results import DIMS, METRICS, POSE_METRICS, SHARES
-from mjx_space.scene import SensorPose
-from mjx_space.worlds import World
+from mjx_space.room import HALF_SIZE
+from mjx_space.types import HOP, Exploration, Moves, Network, SensorPose, World
 
 SHAPE = jax.ShapeDtypeStruct
 
@@ -36,8 +36,7 @@ def _trace(what: str, fn, *args):
     except ConfigError:
         raise
     except Exception as e:  # the component's own failure, in one line
-        first = str(e).splitlines()[0] if str(e) else ""
-        raise ConfigError(f"{what}: fails when traced ({type(e).__name__}: {first})") from None
+        raise ConfigError(f"{what}: fails when traced ({first_line(e)})") from None
 
 
 def _expect(what: str, x, shape: tuple, kind: str) -> None:
@@ -54,16 +53,10 @@ def _base_in_room(name: str, explore_fn, spec: Exploration) -> None:
     """ConfigError (one line) when an exploration moves the base beyond the hops the room leaves room for (a few real
     draws).
     """
-    import numpy as np
-
-    from mjx_space.explore import HOP
-    from mjx_space.room import HALF_SIZE
-
     try:
         base = np.asarray(explore_fn(jax.random.key(0), n=64, spec=spec).base)[..., :2]
     except Exception as e:  # its own failure on real draws, in one line
-        first = str(e).splitlines()[0] if str(e) else ""
-        raise ConfigError(f"exploration '{name}': fails on 64 draws ({type(e).__name__}: {first})") from None
+        raise ConfigError(f"exploration '{name}': fails on 64 draws ({first_line(e)})") from None
     far = float(np.max(np.abs(base))) if base.size else 0.0
     if not np.isfinite(far) or far > HOP + 1e-5:
         raise ConfigError(
@@ -78,8 +71,14 @@ def check(cfg: Config) -> None:
     key = SHAPE((2,), jnp.uint32)
     w = get("world", cfg.world)
     if not isinstance(w, World):
-        raise ConfigError(f"world '{cfg.world}': registered a {type(w).__name__}, expected a mjx_space.worlds.World")
+        raise ConfigError(f"world '{cfg.world}': registered a {type(w).__name__}, expected a mjx_space.types.World")
     dim_s = w.dim_s(cfg.resolution)
+    dims = {get("world", c.world).dim_s(c.resolution) for _, c, _ in cfg.phases()}
+    if len(dims) > 1:
+        raise ConfigError(
+            f"schedule: its worlds' sensations differ in size ({', '.join(map(str, sorted(dims)))} values): the "
+            "network's input cannot change during training"
+        )
     n, b = cfg.n_transitions, cfg.batch_size
     for name in cfg.modes:
         moves = _trace(
@@ -88,9 +87,7 @@ def check(cfg: Config) -> None:
             key,
         )
         if not isinstance(moves, Moves):
-            raise ConfigError(
-                f"exploration '{name}': gives a {type(moves).__name__}, expected a mjx_space.explore.Moves"
-            )
+            raise ConfigError(f"exploration '{name}': gives a {type(moves).__name__}, expected a mjx_space.types.Moves")
         _expect(f"exploration '{name}': m", moves.m, (2, n, body.n_motors), "float32")
         _expect(f"exploration '{name}': base", moves.base, (2, n, 2 + (cfg.hop_z > 0)), "float32")
         if body.turns:
@@ -110,7 +107,7 @@ def check(cfg: Config) -> None:
     if not isinstance(network, Network):
         raise ConfigError(
             f"network '{cfg.network}': registered a {getattr(network, '__name__', type(network).__name__)}, expected a "
-            "mjx_space.model.Network (register Network(make=..., ...), not the Flax module itself: docs/extending.md)"
+            "mjx_space.types.Network (register Network(make=..., ...), not the Flax module itself: docs/extending.md)"
         )
     model = network.make(cfg, body, dim_s, "float32")
     n_grid = len(motor_grid(cfg.grid_n, body.n_motors))

@@ -1,0 +1,42 @@
+"""The choices a config picks from, the limits the modules share, and `ConfigError`: a leaf that imports nothing.
+
+Every module of the package may import this one; it imports nothing of the package (the import-linter contract in
+pyproject.toml), so that the schema (`config`) and the modules that run it (`motors`, `room`, `explore`, ...) take their
+names from one place without importing each other.
+"""
+
+MODES = ("nominal", "static", "dynamic")
+ACTIVATIONS = ("selu", "relu")
+PRECISIONS = ("float32", "bfloat16")
+PRECISION_CHOICES = ("auto", *PRECISIONS)  # auto: the faster of the two on this machine (devices.precision_for)
+INITS = ("torch", "lecun")
+MOTOR_INPUTS = ("reference", "paper", "unwrapped", "cos_sin")
+STATIC_BASES = ("room", "origin")
+LOOKS = ("reference", "plain", "checker")
+SHADINGS = ("reference", "phong")
+OBJECTS = ("balanced", "replacement")
+CAMERA_YAWS = ("fixed", "motor")
+WORLDS = ("room", "ether")
+ARMS = ("planar", "vertical")
+WORLD_KEYS = (
+    "look",
+    "texture_detail",
+    "shading",
+    "objects",
+    "room_seed",
+    "world",
+)  # what a schedule's phase may change
+
+MAX_GRID = 50_000  # evaluation grid states of a lattice: the metric's pairs grow as the square
+QMC_POINTS = 4096  # beyond MAX_GRID, the grid is this many scrambled Sobol' points (a power of 2)
+LIFT_MAX = 0.4  # metres: a lift keeps the sensor between the objects' tops (0.9 m) and the walls' (2 m) around 1.6 m
+HOP_Z_MAX = 0.4  # metres: as the lift, for a flying base's heights
+
+
+class ConfigError(ValueError):
+    """A configuration that cannot be run; the message names the key and what it accepts."""
+
+
+def first_line(e: BaseException) -> str:
+    """An exception as one line, `Type: its message's first line`, for the one-line errors the commands print."""
+    return f"{type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}"
