@@ -15,7 +15,7 @@ from typing import Any
 import jax
 import orbax.checkpoint as ocp
 
-from mjx_space.config import ConfigError, make_config, upgrade_recorded
+from mjx_space.config import ConfigError, recorded_config
 from mjx_space.devices import is_main
 from mjx_space.files import atomic_write, held_stderr, os_error
 
@@ -117,7 +117,7 @@ class Checkpoints:
             old = json.loads(path.read_text())
             if isinstance(old.get("config"), dict):
                 try:  # keys added since these checkpoints were written take the values they had then
-                    old["config"] = make_config(upgrade_recorded(old["config"])).to_dict()
+                    old["config"] = recorded_config(old["config"])
                 except ConfigError:
                     pass
             if "sources" in self.identity and "sources" in old and old["sources"] != self.identity["sources"]:

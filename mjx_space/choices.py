@@ -1,4 +1,4 @@
-"""The choices a config picks from, the limits the modules share, and `ConfigError`: a leaf that imports nothing.
+"""The choices a config picks from, the limits the modules share, the exit codes and `ConfigError`: a leaf.
 
 Every module of the package may import this one; it imports nothing of the package (the import-linter contract in
 pyproject.toml), so that the schema (`config`) and the modules that run it (`motors`, `room`, `explore`, ...) take their
@@ -31,6 +31,10 @@ MAX_GRID = 50_000  # evaluation grid states of a lattice: the metric's pairs gro
 QMC_POINTS = 4096  # beyond MAX_GRID, the grid is this many scrambled Sobol' points (a power of 2)
 LIFT_MAX = 0.4  # metres: a lift keeps the sensor between the objects' tops (0.9 m) and the walls' (2 m) around 1.6 m
 HOP_Z_MAX = 0.4  # metres: as the lift, for a flying base's heights
+
+
+# The commands' exit codes (sweep, study): 0 done; a bug or a plugin's failure, a bad input, a NaN, a failed write.
+EXIT_FAILED, EXIT_CONFIG, EXIT_DIVERGED, EXIT_WRITE = 1, 2, 3, 4
 
 
 class ConfigError(ValueError):

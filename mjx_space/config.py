@@ -480,6 +480,18 @@ def upgrade_recorded(config: dict[str, Any]) -> dict[str, Any]:
     return config
 
 
+def recorded_config(config: dict[str, Any]) -> dict[str, Any]:
+    """A recorded config (results.json, a checkpoint's meta.json) in today's keys and defaults, as `to_dict` gives."""
+    return make_config(upgrade_recorded(config)).to_dict()
+
+
+def differences(recorded: dict[str, Any], wanted: Config) -> dict[str, Any]:
+    """The keys whose recorded value differs from the wanted config's, {key: recorded value}: the one comparison of
+    what ran against what is asked (a wanted precision `auto` matches what it chose)."""
+    ran, want = recorded_config(recorded), wanted.to_dict()
+    return {k: ran.get(k) for k in want if ran.get(k) != want[k] and not (k == "precision" and want[k] == "auto")}
+
+
 def parse_set(items: list[str]) -> dict[str, Any]:
     """`KEY=VALUE` strings of the command line -> {key: value}, each value YAML (4, 3e-3, [nominal, static])."""
     out = {}

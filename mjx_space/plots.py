@@ -21,7 +21,8 @@ from mjx_space.results import FLAT, is_flat, load
 COLOURS = {"nominal": "#1b9e77", "static": "#7570b3", "dynamic": "#d95f02"}
 
 
-def _save(fig, path: Path) -> Path:
+def save(fig, path: Path) -> Path:
+    """Write a figure as a PNG (150 dpi, tight), atomically, and close it: every figure of the package goes out so."""
     buf = io.BytesIO()
     fig.savefig(buf, dpi=150, bbox_inches="tight")
     plt.close(fig)
@@ -419,23 +420,23 @@ def lifetime_figure(settings: dict[str, tuple[list[dict], dict]], mode: str = "n
 def save_all(out: Path, results: dict, embedding: dict) -> list[Path]:
     """Write every figure of a sweep into out (path.png too where a schedule left h's path)."""
     written = [
-        _save(dissimilarity_figure(results), out / "dissimilarity.png"),
-        _save(profiles_figure(results), out / "profiles.png"),
-        _save(spectra_figure(results), out / "spectra.png"),
+        save(dissimilarity_figure(results), out / "dissimilarity.png"),
+        save(profiles_figure(results), out / "profiles.png"),
+        save(spectra_figure(results), out / "spectra.png"),
     ]
     if _modes(results, embedding) and "p" in embedding:
-        written.append(_save(embedding_figure(results, embedding), out / "embedding.png"))
-        written.append(_save(embedding_2d_figure(results, embedding), out / "embedding_2d.png"))
-        written.append(_save(distances_figure(results, embedding), out / "distances.png"))
+        written.append(save(embedding_figure(results, embedding), out / "embedding.png"))
+        written.append(save(embedding_2d_figure(results, embedding), out / "embedding_2d.png"))
+        written.append(save(distances_figure(results, embedding), out / "distances.png"))
         if "yaw" in embedding and all("r2_pose" in r for r in results["runs"]):
-            written.append(_save(yaw_figure(results, embedding), out / "embedding_yaw.png"))
+            written.append(save(yaw_figure(results, embedding), out / "embedding_yaw.png"))
     if (out / PATH_FILE).is_file() and results["runs"] and "path_D0" in results["runs"][0]:
         with np.load(out / PATH_FILE) as z:
             path = dict(z)
         if int(path["switch"]) >= 0:
             for mode in results["config"]["modes"][:1]:
                 written.append(
-                    _save(lifetime_figure({results["experiment"]: (results["runs"], path)}, mode), out / "path.png")
+                    save(lifetime_figure({results["experiment"]: (results["runs"], path)}, mode), out / "path.png")
                 )
     return written
 

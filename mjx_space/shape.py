@@ -4,7 +4,7 @@ a direction of space (affine in p), a bend (a polynomial in p) or neither; h's d
 p
 and the rest; and, where the first motor turns the sensor a full circle, whether h closes it.
 
-These are per-run measures of a study (`mjx_space.studies`), computed from the embedding files a sweep writes, in numpy.
+These are per-run measures of a study (`mjx_space.study`), computed from the embedding files a sweep writes, in numpy.
 """
 
 from __future__ import annotations

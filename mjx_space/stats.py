@@ -1,20 +1,19 @@
-"""The paper's claims as paired Wilcoxon signed-rank tests over runs (the runs of a sweep pair up), at one threshold.
+"""The sweep's built-in claims, the paper's five, run through the studies' statistics engine (`inference`).
 
-Two kinds of claim, both shown only when p < ALPHA. "a < b": the one-sided test of a < b. "a as
-low as b" (the paper's "D10 in the nominal mode is as low as in the static mode"): a
-non-inferiority test with a stated margin, the one-sided test that a / b is under MARGIN, i.e. of
-log(a / b) - log(MARGIN) < 0 run by run. A claim that is not shown is reported as "not shown at N
-runs", never as holding and never as equality.
+Each claim is a paired one-sided Wilcoxon signed-rank test over the runs (a sweep's runs pair up), shown when p < ALPHA
+(the same ALPHA). "a < b" is `inference`'s direction `less`; "a as low as b" (the paper's "D10 in the nominal mode is
+as low as in the static mode") is its `at_most` with MARGIN, non-inferiority: the one-sided test of
+log(a / b) - log(MARGIN) < 0 run by run. A sweep is not a study: its p are raw, in no Holm family, and its results.json
+keeps its keys (`claim`: `less` or `as_low_as`). A claim that is not shown is reported as "not shown at N runs", never
+as holding and never as equality.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
-from scipy.stats import wilcoxon
 
-ALPHA = 0.01
+from mjx_space.inference import ALPHA, differences, one_sided_p
+
 MARGIN = 1.25  # "as low as": a's value at most this many times b's, run by run (the test's null: a / b >= MARGIN)
 
 # (measure, mode a, mode b, claim): "less" claims a < b; "as_low_as" claims a < MARGIN x b (non-inferiority).
@@ -51,11 +50,7 @@ def claim_label(test: dict) -> str:
     return f"{test['measure']} {test['a']} {RELATION[test['claim']]} {test['b']}"
 
 
-def _differences(x: np.ndarray, y: np.ndarray, claim: str) -> np.ndarray:
-    """What the signed-rank test is run on: x - y for "<"; log(x / y) - log(MARGIN) for "as low as"."""
-    if claim == "as_low_as":
-        return np.log(x) - np.log(y) - math.log(MARGIN)
-    return x - y
+DIRECTION = {"less": "less", "as_low_as": "at_most"}  # a sweep claim's kind -> inference's direction
 
 
 def paired_claim(runs: list[dict], measure: str, a: str, b: str, claim: str = "less") -> dict | None:
@@ -69,8 +64,8 @@ def paired_claim(runs: list[dict], measure: str, a: str, b: str, claim: str = "l
     x, y = paired(runs, measure, a, b)
     if x.size == 0:
         return None
-    d = _differences(x, y, claim)
-    p = float(wilcoxon(d, alternative="less").pvalue) if x.size >= 2 and np.any(d != 0) else float("nan")
+    d = differences(x, y, DIRECTION[claim], MARGIN if claim == "as_low_as" else None)
+    p = one_sided_p(d) if x.size >= 2 else float("nan")
     test = {
         "measure": measure,
         "a": a,

@@ -12,13 +12,11 @@ from pathlib import Path
 import jax
 
 from mjx_space import devices
-from mjx_space.choices import first_line
+from mjx_space.choices import EXIT_CONFIG, EXIT_DIVERGED, EXIT_FAILED, EXIT_WRITE, first_line
 from mjx_space.config import ConfigError, default_file, load_config, parse_set
 from mjx_space.loop import Diverged, run_sweep
 from mjx_space.results import format_summary
 from mjx_space.stats import format_tests
-
-EXIT_FAILED, EXIT_CONFIG, EXIT_DIVERGED, EXIT_WRITE = 1, 2, 3, 4
 
 
 def write_failure(out: Path, error: OSError) -> str:

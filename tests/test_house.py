@@ -24,7 +24,7 @@ def _tool(name: str) -> str:
 def test_no_import_cycle_and_no_upward_import():
     r = subprocess.run([_tool("lint-imports"), "--no-cache"], cwd=ROOT, capture_output=True, text=True)
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-2000:]
-    assert "2 kept, 0 broken" in r.stdout
+    assert "3 kept, 0 broken" in r.stdout
 
 
 def test_an_upward_import_breaks_the_contract(tmp_path):

@@ -199,7 +199,7 @@ def test_a_lifetime_study_draws_h_through_the_switch_in_every_setting(tmp_path):
     """The study's report writes path.png from the settings' path_run0.npz, and it says which settings it drew."""
     import yaml
 
-    from mjx_space.study import main as study_main
+    from mjx_space.study.__main__ import main as study_main
 
     life = {
         "baseline": "tiny",

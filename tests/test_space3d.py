@@ -297,10 +297,10 @@ def test_the_first_motors_circle_is_measured_closed_open_or_absent():
 
 def dimension_report(folder: Path) -> dict:
     """The dimension study's report of a folder holding some of its settings: its tests by label."""
-    from mjx_space import studies
-    from mjx_space.study_report import analyse
+    from mjx_space.study import spec
+    from mjx_space.study.analysis import analyse
 
-    res = analyse(studies.get_study("dimension"), folder)
+    res = analyse(spec.get_study("dimension"), folder).report
     return {t["label"]: t for t in res["claims"] + res["explore"]} | {"_": res}
 
 

@@ -16,8 +16,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from mjx_space import studies
-from mjx_space.study import main as study_main
+from mjx_space.study import registration, spec
+from mjx_space.study.__main__ import main as study_main
 
 TINY = {
     "n_runs": 2,
@@ -135,7 +135,7 @@ def test_list_names_every_study_of_the_package():
 
 
 def test_setting_all_makes_one_claim_per_setting(tmp_path):
-    s = studies.get_study("demo", study_file(tmp_path))
+    s = spec.get_study("demo", study_file(tmp_path))
     assert [c.label for c in s.claims] == [
         "D0 h4/nominal <= 1.25 x default/nominal",
         "D0 default/nominal < default/dynamic",
@@ -145,18 +145,18 @@ def test_setting_all_makes_one_claim_per_setting(tmp_path):
 
 def test_registration_is_written_once_and_a_changed_claim_is_exploratory(tmp_path):
     path = study_file(tmp_path)
-    s = studies.get_study("demo", path)
-    reg = studies.register(s, tmp_path / "out", ["default", "h4"])
+    s = spec.get_study("demo", path)
+    reg = registration.register(s, tmp_path / "out", ["default", "h4"])
     assert [c["label"] for c in reg["claims"]] == [c.label for c in s.claims]
-    assert all(studies.registration_status(c, reg)[0] for c in s.claims)
+    assert all(registration.registration_status(c, reg)[0] for c in s.claims)
     time.sleep(1.1)
     changed = [dict(CLAIMS[0], margin=1.5), CLAIMS[1]]
-    s2 = studies.get_study("demo", study_file(tmp_path, claims=changed))
-    reg2 = studies.register(s2, tmp_path / "out", ["default"])
+    s2 = spec.get_study("demo", study_file(tmp_path, claims=changed))
+    reg2 = registration.register(s2, tmp_path / "out", ["default"])
     assert reg2["first_run_at"] == reg["first_run_at"] and len(reg2["claims"]) == 4
-    ok, why = studies.registration_status(s2.claims[0], reg2)
+    ok, why = registration.registration_status(s2.claims[0], reg2)
     assert not ok and "after its settings had started" in why
-    ok, why = studies.registration_status(s2.claims[0], reg)
+    ok, why = registration.registration_status(s2.claims[0], reg)
     assert not ok and why == "exploratory: not in the registration"
 
 
@@ -192,7 +192,7 @@ def test_a_local_cluster_gives_the_local_runners_numbers_even_with_a_worker_kill
     checkpoint and its task resumes from the checkpoints on the replacement worker."""
     from distributed import Client
 
-    from mjx_space.study import local_cluster
+    from mjx_space.study.cluster import local_cluster
 
     path = study_file(tmp_path)
     local = run("demo", "--config", str(path), "--out", str(tmp_path / "local"), "--cpu-devices", "1", "--no-progress")
@@ -251,10 +251,10 @@ def test_the_dimension_study_regenerated_gives_the_committed_numbers(tmp_path):
     """
     import shutil
 
-    from mjx_space.study_report import analyse
+    from mjx_space.study.analysis import analyse
 
     shutil.copytree(Path(__file__).parent.parent / "docs" / "dimension", tmp_path / "dimension")
-    res = analyse(studies.get_study("dimension"), tmp_path / "dimension")
+    res = analyse(spec.get_study("dimension"), tmp_path / "dimension").report
     old = committed("dimension/dimension.json")
     by = {t["label"]: t for t in res["claims"] + res["explore"]}
     rel = {"less": "<", "greater": ">"}
@@ -326,11 +326,11 @@ def test_the_dimension_reports_tables_are_the_first_reports(tmp_path):
     and circle tables are rows of the study's report verbatim, and its medians per setting are the study's."""
     import shutil
 
-    from mjx_space.study_report import write
+    from mjx_space.study.report import write
 
     docs = Path(__file__).parent.parent / "docs" / "dimension"
     shutil.copytree(docs, tmp_path / "dimension", ignore=shutil.ignore_patterns("report.*", "study.png", "runs.png"))
-    res = write(studies.get_study("dimension"), tmp_path / "dimension")
+    res = write(spec.get_study("dimension"), tmp_path / "dimension")
     report = set((tmp_path / "dimension" / "report.md").read_text().splitlines())
     heads = (
         "| setting | mode | run | R^2 on (x, y)",
@@ -359,13 +359,13 @@ def test_the_dimension_reports_tables_are_the_first_reports(tmp_path):
 def test_the_committed_dimension_report_is_what_the_study_gives_from_its_files(tmp_path):
     import shutil
 
-    from mjx_space.study_report import write
+    from mjx_space.study.report import write
 
     docs = Path(__file__).parent.parent / "docs" / "dimension"
     shutil.copytree(
         docs, tmp_path / "dimension", ignore=shutil.ignore_patterns("report.md", "report.json", "study.png", "runs.png")
     )
-    write(studies.get_study("dimension"), tmp_path / "dimension")
+    write(spec.get_study("dimension"), tmp_path / "dimension")
     assert (tmp_path / "dimension" / "report.md").read_text() == (docs / "report.md").read_text()
     assert json.loads((tmp_path / "dimension" / "report.json").read_text()) == json.loads(
         (docs / "report.json").read_text()
@@ -382,9 +382,9 @@ def table_rows(path: Path) -> list[list[str]]:
 
 
 def report_of(name: str, folder: str) -> dict:
-    from mjx_space.study_report import analyse
+    from mjx_space.study.analysis import analyse
 
-    res = analyse(studies.get_study(name), Path(__file__).parent.parent / "docs" / folder)
+    res = analyse(spec.get_study(name), Path(__file__).parent.parent / "docs" / folder).report
     return {t["label"]: t for t in res["claims"] + res["explore"]} | {"_": res}
 
 

@@ -1,4 +1,4 @@
-"""The report's tables beyond the claims (mjx_space.study_tables), on synthetic runs against numpy and scipy, and the
+"""The report's tables beyond the claims (mjx_space.study.tables), on synthetic runs against numpy and scipy, and the
 committed studies' entries: the ablation's settings change one part each, the robustness variants run at the paper's
 size.
 """
@@ -10,9 +10,10 @@ import numpy as np
 import pytest
 import yaml
 
-from mjx_space import studies, study_tables
 from mjx_space.config import MODES, load_config
-from mjx_space.study_report import analyse
+from mjx_space.study import registration, spec
+from mjx_space.study import tables as study_tables
+from mjx_space.study.analysis import analyse
 
 TINY = {
     "n_runs": 8,
@@ -65,8 +66,8 @@ def study_folder(
     for label, recs in runs.items():
         (tmp_path / "out" / label).mkdir(parents=True)
         (tmp_path / "out" / label / "unfinished_runs.json").write_text(json.dumps(recs))
-    study = studies.get_study("demo", path)
-    studies.register(study, tmp_path / "out", list(runs))
+    study = spec.get_study("demo", path)
+    registration.register(study, tmp_path / "out", list(runs))
     return analyse(study, tmp_path / "out")
 
 
@@ -80,12 +81,12 @@ def test_medians_and_changes_are_numpys_and_flat_sheets_are_counted(tmp_path):
     )
     a = np.array([r["D0"] for r in runs["no_look"] if r["mode"] == "static"])
     b = np.array([r["D0"] for r in runs["defaults"] if r["mode"] == "static"])
-    med = res["tables"]["medians"]["no_look"]["static"]
+    med = res.report["tables"]["medians"]["no_look"]["static"]
     assert med["D0"] == {"median": np.median(a), "q25": np.quantile(a, 0.25), "q75": np.quantile(a, 0.75)}
-    assert med["flat"] == 0 and res["tables"]["medians"]["defaults"]["static"]["flat"] == 8
+    assert med["flat"] == 0 and res.report["tables"]["medians"]["defaults"]["static"]["flat"] == 8
     assert med["sv3_sv2"] == pytest.approx(0.5) and med["dim_h_count"] == 3 and med["dim_p_count"] == 2
-    assert res["tables"]["changes"]["no_look"]["static D0"]["median_change"] == pytest.approx(np.median(a - b))
-    assert f"{np.median(a - b):+.4f}" in "\n".join(res["_lines"]["changes"])
+    assert res.report["tables"]["changes"]["no_look"]["static D0"]["median_change"] == pytest.approx(np.median(a - b))
+    assert f"{np.median(a - b):+.4f}" in "\n".join(res.lines["changes"])
 
 
 def test_a_setting_that_does_not_touch_a_mode_says_same_runs(tmp_path):
@@ -97,9 +98,9 @@ def test_a_setting_that_does_not_touch_a_mode_says_same_runs(tmp_path):
         [{"measure": "D0", "setting": "all", "a": "nominal", "b": "static", "direction": "less"}],
         tables=["changes"],
     )
-    row = res["tables"]["changes"]["static_only"]
+    row = res.report["tables"]["changes"]["static_only"]
     assert row["nominal D0"]["same_runs"] and row["dynamic D10"]["same_runs"] and not row["static D0"]["same_runs"]
-    assert "| static_only | same runs | same runs |" in "\n".join(res["_lines"]["changes"])
+    assert "| static_only | same runs | same runs |" in "\n".join(res.lines["changes"])
 
 
 def test_the_grid_of_claims_within_a_setting_gives_holms_verdicts_and_bolds_what_is_not_shown(tmp_path):
@@ -114,14 +115,14 @@ def test_the_grid_of_claims_within_a_setting_gives_holms_verdicts_and_bolds_what
         claims,
         explore=[{"measure": "D10", "setting": "all", "a": "nominal", "b": "dynamic", "direction": "less"}],
     )
-    rows = res["_lines"]["within_registered"]
+    rows = res.lines["within_registered"]
     assert rows[0] == "| setting | D0 nominal < static |"
     assert rows[2] == f"| good | shown ({2 * 2.0**-8:.2g}) |" and rows[3] == "| bad | **not shown** (1) |"
-    assert res["_lines"]["within_explored"][2] == f"| good | {2.0**-8:.2g} |"
+    assert res.lines["within_explored"][2] == f"| good | {2.0**-8:.2g} |"
 
 
 def test_the_ablations_settings_change_one_part_each_at_the_papers_size():
-    study = studies.get_study("ablation")
+    study = spec.get_study("ablation")
     paper = load_config("paper").to_dict()
     parts = {
         "no_look": {"look"},
@@ -139,7 +140,7 @@ def test_the_ablations_settings_change_one_part_each_at_the_papers_size():
 
 
 def test_the_robustness_variants_change_one_knob_at_the_papers_size():
-    study = studies.get_study("robustness")
+    study = spec.get_study("robustness")
     assert {"robust_dim_h2", "robust_dim_h4", "robust_dim_h6", "robust_dim_h10"} <= set(study.settings)
     for label in study.settings:
         cfg = study.config(label)
@@ -164,5 +165,5 @@ def test_a_study_names_only_known_tables_and_measures_for_its_figure(tmp_path):
         path = tmp_path / "my.yaml"
         path.write_text(yaml.safe_dump({"experiments": {"tiny": {**TINY, "n_runs": 2}}, "studies": {"demo": entry}}))
         with pytest.raises(ConfigError, match=needle):
-            studies.get_study("demo", path)
-    assert study_tables.INTRO.keys() == studies.TABLES.keys()
+            spec.get_study("demo", path)
+    assert study_tables.INTRO.keys() == spec.TABLES.keys()

@@ -14,19 +14,22 @@ import numpy as np
 
 from mjx_space import shape
 from mjx_space.results import DIM_SHARE, FLAT, dimension_count, participation_ratio
+from mjx_space.study.data import StudyData
 
 PerRun = Callable[[str, str, str], dict[int, float]]  # (setting, mode, measure) -> {run: value}
 
 
-def _modes(data: dict, label: str) -> list[str]:
-    return [m for m in data["_modes"][label] if any(r["mode"] == m for r in data[label]["runs"])]
+def modes_run(data: StudyData, label: str) -> list[str]:
+    """The modes of a setting that have runs."""
+    return [m for m in data[label].modes if any(r["mode"] == m for r in data[label].runs)]
 
 
-def _ran(data: dict) -> list[str]:
-    return [label for label in data["_modes"] if data[label]["runs"]]
+def settings_run(data: StudyData) -> list[str]:
+    """The settings that have runs."""
+    return [label for label, s in data.settings.items() if s.runs]
 
 
-def medians(data: dict) -> tuple[dict, list[str]]:
+def medians(data: StudyData) -> tuple[dict, list[str]]:
     """Per setting and mode: D0 and D10 median [q25, q75], h's centred singular values (medians), sv3 / sv2, the runs
     whose
     h is flat, h's and p's dimension (the count over a tenth of the first, the participation ratio)."""
@@ -40,9 +43,9 @@ def medians(data: dict) -> tuple[dict, list[str]]:
             "|---|---|---|---|---|---|---|---|---|---|---|",
         ],
     )
-    for label in _ran(data):
-        for mode in _modes(data, label):
-            recs = [r for r in data[label]["runs"] if r["mode"] == mode]
+    for label in settings_run(data):
+        for mode in modes_run(data, label):
+            recs = [r for r in data[label].runs if r["mode"] == mode]
             e = out.setdefault(label, {})[mode] = {"runs": len(recs)}
             for key in ("D0", "D10"):
                 x = np.array([r[key] for r in recs], float)
@@ -121,15 +124,15 @@ def within(tests: list[dict], registered: bool, order: list[str]) -> tuple[dict,
     }, lines
 
 
-def changes(data: dict, per_run: PerRun) -> tuple[dict, list[str]]:
+def changes(data: StudyData, per_run: PerRun) -> tuple[dict, list[str]]:
     """Each setting's median paired change (setting minus the first setting) of D0 and D10 per mode; 'same runs' where
     the
     setting does not touch that mode and its numbers equal the first's."""
-    labels = _ran(data)
+    labels = settings_run(data)
     if len(labels) < 2:
         return {}, []
     first = labels[0]
-    cols = [(mode, m) for mode in _modes(data, first) for m in ("D0", "D10")]
+    cols = [(mode, m) for mode in modes_run(data, first) for m in ("D0", "D10")]
     out, lines = (
         {},
         [
@@ -153,7 +156,7 @@ def changes(data: dict, per_run: PerRun) -> tuple[dict, list[str]]:
     return out, lines
 
 
-def directions(data: dict) -> tuple[dict, list[str]]:
+def directions(data: StudyData) -> tuple[dict, list[str]]:
     """Per setting and mode, each of h's principal directions past the second (medians over the runs): its singular
     value
     over the first, the R^2 of its coordinate on an affine function of p, on a cubic in p, on a cubic in p's (x, y), and
@@ -168,9 +171,9 @@ def directions(data: dict) -> tuple[dict, list[str]]:
             "|---|---|---|---|---|---|---|---|",
         ],
     )
-    for label in _ran(data):
-        runs = data[label]["shapes"] or {}
-        for mode in _modes(data, label):
+    for label in settings_run(data):
+        runs = data[label].shapes or {}
+        for mode in modes_run(data, label):
             per = [runs[run][mode]["directions"] for run in sorted(runs, key=int) if mode in runs[run]]
             if not per:
                 continue
@@ -189,7 +192,7 @@ def directions(data: dict) -> tuple[dict, list[str]]:
     return out, lines
 
 
-def split(data: dict, per_run: PerRun) -> tuple[dict, list[str]]:
+def split(data: StudyData, per_run: PerRun) -> tuple[dict, list[str]]:
     """Per setting and mode (medians over the runs): dim h, its part affine in p, the rest, dim p, the runs whose affine
     part has p's dimension, and the R^2 of h on an affine function of p and on a polynomial of degree shape.FAITHFUL."""
     out, lines = (
@@ -202,10 +205,10 @@ def split(data: dict, per_run: PerRun) -> tuple[dict, list[str]]:
             "|---|---|---|---|---|---|---|---|---|",
         ],
     )
-    for label in _ran(data):
-        if not data[label]["shapes"]:
+    for label in settings_run(data):
+        if not data[label].shapes:
             continue
-        for mode in _modes(data, label):
+        for mode in modes_run(data, label):
             v = {
                 key: per_run(label, mode, key)
                 for key in ("dim_h_count", "dim_h_affine", "dim_h_rest", "dim_p_count", "r2_h_affine", "r2_h_poly")
@@ -223,7 +226,7 @@ def split(data: dict, per_run: PerRun) -> tuple[dict, list[str]]:
     return out, lines
 
 
-def wrap(data: dict, per_run: PerRun) -> tuple[dict, list[str]]:
+def wrap(data: StudyData, per_run: PerRun) -> tuple[dict, list[str]]:
     """Per setting whose first motor's ends meet, per mode (medians over the runs): h's gap between the ends over its
     median
     distance, D0 and D10 on the whole grid and away from the ends, and h's affine R^2 in p away from the ends."""
@@ -237,11 +240,11 @@ def wrap(data: dict, per_run: PerRun) -> tuple[dict, list[str]]:
             "|---|---|---|---|---|---|---|---|",
         ],
     )
-    for label in _ran(data):
-        runs = data[label]["shapes"] or {}
+    for label in settings_run(data):
+        runs = data[label].shapes or {}
         if not runs or not all("wrap_gap" in by_mode for by_mode in (runs[run][m] for run in runs for m in runs[run])):
             continue
-        for mode in _modes(data, label):
+        for mode in modes_run(data, label):
             med = {
                 key: float(np.median(list(per_run(label, mode, key).values())))
                 for key in ("wrap_gap", "D0", "D0_away", "D10", "D10_away", "r2_affine_away")
@@ -254,7 +257,7 @@ def wrap(data: dict, per_run: PerRun) -> tuple[dict, list[str]]:
     return out, lines
 
 
-def height(data: dict) -> tuple[dict, list[str]]:
+def height(data: StudyData) -> tuple[dict, list[str]]:
     """Per setting whose p is 3-D, per mode: how its median run's h holds the sensor's height (shape.height)."""
     out, lines = (
         {},
@@ -263,11 +266,11 @@ def height(data: dict) -> tuple[dict, list[str]]:
             "|---|---|---|---|---|---|---|",
         ],
     )
-    for label in _ran(data):
-        embedding = Path(data["_folder"]) / label / "embedding_median.npz"
-        if not embedding.exists() or len(data[label]["runs"][0].get("sv_p", [])) < 3:
+    for label in settings_run(data):
+        embedding = Path(data.folder) / label / "embedding_median.npz"
+        if not embedding.exists() or len(data[label].runs[0].get("sv_p", [])) < 3:
             continue
-        out[label] = shape.height(embedding, tuple(data["_modes"][label]))
+        out[label] = shape.height(embedding, tuple(data[label].modes))
         for mode, e in out[label].items():
             lines.append(
                 f"| {label} | {mode} | {e['run']} | {e['r2_xy']:.3f} | {e['r2_xyz']:.3f} | {e['z_gain_over_xy']:.2f} | "
@@ -276,8 +279,8 @@ def height(data: dict) -> tuple[dict, list[str]]:
     return out, lines
 
 
-def named(name: str, data: dict, per_run: PerRun) -> tuple[dict, list[str]]:
-    """One of the tables a study asks for by name (studies.TABLES)."""
+def named(name: str, data: StudyData, per_run: PerRun) -> tuple[dict, list[str]]:
+    """One of the tables a study asks for by name (spec.TABLES)."""
     return {
         "changes": lambda: changes(data, per_run),
         "directions": lambda: directions(data),
@@ -319,59 +322,3 @@ INTRO = {
         " plane):"
     ),
 }
-
-
-def runs_figure(data: dict, measures: tuple[str, ...], per_run: PerRun, path: Path, title: str) -> None:
-    """runs.png: each measure of every run per mode and setting (a row per measure, a column per mode; a panel per row
-    past 9 settings), a run's values
-    joined across the settings, medians as bars; a log axis for a positive measure spanning over a factor of 3."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullFormatter
-
-    from mjx_space.plots import _save
-
-    labels = _ran(data)
-    modes = list(dict.fromkeys(m for label in labels for m in _modes(data, label)))
-    wide = len(labels) <= 9  # a column per mode; more settings: every panel a row of its own
-    panels = [(measure, mode) for measure in measures for mode in modes]
-    rows, cols = (len(measures), len(modes)) if wide else (len(panels), 1)
-    fig, axes = plt.subplots(
-        rows,
-        cols,
-        figsize=(max(3.2 * cols, 0.5 * len(labels) * cols) + 1, 2.6 * rows + 0.8),
-        squeeze=False,
-        constrained_layout=True,
-    )
-    for ax, (measure, mode) in zip(axes.ravel(), panels):
-        got = {
-            label: {r: v for r, v in per_run(label, mode, measure).items() if np.isfinite(v)}
-            for label in labels
-            if mode in _modes(data, label)
-        }
-        xs = {label: k for k, label in enumerate(labels)}
-        every = sorted({r for v in got.values() for r in v})
-        jitter = dict(zip(every, np.linspace(-0.15, 0.15, len(every)) if len(every) > 1 else [0.0]))
-        for run in every:
-            pts = [(xs[label] + jitter[run], v[run]) for label, v in got.items() if run in v]
-            ax.plot(*zip(*pts), color="0.82", lw=0.7, zorder=1)
-        values = [v for g in got.values() for v in g.values()]
-        for label, v in got.items():
-            if v:
-                ax.scatter([xs[label] + jitter[r] for r in v], list(v.values()), s=10, color="C0", zorder=2)
-                ax.hlines(np.median(list(v.values())), xs[label] - 0.3, xs[label] + 0.3, color="k", lw=2, zorder=3)
-        if values and min(values) > 0 and max(values) > 3 * min(values):
-            ax.set_yscale("log")
-            ax.yaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
-            ax.yaxis.set_major_formatter(FuncFormatter(lambda y, _: f"{y:g}"))
-            ax.yaxis.set_minor_formatter(NullFormatter())
-        elif values and all(float(v).is_integer() for v in values):
-            ax.yaxis.set_major_locator(MaxNLocator(integer=True))
-        ax.set_xticks(range(len(labels)), labels, rotation=35, ha="right", fontsize=7)
-        ax.set_xlim(-0.6, len(labels) - 0.4)
-        ax.set_title(f"{mode}: {measure}", fontsize=9)
-        ax.grid(axis="y", alpha=0.3)
-    fig.suptitle(title, fontsize=9)
-    _save(fig, path)

@@ -1,4 +1,4 @@
-"""A study as data: the `studies:` section of an experiments file, validated, and its registration.
+"""A study as data: the `studies:` section of an experiments file, parsed and checked against its settings' configs.
 
     studies:
       wide_h:
@@ -26,17 +26,20 @@ import hashlib
 import json
 import re
 from dataclasses import dataclass, field
-from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+import jax
+import jax.numpy as jnp
 import yaml
 
 from mjx_space.config import Config, ConfigError, default_file, load_config, load_experiments, motor_count
 from mjx_space.inference import DIRECTIONS
+from mjx_space.lifetime import MEASURES as SWITCH_MEASURES
+from mjx_space.measures import measure
 from mjx_space.results import DIMS, METRICS, POSE_METRICS, SHARES
+from mjx_space.shape import MEASURES
 
-REGISTRATION = "registration.json"
 RECORDED = METRICS + DIMS + ("final_loss",)
 DERIVED = {
     "sv3_sv2": "h's third centred singular value over its second (0 for h of 2 dimensions)",
@@ -316,14 +319,10 @@ def _check_claims(study: Study, where: str) -> None:
 
 def measures_of(cfg: Config) -> set[str]:
     """The per-run measures a setting's runs will have: recorded, derived, shape and its plugin measures' names."""
-    from mjx_space.shape import MEASURES
-
     known = set(RECORDED) | set(DERIVED) | set(MEASURES)
     if cfg.camera_yaw == "motor":
         known |= set(POSE_METRICS + SHARES)
     if cfg.schedule:
-        from mjx_space.lifetime import MEASURES as SWITCH_MEASURES
-
         known |= set(SWITCH_MEASURES)
     if cfg.measures:
         known |= plugin_measure_names(cfg)
@@ -332,11 +331,6 @@ def measures_of(cfg: Config) -> set[str]:
 
 def plugin_measure_names(cfg: Config) -> set[str]:
     """The names a config's plugin measures return, from their shapes alone (jax.eval_shape, nothing computed)."""
-    import jax
-    import jax.numpy as jnp
-
-    from mjx_space.measures import measure
-
     n_motors = motor_count(cfg.to_dict())
     dim_p = 2 if cfg.arm == "planar" and cfg.lift == 0 and cfg.body is None else 3
     names = set()
@@ -358,86 +352,3 @@ def get_study(name: str, path: Path | str | None = None) -> Study:
     if name not in studies:
         raise ConfigError(f"{path}: no study '{name}' (available: {', '.join(studies) or 'none'})")
     return parse_study(name, studies[name], path)
-
-
-def now() -> str:
-    """UTC now, to the second, ISO 8601."""
-    return datetime.now(UTC).replace(microsecond=0).isoformat()
-
-
-def read_registration(folder: Path) -> dict | None:
-    """A study folder's registration, or None before its first run."""
-    path = Path(folder) / REGISTRATION
-    return json.loads(path.read_text()) if path.exists() else None
-
-
-def register(study: Study, folder: Path, labels: list[str] | tuple[str, ...] = ()) -> dict:
-    """Write the study's claims (text and hash) into its folder before its first run, and the time each of labels
-    starts;
-    a later call appends the claims added or changed since, each with its time, so the report can tell them apart."""
-    from mjx_space.files import atomic_write
-
-    folder = Path(folder)
-    reg = read_registration(folder)
-    stamp = now()
-    if reg is None:
-        reg = {"study": study.name, "first_run_at": stamp, "started": {}, "claims": []}
-    hashes = {c["sha256"] for c in reg["claims"]}
-    added = [c for c in study.claims if c.sha256 not in hashes]
-    reg["claims"] += [{"label": c.label, **c.as_dict(), "sha256": c.sha256, "registered_at": stamp} for c in added]
-    new = [label for label in labels if label not in reg.setdefault("started", {})]
-    reg["started"].update({label: stamp for label in new})
-    if added or new or not (folder / REGISTRATION).exists():
-        folder.mkdir(parents=True, exist_ok=True)
-        atomic_write(folder / REGISTRATION, json.dumps(reg, indent=1) + "\n")
-    return reg
-
-
-def registration_status(claim: Claim, reg: dict | None) -> tuple[bool, str]:
-    """Whether a claim counts as registered (confirmatory): registered before the later of its two settings started
-    (before
-    any data of that side existed); and the words the report gives: when, or why not."""
-    if reg is None:
-        return False, "exploratory: no registration in the study's folder"
-    entries = [e for e in reg["claims"] if e["sha256"] == claim.sha256]
-    if not entries:
-        same = [e for e in reg["claims"] if e["label"] == claim.label]
-        return False, f"exploratory: {'changed since its registration' if same else 'not in the registration'}"
-    e = entries[0]
-    started = reg.get("started", {})
-    starts = [started.get(label, reg["first_run_at"] if not started else None) for label in (claim.a[0], claim.b[0])]
-    start = None if None in starts else max(starts)
-    when = e["registered_at"][:10] + (f" ({e['evidence'].split(':')[0]})" if e.get("evidence") else "")
-    if start is not None and e["registered_at"] > start:
-        return False, f"exploratory: registered {when}, after its settings had started ({start})"
-    return True, f"registered {when}"
-
-
-def backfill(
-    study: Study, folder: Path, registered: dict[str, tuple[str, str]], started: dict[str, tuple[str, str]], note: str
-) -> dict:
-    """The registration of a study that ran before this tool, from the record git keeps: each claim's time and evidence
-    by
-    its `text` (registered[text] = (ISO time, evidence)), each setting's start (started[label] = (ISO time, evidence)),
-    and a note saying how it was made; the report prints the evidence beside each claim."""
-    from mjx_space.files import atomic_write
-
-    reg = {
-        "study": study.name,
-        "backfilled": note,
-        "first_run_at": min(t for t, _ in started.values()),
-        "started": {k: t for k, (t, _) in started.items()},
-        "started_evidence": {k: e for k, (_, e) in started.items()},
-        "claims": [
-            {
-                "label": c.label,
-                **c.as_dict(),
-                "sha256": c.sha256,
-                "registered_at": registered[c.text][0],
-                "evidence": registered[c.text][1],
-            }
-            for c in study.claims
-        ],
-    }
-    atomic_write(Path(folder) / REGISTRATION, json.dumps(reg, indent=1) + "\n")
-    return reg
