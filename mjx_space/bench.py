@@ -3,22 +3,31 @@
 from __future__ import annotations
 
 import argparse
+import glob
+import gzip
 import json
 import os
 import re
 import statistics
 import sys
+import tempfile
 import time
 from collections.abc import Callable
+from pathlib import Path
 from typing import NamedTuple
 
 import jax
+import jax.numpy as jnp
 import numpy as np
+import optax
 
 import mjx_space as ms
 from mjx_space import devices
-from mjx_space.config import PRECISIONS, Config, ConfigError, load_config
+from mjx_space.config import PRECISIONS, Config, ConfigError, load_config, make_config
 from mjx_space.devices import group_size, over_runs, put_runs, use_cpu_cores
+from mjx_space.explore import grid_positions
+from mjx_space.loop import run_sweep
+from mjx_space.metric import dissimilarity_split
 from mjx_space.run import Program, groups, program
 
 
@@ -159,9 +168,6 @@ def profile_step(experiment: str = "paper", precision: str | None = None) -> dic
     update), the batch's gather, and the rest (the per-epoch shuffle, loop control). Milliseconds per
     step and device.
     """
-    import glob
-    import gzip
-    import tempfile
 
     prog, state, data = training_group(experiment, precision)
     cfg, n_steps = prog.cfg, prog.train.steps_per_epoch
@@ -238,8 +244,6 @@ def floor(repeats: int = 5, steps: int = 50) -> dict:
     Milliseconds per step and device, and the samples/s that (1) + (2) would leave at most at this
     machine's default precision (`devices.precision_for`).
     """
-    import jax.numpy as jnp
-    import optax
 
     n_dev, batch, n_modes = jax.device_count(), 128, 3
     rng = np.random.default_rng(0)
@@ -322,8 +326,6 @@ def bench_metric(repeats: int = 7) -> float:
     """Milliseconds for one D_alpha on the 2401-state grid, its pairs split over every device
     (`metric.dissimilarity_split`).
     """
-    from mjx_space.explore import grid_positions
-    from mjx_space.metric import dissimilarity_split
 
     _, p = grid_positions()
     h = jax.random.normal(jax.random.key(0), (p.shape[0], 3))
@@ -446,9 +448,122 @@ def run(repeats: int = 5, train_at: str = "paper", log=print) -> dict:
     return {**out, "precision": default, "train_at": train_at, "repeats": repeats, **machine()}
 
 
+SCALING_BASE = {"n_runs": 2, "n_rooms": 10, "n_transitions": 1000, "n_epochs": 4, "chunk_epochs": 4, "n_alphas": 5}
+SCALING_AXES = {"n_runs": (2, 4, 8), "n_transitions": (1000, 2000, 4000), "n_epochs": (4, 8, 16)}
+
+
+def precision_speed(argv: list[str]) -> int:
+    """`bench precision [--at paper] [--epochs 6]`: which precision trains faster here, both precisions' epochs of one
+    group of the experiment at full size alternated in one process (bfloat16 first, then float32 first, ...), so the
+    machine's drift falls on both alike; one JSON line per precision (`devices.precision_for("auto")` follows these)."""
+    parser = argparse.ArgumentParser(prog="python -m mjx_space.bench precision", description=precision_speed.__doc__)
+    parser.add_argument("--at", default="paper", help="the experiment whose sizes are timed (default: paper)")
+    parser.add_argument("--epochs", type=int, default=6, help="timed epochs per precision (default 6)")
+    args = parser.parse_args(argv)
+    devices.use_cpu_cores()
+    groups, data = {}, None
+    for precision in PRECISIONS:
+        groups[precision] = training_group(args.at, precision, data)
+        data = groups[precision].data
+    chunks = {p: g.prog.chunk(1) for p, g in groups.items()}
+    states = {p: jax.block_until_ready(chunks[p]((g.state, data)))[0] for p, g in groups.items()}
+    times = {p: [] for p in groups}
+    for e in range(args.epochs):
+        for p in PRECISIONS if e % 2 else PRECISIONS[::-1]:
+            t0 = time.perf_counter()
+            states[p], _ = jax.block_until_ready(chunks[p]((states[p], data)))
+            times[p].append(round(time.perf_counter() - t0, 2))
+    tiny = np.finfo(np.float32).tiny
+    for p, g in groups.items():
+        leaves = [x for x in jax.tree.leaves(devices.to_host(states[p].opt_state)) if x.dtype == np.float32]
+        samples = g.prog.group * len(g.prog.cfg.modes) * g.prog.train.steps_per_epoch * g.prog.cfg.batch_size
+        print(
+            json.dumps(
+                {
+                    "precision": p,
+                    "experiment": args.at,
+                    "epoch_s": times[p],
+                    "median_s": float(np.median(times[p])),
+                    "samples_per_s": round(samples / np.median(times[p])),
+                    "subnormal_in_adam_state": sum(int(np.sum((np.abs(x) < tiny) & (x != 0))) for x in leaves),
+                    "cpu": devices.cpu_info()["model"],
+                    "cpu_flags": devices.cpu_info()["flags"],
+                }
+            ),
+            flush=True,
+        )
+    return 0
+
+
+def render_3d_speed(argv: list[str]) -> int:
+    """`bench render-3d [PAIRS]`: the camera with eyes at any height against eyes at 1.6 m, `bench_render` and
+    `bench_render_3d` alternated PAIRS times (default 15), each pair and the median ratio printed (3-D over planar)."""
+    parser = argparse.ArgumentParser(prog="python -m mjx_space.bench render-3d", description=render_3d_speed.__doc__)
+    parser.add_argument("pairs", type=int, nargs="?", default=15, help="alternated pairs (default 15)")
+    pairs = parser.parse_args(argv).pairs
+    devices.use_cpu_cores()
+    rows = []
+    for _ in range(pairs):
+        a, b = bench_render(repeats=5), bench_render_3d(repeats=5)
+        rows.append((a, b))
+        print(f"planar {a:,.0f}  3-D {b:,.0f} images/s  ratio {b / a:.3f}", flush=True)
+    print(
+        f"median: planar {statistics.median(a for a, _ in rows):,.0f}, 3-D {statistics.median(b for _, b in rows):,.0f}"
+        f" images/s, ratio {statistics.median(b / a for a, b in rows):.3f} ({devices.cpu_info()['model']})"
+    )
+    return 0
+
+
+def _scaling_sweep(overrides: dict) -> dict:
+    """Stage timings (s) of the second of two identical sweeps."""
+    cfg = make_config({**SCALING_BASE, **overrides})
+    with tempfile.TemporaryDirectory() as tmp:
+        for i in range(2):
+            res = run_sweep(cfg, Path(tmp) / str(i), "scaling", progress=False, log=lambda *_: None)
+    return res["timings_s"] | {"devices": res["devices"]}
+
+
+def scaling(argv: list[str]) -> int:
+    """`bench scaling [--out docs/scaling]`: how the sweep's cost grows with runs, transitions per room and epochs
+    (three sizes each; the second of two identical sweeps reported, so compilation is left out); scaling.json and a
+    Markdown table of seconds per stage and time ratio beside size ratio (equal ratios: linear growth)."""
+    parser = argparse.ArgumentParser(prog="python -m mjx_space.bench scaling", description=scaling.__doc__)
+    parser.add_argument("--out", type=Path, default=Path("docs/scaling"))
+    args = parser.parse_args(argv)
+    use_cpu_cores()
+    rows = []
+    for axis, sizes in SCALING_AXES.items():
+        for size in sizes:
+            t = _scaling_sweep({axis: size})
+            rows.append({"axis": axis, "size": size, **t})
+            print(json.dumps(rows[-1]), flush=True)
+    args.out.mkdir(parents=True, exist_ok=True)
+    (args.out / "scaling.json").write_text(json.dumps({"base": SCALING_BASE, "rows": rows}, indent=1))
+    print("\n| varied | size | data s | train s | metric s | total s | size ratio | time ratio |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|")
+    for r in rows:
+        base = next(b for b in rows if b["axis"] == r["axis"] and b["size"] == SCALING_AXES[r["axis"]][0])
+        print(
+            f"| {r['axis']} | {r['size']:,} | {r['data']:.1f} | {r['train']:.1f} | {r['metric']:.1f} | "
+            f"{r['total']:.1f} | {r['size'] / base['size']:.0f}x | {r['total'] / base['total']:.2f}x |"
+        )
+    return 0
+
+
+SUBCOMMANDS = {"precision": precision_speed, "render-3d": render_3d_speed, "scaling": scaling}
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Command line entry point."""
-    parser = argparse.ArgumentParser(prog="python -m mjx_space.bench", description=__doc__)
+    """Command line entry point: the stages, or one of SUBCOMMANDS (`python -m mjx_space.bench precision --help`)."""
+    argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] in SUBCOMMANDS:
+        return SUBCOMMANDS[argv[0]](argv[1:])
+    parser = argparse.ArgumentParser(
+        prog="python -m mjx_space.bench",
+        description=__doc__,
+        epilog="subcommands: precision (which precision trains faster), render-3d (eyes at any height against 1.6 m), "
+        "scaling (how a sweep's cost grows); each has --help",
+    )
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument(
         "--cpu-devices", type=int, metavar="N", help="CPU cores exposed as JAX devices (default: every core)"

@@ -23,6 +23,7 @@ from typing import Any
 
 import jax
 import jax.numpy as jnp
+import jaxlib
 import numpy as np
 from jax.experimental import multihost_utils
 from jax.sharding import Mesh, NamedSharding, PartitionSpec
@@ -81,7 +82,6 @@ def compilation_cache_dir() -> Path | None:
     chosen = os.environ.get(CACHE_ENV, "").strip()
     if chosen.lower() in ("off", "0", "false", "no"):
         return None
-    import jaxlib
 
     root = (
         Path(chosen).expanduser()

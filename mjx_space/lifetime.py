@@ -16,6 +16,7 @@ from typing import NamedTuple
 import numpy as np
 
 from mjx_space.config import Config
+from mjx_space.shape import between
 
 AFTER = 5  # the epochs after the first switch whose worst D0 is the transient
 PATH_RUN0 = "path_run0.npz"
@@ -81,7 +82,6 @@ def empty_path(cfg: Config, group: int, n_grid: int) -> dict[str, np.ndarray]:
 
 def measures(cfg: Config, path: dict[str, np.ndarray], i: int, j: int) -> dict:
     """Run i and mode j's record of the path: its epochs, D0 and D10 at each, and the measures of the first switch."""
-    from mjx_space.shape import between
 
     ends = chunk_ends(cfg)
     out = {

@@ -12,6 +12,7 @@ The command line (`python -m mjx_space.sweep`) is `mjx_space.sweep`; scripts and
 from __future__ import annotations
 
 import errno
+import hashlib
 import os
 import shutil
 import sys
@@ -21,9 +22,10 @@ from pathlib import Path
 
 import jax
 import numpy as np
+from tqdm.auto import tqdm
 
-from mjx_space import devices, lifetime, memory, precheck
-from mjx_space.body import Body, check_body
+from mjx_space import devices, lifetime, memory, plots, precheck
+from mjx_space.body import Body, check_body, mjcf_path
 from mjx_space.checkpoints import Checkpoints
 from mjx_space.config import Config, ConfigError
 from mjx_space.explore import HOP, motor_grid
@@ -230,9 +232,6 @@ def sources(cfg: Config) -> dict:
     """The sha256 of the sources a config reads beyond itself (its plugins, its body's MJCF file): a resume refuses a
     change.
     """
-    import hashlib
-
-    from mjx_space.body import mjcf_path
 
     out = {}
     if plugins := plugin_records(cfg.plugins, chosen_components(cfg)):
@@ -310,7 +309,6 @@ def _run_sweep(
     log: Callable[[str], None],
     only: tuple[int, ...] | None = None,
 ) -> dict:
-    from tqdm.auto import tqdm
 
     t_start = time.perf_counter()
     out = Path(out)
@@ -405,8 +403,6 @@ def _run_sweep(
         "tests": claim_tests(finished),
     }
     if devices.is_main():
-        from mjx_space import plots
-
         embeddings = final_embeddings(ckpt.root, results["median_runs"])
         if lifetime.path_file(ckpt.root, 0).exists():
             shutil.copyfile(lifetime.path_file(ckpt.root, 0), out / lifetime.PATH_RUN0)

@@ -37,7 +37,7 @@ def _modes(results: dict, embedding: dict) -> list[str]:
 def _drawn(results: dict, embedding: dict, mode: str) -> dict:
     """What the figure draws for mode: its run (run_MODE, else 0), D0 and D10, and h's centred singular values.
 
-    D0 and D10 are the recorded run's, or, for runs retrained to draw them (`scripts/median_runs.py`),
+    D0 and D10 are the recorded run's, or, for runs retrained to draw them (`python -m mjx_space.retrain`),
     the retrained run's; the singular values are those of the h drawn.
     """
     run = int(embedding.get(f"run_{mode}", 0))

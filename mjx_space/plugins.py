@@ -27,11 +27,13 @@ run's sizes before a sweep does any work.
 
 from __future__ import annotations
 
+import argparse
 import hashlib
 import importlib
 import importlib.util
 import sys
 from collections.abc import Callable
+from importlib.metadata import entry_points
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal, TypeVar, overload
 
@@ -155,7 +157,6 @@ def installed() -> dict[str, dict[str, str]]:
     global _INSTALLED
     if _INSTALLED is not None:
         return _INSTALLED
-    from importlib.metadata import entry_points
 
     found = {}
     for ep in sorted(entry_points(group=GROUP), key=lambda e: e.name):
@@ -261,7 +262,6 @@ def listing(plugins: tuple[str, ...] = ()) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """`python -m mjx_space.plugins [PLUGIN ...]`: list what is registered (exit 2, one line, if a plugin fails)."""
-    import argparse
 
     parser = argparse.ArgumentParser(prog="python -m mjx_space.plugins", description=main.__doc__)
     parser.add_argument("plugins", nargs="*", help="plugin files (.py) or modules to load first")

@@ -7,6 +7,7 @@ Nothing here needs JAX: the figures (`mjx_space.plots`) are functions of these f
 from __future__ import annotations
 
 import csv
+import datetime
 import io
 import json
 import math
@@ -18,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from mjx_space.files import atomic_write, npz_bytes
+from mjx_space.stats import claim_tests, format_tests
 
 METRICS = ("D0", "D10")
 POSE_METRICS = ("D0_pose", "D10_pose")  # with a turning camera: against the configuration (x, y, r cos yaw, r sin yaw)
@@ -242,9 +244,6 @@ def rederive(folder: Path | str, today: str | None = None) -> tuple[dict, bool]:
     the recorded `tests`, results.json gets the new ones, and `tests_rederived` the date and the tests they replace
     (appended to any earlier re-derivation), and sweep.log a dated section with the new table. Returns the results and
     whether anything changed. Nothing is retrained: the runs' numbers are the recorded ones."""
-    import datetime
-
-    from mjx_space.stats import claim_tests, format_tests
 
     folder = Path(folder)
     path = folder / "results.json"

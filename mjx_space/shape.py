@@ -15,6 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
+from mjx_space.files import atomic_write, npz_bytes
+from mjx_space.intrinsic import estimate
+from mjx_space.metric import dissimilarity
 from mjx_space.results import DIM_SHARE
 
 DEGREE = 3
@@ -116,8 +119,6 @@ def wrap(h: np.ndarray, p: np.ndarray, m: np.ndarray) -> dict:
     of h affine in p on the states away from those ends. Empty for another body."""
     from scipy.spatial.distance import pdist
 
-    from mjx_space.metric import dissimilarity
-
     rest = [tuple(np.round(row[1:], 4)) for row in m]
     ends = {rest[i]: i for i in np.flatnonzero(np.isclose(m[:, 0], -1))}
     pairs = np.array(
@@ -165,7 +166,6 @@ def height(embedding: Path, modes: tuple[str, ...]) -> dict[str, dict]:
 def of_embedding(h: np.ndarray, p: np.ndarray, m: np.ndarray, sample_h: np.ndarray | None = None) -> dict:
     """Every shape measure of one run and mode's h on the grid, and the intrinsic dimensions of h on the motor sample
     where the embedding has it."""
-    from mjx_space.intrinsic import estimate
 
     h, p, m = (np.asarray(x, np.float64) for x in (h, p, m))
     out = {"directions": directions(h, p), **split(h, p), **wrap(h, p, m), "probe_r2": probe(h, p)}
@@ -178,8 +178,6 @@ def of_sweep(folder: Path, modes: tuple[str, ...]) -> dict[str, dict[str, dict]]
     """{run: {mode: of_embedding(...)}} of a sweep's folder: as written before (FILE, or LEGACY without the probe and
     the
     sample), else from its checkpoints' embeddings, then written to FILE; None where it has neither."""
-    from mjx_space.files import atomic_write
-    from mjx_space.intrinsic import estimate
 
     folder = Path(folder)
     runs = embeddings(folder)
@@ -237,7 +235,6 @@ def publish_runs(folder: Path) -> Path | None:
     """Write RUNS_H beside a finished sweep's results: every run's h per mode on the grid and on the motor sample, and
     the
     grid's m and p once, so that its shape and pair measures can be computed without its checkpoints."""
-    from mjx_space.files import atomic_write, npz_bytes
 
     runs = embeddings(folder)
     if not runs or not (Path(folder) / "results.json").exists():
@@ -258,8 +255,6 @@ def between(h_a: np.ndarray, h_b: np.ndarray) -> dict[str, float]:
     affine fit), both ways averaged, and the Procrustes disparity (scipy; h of one dimension)."""
     from scipy.spatial import procrustes
 
-    from mjx_space.metric import dissimilarity
-
     alphas = np.array([0.0, 10.0])
     ab = np.asarray(dissimilarity(h_a, h_b, alphas), np.float64)
     ba = np.asarray(dissimilarity(h_b, h_a, alphas), np.float64)
@@ -272,7 +267,6 @@ def between(h_a: np.ndarray, h_b: np.ndarray) -> dict[str, float]:
 def of_pair(folder: Path, label: str, other: str, modes: tuple[str, ...]) -> dict[str, dict[str, dict]] | None:
     """{run: {mode: between(h, h of the same run in other)}} of setting label in a study's folder: as written before in
     label's PAIRS, else from both settings' checkpoints' embeddings, then written there; None where neither exists."""
-    from mjx_space.files import atomic_write
 
     path = Path(folder) / label / PAIRS
     cached = json.loads(path.read_text()) if path.exists() else {}

@@ -14,8 +14,8 @@ import jax
 from mjx_space import devices
 from mjx_space.choices import EXIT_CONFIG, EXIT_DIVERGED, EXIT_FAILED, EXIT_WRITE, first_line
 from mjx_space.config import ConfigError, default_file, load_config, parse_set
-from mjx_space.loop import Diverged, run_sweep
-from mjx_space.results import format_summary
+from mjx_space.loop import Diverged, check_sweep, run_sweep
+from mjx_space.results import format_summary, rederive
 from mjx_space.stats import format_tests
 
 
@@ -43,7 +43,6 @@ def write_failure(out: Path, error: OSError) -> str:
 
 def report_only(out: Path) -> int:
     """--report-only: the finished sweep's claims re-derived with today's tests (`results.rederive`), and printed."""
-    from mjx_space.results import rederive
 
     try:
         results, changed = rederive(out)
@@ -145,8 +144,6 @@ def main(argv: list[str] | None = None) -> int:
             os.environ[devices.CACHE_ENV] = "off"
         devices.use_cpu_cores(args.cpu_devices)
         if args.check:
-            from mjx_space.loop import check_sweep
-
             need = check_sweep(cfg.replace(precision=devices.precision_for(cfg.precision)), out)
             print(
                 f"ok: {args.experiment} can run here ({cfg.n_runs} runs x {len(cfg.modes)} modes, about "

@@ -5,22 +5,27 @@ statistics.
 from __future__ import annotations
 
 import argparse
+import io
 import json
 import sys
 from pathlib import Path
 
 import jax
+import mujoco
 import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.image import imsave
 
-from mjx_space.body import Body
-from mjx_space.camera import render_view
+from mjx_space.body import Body, body_model, motor_to_qpos, sensor_position
+from mjx_space.camera import render, render_view
 from mjx_space.choices import CAMERA_YAWS, LOOKS, MODES, SHADINGS, WORLDS
 from mjx_space.devices import use_cpu_cores
 from mjx_space.ether import sense
 from mjx_space.explore import explore
 from mjx_space.files import atomic_write
-from mjx_space.room import HALF_SIZE, Style, room_to_mjcf
-from mjx_space.scene import EYE_HEIGHT
+from mjx_space.imagestats import format_statistics, image_statistics
+from mjx_space.room import HALF_SIZE, Style, room_to_mjcf, sample_room
+from mjx_space.scene import EYE_HEIGHT, FOVY_DEG, SensorPose
 
 
 def overview(room, resolution: int = 256) -> np.ndarray:
@@ -39,7 +44,6 @@ def ether_map(field, resolution: int = 160) -> np.ndarray:
 
 def rooms_figure(seed: int = 0, n_rooms: int = 10, n_views: int = 10, style: Style = Style(), world: str = "room"):
     """A matplotlib Figure: n_rooms rooms (rows), n_views random nominal sensations each, as the agent sees them."""
-    from matplotlib.figure import Figure
 
     _, data = explore(
         jax.random.key(seed), n_rooms=n_rooms, n_transitions=n_views, modes=("nominal",), style=style, world=world
@@ -77,9 +81,6 @@ def top_view(room, resolution: int = 384) -> tuple[np.ndarray, float]:
 def arm_points(m: np.ndarray, base_xy: np.ndarray, body: Body) -> np.ndarray:
     """The world (x, y, z) of the body's links, from the base out to the sensor, by MuJoCo's own kinematics
     (mj_kinematics on the agent's model): what the map draws as the arm."""
-    import mujoco
-
-    from mjx_space.body import body_model, motor_to_qpos, sensor_position
 
     model = body_model(body)
     data = mujoco.MjData(model)
@@ -100,11 +101,6 @@ def agent_figure(
 ):
     """A matplotlib Figure of the agent in a room: the room from above with the base, the arm (MuJoCo's kinematics), the
     camera and its field of view, a 1 m scale bar; beside it the 16 x 16 picture the camera takes there."""
-    from matplotlib.figure import Figure
-
-    from mjx_space.camera import render
-    from mjx_space.room import sample_room
-    from mjx_space.scene import FOVY_DEG, SensorPose
 
     room = sample_room(jax.random.key(seed), style=style)
     img, span = top_view(room)
@@ -192,10 +188,6 @@ def save_pictures(
     For the ether, overview.png is a map of the field (`ether_map`); a turning camera shows its
     yaw in the sensations' titles.
     """
-    import io
-
-    from matplotlib.figure import Figure
-    from matplotlib.image import imsave
 
     out.mkdir(parents=True, exist_ok=True)
     rooms, data = explore(jax.random.key(seed), n_rooms=1, n_transitions=n_pairs, style=style, body=body, world=world)
@@ -252,7 +244,6 @@ def save_pictures(
 
 def save_statistics(out: Path, style: Style, world: str, seed: int, n_rooms: int, n_positions: int) -> Path:
     """Write the world's image statistics (`mjx_space.imagestats`) to out/image_stats.json and print their table."""
-    from mjx_space.imagestats import format_statistics, image_statistics
 
     stats = image_statistics(style, n_rooms=n_rooms, n_positions=n_positions, seed=seed, world=world)
     out.mkdir(parents=True, exist_ok=True)

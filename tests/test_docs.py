@@ -7,7 +7,7 @@ import pytest
 
 ROOT = Path(__file__).parents[1]
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
-TOP = ("mjx_space/", "docs/", "results/", "scripts/", "tests/", "notebooks/", ".ci/")
+TOP = ("mjx_space/", "docs/", "results/", "tests/", "notebooks/", ".ci/", "examples/")
 
 
 def named_paths(page: Path) -> list[tuple[str, Path]]:

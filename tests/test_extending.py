@@ -16,7 +16,7 @@ from mjx_space.plugins import PluginError, register
 from mjx_space.sweep import main
 
 ROOT = Path(__file__).parents[1]
-spec = importlib.util.spec_from_file_location("doc_examples", ROOT / "scripts" / "doc_examples.py")
+spec = importlib.util.spec_from_file_location("doc_examples", ROOT / "tests" / "doc_examples.py")
 doc_examples = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(doc_examples)
 SHOWN, COMMANDS, OUTPUTS = doc_examples.examples((ROOT / "docs" / "extending.md").read_text())

@@ -23,11 +23,11 @@ def _drawing(cell) -> bool:
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
 def test_committed_outputs(path):
-    """Committed with outputs (scripts/execute_notebooks.py): run in order, no error, a picture from each plot."""
+    """Committed with outputs (tests/execute_notebooks.py): run in order, no error, a picture from each plot."""
     nb = nbformat.read(path, as_version=4)
     code = [c for c in nb.cells if c.cell_type == "code"]
     counts = [c.get("execution_count") for c in code]
-    assert None not in counts and counts == sorted(counts), "run scripts/execute_notebooks.py and commit its outputs"
+    assert None not in counts and counts == sorted(counts), "run tests/execute_notebooks.py and commit its outputs"
     assert not [o for c in code for o in c.get("outputs", []) if o.output_type == "error"]
     assert all(_images(c) for c in code if _drawing(c))
 
@@ -48,7 +48,7 @@ def test_notebook_runs(path, tmp_path, monkeypatch):
     assert [c.source for c in nb.cells] == [c.source for c in committed.cells]
     fresh = [_images(c) for c in nb.cells if c.cell_type == "code"]
     stale = [_images(c) for c in committed.cells if c.cell_type == "code"]
-    assert fresh == stale, "the committed outputs are stale: run scripts/execute_notebooks.py"
+    assert fresh == stale, "the committed outputs are stale: run tests/execute_notebooks.py"
 
 
 def test_there_are_notebooks():

@@ -176,12 +176,13 @@ def test_the_defaults_tables_effects_are_the_ablations_and_sweeps():
 
 
 def test_results_md_tables_are_what_against_reference_prints():
-    """docs/results.md: its tables are the script's output on the committed sweeps, row for row."""
+    """docs/results.md: its tables are `python -m mjx_space.reference`'s output on the committed sweeps, row for row."""
     page = (ROOT / "docs" / "results.md").read_text()
     out = subprocess.run(
         [
             sys.executable,
-            str(ROOT / "scripts" / "against_reference.py"),
+            "-m",
+            "mjx_space.reference",
             "results/paper",
             "--before",
             "docs/paper_plain_look",
@@ -194,7 +195,7 @@ def test_results_md_tables_are_what_against_reference_prints():
     rows = [line for line in out.splitlines() if line.startswith("| ") and not line.startswith(("| mode |", "| claim"))]
     assert len(rows) >= 3 + 5 + 6
     missing = [row for row in rows if row not in page]
-    assert not missing, f"docs/results.md differs from scripts/against_reference.py in: {missing}"
+    assert not missing, f"docs/results.md differs from python -m mjx_space.reference in: {missing}"
 
 
 @pytest.mark.parametrize("page", PAGES, ids=lambda p: str(p.relative_to(ROOT)))

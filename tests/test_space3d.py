@@ -230,21 +230,17 @@ def _sweep_with_body(tmp_path, capsys, monkeypatch, body: str, *flags: str) -> t
 
 
 def test_twonn_finds_the_dimension_of_uniform_points_and_none_on_a_lattice():
-    """scripts/twonn.py (the check behind docs/dimension.md's TwoNN paragraph): d of uniform points in a flat subspace,
-    spread over 5 seeds.
-    """
-    import importlib.util
-    from pathlib import Path
+    """intrinsic.estimate's TwoNN (the check behind docs/dimension.md's TwoNN paragraph): d of uniform points in a flat
+    subspace, over 5 seeds (bounds: the 5 seeds' spread, 0.99-1.05, 1.87-2.04, 2.88-3.08, widened by half a tenth of
+    d); on a lattice, whose nearest neighbours tie, no dimension (0): the reason it runs on the motor sample."""
+    from mjx_space.intrinsic import estimate
 
-    spec = importlib.util.spec_from_file_location("twonn", Path(__file__).parents[1] / "scripts" / "twonn.py")
-    twonn = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(twonn)
     rng = np.random.default_rng(0)
     for d, (lo, hi) in ((1, (0.95, 1.2)), (2, (1.8, 2.1)), (3, (2.7, 3.15))):
-        est = [twonn.twonn(np.c_[rng.uniform(size=(4000, d)), np.zeros((4000, 2))]) for _ in range(5)]
+        est = [estimate(np.c_[rng.uniform(size=(4000, d)), np.zeros((4000, 2))])["twonn"] for _ in range(5)]
         assert all(lo < e < hi for e in est), (d, est)
     lattice = np.stack(np.meshgrid(np.arange(7.0), np.arange(7.0)), -1).reshape(-1, 2)
-    assert np.isnan(twonn.twonn(lattice))
+    assert estimate(lattice)["twonn"] == 0.0
 
 
 def test_hs_directions_past_the_second_are_told_apart_as_space_bend_or_neither():

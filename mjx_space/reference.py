@@ -1,6 +1,6 @@
 """A sweep against the reference pipeline's numbers, and (optionally) run by run against an earlier sweep.
 
-    python scripts/against_reference.py results/paper [--before docs/paper_plain_look] [--json OUT.json]
+    python -m mjx_space.reference results/paper [--before docs/paper_plain_look] [--json OUT.json]
 
 Prints markdown: per mode the medians [q25, q75] of D0 and D10, the final loss, h's centred singular
 values (median over runs) and the share of runs whose h is flat (third singular value under a tenth
@@ -21,12 +21,11 @@ from pathlib import Path
 import numpy as np
 from scipy.stats import wilcoxon
 
-import mjx_space
 from mjx_space.config import MODES
 from mjx_space.results import is_flat
 from mjx_space.stats import MARGIN, claim_label, claim_tests, verdict, way
 
-_REF = json.loads((Path(mjx_space.__file__).with_name("reference.json")).read_text())["figure2_medians"]
+_REF = json.loads(Path(__file__).with_name("reference.json").read_text())["figure2_medians"]
 REFERENCE = {m: {**v, "flat": tuple(_REF["flat"][m])} for m, v in _REF["medians"].items()}  # its 4 trials' medians
 TARGET_D0 = {"nominal": 1.2, "static": 1.5, "dynamic": 1.2}  # within this factor of the reference's median
 
@@ -137,7 +136,7 @@ def markdown(s: dict, tests: list[dict], pairs: list[dict] | None, runs: list[di
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m mjx_space.reference", description=__doc__.split("\n")[0])
     parser.add_argument("sweep", type=Path)
     parser.add_argument("--before", type=Path, help="an earlier sweep of the same seed to pair run by run")
     parser.add_argument("--json", type=Path, help="also write the numbers here")

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # GPU check: smoke, the stage benchmarks and a timed slice of `paper`, as one short table.
 #
-#   bash scripts/gpu_check.sh [PYTHON]      (default: python; OUT=DIR keeps the raw JSON)
+#   bash tests/gpu_check.sh [PYTHON]      (default: python; OUT=DIR keeps the raw JSON)
 #
 # Installs nothing (GPU machines here have no network): run it where mjx_space and a CUDA build
 # of jax are installed already, e.g. a venv made with `pip install -e ".[gpu]"` and carried over.

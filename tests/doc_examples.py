@@ -1,6 +1,6 @@
 """The examples of docs/extending.md: the files of examples/ copied into a folder, each command of the page run there.
 
-    python scripts/doc_examples.py [--page docs/extending.md] [--write]
+    python tests/doc_examples.py [--page docs/extending.md] [--write]
 
 A fenced block ```LANG file=NAME shows examples/NAME (the two must be the same), ```bash a command to run in that
 folder (each one independently), ```text output=NAME what the command whose --out is out_NAME prints on stdout (the

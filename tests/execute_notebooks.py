@@ -1,6 +1,6 @@
 """Run every notebook top to bottom at full settings and write its outputs into it, for the repository page.
 
-    python scripts/execute_notebooks.py [NOTEBOOK ...]
+    python tests/execute_notebooks.py [NOTEBOOK ...]
 
 Each runs in `notebooks/` (so that notebook 02 finds `results/paper/`). tests/test_notebooks.py
 re-runs them on small settings and fails when the committed outputs no longer match the cells.

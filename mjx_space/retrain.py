@@ -1,6 +1,6 @@
 """Figure 2b of an earlier sweep from its median runs: retrain each mode's median run (by D0) and redraw the figures.
 
-    python scripts/median_runs.py results/paper
+    python -m mjx_space.retrain results/paper
 
 Sweeps since 2026-12-17 keep every run's embedding and draw each mode's median run
 (`embedding_median.npz`). An earlier sweep kept run 0's only. This retrains the median runs of
@@ -18,23 +18,22 @@ import shutil
 import sys
 from pathlib import Path
 
-from mjx_space import devices
+from tqdm.auto import tqdm
+
+from mjx_space import devices, plots
 from mjx_space.checkpoints import Checkpoints
 from mjx_space.config import make_config, upgrade_recorded
 from mjx_space.files import atomic_write
+from mjx_space.loop import train_group
 from mjx_space.results import MEDIAN, embedding_arrays, load, median_embedding, median_runs, npz_bytes, run_records
+from mjx_space.run import groups, program
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m mjx_space.retrain", description=__doc__.split("\n")[0])
     parser.add_argument("folder", type=Path, help="a finished sweep (results.json)")
     args = parser.parse_args(argv)
     devices.use_cpu_cores()
-    from tqdm.auto import tqdm
-
-    from mjx_space import plots
-    from mjx_space.loop import train_group
-    from mjx_space.run import groups, program
 
     results, _ = load(args.folder)
     cfg = make_config(upgrade_recorded(results["config"]))

@@ -1,6 +1,6 @@
 """Kill a small sweep at random moments, resume it, and check every result against an uninterrupted sweep, bit for bit.
 
-    python scripts/kill_resume.py [--kills 10] [--seed 0] [--out docs/kill_resume]
+    python tests/kill_resume.py [--kills 10] [--seed 0] [--out docs/kill_resume]
 
 A sweep of 3 runs in two groups (6 epochs in chunks of one, so a save follows every epoch) is run
 once uninterrupted; then, --kills times, started afresh and killed with SIGKILL at a random moment
@@ -115,7 +115,7 @@ def main() -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     lines = [
         (
-            f"Uninterrupted sweep: {wall:.1f} s (compiled programs cached). `python scripts/kill_resume.py "
+            f"Uninterrupted sweep: {wall:.1f} s (compiled programs cached). `python tests/kill_resume.py "
             f"--kills {args.kills} --seed {args.seed}`."
         ),
         "",
