@@ -1,10 +1,10 @@
-"""Checkpoints of a sweep: Orbax states of the group in training, the finished runs and the sweep's identity."""
+"""A sweep's Orbax store: the state of each group in training, in checkpoints/state/group_G/ (the sweep's identity and
+finished runs beside it are `ledger`'s)."""
 
 from __future__ import annotations
 
 import errno
 import gc
-import json
 import logging
 import os
 import shutil
@@ -15,9 +15,9 @@ from typing import Any
 import jax
 import orbax.checkpoint as ocp
 
-from mjx_space.config import ConfigError, recorded_config
+from mjx_space.config import ConfigError
 from mjx_space.devices import is_main
-from mjx_space.files import atomic_write, held_stderr, os_error
+from mjx_space.files import held_stderr, os_error
 
 LEGACY_STEP = 1_000_000  # earlier versions kept every group in one folder, step = group * LEGACY_STEP + epochs
 SAVE_MARGIN = 1.2  # room asked for a checkpoint over its arrays' bytes (on disk it took 0.91 of them for smoke)
@@ -62,31 +62,13 @@ def _differences(on_disk: dict[str, tuple], expected: dict[str, tuple], most: in
     return "; ".join(words[:most]) + (" ..." if len(words) > most else "")
 
 
-GROUP_RUNS = "runs_group_{}.json"
-
-
-def finished_runs(root: Path) -> list[dict]:
-    """A checkpoints folder's finished run records: runs.json's, and those of groups trained as tasks of their own
-    (runs_group_G.json, `Checkpoints.save_group_finished`), each (run, mode) once."""
-    path = Path(root) / "runs.json"
-    runs = json.loads(path.read_text()) if path.exists() else []
-    seen = {(r["run"], r["mode"]) for r in runs}
-    for part in sorted(Path(root).glob(GROUP_RUNS.format("*"))):
-        extra = [r for r in json.loads(part.read_text())["runs"] if (r["run"], r["mode"]) not in seen]
-        runs += extra
-        seen |= {(r["run"], r["mode"]) for r in extra}
-    return runs
-
-
 class Checkpoints:
-    """The folder `checkpoints/` of a sweep: meta.json (identity), runs.json (finished runs), state/group_G/ (Orbax, per
-    group).
-    """
+    """The Orbax states of a sweep's groups, `state/group_G/` in its `checkpoints/` folder, a save a new folder renamed
+    into place; an earlier version's single-folder layout adopted on opening."""
 
-    def __init__(self, root: Path, identity: dict):
-        self.root = root
+    def __init__(self, root: Path):
+        self.root = Path(root)
         self.root.mkdir(parents=True, exist_ok=True)
-        self.identity = identity
         self._managers: dict[int, ocp.CheckpointManager] = {}
         self._adopt_legacy()
 
@@ -109,61 +91,6 @@ class Checkpoints:
                 item_handlers=ocp.StandardCheckpointHandler(),
             )
         return self._managers[group]
-
-    def check_identity(self) -> None:
-        """Refuse checkpoints of another sweep; record this one's identity."""
-        path = self.root / "meta.json"
-        if path.exists():
-            old = json.loads(path.read_text())
-            if isinstance(old.get("config"), dict):
-                try:  # keys added since these checkpoints were written take the values they had then
-                    old["config"] = recorded_config(old["config"])
-                except ConfigError:
-                    pass
-            if "sources" in self.identity and "sources" in old and old["sources"] != self.identity["sources"]:
-                changed = [
-                    name
-                    for kind in self.identity["sources"]
-                    for name, sha in self.identity["sources"][kind].items()
-                    if old["sources"].get(kind, {}).get(name) != sha
-                ]
-                raise ConfigError(
-                    f"{self.root}: {', '.join(changed) or 'a source'} changed since these checkpoints were written "
-                    "(its sha256 differs): resuming would mix two versions; use another --out or drop --resume"
-                )
-            old.setdefault("sources", self.identity.get("sources"))
-            if old.get("sources") is None:
-                old.pop("sources", None)
-            if old != self.identity:
-                raise ConfigError(
-                    f"{self.root}: these checkpoints are of another sweep "
-                    "(experiment/config/seed differ); use another --out or drop --resume"
-                )
-        if is_main():
-            atomic_write(path, json.dumps(self.identity, indent=1))
-
-    def finished(self) -> list[dict]:
-        """The records of the runs finished so far (`finished_runs`)."""
-        return finished_runs(self.root)
-
-    def group_timings(self) -> dict[str, float]:
-        """The data, train and metric seconds of the groups trained as tasks of their own, summed."""
-        out = {"data": 0.0, "train": 0.0, "metric": 0.0}
-        for part in self.root.glob(GROUP_RUNS.format("*")):
-            for k, v in json.loads(part.read_text()).get("timings", {}).items():
-                out[k] = out.get(k, 0.0) + v
-        return out
-
-    def save_finished(self, runs: list[dict]) -> None:
-        if is_main():
-            atomic_write(self.root / "runs.json", json.dumps(runs))
-
-    def save_group_finished(self, group: int, runs: list[dict], timings: dict[str, float]) -> None:
-        """One group's records, trained as a task of its own (a file per group: tasks of one sweep never write the same
-        file).
-        """
-        if is_main():
-            atomic_write(self.root / GROUP_RUNS.format(group), json.dumps({"runs": runs, "timings": timings}))
 
     def save(self, group: int, epoch: int, state: Any) -> None:
         """The group's state after `epoch` epochs; Orbax writes a new folder and renames it, so the previous one stays

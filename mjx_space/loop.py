@@ -29,6 +29,7 @@ from mjx_space.body import Body, check_body, mjcf_path
 from mjx_space.checkpoints import Checkpoints
 from mjx_space.config import Config, ConfigError
 from mjx_space.explore import HOP, motor_grid
+from mjx_space.ledger import Ledger
 from mjx_space.plugins import records as plugin_records
 from mjx_space.results import (
     EMBEDDING,
@@ -320,9 +321,10 @@ def _run_sweep(
     identity = {"experiment": experiment, "config": cfg.to_dict(), "seed": seed}
     if found := sources(cfg):
         identity["sources"] = found
-    ckpt = Checkpoints(out / "checkpoints", identity)
-    ckpt.check_identity()
-    finished = ckpt.finished() if resume else []
+    ledger = Ledger(out / "checkpoints", identity, devices.is_main())
+    ledger.check_identity()
+    ckpt = Checkpoints(out / "checkpoints")
+    finished = ledger.finished() if resume else []
     done = {r["run"] for r in finished}
     timings = {"data": 0.0, "train": 0.0, "metric": 0.0}
     prog = program(cfg, group)
@@ -364,9 +366,9 @@ def _run_sweep(
                             npz_bytes(lifetime.path_arrays(cfg, path, i, metrics["grid_p"][i, 0])),
                         )
             if only is None:
-                ckpt.save_finished(finished)
+                ledger.save_finished(finished)
             else:
-                ckpt.save_group_finished(g, records, spent)
+                ledger.save_group_finished(g, records, spent)
     finally:
         bar.close()
         ckpt.close()
@@ -374,7 +376,7 @@ def _run_sweep(
         return {
             "runs": [r for r in finished if r["run"] in {run for g in only if g < len(plan) for run in plan[g].runs}]
         }
-    for k, v in ckpt.group_timings().items():
+    for k, v in ledger.group_timings().items():
         timings[k] += v
     finished.sort(key=lambda r: (r["run"], cfg.modes.index(r["mode"])))
     if bad := non_finite(finished):

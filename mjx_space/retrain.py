@@ -24,6 +24,7 @@ from mjx_space import devices, plots
 from mjx_space.checkpoints import Checkpoints
 from mjx_space.config import make_config, upgrade_recorded
 from mjx_space.files import atomic_write
+from mjx_space.ledger import Ledger
 from mjx_space.loop import train_group
 from mjx_space.results import MEDIAN, embedding_arrays, load, median_embedding, median_runs, npz_bytes, run_records
 from mjx_space.run import groups, program
@@ -42,11 +43,9 @@ def main(argv: list[str] | None = None) -> int:
     group = devices.group_size(cfg.runs_per_step)
     prog = program(cfg, group)
     plan = groups(len(todo), group)
-    ckpt = Checkpoints(
-        args.folder / "median_checkpoints",
-        {"folder": str(args.folder), "runs": todo, "config": cfg.to_dict(), "seed": results["seed"]},
-    )
-    ckpt.check_identity()
+    identity = {"folder": str(args.folder), "runs": todo, "config": cfg.to_dict(), "seed": results["seed"]}
+    Ledger(args.folder / "median_checkpoints", identity, devices.is_main()).check_identity()
+    ckpt = Checkpoints(args.folder / "median_checkpoints")
     recorded = {(r["run"], r["mode"]): r for r in results["runs"]}
     per_run, compared = {}, {}
     bar = tqdm(total=len(plan) * cfg.n_epochs, unit="epoch", desc="median runs", file=sys.stderr)

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from mjx_space import shape
-from mjx_space.checkpoints import finished_runs
+from mjx_space.ledger import finished_runs
 from mjx_space.results import dimension_count
 from mjx_space.study.spec import COUNT_AT, PAIR, Study
 
