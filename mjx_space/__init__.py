@@ -35,7 +35,7 @@ _API = {
     "sense": "ether",
     "sensor_pose": "body",
     "sensor_position": "body",
-    "load_config": "config",
+    "load_config": "experiments",
     "make_config": "config",
     "make_train": "train",
     "run_key": "run",

@@ -23,8 +23,9 @@ import optax
 
 import mjx_space as ms
 from mjx_space import devices
-from mjx_space.config import PRECISIONS, Config, ConfigError, load_config, make_config
+from mjx_space.config import PRECISIONS, Config, ConfigError, make_config
 from mjx_space.devices import group_size, over_runs, put_runs, use_cpu_cores
+from mjx_space.experiments import load_config
 from mjx_space.explore import grid_positions
 from mjx_space.loop import run_sweep
 from mjx_space.metric import dissimilarity_split

@@ -13,7 +13,8 @@ import jax
 
 from mjx_space import devices
 from mjx_space.choices import EXIT_CONFIG, EXIT_DIVERGED, EXIT_FAILED, EXIT_WRITE, first_line
-from mjx_space.config import ConfigError, default_file, load_config, parse_set
+from mjx_space.config import ConfigError
+from mjx_space.experiments import default_file, load_config, parse_set
 from mjx_space.loop import Diverged, check_sweep, run_sweep
 from mjx_space.results import format_summary, rederive
 from mjx_space.stats import format_tests

@@ -110,8 +110,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE")
     parser.add_argument("--against", help="instead of recording: compare this run with the recorded FILE")
     args = parser.parse_args(argv)
-    from mjx_space.config import load_config, parse_set
     from mjx_space.devices import cpu_info, use_cpu_cores
+    from mjx_space.experiments import load_config, parse_set
 
     use_cpu_cores()
     cfg = load_config(args.experiment, overrides=parse_set(args.set))

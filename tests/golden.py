@@ -53,8 +53,8 @@ def path() -> Path:
 def main() -> int:
     import tempfile
 
-    from mjx_space.config import load_config
     from mjx_space.devices import cpu_info, use_cpu_cores
+    from mjx_space.experiments import load_config
     from mjx_space.loop import run_sweep
 
     use_cpu_cores()

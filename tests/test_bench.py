@@ -10,7 +10,7 @@ from mjx_space.bench import main
 @pytest.mark.slow
 def test_projection_of_smoke_counts_what_the_config_says(capsys):
     """Groups and samples per epoch follow from smoke's sizes in the config; every stage is timed."""
-    from mjx_space.config import load_config
+    from mjx_space.experiments import load_config
 
     cfg = load_config("smoke")
     assert main(["--project", "smoke", "--json"]) == 0
@@ -71,7 +71,7 @@ def test_floor_has_the_models_layers_and_its_bound_follows_from_its_timings():
     import jax
 
     from mjx_space.bench import ENCODER, PREDICTOR, floor
-    from mjx_space.config import load_config
+    from mjx_space.experiments import load_config
     from mjx_space.train import make_train
 
     params = make_train(load_config("paper")).parts.init(jax.random.key(0)).params["params"]

@@ -8,7 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from mjx_space.config import Config, ConfigError, load_config, make_config
+from mjx_space.config import Config, ConfigError, make_config
+from mjx_space.experiments import load_config
 from mjx_space.sweep import main
 
 GOOD = """
@@ -120,7 +121,7 @@ def test_exit_code_from_the_command_line(tmp_path):
 
 
 def test_shipped_experiments_are_valid():
-    from mjx_space.config import load_experiments
+    from mjx_space.experiments import load_experiments
 
     names = list(load_experiments())
     assert {"paper", "paper_4d", "medium", "quick", "smoke"} <= set(names)
@@ -144,7 +145,7 @@ def test_make_config_types():
 
 
 def test_set_overrides_keys_and_is_validated_the_same_way(tmp_path, capsys):
-    from mjx_space.config import parse_set
+    from mjx_space.experiments import parse_set
 
     cfg = load_config("quick", overrides=parse_set(["n_runs=4", "dim_h=4", "modes=[nominal, static]", "lr=1e-3"]))
     assert (cfg.n_runs, cfg.dim_h, cfg.modes, cfg.lr) == (4, 4, ("nominal", "static"), 1e-3)
@@ -165,7 +166,7 @@ def test_set_overrides_keys_and_is_validated_the_same_way(tmp_path, capsys):
 
 
 def test_the_experiments_ship_in_the_package_and_a_local_file_wins(tmp_path, monkeypatch):
-    from mjx_space.config import PACKAGE_FILE, default_file
+    from mjx_space.experiments import PACKAGE_FILE, default_file
 
     assert PACKAGE_FILE.is_file() and PACKAGE_FILE.parent.name == "mjx_space"
     monkeypatch.chdir(tmp_path)
@@ -180,14 +181,15 @@ def test_the_top_level_experiments_file_is_the_packages():
     """./experiments.yaml (what a run from the repository reads) and the package's (what an installed one reads) are one
     file:
     two copies drifted once, and an installed dim_* experiment lost its precision and quick_jaco went missing."""
-    from mjx_space.config import PACKAGE_FILE
+    from mjx_space.experiments import PACKAGE_FILE
 
     top = Path(__file__).parents[1] / "experiments.yaml"
     assert top.read_bytes() == PACKAGE_FILE.read_bytes()
 
 
 def test_config_needs_no_jax():
-    """In a process where `import jax` fails, every shipped experiment and study setting validates, the schedules'
+    """In a process where `import jax` fails, every shipped experiment and study setting validates (`experiments`,
+    `config`), the schedules'
     phases included."""
     code = (
         "import sys\n"
@@ -196,7 +198,7 @@ def test_config_needs_no_jax():
         "        if name.split('.')[0] in ('jax', 'jaxlib', 'flax', 'mujoco'):\n"
         "            raise ImportError(f'{name} is not installed here')\n"
         "sys.meta_path.insert(0, NoJax())\n"
-        "import yaml, mjx_space.config as c\n"
+        "import yaml, mjx_space.experiments as c\n"
         "names = list(c.load_experiments())\n"
         "cfgs = [c.load_config(n) for n in names]\n"
         "for study in yaml.safe_load(c.PACKAGE_FILE.read_text())['studies'].values():\n"
@@ -295,7 +297,7 @@ def test_an_experiment_extends_another(tmp_path):
     """`extends: smoke` in a user's file is the package's smoke with the keys the experiment changes; they chain; a
     cycle
     or an unknown base is one line."""
-    from mjx_space.config import load_config
+    from mjx_space.experiments import load_config
 
     path = tmp_path / "mine.yaml"
     path.write_text("experiments:\n  mine: {extends: smoke, dim_h: 4}\n  mine2: {extends: mine, n_runs: 3}\n")

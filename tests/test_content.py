@@ -6,7 +6,7 @@ import jax
 import numpy as np
 import pytest
 
-from mjx_space.config import load_config
+from mjx_space.experiments import load_config
 from mjx_space.run import run_key
 from mjx_space.train import make_train
 

@@ -4,7 +4,8 @@ import jax
 import pytest
 
 from mjx_space import memory
-from mjx_space.config import ConfigError, load_config
+from mjx_space.config import ConfigError
+from mjx_space.experiments import load_config
 from mjx_space.train import make_train
 
 

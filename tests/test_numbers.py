@@ -209,7 +209,8 @@ def test_the_readmes_sizes_knob_defaults_and_projection_are_the_configs_and_file
     """The README's smoke and quick sizes, its knobs table's defaults (read from `Config`), the EPYC's projected paper
     sweep (the bench's file) and the smoke output's shape (what `python -m mjx_space.sweep --experiment smoke` prints).
     """
-    from mjx_space.config import Config, load_config
+    from mjx_space.config import Config
+    from mjx_space.experiments import load_config
 
     smoke, quick, paper = load_config("smoke"), load_config("quick"), load_config("paper")
     assert f"{smoke.n_runs} runs x {len(smoke.modes)} modes at a toy size" in README

@@ -87,7 +87,7 @@ def test_dim_vertical_arcs_body_is_the_vertical_arm_with_its_yaw_short_of_a_turn
     puts
     the sensor where the vertical arm's closed form does with the yaw 2.5 m_1 instead of pi m_1, with the same 4 motors.
     """
-    from mjx_space.config import PACKAGE_FILE, load_config
+    from mjx_space.experiments import PACKAGE_FILE, load_config
 
     cfg, paired = (load_config(name, path=PACKAGE_FILE).model_dump() for name in ("dim_vertical_arc", "dim_vertical"))
     assert {k: v for k, v in cfg.items() if cfg[k] != paired[k]}.keys() == {"arm", "body"}

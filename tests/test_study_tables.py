@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 import yaml
 
-from mjx_space.config import MODES, load_config
+from mjx_space.config import MODES
+from mjx_space.experiments import load_config
 from mjx_space.study import registration, spec
 from mjx_space.study import tables as study_tables
 from mjx_space.study.analysis import analyse

@@ -14,8 +14,9 @@ import numpy as np
 import pytest
 
 from mjx_space.checkpoints import Checkpoints
-from mjx_space.config import load_config, make_config
+from mjx_space.config import make_config
 from mjx_space.devices import cpu_info, precision_for
+from mjx_space.experiments import load_config
 from mjx_space.loop import Diverged, run_sweep
 from mjx_space.sweep import main
 

@@ -21,7 +21,8 @@ from pathlib import Path
 
 from mjx_space import devices
 from mjx_space.choices import EXIT_CONFIG, EXIT_DIVERGED, EXIT_WRITE
-from mjx_space.config import ConfigError, default_file
+from mjx_space.config import ConfigError
+from mjx_space.experiments import default_file
 from mjx_space.loop import Diverged, check_sweep
 from mjx_space.study.local import run_local
 from mjx_space.study.registration import state

@@ -33,7 +33,8 @@ import jax
 import jax.numpy as jnp
 import yaml
 
-from mjx_space.config import Config, ConfigError, default_file, load_config, load_experiments, motor_count
+from mjx_space.config import Config, ConfigError, motor_count
+from mjx_space.experiments import default_file, load_config, load_experiments
 from mjx_space.inference import DIRECTIONS
 from mjx_space.lifetime import MEASURES as SWITCH_MEASURES
 from mjx_space.measures import measure

@@ -1,0 +1,105 @@
+"""The experiments file's format: YAML with `defaults`, `experiments` (name -> keys, `extends:` another) and `studies`,
+read into the mappings `config.make_config` validates, and `--set KEY=VALUE` read the same way. The schema itself is
+`config`'s; this module only reads files (no JAX)."""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from mjx_space.config import Config, ConfigError, make_config
+
+PACKAGE_FILE = Path(str(resources.files("mjx_space") / "experiments.yaml"))
+
+
+def default_file() -> Path:
+    """The experiments file used without --config: ./experiments.yaml if there is one, else the package's."""
+    local = Path("experiments.yaml")
+    return local if local.is_file() else PACKAGE_FILE
+
+
+def parse_set(items: list[str]) -> dict[str, Any]:
+    """`KEY=VALUE` strings of the command line -> {key: value}, each value YAML (4, 3e-3, [nominal, static])."""
+    out = {}
+    for item in items:
+        key, sep, text = item.partition("=")
+        if not sep or not key.strip():
+            raise ConfigError(f"--set: expected KEY=VALUE, got {item!r}")
+        try:
+            out[key.strip()] = yaml.safe_load(text) if text.strip() else text
+        except yaml.YAMLError:
+            raise ConfigError(f"--set: cannot read the value of {key.strip()!r}: {text!r}") from None
+    return out
+
+
+def load_experiments(path: Path | str | None = None) -> dict[str, dict[str, Any]]:
+    """The experiments of a YAML file: {name: overrides}, `defaults` merged into each."""
+    path = Path(path) if path is not None else default_file()
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: no such file") from None
+    except OSError as e:
+        raise ConfigError(f"{path}: cannot read it ({e.strerror})") from None
+    try:
+        doc = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        at = f" at line {mark.line + 1}" if mark is not None else ""
+        raise ConfigError(f"{path}: malformed YAML{at}: {getattr(e, 'problem', e)}") from None
+    if not isinstance(doc, dict) or not isinstance(doc.get("experiments"), dict):
+        raise ConfigError(f"{path}: expected a mapping with a key 'experiments' (name -> settings)")
+    for key in doc:
+        if key not in ("defaults", "experiments", "studies"):
+            raise ConfigError(f"{path}: unknown top-level key '{key}' (accepted: defaults, experiments, studies)")
+    defaults = doc.get("defaults") or {}
+    if not isinstance(defaults, dict):
+        raise ConfigError(f"{path}: key 'defaults' must be a mapping of settings")
+    raw = {}
+    for name, settings in doc["experiments"].items():
+        if settings is not None and not isinstance(settings, dict):
+            raise ConfigError(f"{path}: experiment '{name}' must be a mapping of settings")
+        raw[str(name)] = dict(settings or {})
+    own_file = path.resolve() == default_file().resolve()
+
+    def resolve(name: str, seen: tuple[str, ...]) -> dict[str, Any]:
+        """An experiment's keys over those of the one it extends (of this file, else of the package's), defaults under
+        all.
+        """
+        own = dict(raw[name])
+        base = own.pop("extends", None)
+        if base is None:
+            return {**defaults, **own}
+        if not isinstance(base, str):
+            raise ConfigError(f"{path}: experiment '{name}': extends must be an experiment's name, got {base!r}")
+        if base in seen or base == name:
+            raise ConfigError(
+                f"{path}: experiment '{name}': extends must name another experiment, not a cycle "
+                f"({' -> '.join((*seen, name, base))})"
+            )
+        if base in raw:
+            return {**resolve(base, (*seen, name)), **own}
+        package = {} if own_file else load_experiments(default_file())
+        if base in package:
+            return {**package[base], **defaults, **own}
+        raise ConfigError(
+            f"{path}: experiment '{name}': extends '{base}': no experiment of this file"
+            f"{'' if own_file else ' or of the package'} (available: {', '.join(sorted(raw) + sorted(package))})"
+        )
+
+    return {name: resolve(name, ()) for name in raw}
+
+
+def load_config(name: str, path: Path | str | None = None, overrides: dict[str, Any] | None = None) -> Config:
+    """The validated Config of experiment `name` in the YAML file at path (else `default_file()`), with overrides."""
+    path = Path(path) if path is not None else default_file()
+    experiments = load_experiments(path)
+    if name not in experiments:
+        raise ConfigError(f"{path}: no experiment '{name}' (available: {', '.join(experiments)})")
+    overrides = overrides or {}
+    return make_config(
+        {**experiments[name], **overrides}, where=f"{path}: experiment '{name}'", set_keys=frozenset(overrides)
+    )
