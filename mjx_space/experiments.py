@@ -21,6 +21,37 @@ def default_file() -> Path:
     return local if local.is_file() else PACKAGE_FILE
 
 
+class DuplicateKey(yaml.YAMLError):
+    """A mapping that names one key twice (YAML would keep the last silently): the key and both lines."""
+
+    def __init__(self, key: Any, first: int, again: int):
+        super().__init__(f"key '{key}' appears twice, at lines {first} and {again}")
+        self.key, self.first, self.again = key, first, again
+
+
+class _UniqueKeys(yaml.SafeLoader):
+    """PyYAML's safe loader, refusing a mapping that repeats a key (at any depth: experiments, settings, claims)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        seen: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            line = key_node.start_mark.line + 1
+            try:
+                if key in seen and key != "<<":
+                    raise DuplicateKey(key, seen[key], line)
+                seen[key] = line
+            except TypeError:  # an unhashable key: the base class says so
+                break
+        return super().construct_mapping(node, deep)
+
+
+def read_yaml(text: str) -> Any:
+    """YAML text as data, a repeated key refused (`DuplicateKey`, a `yaml.YAMLError`): the one reader of every file and
+    `--set` value the package takes."""
+    return yaml.load(text, Loader=_UniqueKeys)
+
+
 def parse_set(items: list[str]) -> dict[str, Any]:
     """`KEY=VALUE` strings of the command line -> {key: value}, each value YAML (4, 3e-3, [nominal, static])."""
     out = {}
@@ -28,8 +59,12 @@ def parse_set(items: list[str]) -> dict[str, Any]:
         key, sep, text = item.partition("=")
         if not sep or not key.strip():
             raise ConfigError(f"--set: expected KEY=VALUE, got {item!r}")
+        if key.strip() in out:
+            raise ConfigError(f"--set: key '{key.strip()}' is set twice")
         try:
-            out[key.strip()] = yaml.safe_load(text) if text.strip() else text
+            out[key.strip()] = read_yaml(text) if text.strip() else text
+        except DuplicateKey as e:
+            raise ConfigError(f"--set: the value of {key.strip()!r}: {e}") from None
         except yaml.YAMLError:
             raise ConfigError(f"--set: cannot read the value of {key.strip()!r}: {text!r}") from None
     return out
@@ -45,7 +80,9 @@ def load_experiments(path: Path | str | None = None) -> dict[str, dict[str, Any]
     except OSError as e:
         raise ConfigError(f"{path}: cannot read it ({e.strerror})") from None
     try:
-        doc = yaml.safe_load(text)
+        doc = read_yaml(text)
+    except DuplicateKey as e:
+        raise ConfigError(f"{path}: {e}: YAML would keep the last one silently; remove one") from None
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         at = f" at line {mark.line + 1}" if mark is not None else ""

@@ -24,8 +24,9 @@ from mjx_space.choices import EXIT_CONFIG, EXIT_DIVERGED, EXIT_WRITE
 from mjx_space.config import ConfigError
 from mjx_space.experiments import default_file
 from mjx_space.loop import Diverged, check_sweep
+from mjx_space.study.data import setting_runs
 from mjx_space.study.local import run_local
-from mjx_space.study.registration import state
+from mjx_space.study.registration import check_owner, register, state
 from mjx_space.study.report import write
 from mjx_space.study.spec import Study, get_study, load_studies, parse_study
 from mjx_space.sweep import write_failure
@@ -153,10 +154,17 @@ def main(argv: list[str] | None = None) -> int:
             raise ConfigError(
                 f"--report-only: no study folder {folder} (give the folder the study ran into with --out)"
             )
+        if args.report_only and not any(setting_runs(folder / label)[0] for label in study.settings):
+            raise ConfigError(
+                f"--report-only: {folder} holds no finished run of study '{study.name}' (settings: "
+                f"{', '.join(study.settings)}); nothing was written"
+            )
         if not args.report_only:
+            check_owner(study, folder)
             states = {label: state(study, folder, label) for label in labels}
             if (stuck := [x for x, s in states.items() if s == "unfinished"]) and not args.resume:
                 raise ConfigError(f"{folder / stuck[0]}: an unfinished sweep: add --resume to continue it")
+            register(study, folder)  # append-only: a claim added or edited since is appended with its time
             todo = [x for x in labels if states[x] != "finished"]
             for label in labels:
                 if states[label] == "finished":

@@ -19,7 +19,7 @@ from mjx_space.config import differences
 from mjx_space.results import dimension_count
 from mjx_space.study import tables
 from mjx_space.study.data import StudyData, load_data, side_values, value
-from mjx_space.study.registration import read_registration, registration_status
+from mjx_space.study.registration import read_registration, registered_claims, registration_status
 from mjx_space.study.spec import PAIR, Claim, Study
 
 
@@ -50,9 +50,12 @@ ESTIMATES = (
 
 def test_claim(data: StudyData, c: Claim) -> dict:
     """A claim's paired test over the runs both sides have (NaN values dropped), with its label and what it says."""
+    out = {"label": c.label, **c.as_dict()}
+    if c.a[0] not in data.settings or c.b[0] not in data.settings:
+        return out | {"runs": [], "pairs": 0, "n": 0, "p": None, "testable": False, "smallest_p": 1.0, "missing": True}
     a, b = side_values(data, c.a, c.measure), side_values(data, c.b, c.measure)
     runs = sorted(r for r in set(a) & set(b) if np.isfinite(a[r]) and np.isfinite(b[r]))
-    out = {"label": c.label, **c.as_dict(), "runs": runs}
+    out["runs"] = runs
     if len(runs) < 1:
         return out | {"pairs": 0, "n": 0, "p": None, "testable": False, "smallest_p": 1.0, "missing": True}
     return out | inference.paired_test(
@@ -70,10 +73,19 @@ def analyse(study: Study, folder: Path) -> Analysis:
     """report.json's content: per setting its state and counts, the family's tests and the exploratory ones."""
     folder = Path(folder)
     reg = read_registration(folder)
+    if reg is not None and reg.get("study") != study.name:  # another study's folder: nothing here is registered
+        reg = None
     data = load_data(study, folder)
     confirm, explore = [], []
-    for c in study.claims:
+    entry = {c.sha256 for c in study.claims}
+    compares = {(c.measure, c.a, c.b) for c in study.claims}
+    gone = [c for c in registered_claims(reg) if c.sha256 not in entry]  # the registered claims the entry lost
+    for c in [*study.claims, *gone]:
         registered, status = registration_status(c, reg)
+        if c.sha256 not in entry:
+            edited = (c.measure, c.a, c.b) in compares
+            why = "the study's entry now differs from it" if edited else "no longer in the study's entry"
+            status += f" (warning: {why}; tested as registered)"
         t = test_claim(data, c) | {"registration": status}
         (confirm if registered else explore).append(t)
     explore += [test_claim(data, c) | {"registration": "exploratory: an explore: entry"} for c in study.explore]
@@ -81,7 +93,10 @@ def analyse(study: Study, folder: Path) -> Analysis:
     corrected = inference.correct(complete)
 
     def absent(t: dict) -> str:
-        ran = all(data[side.split("/")[0]].runs for side in (t["a"], t["b"]))
+        sides = [side.split("/")[0] for side in (t["a"], t["b"])]
+        if any(label not in data.settings for label in sides):
+            return "its setting is no longer in the study's entry"
+        ran = all(data[label].runs for label in sides)
         return "no value of this measure on both sides" if ran else "not run yet"
 
     confirm = corrected + [t | {"verdict": absent(t)} for t in confirm if t.get("missing")]

@@ -104,10 +104,11 @@ def finish_setting(file: str, name: str, label: str, folder: str, sharing: int, 
 
 
 def run_local(study: Study, folder: Path, labels: list[str], progress: bool) -> list[dict]:
-    """Each setting in turn in this process (the claims registered first)."""
-    register(study, folder, labels)
+    """Each setting in turn in this process, the claims registered first and each setting's start when it starts."""
+    register(study, folder)
     out = []
     for i, label in enumerate(labels):
+        register(study, folder, [label])
         print(f"[{i + 1}/{len(labels)}] {label}: running into {folder / label}", file=sys.stderr, flush=True)
         out.append(run_setting(str(study.file), study.name, label, str(folder), 1, progress, worker=False))
         print(f"[{i + 1}/{len(labels)}] {label}: done in {out[-1]['seconds']:.0f} s", file=sys.stderr, flush=True)

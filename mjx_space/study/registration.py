@@ -45,6 +45,28 @@ def register(study: Study, folder: Path, labels: list[str] | tuple[str, ...] = (
     return reg
 
 
+def check_owner(study: Study, folder: Path) -> None:
+    """ConfigError (one line) where the folder's registration is another study's: a study's folder belongs to it."""
+    reg = read_registration(folder)
+    if reg is not None and reg.get("study") != study.name:
+        raise ConfigError(
+            f"{folder}: its registration is study '{reg.get('study')}''s, not '{study.name}''s: a study's folder "
+            "belongs to its study; give this one another --out"
+        )
+
+
+def registered_claims(reg: dict | None) -> list[Claim]:
+    """Every claim of a registration as it was registered (appended ones too), each once, in their order."""
+    out, seen = [], set()
+    for e in (reg or {}).get("claims", []):
+        if e["sha256"] in seen:
+            continue
+        seen.add(e["sha256"])
+        a, b = e["a"].rpartition("/"), e["b"].rpartition("/")
+        out.append(Claim(e["measure"], (a[0], a[2]), (b[0], b[2]), e["direction"], e.get("margin"), e.get("text", "")))
+    return out
+
+
 def registration_status(claim: Claim, reg: dict | None) -> tuple[bool, str]:
     """Whether a claim counts as registered (confirmatory): registered before the later of its two settings started
     (before
@@ -107,4 +129,13 @@ def state(study: Study, folder: Path, label: str) -> str:
                 "move it away, or use another --out"
             )
         return "finished"
-    return "unfinished" if meta.exists() else "new"
+    if not meta.exists():
+        return "new"
+    ran = json.loads(meta.read_text())
+    diff = sorted(differences(ran["config"], study.config(label))) if isinstance(ran.get("config"), dict) else []
+    if diff or ran.get("seed", 0) != study.settings[label].seed:
+        raise ConfigError(
+            f"{sub}: holds the checkpoints of another config (differs in {', '.join((diff or ['seed'])[:4])}): "
+            "move it away, or use another --out"
+        )
+    return "unfinished"

@@ -31,10 +31,9 @@ from typing import Any
 
 import jax
 import jax.numpy as jnp
-import yaml
 
 from mjx_space.config import Config, ConfigError, motor_count
-from mjx_space.experiments import default_file, load_config, load_experiments
+from mjx_space.experiments import default_file, load_config, load_experiments, read_yaml
 from mjx_space.inference import DIRECTIONS
 from mjx_space.lifetime import MEASURES as SWITCH_MEASURES
 from mjx_space.measures import measure
@@ -133,7 +132,7 @@ class Study:
 
 def _doc(path: Path) -> dict:
     load_experiments(path)  # the file's own errors, in one line
-    return yaml.safe_load(Path(path).read_text()) or {}
+    return read_yaml(Path(path).read_text()) or {}
 
 
 def load_studies(path: Path | str | None = None) -> dict[str, dict]:
