@@ -21,7 +21,7 @@ from scipy.stats import norm, wilcoxon
 
 ALPHA = 0.01
 LEVEL = 0.95  # the interval's confidence
-DIRECTIONS = ("less", "greater", "at_most", "differs")
+DIRECTIONS = ("less", "greater", "at_most", "equivalent", "differs")
 EXACT_MAX = 50  # pairs up to which the signed-rank distribution is counted exactly (scipy's own limit for "exact")
 
 
@@ -35,6 +35,8 @@ def differences(a: np.ndarray, b: np.ndarray, direction: str, margin: float | No
         return b - a
     if direction == "at_most":
         return np.log(a) - np.log(b) - math.log(margin)
+    if direction == "equivalent":
+        raise ValueError("direction equivalent is two tests: paired_test runs them (equivalence)")
     raise ValueError(f"direction: expected one of {', '.join(DIRECTIONS)}, got {direction!r}")
 
 
@@ -100,8 +102,35 @@ def one_sided_p(d: np.ndarray, alternative: str = "less") -> float:
     return float(wilcoxon(d, alternative=alternative).pvalue)
 
 
+def equivalence(a: np.ndarray, b: np.ndarray, bounds: tuple[float, float], alpha: float = ALPHA) -> dict:
+    """Two one-sided signed-rank tests (TOST) that the paired ratio a / b lies inside bounds (low, high): of
+    log(low) - log(a / b) < 0 and of log(a / b) - log(high) < 0, p the larger of the two; and the Hodges-Lehmann
+    interval of log(a / b) at 1 - 2 alpha (98% at alpha 0.01), which lies inside the bounds where equivalence is shown
+    by the intervals' reading. The count is the smaller of the two tests' non-tied pairs."""
+    lr = np.log(np.asarray(a, np.float64) / np.asarray(b, np.float64))
+    lo, hi = math.log(bounds[0]), math.log(bounds[1])
+    d_low, d_high = lo - lr, lr - hi
+    n = int(min(np.sum(d_low != 0), np.sum(d_high != 0)))
+    _, low, high = hodges_lehmann(lr, 1 - 2 * alpha)
+    return {
+        "n": n,
+        "n_way": int(np.sum((lr > lo) & (lr < hi))),
+        "p_low": one_sided_p(d_low),
+        "p_high": one_sided_p(d_high),
+        "tost_low": low,
+        "tost_high": high,
+        "tost_level": 1 - 2 * alpha,
+        "inside": bool(lo < low and high < hi),
+    }
+
+
 def paired_test(
-    a: np.ndarray, b: np.ndarray, direction: str, margin: float | None = None, alpha: float = ALPHA
+    a: np.ndarray,
+    b: np.ndarray,
+    direction: str,
+    margin: float | None = None,
+    alpha: float = ALPHA,
+    bounds: tuple[float, float] | None = None,
 ) -> dict:
     """One claim on paired values: medians, their ratio, the pairs the claim's way (for `differs`: a < b), the non-tied
     count, whether that count can reach alpha, the raw p (one-sided; two-sided for `differs`; None where the count
@@ -110,8 +139,9 @@ def paired_test(
     where
     a value is not positive)."""
     a, b = np.asarray(a, np.float64), np.asarray(b, np.float64)
-    d = differences(a, b, direction, margin)
-    n = int(np.sum(d != 0))
+    tost = equivalence(a, b, bounds, alpha) if direction == "equivalent" else None
+    d = np.log(a / b) if tost is not None else differences(a, b, direction, margin)
+    n = tost["n"] if tost is not None else int(np.sum(d != 0))
     ratio_scale = bool(np.all(a > 0) and np.all(b > 0))
     centre, low, high = hodges_lehmann(np.log(a / b) if ratio_scale else a - b)
     med_a, med_b = float(np.median(a)), float(np.median(b))
@@ -121,7 +151,7 @@ def paired_test(
         "median_a": med_a,
         "median_b": med_b,
         "ratio": med_a / med_b if med_b else float("inf"),
-        "n_way": int(np.sum(d < 0)),
+        "n_way": tost["n_way"] if tost is not None else int(np.sum(d < 0)),
         "smallest_p": smallest_p(n, direction == "differs"),
         "testable": smallest_p(n, direction == "differs") < alpha,
         "estimate": "log_ratio" if ratio_scale else "difference",
@@ -129,6 +159,10 @@ def paired_test(
         "hl_low": low,
         "hl_high": high,
     }
+    if tost is not None:
+        out |= {k: v for k, v in tost.items() if k not in ("n", "n_way")}
+        out["p"] = max(tost["p_low"], tost["p_high"]) if out["testable"] else None
+        return out
     out["p"] = one_sided_p(d, "two-sided" if direction == "differs" else "less") if out["testable"] else None
     return out
 

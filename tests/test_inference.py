@@ -111,3 +111,55 @@ def test_the_verdict_comes_from_the_adjusted_p():
     assert [t["verdict"] for t in out] == ["shown", "shown", "cannot be shown at 5 pairs"]
     out = inference.correct([{"p": 0.004, "testable": True, "n": 10}] * 3)
     assert {t["verdict"] for t in out} == {"not shown"}  # 0.012 each: under 0.01 raw, not after Holm
+
+
+def test_equivalence_is_two_one_sided_tests_and_the_98_interval_inside_the_bounds():
+    """TOST against scipy: p is the larger of the two one-sided signed-rank p (log(0.8) - log r < 0, log r - log(1.25) <
+    0); paired ratios near 1 are shown equivalent, ratios near 0.75 (the ether's 25% lower D0) are not, whichever way
+    the one-sided non-inferiority test would read them."""
+    rng = np.random.default_rng(3)
+    b = rng.uniform(0.005, 0.01, 20)
+    for ratio, shown in ((1.0, True), (0.75, False), (1.3, False)):
+        a = b * ratio * np.exp(rng.normal(0, 0.03, 20))
+        t = inference.paired_test(a, b, "equivalent", bounds=(0.8, 1.25))
+        lr = np.log(a / b)
+        p_low = wilcoxon(math.log(0.8) - lr, alternative="less").pvalue
+        p_high = wilcoxon(lr - math.log(1.25), alternative="less").pvalue
+        assert t["p"] == pytest.approx(max(p_low, p_high)) and t["n"] == 20
+        assert (t["p"] < inference.ALPHA) is shown and t["inside"] is shown
+        assert t["tost_level"] == pytest.approx(0.98) and t["tost_low"] < t["hl"] < t["tost_high"]
+        assert t["n_way"] == int(np.sum((a / b > 0.8) & (a / b < 1.25)))
+    low = inference.paired_test(b * 0.75, b, "at_most", margin=1.25)  # non-inferiority passes the same data
+    assert low["p"] < inference.ALPHA
+
+
+def test_an_equivalence_claim_needs_bounds_and_a_why(tmp_path):
+    import yaml
+
+    from mjx_space.config import ConfigError
+    from mjx_space.study import spec
+
+    tiny = {"n_runs": 2, "n_rooms": 2, "n_transitions": 128, "n_epochs": 1, "batch_size": 64, "grid_n": 3}
+    claim = {"measure": "D0", "a": "h4/nominal", "b": "default/nominal", "direction": "equivalent"}
+    for extra, needle in (
+        ({}, "needs bounds"),
+        ({"bounds": [1.2, 0.8], "why": "x"}, "needs bounds"),
+        ({"bounds": [0.8, 1.25]}, "need why"),
+        ({"margin": 1.25, "bounds": [0.8, 1.25], "why": "x"}, "margin is for direction at_most only"),
+    ):
+        entry = {
+            "baseline": "tiny",
+            "runs": 2,
+            "settings": {"default": {}, "h4": {"dim_h": 4}},
+            "claims": [claim | extra],
+        }
+        path = tmp_path / "e.yaml"
+        path.write_text(yaml.safe_dump({"experiments": {"tiny": tiny}, "studies": {"s": entry}}))
+        with pytest.raises(ConfigError, match=needle):
+            spec.get_study("s", path)
+    entry["claims"] = [claim | {"bounds": [0.8, 1.25], "why": "the unrelated runs' spread"}]
+    path.write_text(yaml.safe_dump({"experiments": {"tiny": tiny}, "studies": {"s": entry}}))
+    (c,) = spec.get_study("s", path).claims
+    assert c.label == "D0 h4/nominal within [0.8, 1.25] x default/nominal" and c.why == "the unrelated runs' spread"
+    assert "why" not in c.as_dict() and c.as_dict()["bounds"] == [0.8, 1.25]
+    assert c.sha256 == spec.Claim(c.measure, c.a, c.b, c.direction, None, "", (0.8, 1.25), "another why").sha256

@@ -50,7 +50,7 @@ ESTIMATES = (
 
 def test_claim(data: StudyData, c: Claim) -> dict:
     """A claim's paired test over the runs both sides have (NaN values dropped), with its label and what it says."""
-    out = {"label": c.label, **c.as_dict()}
+    out = {"label": c.label, **c.as_dict(), **({"why": c.why} if c.why else {})}
     if c.a[0] not in data.settings or c.b[0] not in data.settings:
         return out | {"runs": [], "pairs": 0, "n": 0, "p": None, "testable": False, "smallest_p": 1.0, "missing": True}
     a, b = side_values(data, c.a, c.measure), side_values(data, c.b, c.measure)
@@ -59,7 +59,7 @@ def test_claim(data: StudyData, c: Claim) -> dict:
     if len(runs) < 1:
         return out | {"pairs": 0, "n": 0, "p": None, "testable": False, "smallest_p": 1.0, "missing": True}
     return out | inference.paired_test(
-        np.array([a[r] for r in runs]), np.array([b[r] for r in runs]), c.direction, c.margin
+        np.array([a[r] for r in runs]), np.array([b[r] for r in runs]), c.direction, c.margin, bounds=c.bounds
     )
 
 

@@ -51,8 +51,9 @@ def claims_figure(res: dict, path: Path) -> None:
         c = colour.get(t["verdict"], "0.55")
         ax.plot([lo or 1e-3, hi or 1e3], [y, y], color=c, lw=2, solid_capstyle="butt")
         ax.plot(math.exp(t["hl"]), y, "o", color=c, ms=5)
-        null = t["margin"] if t["direction"] == "at_most" else 1.0
-        ax.plot([null, null], [y - 0.4, y + 0.4], color="k", lw=1)
+        nulls = t["bounds"] if t["direction"] == "equivalent" else [t["margin"] if t["direction"] == "at_most" else 1.0]
+        for null in nulls:
+            ax.plot([null, null], [y - 0.4, y + 0.4], color="k", lw=1)
     n_confirm = sum(t in res["claims"] for t in rows)
     if 0 < n_confirm < len(rows):
         ax.axhline(len(rows) - n_confirm - 0.5, color="0.3", ls="--", lw=0.8)

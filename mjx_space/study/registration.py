@@ -36,7 +36,16 @@ def register(study: Study, folder: Path, labels: list[str] | tuple[str, ...] = (
         reg = {"study": study.name, "first_run_at": stamp, "started": {}, "claims": []}
     hashes = {c["sha256"] for c in reg["claims"]}
     added = [c for c in study.claims if c.sha256 not in hashes]
-    reg["claims"] += [{"label": c.label, **c.as_dict(), "sha256": c.sha256, "registered_at": stamp} for c in added]
+    reg["claims"] += [
+        {
+            "label": c.label,
+            **c.as_dict(),
+            **({"why": c.why} if c.why else {}),
+            "sha256": c.sha256,
+            "registered_at": stamp,
+        }
+        for c in added
+    ]
     new = [label for label in labels if label not in reg.setdefault("started", {})]
     reg["started"].update({label: stamp for label in new})
     if added or new or not (folder / REGISTRATION).exists():
@@ -63,7 +72,11 @@ def registered_claims(reg: dict | None) -> list[Claim]:
             continue
         seen.add(e["sha256"])
         a, b = e["a"].rpartition("/"), e["b"].rpartition("/")
-        out.append(Claim(e["measure"], (a[0], a[2]), (b[0], b[2]), e["direction"], e.get("margin"), e.get("text", "")))
+        bounds = tuple(e["bounds"]) if e.get("bounds") else None
+        claim = Claim(
+            e["measure"], (a[0], a[2]), (b[0], b[2]), e["direction"], e.get("margin"), e.get("text", ""), bounds
+        )
+        out.append(claim)
     return out
 
 

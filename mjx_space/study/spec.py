@@ -56,7 +56,7 @@ TABLES = {
     "height": "how the median run's h holds the sensor's height (a 3-D p)",
 }
 FIGURE = ("D0", "D10")  # runs.png's measures unless a study's figure: names others
-CLAIM_KEYS = ("measure", "a", "b", "direction", "margin", "setting", "text")
+CLAIM_KEYS = ("measure", "a", "b", "direction", "margin", "bounds", "why", "setting", "text")
 
 
 @dataclass(frozen=True)
@@ -69,15 +69,18 @@ class Claim:
     direction: str
     margin: float | None = None
     text: str = ""
+    bounds: tuple[float, float] | None = None  # direction equivalent: a / b inside (low, high)
+    why: str = field(default="", compare=False)  # why the margin or bounds are that size: outside the hash
 
     @property
     def label(self) -> str:
-        """'D0 h4/nominal <= 1.25 x default/nominal'."""
-        rel = (
-            f"<= {self.margin:g} x"
-            if self.direction == "at_most"
-            else {"less": "<", "greater": ">", "differs": "vs"}[self.direction]
-        )
+        """'D0 h4/nominal <= 1.25 x default/nominal', 'D0 new/nominal within [0.8, 1.25] x ref/nominal'."""
+        if self.direction == "equivalent":
+            rel = f"within [{self.bounds[0]:g}, {self.bounds[1]:g}] x"
+        elif self.direction == "at_most":
+            rel = f"<= {self.margin:g} x"
+        else:
+            rel = {"less": "<", "greater": ">", "differs": "vs"}[self.direction]
         return f"{self.measure} {'/'.join(self.a)} {rel} {'/'.join(self.b)}"
 
     def as_dict(self) -> dict:
@@ -89,7 +92,7 @@ class Claim:
             "direction": self.direction,
             "margin": self.margin,
             "text": self.text,
-        }
+        } | ({"bounds": list(self.bounds)} if self.bounds is not None else {})
 
     @property
     def sha256(self) -> str:
@@ -185,6 +188,26 @@ def _claims(raw: Any, settings: dict[str, Setting], where: str, explore: bool = 
             raise ConfigError(f"{at}: direction at_most needs margin: a ratio > 0 (e.g. 1.25), got {margin!r}")
         if direction != "at_most" and margin is not None:
             raise ConfigError(f"{at}: margin is for direction at_most only")
+        bounds, why = c.get("bounds"), c.get("why", "")
+        if direction == "equivalent":
+            if not (
+                isinstance(bounds, list)
+                and len(bounds) == 2
+                and all(isinstance(x, int | float) and not isinstance(x, bool) for x in bounds)
+                and 0 < bounds[0] < 1 < bounds[1]
+            ):
+                raise ConfigError(
+                    f"{at}: direction equivalent needs bounds: [LOW, HIGH], ratios with 0 < LOW < 1 < HIGH "
+                    f"(e.g. [0.8, 1.25]), got {bounds!r}"
+                )
+            if not isinstance(why, str) or not why.strip():
+                raise ConfigError(
+                    f"{at}: equivalence bounds need why: where their size comes from (data before the study)"
+                )
+        elif bounds is not None:
+            raise ConfigError(f"{at}: bounds are for direction equivalent only")
+        if not isinstance(why, str):
+            raise ConfigError(f"{at}: why must be text, got {why!r}")
         chosen = c.get("setting")
         labels = list(settings) if chosen == "all" else chosen if isinstance(chosen, list) else [chosen]
         for label in labels:
@@ -197,6 +220,8 @@ def _claims(raw: Any, settings: dict[str, Setting], where: str, explore: bool = 
                     direction,
                     None if margin is None else float(margin),
                     str(c.get("text", "")),
+                    None if bounds is None else (float(bounds[0]), float(bounds[1])),
+                    why.strip(),
                 )
             )
     return out

@@ -91,6 +91,8 @@ def _pattern(t: dict) -> str | None:
     rel = (
         f"<= {t['margin']:g} x"
         if t["direction"] == "at_most"
+        else f"within [{t['bounds'][0]:g}, {t['bounds'][1]:g}] x"
+        if t["direction"] == "equivalent"
         else {"less": "<", "greater": ">", "differs": "vs"}[t["direction"]]
     )
     return f"{t['measure']} {ma} {rel} {mb}"
