@@ -45,8 +45,7 @@ def median_seconds(fn: Callable[[], object], repeats: int = 5) -> float:
 
 def bench_render(n: int = 16384, repeats: int = 5) -> float:
     """Images/s of `render` at 16 x 16 with shadows, one room, eyes spread over the reachable area, split over every
-    device.
-    """
+    device."""
     room = ms.sample_room(jax.random.key(0))
     eyes = np.random.default_rng(0).uniform(-3.0, 3.0, (n, 2)).astype(np.float32)
     render = devices.over_batch(ms.render, (1,))
@@ -55,8 +54,7 @@ def bench_render(n: int = 16384, repeats: int = 5) -> float:
 
 def bench_render_3d(n: int = 16384, repeats: int = 5) -> float:
     """Images/s of `render` as `bench_render`, the eyes at heights drawn between the objects' tops and the walls' (a
-    SensorPose).
-    """
+    SensorPose)."""
     room = ms.sample_room(jax.random.key(0))
     rng = np.random.default_rng(0)
     eyes = ms.SensorPose(
@@ -161,14 +159,12 @@ def _part(opcode: str, op_name: str, product: bool, name: str) -> str:
 def profile_step(experiment: str = "paper", precision: str | None = None) -> dict:
     """Where a training step's time goes at `experiment`'s sizes, per device, from XLA's own profile.
 
-    Runs one epoch of one group of the experiment at its full size as the sweep does (one run per
-    device, its modes vmapped) under `jax.profiler`, reads the time of every executed HLO instruction
-    from the trace, and sorts the instructions by the JAX operation they came from (their op_name):
-    products (dot fusions), casts (convert_element_type), layout copies (copies and transposes),
-    element-wise work of the forward and the backward pass, the optimiser (what is neither: Adam's
-    update), the batch's gather, and the rest (the per-epoch shuffle, loop control). Milliseconds per
-    step and device.
-    """
+    Runs one epoch of one group of the experiment at its full size as the sweep does (one run per device, its modes
+    vmapped) under `jax.profiler`, reads the time of every executed HLO instruction from the trace, and sorts the
+    instructions by the JAX operation they came from (their op_name): products (dot fusions), casts
+    (convert_element_type), layout copies (copies and transposes), element-wise work of the forward and the backward
+    pass, the optimiser (what is neither: Adam's update), the batch's gather, and the rest (the per-epoch shuffle, loop
+    control). Milliseconds per step and device."""
 
     prog, state, data = training_group(experiment, precision)
     cfg, n_steps = prog.cfg, prog.train.steps_per_epoch

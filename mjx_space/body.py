@@ -48,8 +48,7 @@ _COLOURS = ((0.8, 0.3, 0.2), (0.2, 0.6, 0.3), (0.2, 0.3, 0.8), (0.8, 0.7, 0.2), 
 
 def body_spec(body: Body = DEFAULT) -> mujoco.MjSpec:
     """The body as a MuJoCo spec: a base sliding in x and y, the arm's joints nested, the wrist and its camera (or the
-    file's).
-    """
+    file's)."""
     if body.mjcf is not None:
         return _file_spec(body.mjcf)
     spec = mujoco.MjSpec()
@@ -112,8 +111,7 @@ PACKAGE = "package:"
 
 def mjcf_path(name: str) -> Path:
     """The file an MJCF name means: a path, or `package:PKG/PATH` inside an installed Python package (a robot model a
-    wheel ships).
-    """
+    wheel ships)."""
     if not name.startswith(PACKAGE):
         return Path(name)
     package, _, inner = name.removeprefix(PACKAGE).partition("/")
@@ -222,12 +220,10 @@ def _mjx_model(body: Body = DEFAULT) -> tuple[mjx.Model, mjx.Data]:
 def motor_to_qpos(m: jax.Array, base_xy: jax.Array, body: Body = DEFAULT) -> jax.Array:
     """Joint positions for motor states m (..., n_motors) and base positions (..., 2).
 
-    Planar arm: relative joint angles pi * m_1..m_n, the lift's slide lift * m_lift, the wrist turning by
-    minus the sum of the arm's angles so that the camera keeps the base's orientation (yaw 0), or by
-    pi * m_wrist. Vertical arm: the shoulder's yaw pi * m_1, the pitches PITCH_RANGE * m_2..m_n. A file's
-    body: each motor's [-1, 1] onto its joint's range, the other joints at qpos0, no base (it is added to
-    the sensor's position). Distractors drive nothing.
-    """
+    Planar arm: relative joint angles pi * m_1..m_n, the lift's slide lift * m_lift, the wrist turning by minus the sum
+    of the arm's angles so that the camera keeps the base's orientation (yaw 0), or by pi * m_wrist. Vertical arm: the
+    shoulder's yaw pi * m_1, the pitches PITCH_RANGE * m_2..m_n. A file's body: each motor's [-1, 1] onto its joint's
+    range, the other joints at qpos0, no base (it is added to the sensor's position). Distractors drive nothing."""
     if body.mjcf is not None:
         qpos0, adr, low, high, _, _ = _file_layout(body)
         q = low + (m[..., : body.n_arm] + 1.0) * (0.5 * (high - low))
@@ -307,8 +303,7 @@ def sensor_position(m: jax.Array, base_xy: jax.Array | tuple = (0.0, 0.0), body:
 
 def sensor_pose(m: jax.Array, base_xy: jax.Array | tuple = (0.0, 0.0), body: Body = DEFAULT) -> jax.Array:
     """World (x, y, yaw) of the camera, yaw in (-pi, pi] from MJX's frame (0 for the fixed camera), as
-    `sensor_position`.
-    """
+    `sensor_position`."""
     if body.dim_p == 3:
         raise ValueError("sensor_pose: the turning camera is the planar arm's; use sensor_position for a body in 3-D")
     return _kinematics(m, base_xy, body, pose=True)
@@ -316,8 +311,7 @@ def sensor_pose(m: jax.Array, base_xy: jax.Array | tuple = (0.0, 0.0), body: Bod
 
 def sensor(m: jax.Array, base_xy: jax.Array | tuple = (0.0, 0.0), body: Body = DEFAULT) -> SensorPose:
     """The camera's SensorPose for motor states m and base positions: what the camera reads (heights and yaws only where
-    the body has them).
-    """
+    the body has them)."""
     if body.turns:
         pose = sensor_pose(m, base_xy, body)
         return SensorPose(pose[..., :2], None, pose[..., 2])

@@ -1,12 +1,10 @@
 """A jitted ray-cast camera: analytic ray-primitive intersections, Lambert + ambient shading, hard shadows.
 
-Rays are traced in each object's local frame. The agent's camera is placed by a `SensorPose`: it
-translates (at EYE_HEIGHT, or at the pose's heights) and, given yaws, turns about the vertical; without
-them its ray directions are constants. A first loop keeps one packed
-int32 per ray (distance and id of the nearest hit); a second derives normals, colours and shadow rays from it and packs
-each pixel's
-colour into one uint32 (see `_pack` and `shade` for why single outputs matter to XLA).
-"""
+Rays are traced in each object's local frame. The agent's camera is placed by a `SensorPose`: it translates (at
+EYE_HEIGHT, or at the pose's heights) and, given yaws, turns about the vertical; without them its ray directions are
+constants. A first loop keeps one packed int32 per ray (distance and id of the nearest hit); a second derives normals,
+colours and shadow rays from it and packs each pixel's colour into one uint32 (see `_pack` and `shade` for why single
+outputs matter to XLA)."""
 
 from __future__ import annotations
 
@@ -455,8 +453,7 @@ def _bound(kernel, resolution: int, static: tuple):
 
 def as_pose(eye, yaw=None) -> SensorPose:
     """A SensorPose of eyes given as one (an unchanged SensorPose) or as world (x, y) (..., 2) at EYE_HEIGHT, with
-    optional yaws.
-    """
+    optional yaws."""
     if isinstance(eye, SensorPose):
         if yaw is not None:
             raise ValueError("yaw: give it in the SensorPose, not beside it")

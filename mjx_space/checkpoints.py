@@ -26,8 +26,7 @@ DAMAGED = (OSError, ValueError, KeyError)  # what Orbax and tensorstore raise fo
 
 class _Abandoned(logging.Filter):
     """Drops asyncio's "exception was never retrieved" records of a failed save, which the sweep has reported in one
-    line.
-    """
+    line."""
 
     def filter(self, record: logging.LogRecord) -> bool:
         return "never retrieved" not in record.getMessage()
@@ -96,11 +95,10 @@ class Checkpoints:
         """The group's state after `epoch` epochs; Orbax writes a new folder and renames it, so the previous one stays
         whole.
 
-        A disk without room for it is an OSError (ENOSPC) before anything is written; a save that fails
-        anyway (the disk filled meanwhile, the folder became read-only or vanished) is the OSError behind
-        it, with Orbax's threads stopped and their messages dropped, and the unfinished folder left as
-        Orbax's temporary one, which a resume ignores.
-        """
+        A disk without room for it is an OSError (ENOSPC) before anything is written; a save that fails anyway (the disk
+        filled meanwhile, the folder became read-only or vanished) is the OSError behind it, with Orbax's threads
+        stopped and their messages dropped, and the unfinished folder left as Orbax's temporary one, which a resume
+        ignores."""
         need = SAVE_MARGIN * sum(x.nbytes for x in jax.tree.leaves(state) if hasattr(x, "nbytes"))
         free = shutil.disk_usage(self.root).free
         if free < need:

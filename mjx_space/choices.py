@@ -2,8 +2,7 @@
 
 Every module of the package may import this one; it imports nothing of the package (the import-linter contract in
 pyproject.toml), so that the schema (`config`) and the modules that run it (`motors`, `room`, `explore`, ...) take their
-names from one place without importing each other.
-"""
+names from one place without importing each other."""
 
 MODES = ("nominal", "static", "dynamic")
 ACTIVATIONS = ("selu", "relu")

@@ -95,8 +95,7 @@ def _items(value: Any) -> Any:
 class Phase(BaseModel):
     """One phase of a world schedule: its epochs, the world keys it changes from the config's (none: the config's own
     world), and whether Adam starts over at its first epoch (its moments and its learning-rate schedule, which then
-    decays
-    from lr to lr x lr_final_ratio over the phase's epochs)."""
+    decays from lr to lr x lr_final_ratio over the phase's epochs)."""
 
     model_config = ConfigDict(frozen=True, extra="forbid", strict=True)
 
@@ -132,8 +131,7 @@ def motor_count(d: dict[str, Any]) -> int:
 
 class Config(BaseModel):
     """One experiment. Defaults are the experiment the paper ran (docs/reference.md), with products in the precision
-    that
-    is faster on the machine (docs/precision.md)."""
+    that is faster on the machine (docs/precision.md)."""
 
     model_config = ConfigDict(frozen=True, extra="forbid", strict=True)
 
@@ -378,8 +376,7 @@ class Config(BaseModel):
         one.
 
         A phase's config is this one with the phase's world keys and no schedule; where Adam starts over, its n_epochs
-        is
-        the phase's (its learning rate decays over the phase)."""
+        is the phase's (its learning rate decays over the phase)."""
         if not self.schedule:
             return [(0, self, False)]
         out, start = [], 0

@@ -114,13 +114,11 @@ def use_compilation_cache() -> Path | None:
 def use_cpu_cores(n: int | None = None) -> int:
     """Expose n CPU cores (default: MJX_SPACE_CPU_DEVICES, else all) as JAX devices; returns the device count.
 
-    Must run before JAX's first computation; later, it warns and leaves the devices as they are.
-    On a CPU with AVX-512, XLA:CPU prefers 512-bit vectors unless XLA_FLAGS chooses a width (on an AVX2
-    EPYC the flag gave the same smoke numbers bit for bit, so nothing is written there). With several devices
-    each gets one thread: intra-op threads of two devices sharing a pool were seen to deadlock (in the
-    metric), and spinning BLAS threads only slow each other down. The compilation cache is turned on
-    (`use_compilation_cache`).
-    """
+    Must run before JAX's first computation; later, it warns and leaves the devices as they are. On a CPU with AVX-512,
+    XLA:CPU prefers 512-bit vectors unless XLA_FLAGS chooses a width (on an AVX2 EPYC the flag gave the same smoke
+    numbers bit for bit, so nothing is written there). With several devices each gets one thread: intra-op threads of
+    two devices sharing a pool were seen to deadlock (in the metric), and spinning BLAS threads only slow each other
+    down. The compilation cache is turned on (`use_compilation_cache`)."""
     use_compilation_cache()
     flags = os.environ.get("XLA_FLAGS", "")
     if n is None and "--xla_force_host_platform_device_count" in flags:
@@ -263,14 +261,11 @@ def over_batch(fn, batch_argnums: tuple[int, ...] = (0,)):
     """fn with the leading axis of its batch arguments split over this process's devices: every core at once.
 
     `devices.over_batch(ms.render, (1,))(room, eyes)` renders the eyes (N, 2), or a SensorPose of N eyes, half on each
-    of two
-    cores (a batch argument may be a pytree of arrays sharing their leading axis). The other positional arguments are
-    replicated; keyword arguments are static (hashable).
-    The batch is padded to a multiple of the device count and the padding dropped again; with one
-    device, a batch smaller than the device count, or jit disabled, it is a plain call. The compiled
-    programs are cached per (fn, arguments' layout, keywords), the 64 most recent; fn should be a
-    module-level function so that its program is reused.
-    """
+    of two cores (a batch argument may be a pytree of arrays sharing their leading axis). The other positional arguments
+    are replicated; keyword arguments are static (hashable). The batch is padded to a multiple of the device count and
+    the padding dropped again; with one device, a batch smaller than the device count, or jit disabled, it is a plain
+    call. The compiled programs are cached per (fn, arguments' layout, keywords), the 64 most recent; fn should be a
+    module-level function so that its program is reused."""
 
     def split(*args, **kwargs):
         n_dev = jax.local_device_count()

@@ -49,8 +49,8 @@ def field(ether: Ether, eye_xy: jax.Array, yaw: jax.Array | None = None) -> jax.
 
 def sense(ether: Ether, eye_xy, yaw: jax.Array | None = None, resolution: int = 16) -> jax.Array:
     """What the agent senses at eyes (a SensorPose without heights, or (..., 2) turned by yaw): uint8 (..., R, R, 3)
-    like an
-    image; dim_s must be 3 R^2. The field is a function of (x, y) and the yaw: a sensor moving in 3-D needs the room."""
+    like an image; dim_s must be 3 R^2. The field is a function of (x, y) and the yaw: a sensor moving in 3-D needs the
+    room."""
     if isinstance(eye_xy, SensorPose):
         if eye_xy.z is not None:
             raise ValueError(

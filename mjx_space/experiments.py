@@ -104,8 +104,7 @@ def load_experiments(path: Path | str | None = None) -> dict[str, dict[str, Any]
 
     def resolve(name: str, seen: tuple[str, ...]) -> dict[str, Any]:
         """An experiment's keys over those of the one it extends (of this file, else of the package's), defaults under
-        all.
-        """
+        all."""
         own = dict(raw[name])
         base = own.pop("extends", None)
         if base is None:

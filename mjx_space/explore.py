@@ -43,13 +43,11 @@ def mode_name(mode: str | int) -> str:
 class Transitions:
     """Sensorimotor transitions (m_t, s_t, m_t+1, s_t+1) and, for evaluation only, the truth.
 
-    Sensations s are uint8 images flattened to R*R*3 values (the network scales them to [-1, 1]);
-    p are the sensor's egocentric positions (relative to the base at that time step, in its frame;
-    (x, y) for the planar arm, (x, y, z) for a body that moves the sensor in 3-D), yaw the camera's
-    egocentric yaw (0 for the fixed camera), turn the base's world yaw (0 unless the camera turns),
-    base (x, y), and its height (x, y, z) for a flying base. The eye is at base + rot(turn) p, looking
-    along turn + yaw.
-    """
+    Sensations s are uint8 images flattened to R*R*3 values (the network scales them to [-1, 1]); p are the sensor's
+    egocentric positions (relative to the base at that time step, in its frame; (x, y) for the planar arm, (x, y, z) for
+    a body that moves the sensor in 3-D), yaw the camera's egocentric yaw (0 for the fixed camera), turn the base's
+    world yaw (0 unless the camera turns), base (x, y), and its height (x, y, z) for a flying base. The eye is at base +
+    rot(turn) p, looking along turn + yaw."""
 
     m_t: jax.Array  # (N, n_motors)
     s_t: jax.Array  # (N, 768) uint8
@@ -68,11 +66,9 @@ class Transitions:
 def bases(key: jax.Array, mode: jax.Array | int, n: int, static_base: str = "origin") -> tuple[jax.Array, jax.Array]:
     """Base positions at t and t+1 for n transitions in one room: the defining rule of each mode.
 
-    nominal: one hop, then both motor states from there; static: the base never moves in the
-    room, at the origin ("origin", as the reference ran it) or at one hop drawn for the room
-    ("room", as an earlier version of the reference); dynamic: an independent hop between m_t and m_t+1. `mode` may be
-    traced.
-    """
+    nominal: one hop, then both motor states from there; static: the base never moves in the room, at the origin
+    ("origin", as the reference ran it) or at one hop drawn for the room ("room", as an earlier version of the
+    reference); dynamic: an independent hop between m_t and m_t+1. `mode` may be traced."""
     if static_base not in STATIC_BASES:
         raise ValueError(f"static_base: expected one of {STATIC_BASES}, got {static_base!r}")
     k1, k2 = jax.random.split(key)
@@ -109,8 +105,7 @@ def turns(key: jax.Array, mode: jax.Array | int, n: int, static_base: str = "ori
 
 def heights(key: jax.Array, mode: jax.Array | int, n: int, hop_z: float) -> tuple[jax.Array, jax.Array]:
     """A flying base's heights at t and t+1, uniform in [-hop_z, hop_z]: the rule of `bases` (static's at 0, the
-    origin's).
-    """
+    origin's)."""
     k1, k2 = jax.random.split(key)
     z_t = jax.random.uniform(k1, (n,), minval=-hop_z, maxval=hop_z)
     z_tp1 = jax.random.uniform(k2, (n,), minval=-hop_z, maxval=hop_z)
@@ -121,8 +116,7 @@ def heights(key: jax.Array, mode: jax.Array | int, n: int, hop_z: float) -> tupl
 
 def hops(key: jax.Array, mode: int, n: int, spec: Exploration) -> Moves:
     """A built-in mode's moves: motor states uniform in [-1, 1], the base by the mode's rule (`bases`, `turns`,
-    `heights`).
-    """
+    `heights`)."""
     k_m, k_base = jax.random.split(key)
     m = jax.random.uniform(k_m, (2, n, spec.body.n_motors), minval=-1.0, maxval=1.0)
     base = jnp.stack(bases(k_base, mode, n, spec.static_base))
@@ -169,8 +163,7 @@ def sense_moves(moves: Moves, env, spec: Exploration) -> Transitions:
 
 def explore_room(key: jax.Array, env, spec: Exploration) -> Transitions:
     """The transitions of every mode of spec in one room, (n_modes, n_transitions, ...): each exploration's moves from
-    the
-    same key (so the built-in modes share their motor draws and hops), sensed together.
+    the same key (so the built-in modes share their motor draws and hops), sensed together.
 
     An exploration is a function (key, n, spec) -> Moves registered by name (`plugins.register("exploration", NAME)`);
     nominal, static and dynamic are `hops` with their mode's rule.
@@ -261,8 +254,8 @@ SAMPLE_POINTS = 4096  # the motor sample's size (`motor_sample`)
 
 def motor_grid(n: int = 7, n_motors: int = N_MOTORS) -> jax.Array:
     """The evaluation grid: n values per motor component in [-1, 1] (n^n_motors states, 2401 for 7 and 4) while that is
-    at
-    most MAX_GRID; beyond, QMC_POINTS scrambled Sobol' states in [-1, 1]^n_motors (seed 0: the same for every run)."""
+    at most MAX_GRID; beyond, QMC_POINTS scrambled Sobol' states in [-1, 1]^n_motors (seed 0: the same for every run).
+    """
     n = check_positive_int("n", n)
     if n**n_motors > MAX_GRID:
         from scipy.stats import qmc
@@ -275,8 +268,7 @@ def motor_grid(n: int = 7, n_motors: int = N_MOTORS) -> jax.Array:
 
 def motor_sample(n_motors: int = N_MOTORS, n: int = SAMPLE_POINTS) -> jax.Array:
     """n motor states drawn uniformly in [-1, 1]^n_motors (numpy seed 0: the same for every run): a continuous sample
-    for
-    the intrinsic-dimension estimators and the Jacobian of h. Independent draws, not Sobol' points: an evenly spread
+    for the intrinsic-dimension estimators and the Jacobian of h. Independent draws, not Sobol' points: an evenly spread
     sample makes the nearest-neighbour estimators overestimate (TwoNN gives 2.95 for a plane, 4.29 for a ball on 4,096
     scrambled Sobol' points; 1.98 and 2.82 on these; `tests/test_intrinsic.py`)."""
     points = np.random.default_rng(0).uniform(-1.0, 1.0, (n, n_motors))

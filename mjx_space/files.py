@@ -1,6 +1,5 @@
 """Files written so that a crash or a full disk leaves the old content or the new, never half; OS errors hidden in other
-libraries' errors.
-"""
+libraries' errors."""
 
 from __future__ import annotations
 
@@ -19,8 +18,7 @@ import numpy as np
 
 def atomic_write(path: Path, data: str | bytes) -> Path:
     """Write a file so that a crash leaves either the old or the new content, never half (a failed write leaves no
-    temporary file).
-    """
+    temporary file)."""
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
     try:
@@ -45,8 +43,7 @@ def npz_bytes(arrays: dict[str, np.ndarray]) -> bytes:
 
 def os_error(error: BaseException) -> OSError | None:
     """The operating system's error behind an exception: itself if an OSError, else the errno that tensorstore names in
-    its message.
-    """
+    its message."""
     if isinstance(error, OSError):
         return error
     found = re.search(r"os_error_code='?(\d+)", str(error))

@@ -56,8 +56,7 @@ def _scaled(images: jax.Array) -> jax.Array:
 
 def room_statistics(images: jax.Array, moved: jax.Array, eyes: np.ndarray) -> dict[str, float]:
     """The measures of one room from its images (n, R, R, 3) at eyes (n, 2) and moved[axis, k] at eyes + MOVES[k]
-    e_axis.
-    """
+    e_axis."""
     s = np.asarray(_scaled(images))
     lum = s.mean(-1)
     out = {
@@ -101,8 +100,7 @@ def image_statistics(
     resolution: int = 16,
 ) -> dict:
     """The measures of n_rooms rooms (module docstring): {"rooms": [per-room dicts], "summary": {measure: [median, min,
-    max]}}.
-    """
+    max]}}."""
     check_positive_int("n_rooms", n_rooms)
     check_positive_int("n_positions", n_positions)
     if world not in ("room", "ether"):

@@ -1,14 +1,13 @@
 """A study's statistics: paired one-sided Wilcoxon tests, Holm's correction over a family, the smallest p a count of
-pairs
-can reach, and the Hodges-Lehmann estimate of a paired log-ratio with its confidence interval from the signed-rank
+pairs can reach, and the Hodges-Lehmann estimate of a paired log-ratio with its confidence interval from the signed-rank
 distribution.
 
-A claim compares one measure on two sides, run by run, in one of three directions: `less` (a < b, the test of a - b <
-0),
-`greater` (a > b, of b - a < 0) or `at_most` with a margin (a <= margin x b, non-inferiority: the test of
-log(a / b) - log(margin) < 0); an exploratory comparison may also be `differs` (the two-sided test of a - b). Pairs
-whose difference is zero are dropped (Wilcoxon's own rule), so a claim's count is
-its non-tied pairs; one that cannot reach p < ALPHA at that count is "cannot be shown at N pairs", not tested.
+A claim compares one measure on two sides, run by run, in one of four directions: `less` (a < b, the test of
+a - b < 0), `greater` (a > b, of b - a < 0), `at_most` with a margin (a <= margin x b, non-inferiority: the test of
+log(a / b) - log(margin) < 0) or `equivalent` with bounds (low < a / b < high: two one-sided tests, `equivalence`); an
+exploratory comparison may also be `differs` (the two-sided test of a - b). Pairs whose difference is zero are dropped
+(Wilcoxon's own rule), so a claim's count is its non-tied pairs; one that cannot reach p < ALPHA at that count is
+"cannot be shown at N pairs", not tested.
 """
 
 from __future__ import annotations
@@ -27,8 +26,7 @@ EXACT_MAX = 50  # pairs up to which the signed-rank distribution is counted exac
 
 def differences(a: np.ndarray, b: np.ndarray, direction: str, margin: float | None = None) -> np.ndarray:
     """What the one-sided test of 'below zero' is run on: a - b (less), b - a (greater), log(a / b) - log(margin)
-    (at_most).
-    """
+    (at_most)."""
     if direction in ("less", "differs"):
         return a - b
     if direction == "greater":
@@ -42,8 +40,7 @@ def differences(a: np.ndarray, b: np.ndarray, direction: str, margin: float | No
 
 def smallest_p(n: int, two_sided: bool = False) -> float:
     """The smallest p the signed-rank test can give at n non-tied pairs: every pair one way, 2^-n (twice that
-    two-sided).
-    """
+    two-sided)."""
     return min(1.0, (2.0 if two_sided else 1.0) * 0.5**n)
 
 
@@ -134,10 +131,8 @@ def paired_test(
 ) -> dict:
     """One claim on paired values: medians, their ratio, the pairs the claim's way (for `differs`: a < b), the non-tied
     count, whether that count can reach alpha, the raw p (one-sided; two-sided for `differs`; None where the count
-    cannot
-    reach alpha), and the Hodges-Lehmann estimate of the paired log-ratio log(a / b) with its 95% interval (of a - b
-    where
-    a value is not positive)."""
+    cannot reach alpha), and the Hodges-Lehmann estimate of the paired log-ratio log(a / b) with its 95% interval (of a
+    - b where a value is not positive)."""
     a, b = np.asarray(a, np.float64), np.asarray(b, np.float64)
     tost = equivalence(a, b, bounds, alpha) if direction == "equivalent" else None
     d = np.log(a / b) if tost is not None else differences(a, b, direction, margin)

@@ -85,7 +85,6 @@ class Ledger:
 
     def save_group_finished(self, group: int, runs: list[dict], timings: dict[str, float]) -> None:
         """One group's records, trained as a task of its own (a file per group: tasks of one sweep never write the same
-        file).
-        """
+        file)."""
         if self.main:
             atomic_write(self.root / GROUP_RUNS.format(group), json.dumps({"runs": runs, "timings": timings}))

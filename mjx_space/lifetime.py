@@ -59,8 +59,7 @@ def switch(cfg: Config) -> int | None:
 
 def chunk_ends(cfg: Config) -> list[int]:
     """The epochs at which chunks end: every chunk_epochs, every phase's start, and each of the AFTER epochs after the
-    first switch.
-    """
+    first switch."""
     ends = set(range(cfg.chunk_epochs, cfg.n_epochs, cfg.chunk_epochs)) | {cfg.n_epochs}
     if cfg.schedule:
         ends |= {s.start for s in segments(cfg) if s.start > 0}

@@ -70,8 +70,7 @@ def _alive(pid: int) -> bool:
 
 def acquire_lock(out: Path, name: str = LOCK) -> Path | None:
     """Claim out for this sweep (a file holding our pid); ConfigError if a live process holds it. A dead holder's lock
-    is taken over.
-    """
+    is taken over."""
     if not devices.is_main():
         return None
     path = out / name
@@ -146,8 +145,7 @@ def embedding_path(root: Path, run: int) -> Path:
 
 def final_embeddings(root: Path, chosen: dict[str, int]) -> dict[str, dict]:
     """Run 0's embedding and the median runs' ({} for a file whose runs' arrays are missing, as in checkpoints of older
-    versions).
-    """
+    versions)."""
     per_run = {r: load_embedding(embedding_path(root, r)) for r in {0, *chosen.values()}}
     per_run[0] = per_run[0] or load_embedding(root / EMBEDDING)
     median = median_embedding(per_run, chosen) if chosen and all(per_run[r] for r in chosen.values()) else {}
@@ -231,8 +229,7 @@ def chosen_components(cfg: Config) -> tuple[tuple[str, str], ...]:
 
 def sources(cfg: Config) -> dict:
     """The sha256 of the sources a config reads beyond itself (its plugins, its body's MJCF file): a resume refuses a
-    change.
-    """
+    change."""
 
     out = {}
     if plugins := plugin_records(cfg.plugins, chosen_components(cfg)):
@@ -248,9 +245,9 @@ def _warn(line: str) -> None:
 
 def check_sweep(cfg: Config, out: Path, sharing: int = 1, warn: Callable[[str], None] = _warn) -> dict[str, float]:
     """Everything that can refuse a sweep before it writes anything (ConfigError in one line): the devices' grouping,
-    the
-    memory, the chosen components on small inputs, the body's workspace, the output folder; returns the memory estimate.
-    What is allowed but likely unmeant (a joint that moves nothing the camera sees) goes to `warn`, a line each."""
+    the memory, the chosen components on small inputs, the body's workspace, the output folder; returns the memory
+    estimate. What is allowed but likely unmeant (a joint that moves nothing the camera sees) goes to `warn`, a line
+    each."""
     try:
         group = devices.group_size(cfg.runs_per_step)
     except ValueError as e:

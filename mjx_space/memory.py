@@ -21,8 +21,7 @@ FLOAT = 4
 
 def data_bytes(cfg: Config) -> int:
     """The bytes of one run's transitions, every mode: two motor states, two images, the truth (positions, bases, yaws,
-    turns).
-    """
+    turns)."""
     n_motors = motor_count(dict(cfg))
     dim_p = 2 if cfg.arm == "planar" and cfg.lift == 0 and cfg.body is None else 3
     per_transition = (
@@ -33,8 +32,7 @@ def data_bytes(cfg: Config) -> int:
 
 def estimate(cfg: Config, group: int) -> dict[str, float]:
     """The sweep's expected peak resident memory in bytes (`total`), and the transitions of one group it comes from
-    (`data`).
-    """
+    (`data`)."""
     data = group * data_bytes(cfg)
     return {"total": BASE + PER_DATA * data, "data": float(data)}
 

@@ -159,13 +159,11 @@ def wrist_reading(m: jax.Array, body: Body = DEFAULT) -> jax.Array:
 def motor_features(m: jax.Array, motor_input: str = "reference", body: Body = DEFAULT) -> jax.Array:
     """What the encoder reads of motor states m (..., n_motors).
 
-    "paper": m itself (the paper's motor state, 4-D by default); "reference": the reference code's
-    joint readings (m_1..m_n, the wrist's reading, the distractors: 5-D by default), see
-    `wrist_reading`. Two variants of the wrist's reading, for studying it: "unwrapped", the wrist's
-    angle over pi without wrapping (linear in m); "cos_sin", its cosine and sine (periodic, smooth).
-    With a motor-driven wrist, its motor is replaced by the reading. A file's body has no compensating
-    wrist: every input is m.
-    """
+    "paper": m itself (the paper's motor state, 4-D by default); "reference": the reference code's joint readings
+    (m_1..m_n, the wrist's reading, the distractors: 5-D by default), see `wrist_reading`. Two variants of the wrist's
+    reading, for studying it: "unwrapped", the wrist's angle over pi without wrapping (linear in m); "cos_sin", its
+    cosine and sine (periodic, smooth). With a motor-driven wrist, its motor is replaced by the reading. A file's body
+    has no compensating wrist: every input is m."""
     n = body.n_joints
     if motor_input not in MOTOR_INPUTS:
         raise ValueError(f"motor_input: expected one of {MOTOR_INPUTS}, got {motor_input!r}")
@@ -185,6 +183,5 @@ def motor_features(m: jax.Array, motor_input: str = "reference", body: Body = DE
 
 def pose_embedding(xy: jax.Array, yaw: jax.Array) -> jax.Array:
     """Poses (..., 2) and (...) embedded as (x, y, r cos(yaw), r sin(yaw)), r = YAW_RADIUS: a flat chart of the turning
-    camera.
-    """
+    camera."""
     return jnp.concatenate([xy, YAW_RADIUS * jnp.stack([jnp.cos(yaw), jnp.sin(yaw)], -1)], -1)

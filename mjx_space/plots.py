@@ -64,8 +64,7 @@ FLAT_NOTE = f"flat: h's third centred singular value under {FLAT:g} x its second
 
 def _panel_title(rec: dict, with_flat: bool = True) -> str:
     """'nominal, run 14' over 'D0 0.007, D10 0.0013' and, with h's singular values, whether h is flat (sv3 / sv2 under
-    FLAT).
-    """
+    FLAT)."""
     title = (
         f"{rec['mode']}, run {rec['run']}{' (retrained)' if rec.get('retrained') else ''}\nD0 {rec['D0']:.3f}, D10"
         f" {rec['D10']:.4f}"
@@ -109,8 +108,8 @@ def dissimilarity_figure(results: dict):
 
 def embedding_figure(results: dict, embedding: dict):
     """Figure 2b: the drawn run's h on the motor grid (dots, coloured by the sensor's x, or its height where it moves in
-    3-D)
-    over the projected positions A p + b (rings); an h of more than 3 dimensions on its first three principal axes."""
+    3-D) over the projected positions A p + b (rings); an h of more than 3 dimensions on its first three principal axes.
+    """
     p = embedding["p"]
     colour, colour_label = (p[:, 2], "sensor's height z (m)") if p.shape[1] == 3 else (p[:, 0], "sensor's x (m)")
     modes = _modes(results, embedding)
@@ -199,8 +198,7 @@ def embedding_2d_figure(results: dict, embedding: dict):
 
 def yaw_figure(results: dict, embedding: dict):
     """A turning camera: the drawn run's h on its main axes coloured by the camera's yaw; its third axis against the
-    yaw.
-    """
+    yaw."""
     yaw = np.asarray(embedding["yaw"], float)
     modes = _modes(results, embedding)
     fig, axes = plt.subplots(2, len(modes), figsize=(3.4 * len(modes), 6.4), squeeze=False)
@@ -251,10 +249,8 @@ def profiles_figure(results: dict):
 
 def spectra_figure(results: dict):
     """Singular values of the embeddings h (beside the positions p's) and of the predictor's first-layer weights on h_t,
-    h_t+1;
-    the legend gives each mode's median estimated dimension of h (the count over a tenth of the first, the participation
-    ratio).
-    """
+    h_t+1; the legend gives each mode's median estimated dimension of h (the count over a tenth of the first, the
+    participation ratio)."""
     fig, axes = plt.subplots(1, 3, figsize=(9, 2.8))
     dims = {
         m: (

@@ -12,18 +12,16 @@ A plugin shipped as a pip package declares its module in the entry point group `
 (`[project.entry-points."mjx_space.plugins"] mylab = "mylab.plugins"` in its pyproject.toml): once installed, its
 components are found by name without a config listing it (`installed`), and results.json records the package.
 
-A config names its plugins under `plugins` and picks components by name (`network`, `modes`, `world`,
-`measures`). Today's components are registered the same way by the modules that define them
-(`model`, `explore`, `worlds`, `measures`); their names are known here without importing them, so
-that `mjx_space.config` can validate a config without JAX. This module imports no JAX and nothing of the package but
-`choices`.
+A config names its plugins under `plugins` and picks components by name (`network`, `modes`, `world`, `measures`).
+Today's components are registered the same way by the modules that define them (`model`, `explore`, `worlds`,
+`measures`); their names are known here without importing them, so that `mjx_space.config` can validate a config without
+JAX. This module imports no JAX and nothing of the package but `choices`.
 
-The types a component receives and gives are in `mjx_space.types` (docs/extending.md): for a type checker, `register`
-is typed per kind (a measure must be a `MeasureFn`, an exploration an `ExplorationFn`, a network a `Network` whose
-`make` gives a `NetworkModule`, `NetworkBase` a documented Flax base, a world a `World` of a `SampleFn` and a
-`SenseFn`); mypy then checks a plugin (`examples/template.py`). `mjx_space.precheck` tries the chosen components at the
-run's sizes before a sweep does any work.
-"""
+The types a component receives and gives are in `mjx_space.types` (docs/extending.md): for a type checker, `register` is
+typed per kind (a measure must be a `MeasureFn`, an exploration an `ExplorationFn`, a network a `Network` whose `make`
+gives a `NetworkModule`, `NetworkBase` a documented Flax base, a world a `World` of a `SampleFn` and a `SenseFn`); mypy
+then checks a plugin (`examples/template.py`). `mjx_space.precheck` tries the chosen components at the run's sizes
+before a sweep does any work."""
 
 from __future__ import annotations
 
@@ -87,8 +85,7 @@ def register(kind: str, name: str) -> Callable[[Any], Any]: ...
 
 def register(kind: str, name: str) -> Callable[[Any], Any]:
     """A decorator that registers a component of `kind` under `name` (a name already taken by another component is
-    refused).
-    """
+    refused)."""
     if kind not in KINDS:
         raise PluginError(f"register: kind must be one of {', '.join(KINDS)}, got {kind!r}")
     if not isinstance(name, str) or not name.isidentifier():
@@ -126,8 +123,7 @@ def names(kind: str) -> tuple[str, ...]:
 
 def known(kind: str, name: str) -> bool:
     """Whether a config may pick `name` for `kind`: a built-in, a loaded plugin's, or an installed plugin's (loaded
-    then).
-    """
+    then)."""
     if name in names(kind):
         return True
     installed()
@@ -151,9 +147,8 @@ def _source(path: Path) -> str:
 
 def installed() -> dict[str, dict[str, str]]:
     """Import (once) every plugin installed as a pip package, the entry points of group `mjx_space.plugins`; their
-    records
-    by entry point: name, package and version, file, sha256 of its source (PluginError, one line, if one cannot import).
-    """
+    records by entry point: name, package and version, file, sha256 of its source (PluginError, one line, if one cannot
+    import)."""
     global _INSTALLED
     if _INSTALLED is not None:
         return _INSTALLED
@@ -180,8 +175,7 @@ def installed() -> dict[str, dict[str, str]]:
 
 def load(plugin: str) -> dict[str, str]:
     """Import one plugin (a .py file's path, or a module's dotted name) once; its record: name, file, sha256 of its
-    source.
-    """
+    source."""
     if plugin in _LOADED:
         return _LOADED[plugin]
     _LOADING.append(plugin)
@@ -210,8 +204,7 @@ def load(plugin: str) -> dict[str, str]:
 
 def records(plugins: tuple[str, ...], chosen: tuple[tuple[str, str], ...] = ()) -> list[dict[str, str]]:
     """What results.json records of a config's plugins: each one's name, file and source hash (imported if need be),
-    then
-    each installed plugin that registered one of the `chosen` (kind, name) components, with its package."""
+    then each installed plugin that registered one of the `chosen` (kind, name) components, with its package."""
     out = [load(p) for p in plugins]
     from_installed = {_ORIGIN.get(c) for c in chosen} & set(_INSTALLED or {})
     return out + [(_INSTALLED or {})[key] for key in sorted(from_installed)]

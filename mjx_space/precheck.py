@@ -51,8 +51,7 @@ def _expect(what: str, x, shape: tuple, kind: str) -> None:
 
 def _base_in_room(name: str, explore_fn, spec: Exploration) -> None:
     """ConfigError (one line) when an exploration moves the base beyond the hops the room leaves room for (a few real
-    draws).
-    """
+    draws)."""
     try:
         base = np.asarray(explore_fn(jax.random.key(0), n=64, spec=spec).base)[..., :2]
     except Exception as e:  # its own failure on real draws, in one line

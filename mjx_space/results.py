@@ -96,8 +96,7 @@ def run_records(runs: list[int], modes: tuple[str, ...], metrics: dict, curves: 
 
 def embedding_arrays(modes: tuple[str, ...], metrics: dict, i: int) -> dict[str, np.ndarray]:
     """What the figures need of a group's run i: h per mode (key: the mode), its projected positions (q_MODE), the
-    grid's m and p (and yaw).
-    """
+    grid's m and p (and yaw)."""
     out = {mode: np.asarray(metrics["h"][i, j]) for j, mode in enumerate(modes)}
     out |= {f"q_{mode}": np.asarray(metrics["q"][i, j]) for j, mode in enumerate(modes)}
     out["m"], out["p"] = np.asarray(metrics["grid_m"][i, 0]), np.asarray(metrics["grid_p"][i, 0])
@@ -121,8 +120,7 @@ def median_runs(runs: list[dict], modes: tuple[str, ...]) -> dict[str, int]:
 
 def median_embedding(per_run: dict[int, dict[str, np.ndarray]], chosen: dict[str, int]) -> dict[str, np.ndarray]:
     """One embedding file of each mode's chosen run: h and q per mode from that run, run_MODE its index, the grid's m, p
-    (and yaw).
-    """
+    (and yaw)."""
     first = per_run[next(iter(chosen.values()))]
     out = {k: first[k] for k in ("m", "p", "yaw") if k in first}
     for mode, run in chosen.items():
@@ -145,8 +143,7 @@ def participation_ratio(sv: list[float] | np.ndarray) -> float:
 
 def dimensions(rec: dict) -> dict:
     """A run's estimated dimensions of h, p and dh/dm from their singular values (`sv_h`, `sv_p`, `sv_jac`, the
-    Jacobian's
-    averaged over the motor sample): the count and the participation ratio."""
+    Jacobian's averaged over the motor sample): the count and the participation ratio."""
     out = {}
     for name in ("h", "p", "jac"):
         if f"sv_{name}" in rec:
@@ -240,8 +237,7 @@ def write_outputs(out: Path, results: dict, embeddings: dict[str, dict]) -> list
 
 def rederive(folder: Path | str, today: str | None = None) -> tuple[dict, bool]:
     """A finished sweep's claims tested again with today's `stats.claim_tests` on its recorded runs; where they differ
-    from
-    the recorded `tests`, results.json gets the new ones, and `tests_rederived` the date and the tests they replace
+    from the recorded `tests`, results.json gets the new ones, and `tests_rederived` the date and the tests they replace
     (appended to any earlier re-derivation), and sweep.log a dated section with the new table. Returns the results and
     whether anything changed. Nothing is retrained: the runs' numbers are the recorded ones."""
 
@@ -277,8 +273,7 @@ def rederive(folder: Path | str, today: str | None = None) -> tuple[dict, bool]:
 
 def load(folder: Path | str) -> tuple[dict, dict[str, np.ndarray]]:
     """A sweep's results.json and the embedding its figures draw: the median runs' if the folder has them, else run 0's
-    ({} if none).
-    """
+    ({} if none)."""
     folder = Path(folder)
     results = json.loads((folder / "results.json").read_text())
     median = load_embedding(folder / MEDIAN)

@@ -231,10 +231,9 @@ _GEOM = {
 def room_spec(room: Room, camera_xy: tuple[float, float] = (0.0, 0.0)) -> mujoco.MjSpec:
     """The same room as a MuJoCo spec (floor, walls, objects, light) plus the agent's camera `eye`.
 
-    Geometry matches the ray caster exactly; textures are MuJoCo's checker builtins in the room's
-    colours (the reference look's fine detail is not drawn). The camera `eye` is the agent's (1.6 m,
-    yaw 0, pitched down 0.62 rad, 70 deg fovy).
-    """
+    Geometry matches the ray caster exactly; textures are MuJoCo's checker builtins in the room's colours (the reference
+    look's fine detail is not drawn). The camera `eye` is the agent's (1.6 m, yaw 0, pitched down 0.62 rad, 70 deg
+    fovy)."""
     r = jax.tree.map(np.asarray, room)
     if r.active.ndim != 1:
         raise ValueError(f"room: expected one room (not a batch), got active of shape {r.active.shape}")

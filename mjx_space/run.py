@@ -27,8 +27,7 @@ def run_key(seed: int, run: int) -> jax.Array:
 
 class Group(NamedTuple):
     """The runs trained together: `runs` fills every device, its first `real` are the group's own (the rest are
-    padding).
-    """
+    padding)."""
 
     runs: list[int]
     real: int
@@ -64,8 +63,7 @@ class Program:
 
     def chunk(self, n_epochs: int):
         """The compiled program for n_epochs more epochs of every (run, mode) of a group: (state, data) -> (state,
-        losses).
-        """
+        losses)."""
         if n_epochs not in self._chunks:
             f = jax.vmap(jax.vmap(lambda s, d: self.train.chunk(s, d, n_epochs)))
             self._chunks[n_epochs] = devices.over_runs(lambda sd: f(*sd))
@@ -73,8 +71,7 @@ class Program:
 
     def restart(self, state):
         """The group's states with Adam started over (its moments and its step count: the learning-rate schedule
-        restarts).
-        """
+        restarts)."""
         if self._restart is None:
             tx = self.train.parts.optimizer
             f = jax.vmap(jax.vmap(lambda s: s.replace(opt_state=tx.init(s.params))))
@@ -112,6 +109,5 @@ class Program:
 @functools.lru_cache(maxsize=4)
 def program(cfg: Config, group: int) -> Program:
     """The Program of (cfg, group), compiled once while it is among the four most recent (a schedule's phases, a study's
-    settings).
-    """
+    settings)."""
     return Program(cfg, group)

@@ -1,6 +1,5 @@
 """Scene constants shared by the body, the camera and the MJCF export: the camera's pose, the light, the sensor pose's
-type.
-"""
+type."""
 
 from __future__ import annotations
 

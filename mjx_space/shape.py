@@ -1,8 +1,6 @@
 """What a run's h holds beyond D, from its embedding on the grid (h, p and m): per principal direction of h, whether it
-is
-a direction of space (affine in p), a bend (a polynomial in p) or neither; h's dimensions split into its part affine in
-p
-and the rest; and, where the first motor turns the sensor a full circle, whether h closes it.
+is a direction of space (affine in p), a bend (a polynomial in p) or neither; h's dimensions split into its part affine
+in p and the rest; and, where the first motor turns the sensor a full circle, whether h closes it.
 
 These are per-run measures of a study (`mjx_space.study`), computed from the embedding files a sweep writes, in numpy.
 """
@@ -46,8 +44,7 @@ RIDGE = 1e-3  # the probe's ridge penalty, on h standardised
 
 def probe(h: np.ndarray, p: np.ndarray) -> float:
     """The linear probe of representation learning: p decoded from h (standardised) by ridge regression fitted on a
-    fixed
-    random half of the grid (numpy seed 0), its R^2 (variance-weighted over p's coordinates) on the other half."""
+    fixed random half of the grid (numpy seed 0), its R^2 (variance-weighted over p's coordinates) on the other half."""
     from sklearn.linear_model import Ridge
     from sklearn.metrics import r2_score
 
@@ -73,8 +70,8 @@ def r2(x: np.ndarray, y: np.ndarray) -> float:
 
 def directions(h: np.ndarray, p: np.ndarray) -> list[dict]:
     """Per principal direction of h: its singular value over the first, and the R^2 of its coordinate on an affine
-    function
-    of p, on a cubic of p and, where p is 3-D, on a cubic of p's (x, y) alone (low: the direction needs the height)."""
+    function of p, on a cubic of p and, where p is 3-D, on a cubic of p's (x, y) alone (low: the direction needs the
+    height)."""
     h, p = h - h.mean(0), p - p.mean(0)
     p = p / np.abs(p).max()
     affine, cubic = polynomial(p, 1), polynomial(p, DEGREE)
@@ -92,8 +89,7 @@ def directions(h: np.ndarray, p: np.ndarray) -> list[dict]:
 
 def split(h: np.ndarray, p: np.ndarray) -> dict:
     """h's part an affine function of p gives and the rest: each one's singular values over h's first and their counts
-    over
-    DIM_SHARE; and the R^2 of all of h on an affine function of p and on a polynomial of degree FAITHFUL."""
+    over DIM_SHARE; and the R^2 of all of h on an affine function of p and on a polynomial of degree FAITHFUL."""
     h, p = h - h.mean(0), p - p.mean(0)
     p = p / np.abs(p).max()
     x = polynomial(p, 1)
@@ -113,10 +109,8 @@ def split(h: np.ndarray, p: np.ndarray) -> dict:
 
 def wrap(h: np.ndarray, p: np.ndarray, m: np.ndarray) -> dict:
     """Where the first motor turns the sensor a full circle (m_1 = -1 and +1 put it at one place): h's median distance
-    between
-    the grid's states that differ in m_1's end alone over its median distance between grid states; and D0, D10 and the
-    R^2
-    of h affine in p on the states away from those ends. Empty for another body."""
+    between the grid's states that differ in m_1's end alone over its median distance between grid states; and D0, D10
+    and the R^2 of h affine in p on the states away from those ends. Empty for another body."""
     from scipy.spatial.distance import pdist
 
     rest = [tuple(np.round(row[1:], 4)) for row in m]
@@ -139,10 +133,8 @@ def wrap(h: np.ndarray, p: np.ndarray, m: np.ndarray) -> dict:
 
 def height(embedding: Path, modes: tuple[str, ...]) -> dict[str, dict]:
     """Per mode, how the median run's h (a sweep's embedding_median.npz) holds the sensor's height: R^2 of h on p's (x,
-    y)
-    and on (x, y, z), the height's gain in h (its column of the regression) over x's and y's, and the share of that
-    column
-    off the plane of the x and y columns (0: the height folded into h's plane)."""
+    y) and on (x, y, z), the height's gain in h (its column of the regression) over x's and y's, and the share of that
+    column off the plane of the x and y columns (0: the height folded into h's plane)."""
     out = {}
     with np.load(embedding) as z:
         p = z["p"].astype(np.float64) - z["p"].mean(0)
@@ -176,8 +168,7 @@ def of_embedding(h: np.ndarray, p: np.ndarray, m: np.ndarray, sample_h: np.ndarr
 
 def of_sweep(folder: Path, modes: tuple[str, ...]) -> dict[str, dict[str, dict]] | None:
     """{run: {mode: of_embedding(...)}} of a sweep's folder: as written before (FILE, or LEGACY without the probe and
-    the
-    sample), else from its checkpoints' embeddings, then written to FILE; None where it has neither."""
+    the sample), else from its checkpoints' embeddings, then written to FILE; None where it has neither."""
 
     folder = Path(folder)
     runs = embeddings(folder)
@@ -233,8 +224,7 @@ def embeddings(folder: Path) -> dict[int, dict[str, np.ndarray]]:
 
 def publish_runs(folder: Path) -> Path | None:
     """Write RUNS_H beside a finished sweep's results: every run's h per mode on the grid and on the motor sample, and
-    the
-    grid's m and p once, so that its shape and pair measures can be computed without its checkpoints."""
+    the grid's m and p once, so that its shape and pair measures can be computed without its checkpoints."""
 
     runs = embeddings(folder)
     if not runs or not (Path(folder) / "results.json").exists():

@@ -1,12 +1,11 @@
 """The sweep's built-in claims, the paper's five, run through the studies' statistics engine (`inference`).
 
 Each claim is a paired one-sided Wilcoxon signed-rank test over the runs (a sweep's runs pair up), shown when p < ALPHA
-(the same ALPHA). "a < b" is `inference`'s direction `less`; "a as low as b" (the paper's "D10 in the nominal mode is
-as low as in the static mode") is its `at_most` with MARGIN, non-inferiority: the one-sided test of
-log(a / b) - log(MARGIN) < 0 run by run. A sweep is not a study: its p are raw, in no Holm family, and its results.json
-keeps its keys (`claim`: `less` or `as_low_as`). A claim that is not shown is reported as "not shown at N runs", never
-as holding and never as equality.
-"""
+(the same ALPHA). "a < b" is `inference`'s direction `less`; "a as low as b" (the paper's "D10 in the nominal mode is as
+low as in the static mode") is its `at_most` with MARGIN, non-inferiority: the one-sided test of log(a / b) -
+log(MARGIN) < 0 run by run. A sweep is not a study: its p are raw, in no Holm family, and its results.json keeps its
+keys (`claim`: `less` or `as_low_as`). A claim that is not shown is reported as "not shown at N runs", never as holding
+and never as equality."""
 
 from __future__ import annotations
 
@@ -114,8 +113,7 @@ def way(test: dict) -> str:
 
 def format_tests(tests: list[dict]) -> str:
     """The tests as a small table: medians, their ratio, the runs that go the claim's way, one-sided p, the verdict at
-    ALPHA.
-    """
+    ALPHA."""
     if not tests:
         return "(no claim of the paper compares these modes)"
     lines = [

@@ -90,13 +90,11 @@ def make_evaluate(cfg: Config) -> Callable:
 
     def evaluate(params) -> dict[str, jax.Array]:
         """h on the motor grid against the true positions: D0, D10, the profile, singular values (of h, p, the first
-        layer's
-        weights on h); h, A p + b and the grid.
+        layer's weights on h); h, A p + b and the grid.
 
-        With a turning camera also against the egocentric configuration (x, y, r cos yaw, r sin yaw):
-        D0_pose, D10_pose, profile_pose; the share of h's variance linear in the position and in the
-        configuration (r2_position, r2_pose), and the grid's yaws.
-        """
+        With a turning camera also against the egocentric configuration (x, y, r cos yaw, r sin yaw): D0_pose, D10_pose,
+        profile_pose; the share of h's variance linear in the position and in the configuration (r2_position, r2_pose),
+        and the grid's yaws."""
         h = exact.apply(params, grid_m, method="encode")
         profile = dissimilarity(h, grid_p, alphas)  # alphas run from 0 to 10: D0 and D10 are its ends
         pose, extra = {}, {}
@@ -141,8 +139,7 @@ def make_evaluate(cfg: Config) -> Callable:
 
 def jacobian_singular_values(encode: Callable, m: jax.Array) -> jax.Array:
     """The singular values of dh/dm at each motor state of m, averaged over them: the directions in which h moves when
-    the
-    motors do, which the agent itself could compute."""
+    the motors do, which the agent itself could compute."""
     jac = jax.vmap(jax.jacfwd(lambda x: encode(x[None])[0]))(m)
     return jnp.mean(jnp.linalg.svd(jac, compute_uv=False), axis=0)
 
@@ -169,8 +166,7 @@ def make_evaluate_sample(cfg: Config) -> Callable:
 
 def make_train(cfg: Config) -> Train:
     """Build the model, optimiser and the pure training functions for cfg (precision "auto": this machine's,
-    `precision_for`).
-    """
+    `precision_for`)."""
     body = Body.of(cfg)
     network = network_of(cfg)
     dim_s = world(cfg.world).dim_s(cfg.resolution)
@@ -199,8 +195,7 @@ def make_train(cfg: Config) -> Train:
 
     def loss_fn(params, m_t, s_t, m_tp1, s_tp1):
         """The network's loss (the mean squared error unless it brings its own) of the predicted s_t+1 on one batch,
-        sensations scaled.
-        """
+        sensations scaled."""
         pred = model.apply(params, m_t, s_t, m_tp1)
         return network.loss(pred, s_tp1) if network.loss is not None else jnp.mean((pred - s_tp1) ** 2)
 

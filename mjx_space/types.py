@@ -152,9 +152,8 @@ class Network(NamedTuple):
     make(cfg, body, dim_s, precision) -> a Flax module with `encode(m) -> h` ((N, n_motors) -> (N, cfg.dim_h)) and
     `__call__(m_t, s_t, m_tp1) -> prediction of s_t+1` ((N, dim_s), sensations scaled to [-1, 1]); precision is
     "float32" or "bfloat16" (the evaluation asks for float32). loss(prediction, s_tp1) -> scalar replaces the mean
-    squared error; weights_on_h(params, dim_h) -> (w_t, w_tp1), where the network has them, gives the spectra of
-    the weights that read h (`spectra.png`).
-    """
+    squared error; weights_on_h(params, dim_h) -> (w_t, w_tp1), where the network has them, gives the spectra of the
+    weights that read h (`spectra.png`)."""
 
     make: Callable[[Any, Body, int, str], NetworkModule]
     loss: Callable[[jax.Array, jax.Array], jax.Array] | None = None
@@ -164,11 +163,10 @@ class Network(NamedTuple):
 class World(NamedTuple):
     """A world: how to sample one room's environment and what a sensor senses in it, registered by name.
 
-    sample(key, spec) -> env, pure in key (spec: the run's `Exploration`); sense(env, pose, resolution) -> uint8
-    (*L, R, R, channels) for a SensorPose of leading dims L (a run asks for (2, n)); channels: the values per pixel
-    (dim_s = channels * R^2, the network's sensation); batched(spec): whether rooms may be vmapped (False: they are made
-    one after the other, with lax.map).
-    """
+    sample(key, spec) -> env, pure in key (spec: the run's `Exploration`); sense(env, pose, resolution) -> uint8 (*L, R,
+    R, channels) for a SensorPose of leading dims L (a run asks for (2, n)); channels: the values per pixel (dim_s =
+    channels * R^2, the network's sensation); batched(spec): whether rooms may be vmapped (False: they are made one
+    after the other, with lax.map)."""
 
     sample: SampleFn
     sense: SenseFn

@@ -1,6 +1,5 @@
 """`python -m mjx_space.world`: pictures of a room and of what the agent sees in the three modes, or (--stats) its image
-statistics.
-"""
+statistics."""
 
 from __future__ import annotations
 

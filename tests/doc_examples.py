@@ -2,12 +2,11 @@
 
     python tests/doc_examples.py [--page docs/extending.md] [--write]
 
-A fenced block ```LANG file=NAME shows examples/NAME (the two must be the same), ```bash a command to run in that
-folder (each one independently), ```text output=NAME what the command whose --out is out_NAME prints on stdout (the
-log goes to stderr), its wall time left out. Without --write it runs every example and says whether the output
-blocks still match (digits aside); with --write it fills them with what ran here. tests/test_extending.py uses
-`examples`, `folder`, `run` and `matches`.
-"""
+A fenced block ```LANG file=NAME shows examples/NAME (the two must be the same), ```bash a command to run in that folder
+(each one independently), ```text output=NAME what the command whose --out is out_NAME prints on stdout (the log goes to
+stderr), its wall time left out. Without --write it runs every example and says whether the output blocks still match
+(digits aside); with --write it fills them with what ran here. tests/test_extending.py uses `examples`, `folder`, `run`
+and `matches`."""
 
 from __future__ import annotations
 

@@ -66,8 +66,7 @@ def test_profile_sorts_instructions_by_the_jax_operation_they_came_from():
 @pytest.mark.slow
 def test_floor_has_the_models_layers_and_its_bound_follows_from_its_timings():
     """The floor's layer shapes and parameter count are the paper model's; the bound is devices x 384 / (products +
-    pass).
-    """
+    pass)."""
     import jax
 
     from mjx_space.bench import ENCODER, PREDICTOR, floor

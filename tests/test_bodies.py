@@ -1,6 +1,5 @@
 """The robustness study's knobs: n-joint arms, distractors, a turning camera and the ether, against independent
-computations.
-"""
+computations."""
 
 import json
 

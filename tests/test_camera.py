@@ -18,8 +18,7 @@ POSES_PER_ROOM = 6
 
 def mujoco_views(room, eyes, res=RES, yaws=None, znear=None):
     """Depth along each ray and segmentation from MuJoCo's renderer, camera `eye` moved to each pose ((x, y) or (x, y,
-    z)),
-    turned by yaw; znear (metres) moves MuJoCo's near clipping plane (by default 1% of the model's extent)."""
+    z)), turned by yaw; znear (metres) moves MuJoCo's near clipping plane (by default 1% of the model's extent)."""
     model = mujoco.MjModel.from_xml_string(ms.room_to_mjcf(room))
     if znear is not None:
         model.vis.map.znear = znear / model.stat.extent
@@ -194,8 +193,7 @@ def _room_with_one_box(style):
 
 def test_reference_shading_is_the_closed_form():
     """Floor pixels: albedo x (0.6 + v (0.35 l_z + 0.05 l_z^2)), v = 1 lit, 0.8 in the box's shadow; the same from every
-    view.
-    """
+    view."""
     room = _room_with_one_box(ms.Style(texture_detail=0.0))
     eyes = np.array([[0.0, 0.0], [-0.5, 0.7], [0.3, -1.0]])
     img = np.asarray(ms.render(room, eyes, resolution=32)).astype(float)
@@ -239,8 +237,7 @@ def test_phong_shading_keeps_only_ambient_in_shadow_and_depends_on_the_view():
 def test_eyes_at_any_height_agree_with_mujoco(z):
     """A SensorPose with heights between the objects' tops (0.9 m) and the walls' (2 m): depth and segmentation against
     MuJoCo's camera at the same height, with the thresholds of the eyes at 1.6 m. An eye 10 cm above an object sees its
-    top
-    closer than MuJoCo's default near plane (15 cm here: 1% of the model's extent), so MuJoCo's is moved to 1 cm."""
+    top closer than MuJoCo's default near plane (15 cm here: 1% of the model's extent), so MuJoCo's is moved to 1 cm."""
     key = jax.random.key(int(z * 100))
     rel, agree = [], []
     for _ in range(2):

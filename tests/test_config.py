@@ -189,8 +189,7 @@ def test_the_top_level_experiments_file_is_the_packages():
 
 def test_config_needs_no_jax():
     """In a process where `import jax` fails, every shipped experiment and study setting validates (`experiments`,
-    `config`), the schedules'
-    phases included."""
+    `config`), the schedules' phases included."""
     code = (
         "import sys\n"
         "class NoJax:\n"
@@ -295,8 +294,7 @@ def test_check_says_a_sweep_can_run_and_writes_nothing(tmp_path):
 
 def test_an_experiment_extends_another(tmp_path):
     """`extends: smoke` in a user's file is the package's smoke with the keys the experiment changes; they chain; a
-    cycle
-    or an unknown base is one line."""
+    cycle or an unknown base is one line."""
     from mjx_space.experiments import load_config
 
     path = tmp_path / "mine.yaml"

@@ -1,6 +1,5 @@
 """What the content studies need: `room_seed` gives new rooms with the same motor draws, hops, shuffles and initial
-weights,
-so that two worlds pair run by run."""
+weights, so that two worlds pair run by run."""
 
 import jax
 import numpy as np

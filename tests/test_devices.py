@@ -1,6 +1,5 @@
 """`devices.over_batch` splits a batch over the devices and gives the plain call's numbers; the world's functions place
-nothing;
-`use_cpu_cores` writes its XLA flags."""
+nothing; `use_cpu_cores` writes its XLA flags."""
 
 import ast
 import os

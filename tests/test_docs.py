@@ -12,8 +12,7 @@ TOP = ("mjx_space/", "docs/", "results/", "tests/", "notebooks/", ".ci/", "examp
 
 def named_paths(page: Path) -> list[tuple[str, Path]]:
     """(as written, resolved) for the page's markdown links and images, and backticked paths under the repository's
-    folders.
-    """
+    folders."""
     text = page.read_text()
     out = []
     for target in re.findall(r"\]\(([^)#\s]+)", text):

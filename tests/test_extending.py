@@ -1,6 +1,5 @@
 """Bring your own: every example in examples/ runs and prints what docs/extending.md says, the page shows the folder's
-files,
-mypy checks a plugin against the protocols; bad plugins are refused."""
+files, mypy checks a plugin against the protocols; bad plugins are refused."""
 
 import hashlib
 import importlib.util
@@ -261,8 +260,7 @@ def test_the_notebooks_plugins_are_the_pages():
 
 def test_a_measure_is_checked_on_the_grids_size_and_a_nan_is_written_as_null(tmp_path, capsys, monkeypatch):
     """A k-nearest-neighbour measure (k = 8) needs more than a handful of states: the pre-check traces it on the grid's
-    81;
-    a measure that gives NaN is recorded as null (strict JSON) and the sweep says so in one warning line."""
+    81; a measure that gives NaN is recorded as null (strict JSON) and the sweep says so in one warning line."""
     import json
 
     monkeypatch.chdir(tmp_path)
@@ -346,8 +344,7 @@ def _installed_package(root: Path, broken: bool = False) -> None:
 def test_a_plugin_installed_as_a_package_is_found_by_its_entry_point_and_recorded(tmp_path):
     """No `plugins:` key: the sweep finds the measure through the entry point, results.json records the package and its
     source's sha256, and `python -m mjx_space.plugins` lists it as installed (fresh processes: the registry is per
-    process).
-    """
+    process)."""
     import os
     import subprocess
     import sys

@@ -79,8 +79,7 @@ SIZES = ["--set", "n_transitions=10000", "n_rooms=10"]
 
 def sweep(experiments: Path, out: Path, capfd, *extra: str, fault=None) -> tuple[int, str]:
     """`python -m mjx_space.sweep` on the tiny experiment, in this process: (exit code, stderr); fault runs beside it in
-    a thread.
-    """
+    a thread."""
     from mjx_space.sweep import main
 
     worker = threading.Thread(target=fault, daemon=True) if fault else None

@@ -18,8 +18,7 @@ LUM_MEAN_BAND = 0.15
 
 def test_measures_of_a_closed_form_world():
     """Images whose every value is a x (eye's x) + c: var = a^2 var(x), dx_D = (a D)^2, dy_D = 0, no contrast inside an
-    image.
-    """
+    image."""
     rng = np.random.default_rng(0)
     eyes = rng.uniform(-2.4, 2.4, (500, 2))
     a = 40.0  # uint8 units per metre

@@ -1,7 +1,6 @@
 """A world that changes during training (`schedule:`): a schedule of one world twice is the run without one, bit for
-bit;
-a phase's world changes its pictures and not its motor draws; Adam starts over where a phase says so; a run stopped in
-the second world resumes to the same numbers; a bad schedule is one line and exit 2, nothing written."""
+bit; a phase's world changes its pictures and not its motor draws; Adam starts over where a phase says so; a run stopped
+in the second world resumes to the same numbers; a bad schedule is one line and exit 2, nothing written."""
 
 import json
 import subprocess

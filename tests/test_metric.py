@@ -20,8 +20,7 @@ def paper_D(h, p, alpha):
 
 def reference_D(h, p, alpha):
     """The reference code's variant, transcribed: |dh - dq| over max dh only, the weight's distance over max dq, plain
-    mean.
-    """
+    mean."""
     x = np.c_[p, np.ones(len(p))]
     q = x @ np.linalg.lstsq(x, h, rcond=None)[0]
     dh, dq = pdist(h), pdist(q)

@@ -34,8 +34,7 @@ def test_sensor_position_without_jit():
 @pytest.mark.slow
 def test_explore_and_its_rendering_without_jit():
     """The exploration renders every image it returns: its pixels under disable_jit are the compiled ones (to one
-    level).
-    """
+    level)."""
     compiled, eager = both(lambda: explore(KEY, n_rooms=1, n_transitions=3, resolution=8)[1])
     for a, b in zip(jax.tree.leaves(compiled), jax.tree.leaves(eager)):
         if a.dtype == np.uint8:

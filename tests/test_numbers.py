@@ -148,8 +148,7 @@ def _paired(a: Path, b: Path, mode: str, key: str) -> tuple[np.ndarray, np.ndarr
 
 def test_the_defaults_tables_effects_are_the_ablations_and_sweeps():
     """docs/reference.md's table of where our defaults follow the reference: its effects are the ablation's and the
-    sweeps'.
-    """
+    sweeps'."""
     from scipy.stats import wilcoxon
 
     four_d = json.loads((ROOT / "results" / "paper_4d" / "results.json").read_text())

@@ -84,9 +84,8 @@ def test_a_body_written_as_mjcf_and_read_back_gives_its_positions(tmp_path, body
 
 def test_dim_vertical_arcs_body_is_the_vertical_arm_with_its_yaw_short_of_a_turn():
     """The shipped MJCF of dim_vertical_arc (the package's bodies/vertical_arm.xml, read with the experiment's ranges)
-    puts
-    the sensor where the vertical arm's closed form does with the yaw 2.5 m_1 instead of pi m_1, with the same 4 motors.
-    """
+    puts the sensor where the vertical arm's closed form does with the yaw 2.5 m_1 instead of pi m_1, with the same 4
+    motors."""
     from mjx_space.experiments import PACKAGE_FILE, load_config
 
     cfg, paired = (load_config(name, path=PACKAGE_FILE).model_dump() for name in ("dim_vertical_arc", "dim_vertical"))
@@ -121,8 +120,7 @@ def test_an_exploration_in_3d_renders_from_the_bodys_pose_and_a_flying_base_from
 
 def test_beyond_50000_states_the_grid_is_a_balanced_sobol_set():
     """7^6 states would be 117,649: 4096 scrambled Sobol' points instead, each coordinate's 8 equal bins holding 512
-    exactly.
-    """
+    exactly."""
     g = np.asarray(motor_grid(7, 6))
     assert g.shape == (QMC_POINTS, 6) and np.all(np.abs(g) <= 1)
     for k in range(6):
@@ -276,10 +274,9 @@ def test_hs_directions_past_the_second_are_told_apart_as_space_bend_or_neither()
 
 
 def test_the_first_motors_circle_is_measured_closed_open_or_absent():
-    """shape.wrap(): h = p closes the circle (gap 0, D0 0); h the first motor's value unrolled opens it,
-    gap 2 over the median pair distance 2/3 of 7 x 2 states (pairs at 0..6 steps of 1/3: 7, 24, 20, 16, 12, 8, 4); a
-    body
-    whose ends do not meet has no circle."""
+    """shape.wrap(): h = p closes the circle (gap 0, D0 0); h the first motor's value unrolled opens it, gap 2 over the
+    median pair distance 2/3 of 7 x 2 states (pairs at 0..6 steps of 1/3: 7, 24, 20, 16, 12, 8, 4); a body whose ends do
+    not meet has no circle."""
     from mjx_space import shape as dimension
 
     m = np.stack(np.meshgrid(np.linspace(-1, 1, 7), [-1.0, 1.0], indexing="ij"), -1).reshape(-1, 2)
@@ -302,9 +299,8 @@ def dimension_report(folder: Path) -> dict:
 
 def test_an_arc_setting_is_paired_with_its_full_turn_one(tmp_path):
     """The dimension study pairs dim_vertical_arc with dim_vertical run by run: here the committed dim_vertical with
-    every D
-    halved and every affine R^2 raised by 0.01 stands for the arc, so each D is half the full turn's in 10 of 10 runs.
-    """
+    every D halved and every affine R^2 raised by 0.01 stands for the arc, so each D is half the full turn's in 10 of 10
+    runs."""
     import json
 
     arc = study_copy(tmp_path, "dim_vertical", "dim_vertical_arc")
@@ -331,10 +327,8 @@ def test_an_arc_setting_is_paired_with_its_full_turn_one(tmp_path):
 
 def test_a_flying_setting_is_paired_with_the_lifts(tmp_path):
     """The dimension study pairs dim_flying with dim_lift run by run: the committed dim_lift with nominal's third
-    singular
-    value doubled and its D halved stands for the flying base, so each goes the flying base's way in 10 of 10 runs;
-    static
-    (the same runs in both) ties in every run and is not tested."""
+    singular value doubled and its D halved stands for the flying base, so each goes the flying base's way in 10 of 10
+    runs; static (the same runs in both) ties in every run and is not tested."""
     import json
 
     fly = study_copy(tmp_path, "dim_lift", "dim_flying")
@@ -357,8 +351,7 @@ def test_a_flying_setting_is_paired_with_the_lifts(tmp_path):
 
 def test_an_h_of_five_dimensions_is_drawn_on_its_first_three_principal_axes():
     """plots.embedding_figure: a 5-D h whose variance lies in coordinates 3-5 shows those, not its first three
-    coordinates.
-    """
+    coordinates."""
     import matplotlib
 
     matplotlib.use("Agg")

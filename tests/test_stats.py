@@ -65,8 +65,7 @@ def test_missing_modes_are_skipped():
 
 def test_report_only_rederives_a_sweeps_tests_keeps_what_they_replace_and_is_idempotent(tmp_path, capsys):
     """An old results.json (a retired 'not greater' test) gets today's claims, scipy's p, the date and the replaced
-    tests;
-    its sweep.log a dated section; a second pass writes nothing."""
+    tests; its sweep.log a dated section; a second pass writes nothing."""
     import json
 
     from mjx_space.sweep import main

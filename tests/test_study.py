@@ -1,8 +1,6 @@
 """`python -m mjx_space.study`: a bad study is one line and exit 2 before anything runs; claims are registered before
-the
-first run and a claim changed later is exploratory; a study on a local Dask cluster of two single-device worker
-processes
-gives bit for bit the local runner's numbers with one device, a worker killed (SIGKILL) mid-run included."""
+the first run and a claim changed later is exploratory; a study on a local Dask cluster of two single-device worker
+processes gives bit for bit the local runner's numbers with one device, a worker killed (SIGKILL) mid-run included."""
 
 import json
 import os
@@ -187,9 +185,8 @@ def numbers(folder: Path) -> dict:
 @pytest.mark.slow
 def test_a_local_cluster_gives_the_local_runners_numbers_even_with_a_worker_killed(tmp_path):
     """Two settings on a 127.0.0.1 LocalCluster of two single-device worker processes, each group of runs a task of its
-    own
-    and each setting's results a task after them; the worker of one setting's group is killed (SIGKILL) after its first
-    checkpoint and its task resumes from the checkpoints on the replacement worker."""
+    own and each setting's results a task after them; the worker of one setting's group is killed (SIGKILL) after its
+    first checkpoint and its task resumes from the checkpoints on the replacement worker."""
     from distributed import Client
 
     from mjx_space.study.cluster import local_cluster
@@ -246,9 +243,8 @@ def committed(name: str) -> dict:
 
 def test_the_dimension_study_regenerated_gives_the_committed_numbers(tmp_path):
     """The study entry's report, from the committed files alone, gives the medians, ratios, runs its way and raw p that
-    the
-    study's first report (dimension.json) gave for the same comparisons; every verdict now comes from Holm's adjusted p.
-    """
+    the study's first report (dimension.json) gave for the same comparisons; every verdict now comes from Holm's
+    adjusted p."""
     import shutil
 
     from mjx_space.study.analysis import analyse
@@ -322,8 +318,7 @@ def test_the_dimension_study_regenerated_gives_the_committed_numbers(tmp_path):
 
 def test_the_dimension_reports_tables_are_the_first_reports(tmp_path):
     """The first report's (table.md, dimension.json; written by the script this study replaced) height, directions,
-    split
-    and circle tables are rows of the study's report verbatim, and its medians per setting are the study's."""
+    split and circle tables are rows of the study's report verbatim, and its medians per setting are the study's."""
     import shutil
 
     from mjx_space.study.report import write

@@ -1,7 +1,6 @@
 """The report's tables beyond the claims (mjx_space.study.tables), on synthetic runs against numpy and scipy, and the
 committed studies' entries: the ablation's settings change one part each, the robustness variants run at the paper's
-size.
-"""
+size."""
 
 import json
 from pathlib import Path

@@ -1,6 +1,5 @@
 """The sweep end to end on `smoke` settings: outputs, determinism, resume after SIGKILL or from a damaged checkpoint,
-divergence.
-"""
+divergence."""
 
 import json
 import os
@@ -100,8 +99,7 @@ TRAINED_REL = {"D0": 0.015, "D10": 0.06, "final_loss": 1e-3}
 @pytest.mark.parametrize("setting", ["smoke_seed0", "smoke_seed0_reference_look"])
 def test_smoke_gives_the_numbers_recorded_on_every_cpu(smoke, tmp_path, setting):
     """A smoke sweep's D0, D10 and final loss are within TRAINED_REL of those recorded on each CPU we know (a
-    refactoring
-    that changes behaviour moves them further; the exact part is test_smoke_is_made_of_what_was_recorded).
+    refactoring that changes behaviour moves them further; the exact part is test_smoke_is_made_of_what_was_recorded).
 
     smoke_seed0 holds the numbers of the earlier look (plain, no detail, Phong, one static base per room),
     recorded before the reference look existed: the look's keys leave that world untouched.
@@ -143,9 +141,9 @@ def test_the_cpus_records_are_as_close_as_the_tolerance_says():
 
 
 def test_smoke_is_made_of_what_was_recorded():
-    """Run 0 of smoke (seed 0) before training: the same motor draws, grid and object colours exactly; hops, rooms
-    and initial weights to float32 rounding; positions, pixels and the first batch's loss as tightly as the
-    arithmetic allows.
+    """Run 0 of smoke (seed 0) before training: the same motor draws, grid and object colours exactly; hops, rooms and
+    initial weights to float32 rounding; positions, pixels and the first batch's loss as tightly as the arithmetic
+    allows.
 
     Tolerances measured on the EPYC between its AVX2 code and XLA's code without FMA (`--xla_cpu_max_isa=AVX`,
     the largest change of arithmetic we can make on one machine): hops, rooms 2.4e-7 m (or rad), weights 3e-8,
@@ -440,8 +438,7 @@ def test_checkpoints_from_before_a_key_existed_resume_at_its_default(tmp_path):
 
 def test_a_checkpoint_of_another_structure_is_an_error_and_nothing_is_deleted(tmp_path, monkeypatch):
     """State written by other code (a leaf more): CheckpointMismatch naming the leaf; the checkpoints stay where they
-    were.
-    """
+    were."""
     from mjx_space.checkpoints import CheckpointMismatch
 
     out = _stopped_after_epoch(tmp_path, monkeypatch, stop=2)
@@ -460,8 +457,7 @@ def test_a_checkpoint_of_another_structure_is_an_error_and_nothing_is_deleted(tm
 @pytest.mark.slow
 def test_checkpoints_of_the_earlier_layout_are_adopted(tmp_path, monkeypatch, tiny_ref):
     """An earlier version's steps (group * 1,000,000 + epoch in one folder) resume as group_G/epoch, to the same
-    numbers.
-    """
+    numbers."""
     ref = tiny_ref
     out = _stopped_after_epoch(tmp_path, monkeypatch, stop=2)
     state = out / "checkpoints" / "state"

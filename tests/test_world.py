@@ -34,8 +34,7 @@ def test_world_pictures_of_the_ether_and_a_turning_camera(tmp_path):
 
 def test_the_agent_figures_arm_is_the_closed_form_planar_arm():
     """world.arm_points (MuJoCo's kinematics of the agent's model): base, joints every 0.5 m at the summed angles pi *
-    m,
-    ending at the sensor."""
+    m, ending at the sensor."""
     from mjx_space.body import Body
     from mjx_space.world import arm_points
 

@@ -1,10 +1,9 @@
 """`python -m mjx_space.study NAME`: run a study of the experiments file (its settings as sweeps), then report it.
 
     python -m mjx_space.study --list
-    python -m mjx_space.study NAME [--config F] [--out DIR] [--only LABEL ...] [--resume] [--report-only] [--dask
-    [SCHEDULER]]
-    python -m mjx_space.study NAME --check      # every setting's config, plugins and body at its real sizes; writes
-    nothing
+    python -m mjx_space.study NAME [--config F] [--out DIR] [--only LABEL ...] [--resume] [--report-only]
+                                   [--dask [SCHEDULER]]
+    python -m mjx_space.study NAME --check   # every setting's config, plugins and body at its sizes; nothing written
 
 Each setting is a sweep into OUT/LABEL (default OUT: runs/study_NAME); a finished one is skipped, an unfinished one
 continues with --resume. Before the first run the claims are registered in OUT/registration.json. With --dask each

@@ -47,8 +47,7 @@ def run_dask(
     study: Study, folder: Path, labels: list[str], scheduler: str | None, n_workers: int | None = None
 ) -> list[dict]:
     """Each setting as a task of Dask's distributed scheduler; a task whose worker dies is run again (from the
-    checkpoints).
-    """
+    checkpoints)."""
     cluster = None if scheduler else local_cluster(n_workers)
     try:
         try:

@@ -44,8 +44,7 @@ class StudyData:
 
 def setting_runs(folder: Path) -> tuple[list[dict], bool]:
     """A setting's run records and whether it is finished (results.json), from its checkpoints or as published
-    otherwise.
-    """
+    otherwise."""
     if (folder / "results.json").exists():
         return json.loads((folder / "results.json").read_text())["runs"], True
     if (folder / "checkpoints").is_dir() and (runs := finished_runs(folder / "checkpoints")):
@@ -57,8 +56,7 @@ def setting_runs(folder: Path) -> tuple[list[dict], bool]:
 
 def value(rec: dict, measure: str, shapes: dict | None) -> float:
     """One run and mode's value of a measure: recorded, derived, a count at a threshold or a shape measure (NaN if
-    absent).
-    """
+    absent)."""
     if measure in rec and isinstance(rec[measure], (int, float)):
         return float(rec[measure])
     if measure in ("sv3_sv2", "sv3_sv2_p"):
@@ -74,8 +72,7 @@ def value(rec: dict, measure: str, shapes: dict | None) -> float:
 
 def side_values(data: StudyData, side: tuple[str, str], measure: str) -> dict[int, float]:
     """{run: value} of one (setting, mode); for a pair measure (NAME@OTHER), each run's h against the same run's in
-    OTHER.
-    """
+    OTHER."""
     label, mode = side
     s = data[label]
     runs, shapes = s.runs, s.shapes

@@ -102,8 +102,8 @@ def path_figure(study: Study, folder: Path, data: StudyData) -> None:
 
 def runs_figure(data: StudyData, measures: tuple[str, ...], per_run: PerRun, path: Path, title: str) -> None:
     """runs.png: each measure of every run per mode and setting (a row per measure, a column per mode; a panel per row
-    past 9 settings), a run's values
-    joined across the settings, medians as bars; a log axis for a positive measure spanning over a factor of 3."""
+    past 9 settings), a run's values joined across the settings, medians as bars; a log axis for a positive measure
+    spanning over a factor of 3."""
     labels = settings_run(data)
     modes = list(dict.fromkeys(m for label in labels for m in modes_run(data, label)))
     wide = len(labels) <= 9  # a column per mode; more settings: every panel a row of its own

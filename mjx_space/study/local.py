@@ -64,8 +64,7 @@ def setting_groups(file: str, name: str, label: str) -> int:
 
 def run_group(file: str, name: str, label: str, folder: str, group: int, sharing: int = 1) -> dict:
     """Train one group of a setting's runs (a Dask task): its checkpoints and records in the setting's folder, nothing
-    else.
-    """
+    else."""
     devices.use_cpu_cores()
     sub = Path(folder) / label
     if (sub / "results.json").exists():
@@ -94,8 +93,7 @@ def run_group(file: str, name: str, label: str, folder: str, group: int, sharing
 
 def finish_setting(file: str, name: str, label: str, folder: str, sharing: int, *parts: dict) -> dict:
     """A setting whose groups have all been trained: its results, figures and published runs (a Dask task after its
-    groups).
-    """
+    groups)."""
     out = run_setting(file, name, label, folder, sharing, False)
     return out | {
         "ran": out["ran"] or any(p["ran"] for p in parts),

@@ -27,8 +27,8 @@ def read_registration(folder: Path) -> dict | None:
 
 def register(study: Study, folder: Path, labels: list[str] | tuple[str, ...] = ()) -> dict:
     """Write the study's claims (text and hash) into its folder before its first run, and the time each of labels
-    starts;
-    a later call appends the claims added or changed since, each with its time, so the report can tell them apart."""
+    starts; a later call appends the claims added or changed since, each with its time, so the report can tell them
+    apart."""
     folder = Path(folder)
     reg = read_registration(folder)
     stamp = now()
@@ -82,8 +82,7 @@ def registered_claims(reg: dict | None) -> list[Claim]:
 
 def registration_status(claim: Claim, reg: dict | None) -> tuple[bool, str]:
     """Whether a claim counts as registered (confirmatory): registered before the later of its two settings started
-    (before
-    any data of that side existed); and the words the report gives: when, or why not."""
+    (before any data of that side existed); and the words the report gives: when, or why not."""
     if reg is None:
         return False, "exploratory: no registration in the study's folder"
     entries = [e for e in reg["claims"] if e["sha256"] == claim.sha256]
@@ -104,9 +103,8 @@ def backfill(
     study: Study, folder: Path, registered: dict[str, tuple[str, str]], started: dict[str, tuple[str, str]], note: str
 ) -> dict:
     """The registration of a study that ran before this tool, from the record git keeps: each claim's time and evidence
-    by
-    its `text` (registered[text] = (ISO time, evidence)), each setting's start (started[label] = (ISO time, evidence)),
-    and a note saying how it was made; the report prints the evidence beside each claim."""
+    by its `text` (registered[text] = (ISO time, evidence)), each setting's start (started[label] = (ISO time,
+    evidence)), and a note saying how it was made; the report prints the evidence beside each claim."""
     reg = {
         "study": study.name,
         "backfilled": note,

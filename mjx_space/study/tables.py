@@ -31,8 +31,7 @@ def settings_run(data: StudyData) -> list[str]:
 
 def medians(data: StudyData) -> tuple[dict, list[str]]:
     """Per setting and mode: D0 and D10 median [q25, q75], h's centred singular values (medians), sv3 / sv2, the runs
-    whose
-    h is flat, h's and p's dimension (the count over a tenth of the first, the participation ratio)."""
+    whose h is flat, h's and p's dimension (the count over a tenth of the first, the participation ratio)."""
     out, lines = (
         {},
         [
@@ -128,8 +127,7 @@ def within(tests: list[dict], registered: bool, order: list[str]) -> tuple[dict,
 
 def changes(data: StudyData, per_run: PerRun) -> tuple[dict, list[str]]:
     """Each setting's median paired change (setting minus the first setting) of D0 and D10 per mode; 'same runs' where
-    the
-    setting does not touch that mode and its numbers equal the first's."""
+    the setting does not touch that mode and its numbers equal the first's."""
     labels = settings_run(data)
     if len(labels) < 2:
         return {}, []
@@ -160,9 +158,8 @@ def changes(data: StudyData, per_run: PerRun) -> tuple[dict, list[str]]:
 
 def directions(data: StudyData) -> tuple[dict, list[str]]:
     """Per setting and mode, each of h's principal directions past the second (medians over the runs): its singular
-    value
-    over the first, the R^2 of its coordinate on an affine function of p, on a cubic in p, on a cubic in p's (x, y), and
-    the runs in which it counts in dim h with an affine R^2 under a half."""
+    value over the first, the R^2 of its coordinate on an affine function of p, on a cubic in p, on a cubic in p's (x,
+    y), and the runs in which it counts in dim h with an affine R^2 under a half."""
     out, lines = (
         {},
         [
@@ -230,8 +227,7 @@ def split(data: StudyData, per_run: PerRun) -> tuple[dict, list[str]]:
 
 def wrap(data: StudyData, per_run: PerRun) -> tuple[dict, list[str]]:
     """Per setting whose first motor's ends meet, per mode (medians over the runs): h's gap between the ends over its
-    median
-    distance, D0 and D10 on the whole grid and away from the ends, and h's affine R^2 in p away from the ends."""
+    median distance, D0 and D10 on the whole grid and away from the ends, and h's affine R^2 in p away from the ends."""
     out, lines = (
         {},
         [
