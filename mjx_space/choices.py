@@ -26,6 +26,9 @@ WORLD_KEYS = (
     "world",
 )  # what a schedule's phase may change
 
+ENCODER_HIDDEN = (150, 100, 50)  # the reference's hidden widths, m -> h
+PREDICTOR_HIDDEN = (200, 150, 100)  # and (h_t, h_t+1, s_t) -> s_t+1
+
 MAX_GRID = 50_000  # evaluation grid states of a lattice: the metric's pairs grow as the square
 QMC_POINTS = 4096  # beyond MAX_GRID, the grid is this many scrambled Sobol' points (a power of 2)
 LIFT_MAX = 0.4  # metres: a lift keeps the sensor between the objects' tops (0.9 m) and the walls' (2 m) around 1.6 m

@@ -17,6 +17,7 @@ from mjx_space.choices import (  # noqa: F401  (the choices and ConfigError: thi
     ACTIVATIONS,
     ARMS,
     CAMERA_YAWS,
+    ENCODER_HIDDEN,
     HOP_Z_MAX,
     INITS,
     LIFT_MAX,
@@ -27,6 +28,7 @@ from mjx_space.choices import (  # noqa: F401  (the choices and ConfigError: thi
     OBJECTS,
     PRECISION_CHOICES,
     PRECISIONS,
+    PREDICTOR_HIDDEN,
     QMC_POINTS,
     SHADINGS,
     STATIC_BASES,
@@ -148,6 +150,16 @@ class Config(BaseModel):
         1e-2, gt=0, le=1, description="a number in (0, 1] (the rate after n_epochs, relative to lr)"
     )
     dim_h: int = _int(1, "an integer >= 1 (dimension of the motor representation h)", 3)
+    encoder_hidden: Annotated[tuple[Annotated[int, Field(ge=1)], ...], BeforeValidator(_tuple)] = Field(
+        ENCODER_HIDDEN,
+        min_length=1,
+        description="a non-empty list of integers >= 1 (the encoder's hidden widths, m -> h)",
+    )
+    predictor_hidden: Annotated[tuple[Annotated[int, Field(ge=1)], ...], BeforeValidator(_tuple)] = Field(
+        PREDICTOR_HIDDEN,
+        min_length=1,
+        description="a non-empty list of integers >= 1 (the predictor's hidden widths, (h_t, h_t+1, s_t) -> s_t+1)",
+    )
     activation: Literal[ACTIVATIONS] = Field("selu", description="one of selu, relu")
     precision: Literal[PRECISION_CHOICES] = Field(
         "auto",
@@ -364,6 +376,7 @@ class Config(BaseModel):
         """Plain data (for results.json)."""
         d = self.model_dump()
         d["modes"] = list(self.modes)
+        d["encoder_hidden"], d["predictor_hidden"] = list(self.encoder_hidden), list(self.predictor_hidden)
         d["schedule"] = [{**ph, "set": dict(ph["set"])} for ph in d["schedule"]]
         return d
 

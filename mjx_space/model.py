@@ -9,14 +9,12 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from mjx_space.choices import INITS
+from mjx_space.choices import ENCODER_HIDDEN, INITS, PREDICTOR_HIDDEN
 from mjx_space.motors import DEFAULT, Body, motor_features
 from mjx_space.plugins import register
 from mjx_space.types import Network, NetworkBase, NetworkModule  # noqa: F401  (NetworkBase: API)
 
 ACTIVATIONS: dict[str, Callable] = {"selu": nn.selu, "relu": nn.relu}
-ENCODER_HIDDEN = (150, 100, 50)
-PREDICTOR_HIDDEN = (200, 150, 100)
 
 
 @jax.custom_vjp
@@ -154,8 +152,8 @@ class InputDense(nn.Module):
 
 
 class Predictor(nn.Module):
-    """Encoder [4 or 5 by default] -> 150 -> 100 -> 50 -> [dim_h]; predictor [2 dim_h + 768] -> 200 -> 150 -> 100 ->
-    [768].
+    """Encoder [4 or 5] -> 150 -> 100 -> 50 -> [dim_h]; predictor [2 dim_h + 768] -> 200 -> 150 -> 100 -> [768] by
+    default (the hidden widths are `encoder_hidden` and `predictor_hidden`).
 
     The encoder reads m through `motor_features(m, motor_input)` (5-D for "reference");
     `param_init` (the config's `init`) draws every layer (see `kernel_init`).
@@ -171,10 +169,12 @@ class Predictor(nn.Module):
     param_init: str = "torch"
     motor_input: str = "reference"
     body: Body = DEFAULT
+    encoder_hidden: tuple[int, ...] = ENCODER_HIDDEN
+    predictor_hidden: tuple[int, ...] = PREDICTOR_HIDDEN
 
     def setup(self):
-        self.encoder = MLP((*ENCODER_HIDDEN, self.dim_h), self.activation, self.precision, self.param_init)
-        self.predictor = MLP((*PREDICTOR_HIDDEN, self.dim_s), self.activation, self.precision, self.param_init)
+        self.encoder = MLP((*self.encoder_hidden, self.dim_h), self.activation, self.precision, self.param_init)
+        self.predictor = MLP((*self.predictor_hidden, self.dim_s), self.activation, self.precision, self.param_init)
 
     def encode(self, m: jax.Array) -> jax.Array:
         """The motor representation h of motor states m (..., n_motors), read through `motor_features`."""
@@ -199,7 +199,7 @@ def first_layer_on_h(params, dim_h: int) -> tuple[jax.Array, jax.Array]:
 
 
 def make_predictor(cfg, body: Body, dim_s: int, precision: str) -> Predictor:
-    """The paper's network for a Config (its dim_h, activation, init and motor input)."""
+    """The paper's network for a Config (its dim_h, hidden widths, activation, init and motor input)."""
     return Predictor(
         dim_h=cfg.dim_h,
         dim_s=dim_s,
@@ -208,6 +208,8 @@ def make_predictor(cfg, body: Body, dim_s: int, precision: str) -> Predictor:
         param_init=cfg.init,
         motor_input=cfg.motor_input,
         body=body,
+        encoder_hidden=tuple(cfg.encoder_hidden),
+        predictor_hidden=tuple(cfg.predictor_hidden),
     )
 
 

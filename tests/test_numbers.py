@@ -219,6 +219,9 @@ def test_the_readmes_sizes_knob_defaults_and_projection_are_the_configs_and_file
     d = Config()
     rows = {
         "`dim_h`": str(d.dim_h),
+        "`encoder_hidden`, `predictor_hidden`": ", ".join(
+            f"[{', '.join(map(str, w))}]" for w in (d.encoder_hidden, d.predictor_hidden)
+        ),
         "`modes`": f"[{', '.join(d.modes)}]",
         "`look`, `world`": f"{d.look}, {d.world}",
         "`arm`, `lift`, `hop_z`, `body`": f"{d.arm}, {d.lift:g}, {d.hop_z:g}, {'none' if d.body is None else d.body}",

@@ -397,3 +397,26 @@ def test_noise_has_the_requested_std_and_leaves_the_world_clean():
         np.testing.assert_array_equal(a, b)
     state, losses = t.chunk(t.parts.init(jax.random.PRNGKey(0)), data, 2)
     assert np.all(np.isfinite(losses)) and int(state.epoch) == 2
+
+
+def test_the_hidden_widths_are_keys_that_change_the_layers_and_nothing_else():
+    """encoder_hidden and predictor_hidden give the predictor's layers their widths (the defaults: the reference's);
+    other layer, the input and the output, stays as the config says."""
+    from mjx_space.experiments import load_config
+    from mjx_space.model import make_predictor
+    from mjx_space.motors import DEFAULT
+
+    def shapes(**keys):
+        cfg = load_config("smoke", overrides=keys)
+        net = make_predictor(cfg, DEFAULT, 768, "float32")
+        params = net.init(jax.random.key(0), jnp.zeros((2, 4)), jnp.zeros((2, 768)), jnp.zeros((2, 4)))["params"]
+        enc = [params["encoder"][f"dense{i}"]["kernel"].shape for i in range(len(params["encoder"]))]
+        pred = [params["predictor"]["dense0"]["kernel_x"].shape[1]]
+        pred += [params["predictor"][f"dense{i}"]["kernel"].shape[1] for i in range(1, len(params["predictor"]))]
+        return enc, pred
+
+    assert shapes() == ([(5, 150), (150, 100), (100, 50), (50, 3)], [200, 150, 100, 768])
+    assert shapes(encoder_hidden=[300, 200, 100], predictor_hidden=[400]) == (
+        [(5, 300), (300, 200), (200, 100), (100, 3)],
+        [400, 768],
+    )
