@@ -196,7 +196,7 @@ def test_a_local_cluster_gives_the_local_runners_numbers_even_with_a_worker_kill
     assert local.returncode == 0, local.stderr[-2000:]
     cluster = local_cluster(2)
     try:
-        assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
+        assert cluster.scheduler_address.startswith("tls://127.0.0.1:")
         with Client(cluster) as client:
             killed = {}
 
@@ -465,3 +465,27 @@ def test_report_only_without_a_folder_and_an_unreachable_scheduler_are_one_line(
     )
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "cannot reach the scheduler" in err[0] and not (tmp_path / "out").exists()
+
+
+@pytest.mark.slow
+def test_the_local_cluster_speaks_tls_and_refuses_a_client_without_its_credentials():
+    """The study's LocalCluster: every address on 127.0.0.1, over TLS with temporary credentials; its own client runs a
+    task, a client without the credentials cannot connect; the dashboard is on a free port of 127.0.0.1, not 8787."""
+    import socket
+
+    from distributed import Client
+
+    from mjx_space.study.cluster import local_cluster
+
+    cluster = local_cluster(1)
+    try:
+        assert cluster.scheduler_address.startswith("tls://127.0.0.1:")
+        assert cluster.dashboard_link.startswith("http://127.0.0.1:") and ":8787/" not in cluster.dashboard_link
+        with Client(cluster) as client:
+            assert client.submit(sum, [1, 2]).result() == 3
+        with pytest.raises(Exception):  # noqa: B017 - distributed raises its own types for a TLS address without TLS
+            Client(cluster.scheduler_address, timeout=5)
+        with socket.socket() as s:
+            assert s.connect_ex(("127.0.0.1", 8787)) != 0
+    finally:
+        cluster.close()

@@ -23,14 +23,17 @@ CONNECT_TIMEOUT = 10  # seconds to reach a scheduler
 
 
 def local_cluster(n_workers: int | None = None):
-    """A LocalCluster of single-threaded worker processes, one per core, on 127.0.0.1 only, its dashboard off."""
+    """A LocalCluster of single-threaded worker processes, one per core, on 127.0.0.1 only and over TLS with Dask's
+    temporary credentials (another user of the machine cannot connect to it and run code as the study's owner); the
+    scheduler's HTTP server (its dashboard, /health, /metrics: read-only) on a free port of 127.0.0.1."""
     n = n_workers or os.cpu_count() or 1
     return LocalCluster(
         n_workers=n,
         threads_per_worker=1,
         processes=True,
         host="127.0.0.1",
-        dashboard_address=None,
+        dashboard_address="127.0.0.1:0",
+        security=True,
         scheduler_port=0,
         env=WORKER_ENV,
         silence_logs=40,
