@@ -489,3 +489,27 @@ def test_the_local_cluster_speaks_tls_and_refuses_a_client_without_its_credentia
             assert s.connect_ex(("127.0.0.1", 8787)) != 0
     finally:
         cluster.close()
+
+
+def test_the_pages_slurm_recipe_asks_slurm_for_what_the_page_says():
+    """docs/studies.md's SLURMCluster snippet, its arguments read from the page, as the installed dask-jobqueue writes
+    its job script (no SLURM needed): 2 CPUs and 12 GB a job, 4 hours, the devices exported, one thread per worker."""
+    import ast
+    import textwrap
+
+    from dask_jobqueue.slurm import SLURMJob
+
+    page = (Path(__file__).parents[1] / "docs" / "studies.md").read_text()
+    code = page.split("from dask_jobqueue import SLURMCluster", 1)[1].split("```", 1)[0]
+    tree = ast.parse(textwrap.dedent(code))
+    call = next(n for n in ast.walk(tree) if isinstance(n, ast.Call) and getattr(n.func, "id", "") == "SLURMCluster")
+    kwargs = {k.arg: ast.literal_eval(k.value) for k in call.keywords}
+    script = SLURMJob(scheduler="tcp://127.0.0.1:8786", name="w", **kwargs).job_script()
+    for line in (
+        "#SBATCH --cpus-per-task=2",
+        "#SBATCH --mem=12G",
+        "#SBATCH -t 04:00:00",
+        "export MJX_SPACE_CPU_DEVICES=2",
+    ):
+        assert line in script.splitlines(), (line, script)
+    assert "--nthreads 1" in script
