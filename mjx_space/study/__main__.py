@@ -163,7 +163,6 @@ def main(argv: list[str] | None = None) -> int:
             states = {label: state(study, folder, label) for label in labels}
             if (stuck := [x for x, s in states.items() if s == "unfinished"]) and not args.resume:
                 raise ConfigError(f"{folder / stuck[0]}: an unfinished sweep: add --resume to continue it")
-            register(study, folder)  # append-only: a claim added or edited since is appended with its time
             todo = [x for x in labels if states[x] != "finished"]
             for label in labels:
                 if states[label] == "finished":
@@ -178,6 +177,8 @@ def main(argv: list[str] | None = None) -> int:
                     if args.workers is not None and (args.workers < 1 or args.dask):
                         raise ConfigError("--workers: an integer >= 1, for a local cluster (--dask without an address)")
                     run_dask(study, folder, todo, args.dask or None, args.workers)
+            else:  # nothing to run: the registration still takes a claim added or edited since (append-only)
+                register(study, folder)
         write(study, folder)
     except ConfigError as e:
         print(f"error: {e}", file=sys.stderr)

@@ -37,6 +37,7 @@ class Analysis:
         return {} if pair and pair[2] == label else side_values(self.data, (label, mode), measure)
 
 
+SIZES = ("n_runs", "n_rooms", "n_transitions", "n_epochs")  # a setting's sizes, beside the paper's (Config's defaults)
 THRESHOLDS = (0.05, 0.1, 0.2)  # the count of h's singular values over each share of the first, side by side
 ESTIMATES = (
     "dim_jac_count",
@@ -108,8 +109,10 @@ def analyse(study: Study, folder: Path) -> Analysis:
     settings = {}
     for label in study.settings:
         d, s = data[label], study.settings[label]
+        cfg = study.config(label)
         entry = {
             "experiment": s.experiment,
+            "sizes": {k: getattr(cfg, k) for k in SIZES},
             "overrides": s.overrides,
             "seed": s.seed,
             "runs_planned": s.runs,

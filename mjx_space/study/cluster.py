@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import os
 import sys
+import time
 from collections import Counter
 from pathlib import Path
 
@@ -18,7 +19,6 @@ from mjx_space.study.registration import register
 from mjx_space.study.spec import Study
 
 WORKER_ENV = {"MJX_SPACE_CPU_DEVICES": "1", "OMP_NUM_THREADS": "1"}
-CONNECT_TIMEOUT = 10  # seconds to reach a scheduler
 CONNECT_TIMEOUT = 10  # seconds to reach a scheduler
 
 
@@ -68,7 +68,7 @@ def run_dask(
             register(study, folder, labels)
             where = scheduler or f"a local cluster of {sharing} worker processes on 127.0.0.1"
             print(f"{len(labels)} settings on {where}, one task per group of runs", file=sys.stderr, flush=True)
-            futures = {}
+            futures, t0 = {}, time.perf_counter()
             for label in labels:  # one task per group of runs, then one that writes the setting's results
                 n = client.submit(setting_groups, str(study.file), study.name, label, pure=False).result()
                 parts = [
@@ -104,9 +104,12 @@ def run_dask(
             for i, fut in enumerate(as_completed(futures)):
                 res = fut.result()
                 out.append(res)
+                done = (
+                    f"done, {time.perf_counter() - t0:.0f} s of wall time since the tasks were submitted, "
+                    f"{res['seconds']:.0f} s of its tasks' time summed over the workers"
+                )
                 print(
-                    f"[{i + 1}/{len(labels)}] {res['label']}:"
-                    f" {'done in ' + str(round(res['seconds'])) + ' s' if res['ran'] else 'finished before'}",
+                    f"[{i + 1}/{len(labels)}] {res['label']}: {done if res['ran'] else 'finished before'}",
                     file=sys.stderr,
                     flush=True,
                 )

@@ -8,6 +8,7 @@ import math
 from pathlib import Path
 
 from mjx_space import inference
+from mjx_space.config import Config
 from mjx_space.files import atomic_write
 from mjx_space.results import strict
 from mjx_space.study import figures, tables
@@ -54,6 +55,26 @@ def _row(t: dict, adjusted: bool) -> str:
     return "| " + " | ".join(cells + [t["verdict"]]) + " |"
 
 
+def _sizes(settings: dict) -> list[str]:
+    """The settings' sizes in words, and where they are below the paper's (a claim is about the size it ran at)."""
+    paper = Config()
+    sizes = {json.dumps(s["sizes"], sort_keys=True): s["sizes"] for s in settings.values() if "sizes" in s}
+    if not sizes:
+        return []
+    words = [
+        f"{z['n_runs']} runs of {z['n_rooms']} rooms x {z['n_transitions']:,} transitions, {z['n_epochs']} epochs"
+        for z in sizes.values()
+    ]
+    out = [f"Sizes: {'; '.join(words)}{' (every setting)' if len(words) == 1 else ''}."]
+    small = [k for z in sizes.values() for k in z if z[k] < getattr(paper, k)]
+    if small:
+        out[0] += (
+            f" Below the paper's ({paper.n_runs} runs of {paper.n_rooms} rooms x {paper.n_transitions:,} transitions,"
+            f" {paper.n_epochs} epochs) in {', '.join(dict.fromkeys(small))}: each verdict is about this size."
+        )
+    return [*out, ""]
+
+
 def markdown(analysis: Analysis) -> str:
     """report.md."""
     res = analysis.report
@@ -70,6 +91,7 @@ def markdown(analysis: Analysis) -> str:
             else f"first run at {reg['first_run_at']}, {len(reg['claims'])} claims."
         ),
         "",
+        *_sizes(res["settings"]),
         "| setting | experiment | overrides | seed | runs | ran as (where the files differ from the entry) |",
         "|---|---|---|---|---|---|",
     ]
@@ -109,6 +131,12 @@ def markdown(analysis: Analysis) -> str:
             "",
         ]
     lines += [_row(t, True) for t in res["claims"]] or ["| (none) |"]
+    said = [t for t in res["claims"] + res["explore"] if t.get("text") or t.get("why")]
+    if said:
+        lines += ["", "What each claim says, as its entry gives it (and why its margin or bounds are that size):", ""]
+        lines += [
+            f"- {t['label']}: {t.get('text') or '-'}" + (f" (why: {t['why']})" if t.get("why") else "") for t in said
+        ]
     lines += [
         "",
         "## Exploratory comparisons (raw p; never a verdict)",
