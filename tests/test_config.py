@@ -187,6 +187,7 @@ def test_the_top_level_experiments_file_is_the_packages():
     assert top.read_bytes() == PACKAGE_FILE.read_bytes()
 
 
+@pytest.mark.slow
 def test_config_needs_no_jax():
     """In a process where `import jax` fails, every shipped experiment and study setting validates (`experiments`,
     `config`), the schedules' phases included."""

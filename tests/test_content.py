@@ -10,6 +10,7 @@ from mjx_space.run import run_key
 from mjx_space.train import make_train
 
 
+@pytest.mark.slow
 def test_room_seed_changes_the_rooms_and_nothing_else():
     key = run_key(0, 1)
     runs = {}

@@ -31,6 +31,7 @@ def test_every_named_path_exists(page):
     assert not missing, f"{page.relative_to(ROOT)} names paths that do not exist: {missing}"
 
 
+@pytest.mark.slow
 def test_the_readmes_python_example_runs_and_prints_d_per_mode(tmp_path):
     """The README's Python example (under 15 lines, the package's public API only) runs as written: D0 and D10 per mode,
     then D0 and D10 of nominal's h computed again by the metric itself, the same numbers."""

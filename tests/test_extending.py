@@ -258,6 +258,7 @@ def test_the_notebooks_plugins_are_the_pages():
         assert (ROOT / "docs" / "extending" / name).read_text() == FILES[name]
 
 
+@pytest.mark.slow
 def test_a_measure_is_checked_on_the_grids_size_and_a_nan_is_written_as_null(tmp_path, capsys, monkeypatch):
     """A k-nearest-neighbour measure (k = 8) needs more than a handful of states: the pre-check traces it on the grid's
     81; a measure that gives NaN is recorded as null (strict JSON) and the sweep says so in one warning line."""
@@ -341,6 +342,7 @@ def _installed_package(root: Path, broken: bool = False) -> None:
     (info / "entry_points.txt").write_text("[mjx_space.plugins]\nmylab = mylab_plugins\n")
 
 
+@pytest.mark.slow
 def test_a_plugin_installed_as_a_package_is_found_by_its_entry_point_and_recorded(tmp_path):
     """No `plugins:` key: the sweep finds the measure through the entry point, results.json records the package and its
     source's sha256, and `python -m mjx_space.plugins` lists it as installed (fresh processes: the registry is per

@@ -12,6 +12,7 @@ def recorded() -> dict:
     return json.loads(golden.path().read_text())
 
 
+@pytest.mark.slow
 def test_a_small_exploration_and_the_grid_are_bit_for_bit_what_was_recorded():
     want = recorded()["exploration"]
     got = golden.exploration_digests()

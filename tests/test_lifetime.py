@@ -41,6 +41,7 @@ def numbers(res: dict) -> list:
     return [(r["run"], r["mode"], r["D0"], r["D10"], r["losses"], r["sv_h"]) for r in res["runs"]]
 
 
+@pytest.mark.slow
 def test_one_world_twice_is_the_run_without_a_schedule_and_its_path_ends_at_the_runs_d(tmp_path):
     plain = sweep(tmp_path, "plain")
     twice = sweep(tmp_path, "twice", schedule=[{"epochs": 4}, {"epochs": 4}])
@@ -69,6 +70,7 @@ def test_the_path_figure_maps_h_onto_p_by_the_affine_fit():
     np.testing.assert_allclose(_onto_p(h, p), p, atol=1e-9)
 
 
+@pytest.mark.slow
 def test_a_phases_world_changes_the_pictures_and_not_the_motor_draws():
     cfg = make_config({**TINY, "schedule": SWITCH})
     parts = lifetime.segments(cfg)
@@ -109,6 +111,7 @@ def test_adam_starts_over_with_a_learning_rate_that_decays_over_the_phase():
     jax.tree.map(np.testing.assert_array_equal, fresh.params, state.params)
 
 
+@pytest.mark.slow
 def test_a_run_stopped_in_the_second_world_resumes_to_the_same_numbers(tmp_path, monkeypatch):
     ref = sweep(tmp_path, "ref", schedule=SWITCH)
     save = Checkpoints.save
@@ -158,6 +161,7 @@ def test_a_bad_schedule_on_the_command_line_is_exit_2_and_nothing_written(tmp_pa
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_resume_refuses_a_body_file_changed_since_its_checkpoints(tmp_path, monkeypatch):
     """A sweep records the sha256 of its body's MJCF file; resumed after the file changed, it is refused in one line."""
     import shutil
@@ -194,6 +198,7 @@ def test_resume_refuses_a_body_file_changed_since_its_checkpoints(tmp_path, monk
         run_sweep(cfg, tmp_path / "out", "arm", resume=True, progress=False, log=lambda *_: None)
 
 
+@pytest.mark.slow
 def test_a_lifetime_study_draws_h_through_the_switch_in_every_setting(tmp_path):
     """The study's report writes path.png from the settings' path_run0.npz, and it says which settings it drew."""
     import yaml

@@ -13,6 +13,7 @@ from mjx_space.train import make_train
     "overrides",
     [{}, {"camera_yaw": "motor", "n_distractors": 3, "resolution": 8, "grid_n": 3, "modes": ["nominal", "dynamic"]}],
 )
+@pytest.mark.slow
 def test_data_bytes_are_the_transitions_arrays(overrides):
     cfg = load_config("smoke", overrides={"n_transitions": 64, **overrides})
     shapes = jax.eval_shape(make_train(cfg).data, jax.random.PRNGKey(0))

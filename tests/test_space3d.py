@@ -97,6 +97,7 @@ def test_dim_vertical_arcs_body_is_the_vertical_arm_with_its_yaw_short_of_a_turn
     np.testing.assert_allclose(ms.sensor_position(M, BASE, body), vertical_xyz(short, BASE), atol=2e-5)
 
 
+@pytest.mark.slow
 def test_an_exploration_in_3d_renders_from_the_bodys_pose_and_a_flying_base_from_its_height():
     body = Body(n_distractors=0, lift=0.2)
     rooms, data = explore(jax.random.PRNGKey(3), 1, 24, body=body, hop_z=0.15)

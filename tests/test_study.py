@@ -125,6 +125,7 @@ def test_unknown_study_and_setting_are_one_line(tmp_path, capsys):
     assert "--only: no setting 'h9'" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_list_names_every_study_of_the_package():
     out = run("--list")
     assert out.returncode == 0, out.stderr

@@ -140,6 +140,7 @@ def test_the_cpus_records_are_as_close_as_the_tolerance_says():
                 assert b[k][key] == pytest.approx(r[key], rel=rel / 2), (setting, k, key)
 
 
+@pytest.mark.slow
 def test_smoke_is_made_of_what_was_recorded():
     """Run 0 of smoke (seed 0) before training: the same motor draws, grid and object colours exactly; hops, rooms and
     initial weights to float32 rounding; positions, pixels and the first batch's loss as tightly as the arithmetic
@@ -406,6 +407,7 @@ def test_resume_falls_back_past_a_damaged_checkpoint(tmp_path, monkeypatch, tiny
     assert str(kept) in said[0] and kept.is_dir() and any(kept.rglob("*"))  # moved aside, not deleted
 
 
+@pytest.mark.slow
 def test_resume_with_no_readable_checkpoint_is_one_line_and_exit_2(tmp_path, monkeypatch, capsys):
     out = _stopped_after_epoch(tmp_path, monkeypatch, stop=3)
     for step in ("2", "3"):

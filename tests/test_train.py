@@ -399,6 +399,7 @@ def test_noise_has_the_requested_std_and_leaves_the_world_clean():
     assert np.all(np.isfinite(losses)) and int(state.epoch) == 2
 
 
+@pytest.mark.slow
 def test_the_hidden_widths_are_keys_that_change_the_layers_and_nothing_else():
     """encoder_hidden and predictor_hidden give the predictor's layers their widths (the defaults: the reference's);
     other layer, the input and the output, stays as the config says."""
