@@ -29,7 +29,7 @@ _API = {
     "render_depth": "camera",
     "render_ids": "camera",
     "render_view": "camera",
-    "room_to_mjcf": "room",
+    "room_to_mjcf": "room_mjcf",
     "sample_room": "room",
     "sample_ether": "ether",
     "sense": "ether",

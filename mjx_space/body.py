@@ -38,6 +38,7 @@ from mjx_space.scene import (
     EYE_HEIGHT,
     FOVY_DEG,
     OBJECT_TOP,
+    PITCH,  # noqa: F401  (the camera's pitch: the body's API)
     WALL_TOP,
     SensorPose,
     camera_xyaxes,

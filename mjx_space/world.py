@@ -23,7 +23,8 @@ from mjx_space.ether import sense
 from mjx_space.explore import explore
 from mjx_space.files import atomic_write
 from mjx_space.imagestats import format_statistics, image_statistics
-from mjx_space.room import HALF_SIZE, Style, room_to_mjcf, sample_room
+from mjx_space.room import HALF_SIZE, Style, sample_room
+from mjx_space.room_mjcf import room_to_mjcf
 from mjx_space.scene import EYE_HEIGHT, FOVY_DEG, SensorPose
 
 

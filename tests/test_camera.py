@@ -9,7 +9,8 @@ import pytest
 import mjx_space as ms
 from mjx_space.body import PITCH
 from mjx_space.camera import FLOOR_ID, SKY_ID, WALL_IDS
-from mjx_space.room import N_SLOTS, object_geom_name
+from mjx_space.room import N_SLOTS
+from mjx_space.room_mjcf import object_geom_name
 
 RES = 32
 N_ROOMS = 8

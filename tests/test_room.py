@@ -8,7 +8,8 @@ import pytest
 
 import mjx_space as ms
 from mjx_space.camera import FLOOR_ID, WALL_IDS, Hit, _albedo
-from mjx_space.room import GRID, KIND_SIZE, KINDS, N_SLOTS, SLOT_KIND, object_geom_name
+from mjx_space.room import GRID, KIND_SIZE, KINDS, N_SLOTS, SLOT_KIND
+from mjx_space.room_mjcf import object_geom_name
 
 
 @pytest.mark.slow

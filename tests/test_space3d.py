@@ -238,7 +238,7 @@ def test_twonn_finds_the_dimension_of_uniform_points_and_none_on_a_lattice():
     for d, (lo, hi) in ((1, (0.95, 1.2)), (2, (1.8, 2.1)), (3, (2.7, 3.15))):
         est = [estimate(np.c_[rng.uniform(size=(4000, d)), np.zeros((4000, 2))])["twonn"] for _ in range(5)]
         assert all(lo < e < hi for e in est), (d, est)
-    lattice = np.stack(np.meshgrid(np.arange(7.0), np.arange(7.0)), -1).reshape(-1, 2)
+    lattice = np.stack(np.meshgrid(np.arange(10.0), np.arange(10.0)), -1).reshape(-1, 2)  # local PCA needs 51 points
     assert estimate(lattice)["twonn"] == 0.0
 
 

@@ -16,6 +16,7 @@ from mjx_space.checkpoints import Checkpoints
 from mjx_space.config import make_config
 from mjx_space.devices import cpu_info, precision_for
 from mjx_space.experiments import load_config
+from mjx_space.ledger import Ledger
 from mjx_space.loop import Diverged, run_sweep
 from mjx_space.sweep import main
 
@@ -430,12 +431,10 @@ def test_checkpoints_from_before_a_key_existed_resume_at_its_default(tmp_path):
     older = {**identity, "config": {k: v for k, v in SMOKE.to_dict().items() if k != "noise_sensor"}}
     root.mkdir()
     (root / "meta.json").write_text(json.dumps(older))
-    ckpt = Checkpoints(root, identity)
-    ckpt.check_identity()
-    ckpt.close()
+    Ledger(root, identity).check_identity()
     (root / "meta.json").write_text(json.dumps({**older, "config": {**older["config"], "dim_h": 4}}))
     with pytest.raises(ConfigError, match="another sweep"):
-        Checkpoints(root, identity).check_identity()
+        Ledger(root, identity).check_identity()
 
 
 def test_a_checkpoint_of_another_structure_is_an_error_and_nothing_is_deleted(tmp_path, monkeypatch):

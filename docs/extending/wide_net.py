@@ -3,8 +3,8 @@
 import flax.linen as nn
 import jax.numpy as jnp
 
-from mjx_space.model import Network
 from mjx_space.plugins import register
+from mjx_space.types import Network
 
 
 class Wide(nn.Module):
