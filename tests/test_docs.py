@@ -47,3 +47,11 @@ def test_the_readmes_python_example_runs_and_prints_d_per_mode(tmp_path):
     assert [line.split(":")[0] for line in lines[:3]] == ["nominal", "static", "dynamic"]
     d0, d10 = (float(x) for x in lines[3].strip("[]").split())
     assert lines[0] == f"nominal: D0 {d0:.4f}, D10 {d10:.4f}"
+    # what the README says it prints: D0 and D10 per mode within the smoke regression's bounds between CPUs (1.5%, 6%:
+    # 2 to 5 times the largest difference measured between the two CPUs we know, tests/test_sweep.py's TRAINED_REL)
+    said = text.split("It prints `nominal:", 1)[1].split("(two AVX2", 1)[0]
+    shown = [float(x) for x in re.findall(r"D(?:0|10) (\d\.\d+)", said)]
+    got = [float(x) for line in lines[:3] for x in re.findall(r"D(?:0|10) (\d\.\d+)", line)]
+    assert len(shown) == len(got) == 6
+    for i, (a, b) in enumerate(zip(shown, got)):
+        assert abs(a - b) <= (0.015 if i % 2 == 0 else 0.06) * b, (shown, got)
