@@ -70,8 +70,9 @@ def parse_set(items: list[str]) -> dict[str, Any]:
     return out
 
 
-def load_experiments(path: Path | str | None = None) -> dict[str, dict[str, Any]]:
-    """The experiments of a YAML file: {name: overrides}, `defaults` merged into each."""
+def load_experiments(path: Path | str | None = None, only: str | None = None) -> dict[str, dict[str, Any]]:
+    """The experiments of a YAML file: {name: overrides}, `defaults` merged into each; with `only`, that one alone (so
+    that an `extends:` cycle among others is not its error; a name the file lacks is left out)."""
     path = Path(path) if path is not None else default_file()
     try:
         text = path.read_text()
@@ -126,15 +127,21 @@ def load_experiments(path: Path | str | None = None) -> dict[str, dict[str, Any]
             f"{'' if own_file else ' or of the package'} (available: {', '.join(sorted(raw) + sorted(package))})"
         )
 
-    return {name: resolve(name, ()) for name in raw}
+    return {name: resolve(name, ()) for name in raw if only is None or name == only}
+
+
+def _names(path: Path) -> list[str]:
+    """The experiment names a file defines (for a message), without resolving them."""
+    doc = read_yaml(path.read_text())
+    return [str(n) for n in doc["experiments"]]
 
 
 def load_config(name: str, path: Path | str | None = None, overrides: dict[str, Any] | None = None) -> Config:
     """The validated Config of experiment `name` in the YAML file at path (else `default_file()`), with overrides."""
     path = Path(path) if path is not None else default_file()
-    experiments = load_experiments(path)
+    experiments = load_experiments(path, only=name)
     if name not in experiments:
-        raise ConfigError(f"{path}: no experiment '{name}' (available: {', '.join(experiments)})")
+        raise ConfigError(f"{path}: no experiment '{name}' (available: {', '.join(_names(path))})")
     overrides = overrides or {}
     return make_config(
         {**experiments[name], **overrides}, where=f"{path}: experiment '{name}'", set_keys=frozenset(overrides)

@@ -59,6 +59,7 @@ _LOADED: dict[str, dict[str, str]] = {}
 _INSTALLED: dict[str, dict[str, str]] | None = None
 _ORIGIN: dict[tuple[str, str], str] = {}
 _LOADING: list[str] = []
+_MODULE_DOC: dict[str, str] = {}  # a loaded plugin's module docstring, the doc of a component that has none
 
 
 M = TypeVar("M", bound="MeasureFn")
@@ -199,6 +200,7 @@ def load(plugin: str) -> dict[str, str]:
     finally:
         _LOADING.pop()
     _LOADED[plugin] = {"plugin": plugin, "file": str(path), "sha256": _source(path)}
+    _MODULE_DOC[plugin] = " ".join((module.__doc__ or "").strip().split("\n\n")[0].split())
     return _LOADED[plugin]
 
 
@@ -237,17 +239,18 @@ def listing(plugins: tuple[str, ...] = ()) -> str:
     for kind in KINDS:
         lines.append(f"{kind}:")
         for name in names(kind):
-            origin = (_INSTALLED or {}).get(_ORIGIN.get((kind, name), ""))
-            where = (
-                "built-in"
-                if name in BUILT_IN[kind]
-                else (
-                    f"installed: {origin['package']}"
-                    if origin
-                    else getattr(_REGISTRY[kind][name], "__module__", "") or "plugin"
-                )
-            )
-            lines.append(f"  {name:<14} {_doc(_REGISTRY[kind][name]) or '-'}  [{where}]")
+            source = _ORIGIN.get((kind, name), "")
+            origin = (_INSTALLED or {}).get(source)
+            if name in BUILT_IN[kind]:
+                where = "built-in"
+            elif origin:
+                where = f"installed: {origin['package']}, {origin['file']}"
+            elif source in _LOADED:
+                where = f"plugin: {_LOADED[source]['file']}"
+            else:
+                where = getattr(_REGISTRY[kind][name], "__module__", "") or "plugin"
+            doc = _doc(_REGISTRY[kind][name]) or _MODULE_DOC.get(source, "")
+            lines.append(f"  {name:<14} {doc or '-'}  [{where}]")
         if not names(kind):
             lines.append("  (none registered)")
     return "\n".join(lines)

@@ -14,19 +14,27 @@ from mjx_space.plugins import get, register
 from mjx_space.room import sample_room
 from mjx_space.types import World
 
+
+def _rooms(key, spec):
+    """Procedural rooms in the run's look, seen by our ray-cast camera (`room.sample_room`, `camera.render`)."""
+    return sample_room(key, style=spec.style)
+
+
+def _ether(key, spec):
+    """A smooth random sensory field per room, read at the eye's (x, y): no pictures (`ether`)."""
+    return sample_ether(key, dim_s=3 * spec.resolution**2)
+
+
 ROOM = register("world", "room")(
     World(
-        sample=lambda key, spec: sample_room(key, style=spec.style),
+        sample=_rooms,
         sense=lambda room, pose, resolution: render(room, pose, resolution=resolution),
         # the camera branches on each object's kind: one room at a time
         batched=lambda spec: spec.style.objects != "replacement",
     )
 )
 ETHER = register("world", "ether")(
-    World(
-        sample=lambda key, spec: sample_ether(key, dim_s=3 * spec.resolution**2),
-        sense=lambda ether, pose, resolution: sense(ether, pose, resolution=resolution),
-    )
+    World(sample=_ether, sense=lambda ether, pose, resolution: sense(ether, pose, resolution=resolution))
 )
 
 

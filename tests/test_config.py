@@ -314,3 +314,13 @@ def test_an_experiment_extends_another(tmp_path):
         path.write_text("experiments:\n" + text)
         with pytest.raises(ConfigError, match=re.escape(needle)):
             load_config("a", path)
+
+
+def test_an_extends_cycle_is_the_error_of_its_experiments_only(tmp_path):
+    path = tmp_path / "e.yaml"
+    path.write_text("experiments:\n  a: {extends: b}\n  b: {extends: a}\n  c: {n_runs: 1, n_epochs: 1}\n")
+    assert load_config("c", path).n_runs == 1
+    with pytest.raises(ConfigError, match=r"not a cycle \(a -> b -> a\)"):
+        load_config("a", path)
+    with pytest.raises(ConfigError, match=r"no experiment 'd' \(available: a, b, c\)"):
+        load_config("d", path)

@@ -4,6 +4,7 @@ files, mypy checks a plugin against the protocols; bad plugins are refused."""
 import hashlib
 import importlib.util
 import json
+import subprocess
 import sys
 from pathlib import Path
 
@@ -397,3 +398,20 @@ def test_an_installed_plugin_that_cannot_import_is_one_line_naming_its_package(t
         == "error: installed plugin 'mylab' (mylab-plugins 0.3, entry point group mjx_space.plugins): cannot import"
         " mylab_plugins (ImportError: needs mylab-core); fix or uninstall that package"
     ), done.stderr
+
+
+def test_the_listing_shows_a_loaded_plugins_doc_and_its_file(tmp_path):
+    """`python -m mjx_space.plugins FILE`: a component of the file with its own docstring's first paragraph, one without
+    with the file's, each beside the file it came from (not the import machinery's module name)."""
+    plugin = tmp_path / "mine.py"
+    plugin.write_text(
+        '"""Measures of my lab:\nspread and more."""\nfrom mjx_space.plugins import register\n'
+        "@register('measure', 'bare')\ndef bare(h, p, m):\n    return {'bare': h.sum()}\n"
+        "@register('measure', 'told')\ndef told(h, p, m):\n    '''h's total.'''\n    return {'told': h.sum()}\n"
+    )
+    done = subprocess.run([sys.executable, "-m", "mjx_space.plugins", str(plugin)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    rows = {line.split()[0]: line for line in done.stdout.splitlines() if line.startswith("  ")}
+    assert "Measures of my lab: spread and more." in rows["bare"] and f"[plugin: {plugin}]" in rows["bare"]
+    assert "h's total." in rows["told"] and f"[plugin: {plugin}]" in rows["told"]
+    assert "Procedural rooms" in rows["room"] and "[built-in]" in rows["room"]
