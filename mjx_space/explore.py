@@ -10,6 +10,7 @@ import numpy as np
 from flax import struct
 
 from mjx_space.body import DEFAULT, N_MOTORS, Body, sensor_pose, sensor_position
+from mjx_space.builtin_worlds import world
 from mjx_space.checks import check_positive_int
 from mjx_space.choices import HOP_Z_MAX, MAX_GRID, MODES, QMC_POINTS, STATIC_BASES
 from mjx_space.plugins import get as get_component
@@ -18,7 +19,6 @@ from mjx_space.plugins import register
 from mjx_space.room import Style
 from mjx_space.scene import EYE_HEIGHT, SensorPose
 from mjx_space.types import HOP, Exploration, Moves
-from mjx_space.worlds import world
 
 
 def mode_index(mode: str | int) -> int:

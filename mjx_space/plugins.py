@@ -13,7 +13,7 @@ A plugin shipped as a pip package declares its module in the entry point group `
 components are found by name without a config listing it (`installed`), and results.json records the package.
 
 A config names its plugins under `plugins` and picks components by name (`network`, `modes`, `world`, `measures`).
-Today's components are registered the same way by the modules that define them (`model`, `explore`, `worlds`,
+Today's components are registered the same way by the modules that define them (`model`, `explore`, `builtin_worlds`,
 `measures`); their names are known here without importing them, so that `mjx_space.config` can validate a config without
 JAX. This module imports no JAX and nothing of the package but `choices`.
 
@@ -51,7 +51,7 @@ BUILT_IN = {
 _HOME = {
     "network": "mjx_space.model",
     "exploration": "mjx_space.explore",
-    "world": "mjx_space.worlds",
+    "world": "mjx_space.builtin_worlds",
     "measure": "mjx_space.measures",
 }
 _REGISTRY: dict[str, dict[str, Any]] = {kind: {} for kind in KINDS}

@@ -14,10 +14,10 @@ import jax
 import numpy as np
 
 from mjx_space import devices
+from mjx_space.builtin_worlds import world
 from mjx_space.config import Config
 from mjx_space.explore import Exploration
 from mjx_space.train import make_evaluate_sample, make_train
-from mjx_space.worlds import world
 
 
 def run_key(seed: int, run: int) -> jax.Array:

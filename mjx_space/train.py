@@ -21,6 +21,7 @@ import optax
 from flax import struct
 
 from mjx_space.body import Body, pose_embedding, sensor_position
+from mjx_space.builtin_worlds import world
 from mjx_space.config import Config
 from mjx_space.devices import precision_for
 from mjx_space.explore import Exploration, Transitions, explore_program, grid_poses, grid_positions, motor_sample
@@ -28,7 +29,6 @@ from mjx_space.measures import measure
 from mjx_space.metric import dissimilarity, explained, project_positions, singular_values
 from mjx_space.model import Network, scale_sensation
 from mjx_space.plugins import get as get_component
-from mjx_space.worlds import world
 
 
 @struct.dataclass

@@ -154,7 +154,7 @@ BAD = {
     ),
     "floaty.py": (
         "import jax.numpy as jnp\nfrom mjx_space.plugins import register\nfrom mjx_space.room import sample_room\nfrom"
-        " mjx_space.worlds import World\nregister('world', 'floaty')(World(lambda key, spec: sample_room(key), lambda"
+        " mjx_space.types import World\nregister('world', 'floaty')(World(lambda key, spec: sample_room(key), lambda"
         " env, pose, r: jnp.zeros(pose.xy.shape[:-1] + (r, r, 3))))\n"
     ),
     "fixed_net.py": (

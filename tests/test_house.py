@@ -34,12 +34,13 @@ def test_an_upward_import_breaks_the_contract(tmp_path):
     shutil.copy(ROOT / "pyproject.toml", copy / "pyproject.toml")
     config = copy / "mjx_space" / "config.py"
     config.write_text(
-        config.read_text() + "\n\ndef _world(name):\n    from mjx_space.worlds import world\n\n    return world(name)\n"
+        config.read_text()
+        + "\n\ndef _world(name):\n    from mjx_space.builtin_worlds import world\n\n    return world(name)\n"
     )
     env = {"PYTHONPATH": str(copy), "PATH": str(Path(sys.executable).parent)}
     r = subprocess.run([_tool("lint-imports"), "--no-cache"], cwd=copy, capture_output=True, text=True, env=env)
     assert r.returncode == 1, r.stdout[-2000:]
-    assert "mjx_space.config -> mjx_space.worlds" in r.stdout
+    assert "mjx_space.config -> mjx_space.builtin_worlds" in r.stdout
 
 
 def test_ruff_lint_and_format_are_clean():
