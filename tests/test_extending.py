@@ -379,7 +379,7 @@ def test_a_plugin_installed_as_a_package_is_found_by_its_entry_point_and_recorde
     listed = run("mjx_space.plugins")
     assert listed.returncode == 0, listed.stderr
     line = next(x for x in listed.stdout.splitlines() if x.split()[0] == "mylab_spread")
-    assert "from an installed package" in line and "[installed: mylab-plugins 0.3]" in line
+    assert "from an installed package" in line and "[installed: mylab-plugins 0.3, " in line
 
 
 def test_an_installed_plugin_that_cannot_import_is_one_line_naming_its_package(tmp_path):

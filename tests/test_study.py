@@ -184,13 +184,14 @@ def numbers(folder: Path) -> dict:
 
 
 @pytest.mark.slow
-def test_a_local_cluster_gives_the_local_runners_numbers_even_with_a_worker_killed(tmp_path):
+def test_a_local_cluster_gives_the_local_runners_numbers_even_with_a_worker_killed(tmp_path, capsys):
     """Two settings on a 127.0.0.1 LocalCluster of two single-device worker processes, each group of runs a task of its
     own and each setting's results a task after them; the worker of one setting's group is killed (SIGKILL) after its
     first checkpoint and its task resumes from the checkpoints on the replacement worker."""
     from distributed import Client
 
-    from mjx_space.study.cluster import local_cluster
+    from mjx_space.study.cluster import local_cluster, run_dask
+    from mjx_space.study.report import write
 
     path = study_file(tmp_path)
     local = run("demo", "--config", str(path), "--out", str(tmp_path / "local"), "--cpu-devices", "1", "--no-progress")
@@ -218,15 +219,14 @@ def test_a_local_cluster_gives_the_local_runners_numbers_even_with_a_worker_kill
 
             watcher = threading.Thread(target=kill_after_first_checkpoint, daemon=True)
             watcher.start()
-            out = run(
-                "demo", "--config", str(path), "--out", str(tmp_path / "dask"), "--dask", cluster.scheduler_address
-            )
+            study = spec.get_study("demo", path)  # in this process: the cluster's TLS credentials are its own
+            run_dask(study, tmp_path / "dask", list(study.settings), cluster)
+            write(study, tmp_path / "dask")
             watcher.join(5)
-            assert out.returncode == 0, out.stderr[-2000:]
     finally:
         cluster.close()
     assert killed, "the worker was never killed: the run finished before its first checkpoint was seen"
-    assert "one task per group of runs" in out.stderr
+    assert "one task per group of runs" in capsys.readouterr().err
     for label in ("default", "h4"):
         assert numbers(tmp_path / "dask" / label) == numbers(tmp_path / "local" / label), label
         groups = sorted(p.name for p in (tmp_path / "dask" / label / "checkpoints").glob("runs_group_*.json"))

@@ -47,10 +47,10 @@ def workers_per_host(client) -> int:
 
 
 def run_dask(
-    study: Study, folder: Path, labels: list[str], scheduler: str | None, n_workers: int | None = None
+    study: Study, folder: Path, labels: list[str], scheduler: str | LocalCluster | None, n_workers: int | None = None
 ) -> list[dict]:
-    """Each setting as a task of Dask's distributed scheduler; a task whose worker dies is run again (from the
-    checkpoints)."""
+    """Each setting as a task of Dask's distributed scheduler (at an address, on a cluster object of this process, or
+    on a local cluster started here); a task whose worker dies is run again (from the checkpoints)."""
     cluster = None if scheduler else local_cluster(n_workers)
     try:
         try:
