@@ -271,6 +271,13 @@ class Config(BaseModel):
     network: str = Field(
         "predictor", description="predictor or a registered network (the model that learns h and predicts s_t+1)"
     )
+    objective: str = Field(
+        "predict",
+        description=(
+            "predict or a registered objective (what the network is trained for: predict, the paper's; the controls "
+            "untrained, shuffled, motor_autoencoder, no_context: docs/controls.md)"
+        ),
+    )
     modes: Annotated[tuple[str, ...], BeforeValidator(_tuple)] = Field(
         MODES,
         min_length=1,
@@ -321,6 +328,12 @@ class Config(BaseModel):
     def _network(cls, network: str) -> str:
         _known("network", (network,))
         return network
+
+    @field_validator("objective")
+    @classmethod
+    def _objective(cls, objective: str) -> str:
+        _known("objective", (objective,))
+        return objective
 
     @field_validator("measures")
     @classmethod

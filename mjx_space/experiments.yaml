@@ -444,3 +444,32 @@ studies:
       - {measure: "dim_h_count@0.05", setting: [lift_h5, vertical_h5, flying_h5, jaco_h5], a: nominal, b: planar_h5/nominal, direction: greater}
       - {measure: "dim_h_count@0.2", setting: [lift_h5, vertical_h5, flying_h5, jaco_h5], a: nominal, b: planar_h5/nominal, direction: greater}
       - {measure: D10, setting: jaco, a: nominal, b: static, direction: at_most, margin: 1.25}
+
+  # What makes h spatial (docs/controls.md): the paper's predictor against four controls, each keeping the predictor's
+  # data, initial weights, optimiser, epochs and h = encode(m), and changing one thing (mjx_space/objectives.py):
+  # untrained (no training: D's chance level for this architecture and motor draw), shuffled (the targets s_t+1 permuted
+  # within each room, once per run), motor_autoencoder (h trained to give m back) and no_context (s_t+1 from h_t+1
+  # alone). Nominal, 20 paired runs at the paper's size, float32, seed 1 (runs the earlier studies never drew).
+  # Registered before its first run (this entry is in git first): the predictor's D0 is lower than each control's and
+  # its spatial RSA higher, eight claims in one Holm family. Directional claims: no margin, none to justify.
+  controls:
+    description: "What makes h spatial? The paper's predictor against four controls that change one thing each (no training, targets shuffled within each room, a motor autoencoder, no current sensation); nominal, 20 paired runs at the paper's size."
+    baseline: {experiment: paper, set: {modes: [nominal], precision: float32}}
+    runs: 20
+    seed: 1
+    figure: [D0, rsa, cka, anisotropy]
+    settings:
+      untrained: {objective: untrained}
+      predict: {}
+      shuffled: {objective: shuffled}
+      motor_autoencoder: {objective: motor_autoencoder}
+      no_context: {objective: no_context}
+    claims:
+      - {measure: D0, setting: [untrained, shuffled, motor_autoencoder, no_context], a: nominal, b: predict/nominal, direction: greater, text: "the predictor's D0 lower than each control's"}
+      - {measure: rsa, setting: [untrained, shuffled, motor_autoencoder, no_context], a: nominal, b: predict/nominal, direction: less, text: "the predictor's spatial RSA higher than each control's"}
+    explore:
+      - {measure: D10, setting: [untrained, shuffled, motor_autoencoder, no_context], a: nominal, b: predict/nominal, direction: greater}
+      - {measure: cka, setting: [untrained, shuffled, motor_autoencoder, no_context], a: nominal, b: predict/nominal, direction: less}
+      - {measure: dcor, setting: [untrained, shuffled, motor_autoencoder, no_context], a: nominal, b: predict/nominal, direction: less}
+      - {measure: probe_r2, setting: [untrained, shuffled, motor_autoencoder, no_context], a: nominal, b: predict/nominal, direction: less}
+      - {measure: anisotropy, setting: [untrained, shuffled, motor_autoencoder, no_context], a: nominal, b: predict/nominal, direction: differs}

@@ -38,21 +38,23 @@ from typing import TYPE_CHECKING, Any, Literal, TypeVar, overload
 from mjx_space.choices import first_line
 
 if TYPE_CHECKING:
-    from mjx_space.types import ExplorationFn, MeasureFn, Network, World
+    from mjx_space.types import ExplorationFn, MeasureFn, Network, Objective, World
 
 GROUP = "mjx_space.plugins"
-KINDS = ("network", "exploration", "world", "measure")
+KINDS = ("network", "exploration", "world", "measure", "objective")
 BUILT_IN = {
     "network": ("predictor",),
     "exploration": ("nominal", "static", "dynamic"),
     "world": ("room", "ether"),
     "measure": (),
+    "objective": ("predict", "untrained", "shuffled", "motor_autoencoder", "no_context"),
 }
 _HOME = {
     "network": "mjx_space.model",
     "exploration": "mjx_space.explore",
     "world": "mjx_space.builtin_worlds",
     "measure": "mjx_space.measures",
+    "objective": "mjx_space.objectives",
 }
 _REGISTRY: dict[str, dict[str, Any]] = {kind: {} for kind in KINDS}
 _LOADED: dict[str, dict[str, str]] = {}
@@ -66,6 +68,7 @@ M = TypeVar("M", bound="MeasureFn")
 E = TypeVar("E", bound="ExplorationFn")
 N = TypeVar("N", bound="Network")
 W = TypeVar("W", bound="World")
+J = TypeVar("J", bound="Objective")
 
 
 class PluginError(ValueError):
@@ -80,6 +83,8 @@ def register(kind: Literal["exploration"], name: str) -> Callable[[E], E]: ...
 def register(kind: Literal["network"], name: str) -> Callable[[N], N]: ...
 @overload
 def register(kind: Literal["world"], name: str) -> Callable[[W], W]: ...
+@overload
+def register(kind: Literal["objective"], name: str) -> Callable[[J], J]: ...
 @overload
 def register(kind: str, name: str) -> Callable[[Any], Any]: ...
 
@@ -214,7 +219,9 @@ def records(plugins: tuple[str, ...], chosen: tuple[tuple[str, str], ...] = ()) 
 
 def _doc(component: Any) -> str:
     """A component's summary: its own docstring's first paragraph on one line, or its function's (a partial's, a
-    Network's make, a World's sample or sense), else its class's description."""
+    Network's make, a World's sample or sense), an Objective's doc, else its class's description."""
+    if isinstance(getattr(component, "doc", None), str) and component.doc:
+        return " ".join(component.doc.split())
     for obj in (
         getattr(component, "func", None),
         component,

@@ -21,7 +21,8 @@ from mjx_space.measures import measure
 from mjx_space.plugins import get
 from mjx_space.results import DIMS, METRICS, POSE_METRICS, SHARES
 from mjx_space.room import HALF_SIZE
-from mjx_space.types import HOP, Exploration, Moves, Network, SensorPose, World
+from mjx_space.train import make_train
+from mjx_space.types import HOP, Exploration, Moves, Network, Objective, SensorPose, World
 
 SHAPE = jax.ShapeDtypeStruct
 
@@ -131,6 +132,16 @@ def check(cfg: Config) -> None:
     _expect(f"network '{cfg.network}': encode (the {n_grid:,} grid states)", h, (n_grid, cfg.dim_h), "float")
     pred = _trace(f"network '{cfg.network}' {at_b}", lambda p, x, y: model.apply(p, x, y, x), params, m, ss)
     _expect(f"network '{cfg.network}': its prediction of s_t+1 {at_b}", pred, (b, dim_s), "float")
+    objective = get("objective", cfg.objective)
+    if not isinstance(objective, Objective):
+        raise ConfigError(
+            f"objective '{cfg.objective}': registered a {type(objective).__name__}, "
+            "expected a mjx_space.types.Objective"
+        )
+    parts = make_train(cfg).parts
+    state = _trace(f"objective '{cfg.objective}': init", lambda k: parts.init(jax.random.wrap_key_data(k)), key)
+    loss = _trace(f"objective '{cfg.objective}': loss {at_b}", parts.loss, state.params, m, ss, m, ss)
+    _expect(f"objective '{cfg.objective}': loss {at_b}", loss, (), "float")
     taken = set(METRICS + POSE_METRICS + SHARES + DIMS) | {"final_loss", "run", "mode"}
     for name in cfg.measures:
         out = _trace(

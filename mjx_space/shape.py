@@ -17,6 +17,8 @@ from mjx_space.files import atomic_write, npz_bytes
 from mjx_space.intrinsic import estimate
 from mjx_space.metric import dissimilarity
 from mjx_space.results import DIM_SHARE
+from mjx_space.similarity import MEASURES as SIMILARITY
+from mjx_space.similarity import of_embedding as similarity_of
 
 DEGREE = 3
 FAITHFUL = 5  # the degree of the polynomial in p that tells whether h is a function of the sensor's position at all
@@ -38,7 +40,9 @@ MEASURES = {
         for x in ("h", "p")
     },
     "probe_r2": "R^2 of p decoded from h by ridge regression, fitted on one half of the grid, scored on the other",
+    **SIMILARITY,
 }
+NEWEST = "cka"  # a measure every shape file written by this version holds: one without it is computed again
 RIDGE = 1e-3  # the probe's ridge penalty, on h standardised
 
 
@@ -161,21 +165,22 @@ def of_embedding(h: np.ndarray, p: np.ndarray, m: np.ndarray, sample_h: np.ndarr
 
     h, p, m = (np.asarray(x, np.float64) for x in (h, p, m))
     out = {"directions": directions(h, p), **split(h, p), **wrap(h, p, m), "probe_r2": probe(h, p)}
+    out |= similarity_of(h, p)
     if sample_h is not None:
         out |= {f"id_{k}_h": v for k, v in estimate(sample_h).items()}
     return out
 
 
 def of_sweep(folder: Path, modes: tuple[str, ...]) -> dict[str, dict[str, dict]] | None:
-    """{run: {mode: of_embedding(...)}} of a sweep's folder: as written before (FILE, or LEGACY without the probe and
-    the sample), else from its checkpoints' embeddings, then written to FILE; None where it has neither."""
+    """{run: {mode: of_embedding(...)}} of a sweep's folder: as written before (FILE, or LEGACY, holding NEWEST), else
+    from its checkpoints' embeddings or RUNS_H, then written to FILE; None where it has neither."""
 
     folder = Path(folder)
     runs = embeddings(folder)
     for name in (FILE, LEGACY):
         if (folder / name).exists():
             found = json.loads((folder / name).read_text())
-            if not runs or all("probe_r2" in by_mode for run in found.values() for by_mode in run.values()):
+            if not runs or all(NEWEST in by_mode for run in found.values() for by_mode in run.values()):
                 return found
     if not runs:
         return None

@@ -28,7 +28,9 @@ from mjx_space.explore import Exploration, Transitions, explore_program, grid_po
 from mjx_space.measures import measure
 from mjx_space.metric import dissimilarity, explained, project_positions, singular_values
 from mjx_space.model import Network, scale_sensation
+from mjx_space.objectives import PREDICT, mse
 from mjx_space.plugins import get as get_component
+from mjx_space.types import Apply, Batch, Objective
 
 
 @struct.dataclass
@@ -75,6 +77,16 @@ def network_of(cfg: Config) -> Network:
     return get_component("network", cfg.network)
 
 
+def objective_of(cfg: Config) -> Objective:
+    """The objective a Config picks (registered by name)."""
+    return get_component("objective", cfg.objective)
+
+
+def network_params(cfg: Config, params: Any) -> Any:
+    """The network's parameters within a run's: all of them, or those beside the objective's head."""
+    return params["net"] if objective_of(cfg).head is not None else params
+
+
 def make_evaluate(cfg: Config) -> Callable:
     """The evaluation: h of the motor grid (float32 products whatever trained it) against the true positions."""
     body = Body.of(cfg)
@@ -95,6 +107,7 @@ def make_evaluate(cfg: Config) -> Callable:
         With a turning camera also against the egocentric configuration (x, y, r cos yaw, r sin yaw): D0_pose, D10_pose,
         profile_pose; the share of h's variance linear in the position and in the configuration (r2_position, r2_pose),
         and the grid's yaws."""
+        params = network_params(cfg, params)
         h = exact.apply(params, grid_m, method="encode")
         profile = dissimilarity(h, grid_p, alphas)  # alphas run from 0 to 10: D0 and D10 are its ends
         pose, extra = {}, {}
@@ -153,6 +166,7 @@ def make_evaluate_sample(cfg: Config) -> Callable:
     sample_p = sensor_position(sample_m, jnp.zeros(2), body)
 
     def evaluate_sample(params) -> dict[str, jax.Array]:
+        params = network_params(cfg, params)
         encode = lambda m: exact.apply(params, m, method="encode")  # noqa: E731
         return {
             "sample_h": encode(sample_m),
@@ -182,10 +196,16 @@ def make_train(cfg: Config) -> Train:
     evaluate = make_evaluate(cfg)
     exploration = Exploration.of(cfg)
 
+    objective = objective_of(cfg)
+    head = objective.head(cfg, body, dim_s, precision_for(cfg.precision)) if objective.head is not None else None
+
     def init(key: jax.Array) -> TrainState:
+        """The network's initial weights from key (the objective's head, if any, from a key of its own beside them)."""
         k_init, k_train = jax.random.split(key)
         m = jnp.zeros((1, body.n_motors))
         params = model.init(k_init, m, jnp.zeros((1, dim_s)), m)
+        if head is not None:
+            params = {"net": params, "head": head.init(jax.random.fold_in(k_init, 1), jnp.zeros((1, cfg.dim_h)))}
         return TrainState(params, tx.init(params), jnp.int32(0), k_train)
 
     def start(key: jax.Array) -> TrainState:
@@ -193,11 +213,22 @@ def make_train(cfg: Config) -> Train:
         state = init(jax.random.fold_in(key, 1))
         return jax.tree.map(lambda x: jnp.broadcast_to(x, (len(cfg.modes),) + x.shape), state)
 
+    error = network.loss if network.loss is not None else mse
+
+    def bound(params) -> Apply:
+        """The network (and the objective's head) bound to a run's parameters, as an objective's loss calls them."""
+        net = params["net"] if head is not None else params
+        return Apply(
+            predict=lambda m_t, s_t, m_tp1: model.apply(net, m_t, s_t, m_tp1),
+            encode=lambda m: model.apply(net, m, method="encode"),
+            head=(lambda h: head.apply(params["head"], h)) if head is not None else None,
+            error=error,
+        )
+
     def loss_fn(params, m_t, s_t, m_tp1, s_tp1):
-        """The network's loss (the mean squared error unless it brings its own) of the predicted s_t+1 on one batch,
-        sensations scaled."""
-        pred = model.apply(params, m_t, s_t, m_tp1)
-        return network.loss(pred, s_tp1) if network.loss is not None else jnp.mean((pred - s_tp1) ** 2)
+        """The objective's loss on one batch, sensations scaled (the paper's: the network's loss, the mean squared
+        error unless it brings its own, of the predicted s_t+1)."""
+        return (objective.loss or PREDICT.loss)(bound(params), Batch(m_t, s_t, m_tp1, s_tp1))
 
     noisy = cfg.noise_motor > 0 or cfg.noise_sensor > 0
 
@@ -243,13 +274,24 @@ def make_train(cfg: Config) -> Train:
         )
         return state.replace(params=params, opt_state=opt_state, epoch=state.epoch + 1), jnp.mean(losses)
 
+    def still(state: TrainState, data: Transitions) -> tuple[TrainState, jax.Array]:
+        """An epoch of an objective that does not train: the weights kept, the prediction's loss on its first batch."""
+        loss = PREDICT.loss(bound(state.params), Batch(*batch(data, batches(state)[0], None)))
+        return state.replace(epoch=state.epoch + 1), loss
+
     def chunk(state: TrainState, data: Transitions, n_epochs: int) -> tuple[TrainState, jax.Array]:
         """n_epochs more epochs; the mean training loss of each."""
-        return jax.lax.scan(lambda s, _: epoch(s, data), state, None, length=n_epochs)
+        step = epoch if objective.loss is not None else still
+        return jax.lax.scan(lambda s, _: step(s, data), state, None, length=n_epochs)
 
     def data(key: jax.Array) -> Transitions:
-        """A run's transitions for every mode of cfg: (n_modes, N, ...)."""
-        return explore_program(jax.random.fold_in(key, 0), exploration)[1]
+        """A run's transitions for every mode of cfg: (n_modes, N, ...), as the objective prepares them (one key for
+        every mode, so that the modes stay paired)."""
+        out = explore_program(jax.random.fold_in(key, 0), exploration)[1]
+        if objective.prepare is None:
+            return out
+        k = jax.random.fold_in(key, 2)
+        return jax.vmap(lambda d: objective.prepare(k, d, cfg.n_rooms))(out)
 
     def experiment(key: jax.Array) -> tuple[jax.Array, dict[str, jax.Array]]:
         """One whole run, pure in its key: data, training of every mode, metrics. Returns (losses, metrics)."""

@@ -23,6 +23,8 @@ from mjx_space.scene import SensorPose
 
 __all__ = [
     "HOP",
+    "Apply",
+    "Batch",
     "Body",
     "Exploration",
     "ExplorationFn",
@@ -31,6 +33,7 @@ __all__ = [
     "Network",
     "NetworkBase",
     "NetworkModule",
+    "Objective",
     "SampleFn",
     "SenseFn",
     "SensorPose",
@@ -176,3 +179,43 @@ class World(NamedTuple):
     def dim_s(self, resolution: int) -> int:
         """A sensation's values: channels x resolution^2."""
         return self.channels * resolution**2
+
+
+class Batch(NamedTuple):
+    """One batch a run trains on: motor states (N, n_motors) and sensations scaled to [-1, 1] (N, dim_s), at t and
+    t+1."""
+
+    m_t: jax.Array
+    s_t: jax.Array
+    m_tp1: jax.Array
+    s_tp1: jax.Array
+
+
+class Apply(NamedTuple):
+    """What an objective's loss may call, bound to the parameters being trained: the network's prediction
+    predict(m_t, s_t, m_tp1) -> s_t+1, its encode(m) -> h, the objective's head(h) (None without one), and
+    error(prediction, target) -> scalar (the network's loss, else the mean squared error)."""
+
+    predict: Callable[[jax.Array, jax.Array, jax.Array], jax.Array]
+    encode: Callable[[jax.Array], jax.Array]
+    head: Callable[[jax.Array], jax.Array] | None
+    error: Callable[[jax.Array, jax.Array], jax.Array]
+
+
+class Objective(NamedTuple):
+    """What a run trains its network to do, registered by name (`plugins.register("objective", NAME)`), picked by
+    `objective`: the hook of the controls, which change the data or the objective and keep the network, the motor
+    draws, the initial weights and h = encode(m) as the metric reads it.
+
+    loss(apply, batch) -> scalar, minimised by Adam over the network's parameters and the head's (an `Apply`, a
+    `Batch`); None: no training at all, the run's start(key) is evaluated as it is (the losses recorded are the
+    prediction's on each epoch's first batch). prepare(key, data, n_rooms) -> data: applied once to one mode's
+    transitions (`explore.Transitions`, the rooms in blocks of n_transitions) before training, pure in key.
+    head(cfg, body, dim_s, precision) -> a Flax module on h (N, dim_h), trained beside the network and drawn from a
+    key of its own, so that the network's initial weights stay those of the paired run. doc: its line in
+    `python -m mjx_space.plugins`."""
+
+    loss: Callable[[Apply, Batch], jax.Array] | None
+    prepare: Callable[[jax.Array, Any, int], Any] | None = None
+    head: Callable[[Any, Body, int, str], nn.Module] | None = None
+    doc: str = ""

@@ -1,0 +1,119 @@
+"""The controls' objectives on toy runs: each changes the one thing it names and keeps the rest of the paired run."""
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from mjx_space.config import make_config
+from mjx_space.objectives import shuffle_targets
+from mjx_space.plugins import listing, names
+from mjx_space.train import make_train, network_params
+
+TOY = dict(
+    n_runs=1,
+    n_rooms=2,
+    n_transitions=128,
+    n_epochs=2,
+    batch_size=64,
+    modes=["nominal", "static"],
+    resolution=4,
+    grid_n=4,
+    chunk_epochs=1,
+)
+
+
+def toy(objective: str):
+    return make_train(make_config(TOY | {"objective": objective}))
+
+
+def leaves_equal(a, b) -> bool:
+    return all(np.array_equal(x, y) for x, y in zip(jax.tree.leaves(a), jax.tree.leaves(b), strict=True))
+
+
+def test_every_control_is_listed_with_its_doc():
+    out = listing()
+    for name in ("predict", "untrained", "shuffled", "motor_autoencoder", "no_context"):
+        assert name in names("objective")
+        line = next(x for x in out.splitlines() if x.strip().startswith(name))
+        assert len(line.split(None, 1)[1]) > 20, line
+
+
+def test_unknown_objective_is_refused():
+    with pytest.raises(Exception, match="no objective named 'predicts'"):
+        make_config(TOY | {"objective": "predicts"})
+
+
+def test_untrained_keeps_the_paired_runs_initial_weights():
+    key = jax.random.key(3)
+    t, p = toy("untrained"), toy("predict")
+    start = t.start(key)
+    assert leaves_equal(start.params, p.start(key).params)
+    data = t.data(key)
+    state, losses = jax.vmap(t.chunk, in_axes=(0, 0, None))(start, data, 2)
+    assert leaves_equal(state.params, start.params)
+    assert np.all(np.asarray(state.epoch) == 2)
+    # the loss recorded is the prediction's error of the untouched network on the epoch's first batch
+    idx = t.parts.batches(jax.tree.map(lambda x: x[0], start))[0]
+    first = jax.tree.map(lambda x: x[0], data)
+    b = t.parts.batch(first, idx, None)
+    pred = p.parts.model.apply(jax.tree.map(lambda x: x[0], start.params), *b[:3])
+    expected = np.mean((np.asarray(pred) - np.asarray(b[3])) ** 2)
+    assert float(np.asarray(losses)[0, 0]) == pytest.approx(float(expected), rel=1e-5)
+
+
+def test_shuffled_permutes_the_targets_within_each_room_once_per_run():
+    key = jax.random.key(5)
+    plain, shuffled = toy("predict").data(key), toy("shuffled").data(key)
+    again = toy("shuffled").data(key)
+    assert np.array_equal(shuffled.s_tp1, again.s_tp1)  # drawn from the run's key: the same for every epoch
+    for f in ("m_t", "s_t", "m_tp1", "p_t", "p_tp1"):
+        assert np.array_equal(getattr(plain, f), getattr(shuffled, f)), f
+    n = TOY["n_transitions"]
+    a, b = np.asarray(plain.s_tp1), np.asarray(shuffled.s_tp1)
+    for mode in range(a.shape[0]):
+        for room in range(TOY["n_rooms"]):
+            rows = slice(room * n, (room + 1) * n)
+            before = sorted(map(bytes, a[mode, rows]))
+            assert sorted(map(bytes, b[mode, rows])) == before  # the same targets, within the room
+    moved = np.mean(np.any(a != b, axis=-1))
+    assert moved > 0.9  # a permutation of 128 leaves about one row in place
+
+
+def test_shuffle_targets_against_numpy():
+    n_rooms, n = 3, 5
+    s = jnp.arange(n_rooms * n)[:, None] * jnp.ones((1, 2), jnp.int32)
+    fake = toy("predict").data(jax.random.key(0))
+    one = jax.tree.map(lambda x: x[0], fake)
+    one = one.replace(s_tp1=s)
+    out = np.asarray(shuffle_targets(jax.random.key(1), one, n_rooms).s_tp1[:, 0])
+    for r in range(n_rooms):
+        assert sorted(out[r * n : (r + 1) * n]) == list(range(r * n, (r + 1) * n))
+
+
+def test_motor_autoencoder_learns_to_give_m_back_and_starts_from_the_paired_weights():
+    key = jax.random.key(7)
+    t, p = toy("motor_autoencoder"), toy("predict")
+    start = t.start(key)
+    cfg = make_config(TOY | {"objective": "motor_autoencoder"})
+    assert leaves_equal(network_params(cfg, start.params), p.start(key).params)
+    data = t.data(key)
+    state, losses = jax.vmap(t.chunk, in_axes=(0, 0, None))(start, data, 2)
+    losses = np.asarray(losses)
+    assert np.all(losses[:, -1] < losses[:, 0])
+    # after more epochs, m comes back better than its mean does (the variance of uniform [-1, 1] motors is 1/3)
+    state, losses = jax.vmap(t.chunk, in_axes=(0, 0, None))(state, data, 20)
+    assert np.all(np.asarray(losses)[:, -1] < 0.5 / 3)
+
+
+def test_no_context_ignores_the_current_motor_state_and_sensation():
+    t = toy("no_context")
+    key = jax.random.key(9)
+    params = jax.tree.map(lambda x: x[0], t.start(key).params)
+    data = jax.tree.map(lambda x: x[0], t.data(key))
+    m_t, s_t, m_tp1, s_tp1 = t.parts.batch(data, jnp.arange(64), None)
+    a = t.parts.loss(params, m_t, s_t, m_tp1, s_tp1)
+    b = t.parts.loss(params, -m_t, jnp.flip(s_t, 0), m_tp1, s_tp1)
+    assert float(a) == float(b)
+    predict = toy("predict").parts.loss(params, m_t, s_t, m_tp1, s_tp1)
+    assert float(predict) != float(a)
