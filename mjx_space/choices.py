@@ -24,6 +24,7 @@ WORLD_KEYS = (
     "objects",
     "room_seed",
     "world",
+    "warp",
 )  # what a schedule's phase may change
 
 ENCODER_HIDDEN = (150, 100, 50)  # the reference's hidden widths, m -> h
@@ -33,6 +34,7 @@ MAX_GRID = 50_000  # evaluation grid states of a lattice: the metric's pairs gro
 QMC_POINTS = 4096  # beyond MAX_GRID, the grid is this many scrambled Sobol' points (a power of 2)
 LIFT_MAX = 0.4  # metres: a lift keeps the sensor between the objects' tops (0.9 m) and the walls' (2 m) around 1.6 m
 HOP_Z_MAX = 0.4  # metres: as the lift, for a flying base's heights
+WARP_MAX = 6.3  # radians: the warp's turn at the room's centre, up to a full turn (mjx_space.warp)
 
 
 # The commands' exit codes (sweep, study): 0 done; a bug or a plugin's failure, a bad input, a NaN, a failed write.

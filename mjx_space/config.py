@@ -32,6 +32,7 @@ from mjx_space.choices import (  # noqa: F401  (the choices and ConfigError: thi
     QMC_POINTS,
     SHADINGS,
     STATIC_BASES,
+    WARP_MAX,
     WORLD_KEYS,
     WORLDS,
     ConfigError,
@@ -266,6 +267,15 @@ class Config(BaseModel):
         description=(
             "room, ether or a registered world (room: rendered rooms; ether: a smooth random sensory field per "
             "room, no pictures)"
+        ),
+    )
+    warp: Number = Field(
+        0.0,
+        ge=0,
+        le=WARP_MAX,
+        description=(
+            f"radians in [0, {WARP_MAX}] (the sensor senses at W(x): the room turned about its centre by this angle "
+            "there, less towards the walls; 0: no warp; docs/controls.md)"
         ),
     )
     network: str = Field(

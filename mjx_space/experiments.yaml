@@ -473,3 +473,32 @@ studies:
       - {measure: dcor, setting: [untrained, shuffled, motor_autoencoder, no_context], a: nominal, b: predict/nominal, direction: less}
       - {measure: probe_r2, setting: [untrained, shuffled, motor_autoencoder, no_context], a: nominal, b: predict/nominal, direction: less}
       - {measure: anisotropy, setting: [untrained, shuffled, motor_autoencoder, no_context], a: nominal, b: predict/nominal, direction: differs}
+
+  # A world that can refute the claim (docs/controls.md): the sensor senses at W(x), x its position in the room, W a
+  # swirl of the room about its centre (warp: 3 radians there, less towards the walls; mjx_space/warp.py), chosen so
+  # that D0(W(p), p) on the grid is 0.044, 6.6 x the trained D0 (0.0067): if h encodes the space the agent moves in, it
+  # stays affine in p; if it encodes its sensations' geometry, it follows W. The room and the ether, with and without
+  # the warp; nominal, 20 paired runs at the paper's size, float32, seed 1. Registered before its first run (this
+  # entry is in git first), one Holm family: in each warped world, nominal's D0 of h against p is lower than its D0
+  # against W(p), the same runs' two measures paired (the paper's prediction). Static (its base never moves: W(p) and
+  # p are then equally good coordinates of what it senses) is explored, as are the warp's costs.
+  warp:
+    description: "Does h encode space or the sensations' geometry? The world sensed at a swirl W(x) of the sensor's position x; the room and the ether with and without it; nominal (and static where warped), 20 paired runs at the paper's size."
+    baseline: {experiment: paper, set: {modes: [nominal], precision: float32}}
+    runs: 20
+    seed: 1
+    figure: [D0, D0_warp, rsa, anisotropy]
+    settings:
+      room: {}
+      room_warp: {warp: 3.0, modes: [nominal, static]}
+      ether: {world: ether}
+      ether_warp: {world: ether, warp: 3.0, modes: [nominal, static]}
+    claims:
+      - {measure: D0, measure_b: D0_warp, setting: [room_warp, ether_warp], a: nominal, b: nominal, direction: less, text: "h affine in p rather than in W(p)"}
+    explore:
+      - {measure: D0, measure_b: D0_warp, setting: [room_warp, ether_warp], a: static, b: static, direction: differs}
+      - {measure: D10, measure_b: D10_warp, setting: [room_warp, ether_warp], a: nominal, b: nominal, direction: less}
+      - {measure: D0, setting: room_warp, a: nominal, b: room/nominal, direction: differs}
+      - {measure: D0, setting: ether_warp, a: nominal, b: ether/nominal, direction: differs}
+      - {measure: rsa, setting: room_warp, a: nominal, b: room/nominal, direction: differs}
+      - {measure: rsa, setting: ether_warp, a: nominal, b: ether/nominal, direction: differs}

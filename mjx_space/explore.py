@@ -19,6 +19,7 @@ from mjx_space.plugins import register
 from mjx_space.room import Style
 from mjx_space.scene import EYE_HEIGHT, SensorPose
 from mjx_space.types import HOP, Exploration, Moves
+from mjx_space.warp import swirl
 
 
 def mode_index(mode: str | int) -> int:
@@ -137,7 +138,8 @@ for _index, _name in enumerate(MODES):
 def sense_moves(moves: Moves, env, spec: Exploration) -> Transitions:
     """The transitions of one room's moves: the body's sensor poses (MJX), what the world senses from them, the truth.
 
-    With a turning camera, the base's turn rotates the arm's pose; with a flying base its height lifts the eye.
+    With a turning camera, the base's turn rotates the arm's pose; with a flying base its height lifts the eye; with a
+    warp the world is sensed at W(eye) (`mjx_space.warp`), the truth left as it is.
     """
     body, n = spec.body, moves.m.shape[1]
     m, base = moves.m, moves.base
@@ -157,6 +159,8 @@ def sense_moves(moves: Moves, env, spec: Exploration) -> Transitions:
         eye = SensorPose(p[..., :2] + base[..., :2], p[..., 2] if body.dim_p == 3 else None, None)
     if base.shape[-1] == 3:
         eye = eye._replace(z=(EYE_HEIGHT if eye.z is None else eye.z) + base[..., 2])
+    if spec.warp:
+        eye = eye._replace(xy=swirl(eye.xy, spec.warp))
     s = world(spec.world).sense(env, eye, spec.resolution).reshape(2, n, -1)
     return Transitions(m[0], s[0], m[1], s[1], p[0], p[1], base[0], base[1], yaw[0], yaw[1], turn[0], turn[1])
 

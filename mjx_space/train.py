@@ -31,6 +31,7 @@ from mjx_space.model import Network, scale_sensation
 from mjx_space.objectives import PREDICT, mse
 from mjx_space.plugins import get as get_component
 from mjx_space.types import Apply, Batch, Objective
+from mjx_space.warp import warp_positions
 
 
 @struct.dataclass
@@ -104,9 +105,9 @@ def make_evaluate(cfg: Config) -> Callable:
         """h on the motor grid against the true positions: D0, D10, the profile, singular values (of h, p, the first
         layer's weights on h); h, A p + b and the grid.
 
-        With a turning camera also against the egocentric configuration (x, y, r cos yaw, r sin yaw): D0_pose, D10_pose,
-        profile_pose; the share of h's variance linear in the position and in the configuration (r2_position, r2_pose),
-        and the grid's yaws."""
+        With a warp, D0_warp and D10_warp against W(p) (measures of their own). With a turning camera also against
+        the egocentric configuration (x, y, r cos yaw, r sin yaw): D0_pose, D10_pose, profile_pose; the share of h's
+        variance linear in the position and in the configuration (r2_position, r2_pose), and the grid's yaws."""
         params = network_params(cfg, params)
         h = exact.apply(params, grid_m, method="encode")
         profile = dissimilarity(h, grid_p, alphas)  # alphas run from 0 to 10: D0 and D10 are its ends
@@ -121,6 +122,9 @@ def make_evaluate(cfg: Config) -> Callable:
             extra["measures"] = {
                 k: jnp.asarray(v, jnp.float32) for f in measures for k, v in f(h, grid_p, grid_m).items()
             }
+        if cfg.warp:
+            warped = dissimilarity(h, warp_positions(grid_p, cfg.warp), alphas)
+            extra["measures"] = extra.get("measures", {}) | {"D0_warp": warped[0], "D10_warp": warped[-1]}
         if body.turns:
             profile_pose = dissimilarity(h, grid_c, alphas)
             pose = {

@@ -62,6 +62,7 @@ class Exploration:
     turn_base: bool = True
     hop_z: float = 0.0
     room_seed: int = 0
+    warp: float = 0.0
 
     @classmethod
     def of(cls, cfg: Any) -> Exploration:
@@ -78,6 +79,7 @@ class Exploration:
             bool(cfg.turn_base),
             float(cfg.hop_z),
             int(cfg.room_seed),
+            float(cfg.warp),
         )
 
 

@@ -167,3 +167,27 @@ def test_a_study_names_only_known_tables_and_measures_for_its_figure(tmp_path):
         with pytest.raises(ConfigError, match=needle):
             spec.get_study("demo", path)
     assert study_tables.INTRO.keys() == spec.TABLES.keys()
+
+
+def test_a_claim_between_two_measures_of_one_side_pairs_them_run_by_run(tmp_path):
+    """measure_b reads side b's values of another measure: D0 against D10 of the same runs, numpy's sign and ranks."""
+    from scipy.stats import wilcoxon
+
+    runs = {"defaults": synthetic(0.0, True, 0)}
+    claim = {"measure": "D10", "measure_b": "D0", "a": "defaults/nominal", "b": "defaults/nominal", "direction": "less"}
+    out = study_folder(tmp_path, runs, [claim])
+    (test,) = out.report["claims"]
+    assert test["label"] == "D10 defaults/nominal < D0 defaults/nominal"
+    assert test["measure_b"] == "D0"
+    d0 = np.array([r["D0"] for r in runs["defaults"] if r["mode"] == "nominal"])
+    d10 = np.array([r["D10"] for r in runs["defaults"] if r["mode"] == "nominal"])
+    assert test["p"] == pytest.approx(wilcoxon(d10 - d0, alternative="less").pvalue)
+    plain = dict(claim)
+    plain.pop("measure_b")
+    for name, bad, needle in (
+        ("again", plain, "compares a side with itself"),
+        ("third", claim | {"measure_b": "D0_nowhere"}, "unknown measure 'D0_nowhere'"),
+    ):
+        (tmp_path / name).mkdir()
+        with pytest.raises(Exception, match=needle):
+            study_folder(tmp_path / name, runs, [bad])

@@ -54,7 +54,7 @@ def test_claim(data: StudyData, c: Claim) -> dict:
     out = {"label": c.label, **c.as_dict(), **({"why": c.why} if c.why else {})}
     if c.a[0] not in data.settings or c.b[0] not in data.settings:
         return out | {"runs": [], "pairs": 0, "n": 0, "p": None, "testable": False, "smallest_p": 1.0, "missing": True}
-    a, b = side_values(data, c.a, c.measure), side_values(data, c.b, c.measure)
+    a, b = side_values(data, c.a, c.measure), side_values(data, c.b, c.measure_of_b)
     runs = sorted(r for r in set(a) & set(b) if np.isfinite(a[r]) and np.isfinite(b[r]))
     out["runs"] = runs
     if len(runs) < 1:

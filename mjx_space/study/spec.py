@@ -39,6 +39,7 @@ from mjx_space.lifetime import MEASURES as SWITCH_MEASURES
 from mjx_space.measures import measure
 from mjx_space.results import DIMS, METRICS, POSE_METRICS, SHARES
 from mjx_space.shape import MEASURES
+from mjx_space.warp import MEASURES as WARP_MEASURES
 
 RECORDED = METRICS + DIMS + ("final_loss",)
 DERIVED = {
@@ -56,7 +57,7 @@ TABLES = {
     "height": "how the median run's h holds the sensor's height (a 3-D p)",
 }
 FIGURE = ("D0", "D10")  # runs.png's measures unless a study's figure: names others
-CLAIM_KEYS = ("measure", "a", "b", "direction", "margin", "bounds", "why", "setting", "text")
+CLAIM_KEYS = ("measure", "measure_b", "a", "b", "direction", "margin", "bounds", "why", "setting", "text")
 
 
 @dataclass(frozen=True)
@@ -71,6 +72,12 @@ class Claim:
     text: str = ""
     bounds: tuple[float, float] | None = None  # direction equivalent: a / b inside (low, high)
     why: str = field(default="", compare=False)  # why the margin or bounds are that size: outside the hash
+    measure_b: str | None = None  # side b's measure, where it is another than side a's (the same runs, two measures)
+
+    @property
+    def measure_of_b(self) -> str:
+        """The measure read on side b."""
+        return self.measure_b or self.measure
 
     @property
     def label(self) -> str:
@@ -81,18 +88,23 @@ class Claim:
             rel = f"<= {self.margin:g} x"
         else:
             rel = {"less": "<", "greater": ">", "differs": "vs"}[self.direction]
-        return f"{self.measure} {'/'.join(self.a)} {rel} {'/'.join(self.b)}"
+        b = f"{self.measure_b} {'/'.join(self.b)}" if self.measure_b else "/".join(self.b)
+        return f"{self.measure} {'/'.join(self.a)} {rel} {b}"
 
     def as_dict(self) -> dict:
         """Plain data, the hash's input."""
-        return {
-            "measure": self.measure,
-            "a": "/".join(self.a),
-            "b": "/".join(self.b),
-            "direction": self.direction,
-            "margin": self.margin,
-            "text": self.text,
-        } | ({"bounds": list(self.bounds)} if self.bounds is not None else {})
+        return (
+            {
+                "measure": self.measure,
+                "a": "/".join(self.a),
+                "b": "/".join(self.b),
+                "direction": self.direction,
+                "margin": self.margin,
+                "text": self.text,
+            }
+            | ({"bounds": list(self.bounds)} if self.bounds is not None else {})
+            | ({"measure_b": self.measure_b} if self.measure_b else {})
+        )
 
     @property
     def sha256(self) -> str:
@@ -222,6 +234,7 @@ def _claims(raw: Any, settings: dict[str, Setting], where: str, explore: bool = 
                     str(c.get("text", "")),
                     None if bounds is None else (float(bounds[0]), float(bounds[1])),
                     why.strip(),
+                    None if c.get("measure_b") is None else str(c["measure_b"]),
                 )
             )
     return out
@@ -306,7 +319,7 @@ def _check_claims(study: Study, where: str) -> None:
     if len(labels) != len(study.claims):
         raise ConfigError(f"{where}: a claim is listed twice")
     for c in study.claims + study.explore:
-        for label, mode in (c.a, c.b):
+        for (label, mode), name in ((c.a, c.measure), (c.b, c.measure_of_b)):
             if label not in study.settings:
                 raise ConfigError(
                     f"{where}: claim '{c.label}': no setting '{label}' (settings: {', '.join(study.settings)})"
@@ -317,19 +330,19 @@ def _check_claims(study: Study, where: str) -> None:
                     f"{where}: claim '{c.label}': setting '{label}' has no mode '{mode}' (modes: {', '.join(modes)})"
                 )
             known = measures_of(study.config(label))
-            if pair := PAIR.match(c.measure):
+            if pair := PAIR.match(name):
                 if pair[2] not in study.settings:
                     raise ConfigError(
-                        f"{where}: claim '{c.label}': measure '{c.measure}' names no setting '{pair[2]}' "
+                        f"{where}: claim '{c.label}': measure '{name}' names no setting '{pair[2]}' "
                         f"(settings: {', '.join(study.settings)})"
                     )
                 if mode not in study.config(pair[2]).modes:
                     raise ConfigError(
                         f"{where}: claim '{c.label}': setting '{pair[2]}' has no mode '{mode}' to compare with"
                     )
-            elif c.measure not in known and not COUNT_AT.match(c.measure):
+            elif name not in known and not COUNT_AT.match(name):
                 raise ConfigError(
-                    f"{where}: claim '{c.label}': unknown measure '{c.measure}' (known: {', '.join(sorted(known))}, "
+                    f"{where}: claim '{c.label}': unknown measure '{name}' (known: {', '.join(sorted(known))}, "
                     "dim_h_count@T, hdist_D0@SETTING, hdist_D10@SETTING, procrustes@SETTING)"
                 )
         sa, sb = study.settings[c.a[0]], study.settings[c.b[0]]
@@ -338,7 +351,7 @@ def _check_claims(study: Study, where: str) -> None:
                 f"{where}: claim '{c.label}': settings '{sa.label}' and '{sb.label}' cannot pair: "
                 f"seed {sa.seed} with {sa.runs} runs against seed {sb.seed} with {sb.runs}"
             )
-        if c.a == c.b:
+        if c.a == c.b and c.measure_of_b == c.measure:
             raise ConfigError(f"{where}: claim '{c.label}' compares a side with itself")
 
 
@@ -349,6 +362,8 @@ def measures_of(cfg: Config) -> set[str]:
         known |= set(POSE_METRICS + SHARES)
     if cfg.schedule:
         known |= set(SWITCH_MEASURES)
+    if cfg.warp > 0:
+        known |= set(WARP_MEASURES)
     if cfg.measures:
         known |= plugin_measure_names(cfg)
     return known
