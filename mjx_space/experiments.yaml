@@ -502,3 +502,58 @@ studies:
       - {measure: D0, setting: ether_warp, a: nominal, b: ether/nominal, direction: differs}
       - {measure: rsa, setting: room_warp, a: nominal, b: room/nominal, direction: differs}
       - {measure: rsa, setting: ether_warp, a: nominal, b: ether/nominal, direction: differs}
+
+  # Study A (content_same_h) was the exploration; this is its confirmation on runs it never drew (seed 2), whatever it
+  # shows (docs/content.md). Nominal, 20 paired runs at the paper's size, float32. Registered before its first run (this
+  # entry is in git first), one Holm family of seven equivalence claims (two one-sided signed-rank tests; the 98%
+  # Hodges-Lehmann interval of the paired ratio inside the bounds). Each pair of bounds is [1 / r, r], r = exp(q), q
+  # the median over the ordered pairs of unrelated runs (i != j) of |log(x_i / x_j)| in study A (committed before this
+  # entry): how far two agents of one world typically differ in that measure. tests/test_content.py recomputes them.
+  content_confirm:
+    description: "Is h the same in any world? Study A's worlds again, on new runs (seed 2), each claim an equivalence whose bounds are the spread between unrelated runs of study A; nominal, 20 paired runs at the paper's size."
+    baseline: {experiment: paper, set: {modes: [nominal], precision: float32}}
+    runs: 20
+    seed: 2
+    tables: [changes]
+    figure: [D0, procrustes@reference, rsa, anisotropy]
+    settings:
+      reference: {}
+      new_rooms: {room_seed: 1}
+      plain: {look: plain}
+      ether: {world: ether}
+      checker: {look: checker}
+    claims:
+      - {measure: D0, setting: [new_rooms, plain, ether, checker], a: nominal, b: reference/nominal, direction: equivalent, bounds: [0.9495, 1.0532], text: "D0 the same as the reference look's, within the unrelated runs' spread", why: "r = exp(q), q = 0.0519: the median |log(D0_i / D0_j)| over the 380 ordered pairs of unrelated runs of study A's reference setting (docs/content_same_h/reference)"}
+      - {measure: procrustes@reference, setting: [plain, ether, checker], a: nominal, b: new_rooms/nominal, direction: equivalent, bounds: [0.6714, 1.4894], text: "h as close to the reference's as the floor (new rooms), within the unrelated runs' spread", why: "r = exp(q), q = 0.3984: the median |log(F_i / F_j)| over the 380 ordered pairs of unrelated runs of study A's floor F (the Procrustes disparity of new_rooms' h to the reference's, docs/content_same_h/new_rooms/pairs.json)"}
+    explore:
+      - {measure: hdist_D0@reference, setting: [plain, ether, checker], a: nominal, b: new_rooms/nominal, direction: differs}
+      - {measure: D10, setting: [new_rooms, plain, ether, checker], a: nominal, b: reference/nominal, direction: differs}
+      - {measure: rsa, setting: [new_rooms, plain, ether, checker], a: nominal, b: reference/nominal, direction: differs}
+      - {measure: cka, setting: [new_rooms, plain, ether, checker], a: nominal, b: reference/nominal, direction: differs}
+      - {measure: anisotropy, setting: [new_rooms, plain, ether, checker], a: nominal, b: reference/nominal, direction: differs}
+
+  # The lifetime study again with Adam continuing through the switch (content_lifetime restarted it in every arm, so
+  # that its transient and drift measured relearning; its committed p stay as they are). 25 epochs in the reference
+  # look, then 25 in new rooms; the control stays in its rooms. Nominal, 20 paired runs at the paper's size, float32,
+  # seed 0 (content_lifetime's runs, so the two designs pair). Registered before its first run (this entry is in git
+  # first), its own Holm family of three non-inferiority claims ("no worse", not "the same"). Each margin is r = exp(q),
+  # q the median |log(x_i / x_j)| over the ordered pairs of unrelated runs of content_lifetime's control (same_rooms,
+  # committed before this entry); tests/test_content.py recomputes them.
+  lifetime_continued:
+    description: "Is h stable over a lifetime, without restarting Adam? 25 epochs in the reference look, then 25 in new rooms with the optimiser continuing; nominal, 20 paired runs at the paper's size."
+    baseline: {experiment: paper, set: {modes: [nominal], precision: float32}}
+    runs: 20
+    seed: 0
+    tables: [changes]
+    figure: [D0, D0_after_switch, drift_D0]
+    settings:
+      same_rooms: {schedule: [{epochs: 25}, {epochs: 25}]}
+      new_rooms: {schedule: [{epochs: 25}, {epochs: 25, set: {room_seed: 1}}]}
+    claims:
+      - {measure: D0, setting: new_rooms, a: nominal, b: same_rooms/nominal, direction: at_most, margin: 1.0778, text: "D0 at the end no worse than the control's", why: "exp(0.0749): the median |log(D0_i / D0_j)| over unrelated runs of content_lifetime's same_rooms"}
+      - {measure: D0_after_switch, setting: new_rooms, a: nominal, b: same_rooms/nominal, direction: at_most, margin: 1.1120, text: "the transient no worse than the control's", why: "exp(0.1062): the same spread of D0_after_switch"}
+      - {measure: drift_D0, setting: new_rooms, a: nominal, b: same_rooms/nominal, direction: at_most, margin: 1.1174, text: "the drift no larger than the control's", why: "exp(0.1110): the same spread of drift_D0"}
+    explore:
+      - {measure: D10, setting: new_rooms, a: nominal, b: same_rooms/nominal, direction: differs}
+      - {measure: drift_procrustes, setting: new_rooms, a: nominal, b: same_rooms/nominal, direction: differs}
+      - {measure: D0_at_switch, setting: new_rooms, a: nominal, b: same_rooms/nominal, direction: differs}

@@ -48,3 +48,58 @@ def test_two_runs_h_apart_zero_for_an_affine_copy_and_procrustes_as_scipy():
     noise = rng.normal(size=(400, 3))
     other = between(h, noise)
     assert other["hdist_D0"] > 0.05 and other["procrustes"] == pytest.approx(procrustes(h, noise)[2])
+
+
+def unrelated_spread(x: np.ndarray) -> float:
+    """The median |log(x_i / x_j)| over the ordered pairs of unrelated runs i != j."""
+    ratios = np.abs(np.log(x[:, None] / x[None]))
+    return float(np.median(ratios[~np.eye(len(x), dtype=bool)]))
+
+
+def test_the_registered_bounds_and_margins_recompute_from_the_committed_studies():
+    """content_confirm's equivalence bounds and lifetime_continued's margins, from the files they name (to 4 digits)."""
+    import json
+    from pathlib import Path
+
+    from mjx_space.study.spec import get_study
+
+    docs = Path(__file__).parent.parent / "docs"
+
+    def nominal(path: str, key: str) -> np.ndarray:
+        runs = json.loads((docs / path / "results.json").read_text())["runs"]
+        return np.array([r[key] for r in sorted(runs, key=lambda r: r["run"]) if r["mode"] == "nominal"])
+
+    pairs = json.loads((docs / "content_same_h/new_rooms/pairs.json").read_text())["reference"]
+    floor = np.array([pairs[k]["nominal"]["procrustes"] for k in sorted(pairs, key=int)])
+    wanted = {
+        "D0": unrelated_spread(nominal("content_same_h/reference", "D0")),
+        "procrustes@reference": unrelated_spread(floor),
+    }
+    for c in get_study("content_confirm").claims:
+        r = np.exp(wanted[c.measure])
+        assert c.bounds == pytest.approx((1 / r, r), abs=1e-4), c.label
+    for c in get_study("lifetime_continued").claims:
+        q = unrelated_spread(nominal("content_lifetime/same_rooms", c.measure))
+        assert c.margin == pytest.approx(np.exp(q), abs=1e-4), c.label
+        assert f"{q:.4f}" in c.why
+
+
+def test_the_floor_is_as_far_as_an_unrelated_run_in_study_a():
+    """The null beside study A's floor: two unrelated runs of the reference world are as far apart as the floor."""
+    import json
+    from pathlib import Path
+
+    from mjx_space.shape import between, embeddings
+
+    docs = Path(__file__).parent.parent / "docs" / "content_same_h"
+    ref = embeddings(docs / "reference")
+    runs = sorted(ref)
+    null = [
+        between(ref[i]["nominal"].astype(np.float64), ref[j]["nominal"].astype(np.float64))
+        for i, j in zip(runs, runs[1:] + runs[:1])
+    ]
+    floor = json.loads((docs / "new_rooms" / "pairs.json").read_text())["reference"]
+    assert np.median([x["hdist_D0"] for x in null]) == pytest.approx(0.0070, abs=5e-5)
+    assert np.median([x["procrustes"] for x in null]) == pytest.approx(0.0044, abs=5e-5)
+    assert np.median([floor[r]["nominal"]["hdist_D0"] for r in floor]) == pytest.approx(0.0071, abs=5e-5)
+    assert np.median([floor[r]["nominal"]["procrustes"] for r in floor]) == pytest.approx(0.0039, abs=5e-5)
