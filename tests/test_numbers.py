@@ -260,3 +260,12 @@ def test_the_readmes_content_lines_are_their_studys_reports(prefix, study):
         if c["verdict"] == "not shown":
             world = c["a"].split("/")[0].replace("_", " ")
             assert f"{np.exp(c['hl']):.2f} x, not shown" in line and world in line.replace("_", " "), (world, line)
+
+
+def test_the_readmes_chance_level_is_the_untrained_controls():
+    """The README's chance level: the untrained control's D0 median and quartiles and D10 median, from its results."""
+    runs = json.loads((ROOT / "docs" / "controls" / "untrained" / "results.json").read_text())["runs"]
+    d0 = np.array([r["D0"] for r in runs])
+    d10 = np.array([r["D10"] for r in runs])
+    q25, q75 = np.quantile(d0, [0.25, 0.75])
+    assert f"gives D0 {np.median(d0):.3f} [{q25:.3f}, {q75:.3f}] and D10 {np.median(d10):.3f}" in README
