@@ -441,11 +441,18 @@ CHOICES = {
 }
 
 
-def make_config(overrides: dict[str, Any], where: str = "config", set_keys: frozenset[str] = frozenset()) -> Config:
+def make_config(
+    overrides: dict[str, Any],
+    where: str = "config",
+    set_keys: frozenset[str] = frozenset(),
+    lines: dict[str, str] | None = None,
+) -> Config:
     """A validated Config from a mapping of overrides; ConfigError names the offending key.
 
-    Keys in set_keys came from the command line and are reported as `--set` instead of `where`.
+    Keys in set_keys came from the command line and are reported as `--set` instead of `where`; a key in lines is
+    reported at its entry there (its file and line).
     """
+    lines = lines or {}
     if not isinstance(overrides, dict):
         raise ConfigError(f"{where}: expected a mapping of keys to values, got {type(overrides).__name__}")
     plugins = overrides.get("plugins", ())
@@ -454,11 +461,11 @@ def make_config(overrides: dict[str, Any], where: str = "config", set_keys: froz
             for plugin in plugins:
                 load_plugin(plugin)
         except PluginError as e:
-            raise ConfigError(f"{'--set' if 'plugins' in set_keys else where}: {e}") from None
+            raise ConfigError(f"{'--set' if 'plugins' in set_keys else lines.get('plugins', where)}: {e}") from None
     try:
         cfg = Config(**overrides)
     except ValidationError as e:
-        raise _config_error(e.errors()[0], overrides, where, set_keys) from None
+        raise _config_error(e.errors()[0], overrides, where, set_keys, lines) from None
     if cfg.schedule:
         try:
             cfg.phases()
@@ -467,11 +474,13 @@ def make_config(overrides: dict[str, Any], where: str = "config", set_keys: froz
     return cfg
 
 
-def _config_error(err: Any, overrides: dict[str, Any], where: str, set_keys: frozenset[str]) -> ConfigError:
+def _config_error(
+    err: Any, overrides: dict[str, Any], where: str, set_keys: frozenset[str], lines: dict[str, str]
+) -> ConfigError:
     """A pydantic error as the one line a user reads: the key, what it accepts, what it got and why not."""
     conflict = (err.get("ctx") or {}).get("error")
     key = conflict.key if isinstance(conflict, _Conflict) else str(err["loc"][0]) if err["loc"] else "?"
-    at = "--set" if key in set_keys else where
+    at = "--set" if key in set_keys else lines.get(key, where)
     if err["type"] == "extra_forbidden" and key == "schedule" and len(err["loc"]) == 3:
         return ConfigError(
             f"{at}: unknown key 'schedule[{err['loc'][1]}].{err['loc'][2]}' (accepted: {', '.join(Phase.model_fields)})"

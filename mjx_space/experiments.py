@@ -29,6 +29,12 @@ class DuplicateKey(yaml.YAMLError):
         self.key, self.first, self.again = key, first, again
 
 
+class Located(dict):
+    """A YAML mapping that remembers the line of each of its keys (`lines`), so that a message can point at it."""
+
+    lines: dict[str, int]
+
+
 class _UniqueKeys(yaml.SafeLoader):
     """PyYAML's safe loader, refusing a mapping that repeats a key (at any depth: experiments, settings, claims)."""
 
@@ -43,7 +49,21 @@ class _UniqueKeys(yaml.SafeLoader):
                 seen[key] = line
             except TypeError:  # an unhashable key: the base class says so
                 break
-        return super().construct_mapping(node, deep)
+        out = Located(super().construct_mapping(node, deep))
+        out.lines = {str(k): v for k, v in seen.items()}
+        return out
+
+    def construct_located_map(self, node: yaml.MappingNode):
+        """A mapping as a Located (PyYAML's own constructor would copy it into a plain dict)."""
+        data = Located()
+        data.lines = {}
+        yield data
+        value = self.construct_mapping(node)
+        data.update(value)
+        data.lines = value.lines
+
+
+_UniqueKeys.add_constructor("tag:yaml.org,2002:map", _UniqueKeys.construct_located_map)
 
 
 def read_yaml(text: str) -> Any:
@@ -96,20 +116,28 @@ def load_experiments(path: Path | str | None = None, only: str | None = None) ->
     defaults = doc.get("defaults") or {}
     if not isinstance(defaults, dict):
         raise ConfigError(f"{path}: key 'defaults' must be a mapping of settings")
-    raw = {}
+    raw, lines = {}, {}
     for name, settings in doc["experiments"].items():
         if settings is not None and not isinstance(settings, dict):
             raise ConfigError(f"{path}: experiment '{name}' must be a mapping of settings")
         raw[str(name)] = dict(settings or {})
+        lines[str(name)] = {k: f"{path}:{n}" for k, n in getattr(settings, "lines", {}).items()}
+    default_lines = {k: f"{path}:{n}" for k, n in getattr(defaults, "lines", {}).items()}
     own_file = path.resolve() == default_file().resolve()
 
-    def resolve(name: str, seen: tuple[str, ...]) -> dict[str, Any]:
+    def located(keys: dict[str, Any], *origins: dict[str, str]) -> Located:
+        """keys as a Located whose lines are 'FILE:LINE' of the last origin that names each key."""
+        out = Located(keys)
+        out.lines = {k: v for origin in origins for k, v in origin.items() if k in keys}
+        return out
+
+    def resolve(name: str, seen: tuple[str, ...]) -> Located:
         """An experiment's keys over those of the one it extends (of this file, else of the package's), defaults under
-        all."""
+        all; each key's line where it was set."""
         own = dict(raw[name])
         base = own.pop("extends", None)
         if base is None:
-            return {**defaults, **own}
+            return located({**defaults, **own}, default_lines, lines[name])
         if not isinstance(base, str):
             raise ConfigError(f"{path}: experiment '{name}': extends must be an experiment's name, got {base!r}")
         if base in seen or base == name:
@@ -118,10 +146,12 @@ def load_experiments(path: Path | str | None = None, only: str | None = None) ->
                 f"({' -> '.join((*seen, name, base))})"
             )
         if base in raw:
-            return {**resolve(base, (*seen, name)), **own}
+            under = resolve(base, (*seen, name))
+            return located({**under, **own}, under.lines, lines[name])
         package = {} if own_file else load_experiments(default_file())
         if base in package:
-            return {**package[base], **defaults, **own}
+            under = package[base]
+            return located({**under, **defaults, **own}, getattr(under, "lines", {}), default_lines, lines[name])
         raise ConfigError(
             f"{path}: experiment '{name}': extends '{base}': no experiment of this file"
             f"{'' if own_file else ' or of the package'} (available: {', '.join(sorted(raw) + sorted(package))})"
@@ -136,13 +166,26 @@ def _names(path: Path) -> list[str]:
     return [str(n) for n in doc["experiments"]]
 
 
-def load_config(name: str, path: Path | str | None = None, overrides: dict[str, Any] | None = None) -> Config:
-    """The validated Config of experiment `name` in the YAML file at path (else `default_file()`), with overrides."""
+def load_config(
+    name: str,
+    path: Path | str | None = None,
+    overrides: dict[str, Any] | None = None,
+    override_lines: dict[str, str] | None = None,
+) -> Config:
+    """The validated Config of experiment `name` in the YAML file at path (else `default_file()`), with overrides
+    (from the command line, or from a file where override_lines gives a key's 'FILE:LINE'). A bad key's message names
+    the file and line it was set at, or `--set`."""
     path = Path(path) if path is not None else default_file()
     experiments = load_experiments(path, only=name)
     if name not in experiments:
         raise ConfigError(f"{path}: no experiment '{name}' (available: {', '.join(_names(path))})")
-    overrides = overrides or {}
+    overrides, override_lines = overrides or {}, override_lines or {}
+    where = f"{path}: experiment '{name}'"
+    lines = {k: f"{at}: experiment '{name}'" for k, at in getattr(experiments[name], "lines", {}).items()}
+    lines |= {k: f"{at}: an override of experiment '{name}'" for k, at in override_lines.items()}
     return make_config(
-        {**experiments[name], **overrides}, where=f"{path}: experiment '{name}'", set_keys=frozenset(overrides)
+        {**experiments[name], **overrides},
+        where=where,
+        set_keys=frozenset(overrides) - set(override_lines),
+        lines=lines,
     )

@@ -8,6 +8,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 from flax import struct
+from scipy.stats import qmc
 
 from mjx_space.body import DEFAULT, N_MOTORS, Body, sensor_pose, sensor_position
 from mjx_space.builtin_worlds import world
@@ -262,8 +263,6 @@ def motor_grid(n: int = 7, n_motors: int = N_MOTORS) -> jax.Array:
     """
     n = check_positive_int("n", n)
     if n**n_motors > MAX_GRID:
-        from scipy.stats import qmc
-
         points = qmc.Sobol(n_motors, scramble=True, seed=0).random(QMC_POINTS)
         return jnp.asarray(2.0 * points - 1.0, jnp.float32)
     axis = jnp.linspace(-1.0, 1.0, n)

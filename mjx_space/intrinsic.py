@@ -6,6 +6,8 @@ from __future__ import annotations
 import warnings
 
 import numpy as np
+import skdim
+from scipy.spatial import cKDTree
 
 ESTIMATORS = ("twonn", "mle", "lpca")
 NEIGHBOURS = 50  # local PCA's neighbourhood
@@ -15,8 +17,6 @@ FO_SHARE = 0.05  # local PCA counts the local variances over this share of the l
 def local_pca(x: np.ndarray, k: int = NEIGHBOURS, share: float = FO_SHARE) -> np.ndarray:
     """Per point, the count of its k nearest neighbours' centred variances over share x the largest: skdim's
     `lPCA().fit_pw(x, n_neighbors=k)` (the same counts, `tests/test_intrinsic.py`), batched, some 40 times faster."""
-    from scipy.spatial import cKDTree
-
     _, idx = cKDTree(x).query(x, k=k + 1)
     nb = x[idx[:, 1:]]
     var = np.linalg.svd(nb - nb.mean(1, keepdims=True), compute_uv=False) ** 2
@@ -25,8 +25,6 @@ def local_pca(x: np.ndarray, k: int = NEIGHBOURS, share: float = FO_SHARE) -> np
 
 def estimate(x: np.ndarray) -> dict[str, float]:
     """{estimator: dimension} of the points x (N, D): TwoNN, MLE and the median of local PCA's count over the points."""
-    import skdim
-
     x = np.asarray(x, np.float64)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

@@ -16,7 +16,7 @@ from typing import NamedTuple
 import numpy as np
 
 from mjx_space.config import Config
-from mjx_space.shape import between
+from mjx_space.metric import between
 
 AFTER = 5  # the epochs after the first switch whose worst D0 is the transient
 PATH_RUN0 = "path_run0.npz"

@@ -8,6 +8,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 from jax.sharding import PartitionSpec
+from scipy.spatial import procrustes
 
 from mjx_space.devices import local_mesh
 
@@ -218,3 +219,15 @@ def singular_values(x: jax.Array) -> jax.Array:
     """Singular values of x after removing its column means (x: (N, k) embedding or weights)."""
     x = jnp.asarray(x, jnp.float32)
     return jnp.linalg.svd(x - x.mean(0), compute_uv=False)
+
+
+def between(h_a: np.ndarray, h_b: np.ndarray) -> dict[str, float]:
+    """How far two runs' h on one grid are apart: D0 and D10 of each against the other (the other's points mapped by the
+    affine fit), both ways averaged, and the Procrustes disparity (scipy; h of one dimension)."""
+    alphas = np.array([0.0, 10.0])
+    ab = np.asarray(dissimilarity(h_a, h_b, alphas), np.float64)
+    ba = np.asarray(dissimilarity(h_b, h_a, alphas), np.float64)
+    out = {"hdist_D0": float((ab[0] + ba[0]) / 2), "hdist_D10": float((ab[1] + ba[1]) / 2)}
+    if h_a.shape == h_b.shape:
+        out["procrustes"] = float(procrustes(h_a, h_b)[2])
+    return out

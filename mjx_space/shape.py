@@ -12,10 +12,13 @@ from itertools import combinations_with_replacement
 from pathlib import Path
 
 import numpy as np
+from scipy.spatial.distance import pdist
+from sklearn.linear_model import Ridge
+from sklearn.metrics import r2_score
 
 from mjx_space.files import atomic_write, npz_bytes
 from mjx_space.intrinsic import estimate
-from mjx_space.metric import dissimilarity
+from mjx_space.metric import between, dissimilarity
 from mjx_space.results import DIM_SHARE
 from mjx_space.similarity import MEASURES as SIMILARITY
 from mjx_space.similarity import of_embedding as similarity_of
@@ -49,9 +52,6 @@ RIDGE = 1e-3  # the probe's ridge penalty, on h standardised
 def probe(h: np.ndarray, p: np.ndarray) -> float:
     """The linear probe of representation learning: p decoded from h (standardised) by ridge regression fitted on a
     fixed random half of the grid (numpy seed 0), its R^2 (variance-weighted over p's coordinates) on the other half."""
-    from sklearn.linear_model import Ridge
-    from sklearn.metrics import r2_score
-
     h = (h - h.mean(0)) / (h.std(0) + 1e-12)
     half = np.random.default_rng(0).permutation(len(h)) < len(h) // 2
     fit = Ridge(alpha=RIDGE).fit(h[half], p[half])
@@ -115,8 +115,6 @@ def wrap(h: np.ndarray, p: np.ndarray, m: np.ndarray) -> dict:
     """Where the first motor turns the sensor a full circle (m_1 = -1 and +1 put it at one place): h's median distance
     between the grid's states that differ in m_1's end alone over its median distance between grid states; and D0, D10
     and the R^2 of h affine in p on the states away from those ends. Empty for another body."""
-    from scipy.spatial.distance import pdist
-
     rest = [tuple(np.round(row[1:], 4)) for row in m]
     ends = {rest[i]: i for i in np.flatnonzero(np.isclose(m[:, 0], -1))}
     pairs = np.array(
@@ -243,20 +241,6 @@ def publish_runs(folder: Path) -> Path | None:
             if k not in ("m", "p", "sample_p", "sample_m", "yaw") and not k.startswith("q_")
         }
     return atomic_write(Path(folder) / RUNS_H, npz_bytes(arrays))
-
-
-def between(h_a: np.ndarray, h_b: np.ndarray) -> dict[str, float]:
-    """How far two runs' h on one grid are apart: D0 and D10 of each against the other (the other's points mapped by the
-    affine fit), both ways averaged, and the Procrustes disparity (scipy; h of one dimension)."""
-    from scipy.spatial import procrustes
-
-    alphas = np.array([0.0, 10.0])
-    ab = np.asarray(dissimilarity(h_a, h_b, alphas), np.float64)
-    ba = np.asarray(dissimilarity(h_b, h_a, alphas), np.float64)
-    out = {"hdist_D0": float((ab[0] + ba[0]) / 2), "hdist_D10": float((ab[1] + ba[1]) / 2)}
-    if h_a.shape == h_b.shape:
-        out["procrustes"] = float(procrustes(h_a, h_b)[2])
-    return out
 
 
 def of_pair(folder: Path, label: str, other: str, modes: tuple[str, ...]) -> dict[str, dict[str, dict]] | None:

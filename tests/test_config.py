@@ -324,3 +324,42 @@ def test_an_extends_cycle_is_the_error_of_its_experiments_only(tmp_path):
         load_config("a", path)
     with pytest.raises(ConfigError, match=r"no experiment 'd' \(available: a, b, c\)"):
         load_config("d", path)
+
+
+def test_a_bad_key_names_the_file_and_line_it_came_from(tmp_path):
+    """A misspelt or bad key in a YAML file is reported at its file and line; the same key from --set as --set."""
+
+    from mjx_space.experiments import load_config
+    from mjx_space.study.spec import get_study
+
+    path = tmp_path / "my.yaml"
+    path.write_text(
+        "experiments:\n"
+        "  mine:\n"
+        "    extends: smoke\n"
+        "    dim_h: 3\n"
+        "    n_rums: 3\n"
+        "  bad:\n"
+        "    extends: smoke\n"
+        "    dim_h: 0\n"
+        "  good:\n"
+        "    extends: smoke\n"
+        "studies:\n"
+        "  s:\n"
+        "    baseline: {experiment: good, set: {modes: [nominal]}}\n"
+        "    runs: 2\n"
+        "    settings:\n"
+        "      a: {}\n"
+        "      b:\n"
+        "        dim_hh: 4\n"
+        "    claims:\n"
+        "      - {measure: D0, a: b/nominal, b: a/nominal, direction: less}\n"
+    )
+    with pytest.raises(ConfigError, match=rf"^{re.escape(str(path))}:5: experiment 'mine': unknown key 'n_rums'"):
+        load_config("mine", path)
+    with pytest.raises(ConfigError, match=rf"^{re.escape(str(path))}:8: experiment 'bad': key 'dim_h' must be"):
+        load_config("bad", path)
+    with pytest.raises(ConfigError, match=r"^--set: key 'dim_h' must be"):
+        load_config("mine", path, {"dim_h": 0, "n_runs": 3})
+    with pytest.raises(ConfigError, match=rf"setting 'b': {re.escape(str(path))}:18: an override of experiment"):
+        get_study("s", path)

@@ -49,3 +49,37 @@ def test_ruff_lint_and_format_are_clean():
     assert lint.returncode == 0, lint.stdout[-3000:]
     fmt = subprocess.run([ruff, "format", "--check", *SOURCES], cwd=ROOT, capture_output=True, text=True)
     assert fmt.returncode == 0, fmt.stdout[-3000:]
+
+
+LAZY = {
+    ("mjx_space/similarity.py", "dcor"): "its import compiles numba functions for about 15 s",
+    ("mjx_space/study/__main__.py", "mjx_space.study"): "Dask's distributed is an optional extra",
+    ("mjx_space/plugins.py", "mjx_space.plugins"): "`python -m mjx_space.plugins` runs the imported registry's main",
+}
+
+
+def test_imports_are_at_the_top_of_modules_but_the_named_exceptions():
+    """Every import of the package sits at its module's top (or under TYPE_CHECKING), but those in LAZY, each with its
+    reason; `__init__` loads its API lazily by design."""
+    import ast
+
+    found = set()
+    for path in sorted((ROOT / "mjx_space").rglob("*.py")):
+        if path.name == "__init__.py":
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.If)) and not (
+                isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test)
+            ):
+                for inner in ast.walk(node):
+                    if isinstance(inner, (ast.Import, ast.ImportFrom)):
+                        name = inner.module if isinstance(inner, ast.ImportFrom) else inner.names[0].name
+                        found.add((str(path.relative_to(ROOT)), name))
+    assert found == set(LAZY)
+
+
+def test_the_sweeps_path_imports_none_of_the_studies_heavy_libraries():
+    """Modules are split by their heavy dependencies: a sweep imports neither scikit-dimension, scikit-learn nor dcor."""
+    code = "import sys, mjx_space.sweep; print(sorted(m for m in ('skdim', 'sklearn', 'dcor') if m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"

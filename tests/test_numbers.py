@@ -269,3 +269,12 @@ def test_the_readmes_chance_level_is_the_untrained_controls():
     d10 = np.array([r["D10"] for r in runs])
     q25, q75 = np.quantile(d0, [0.25, 0.75])
     assert f"gives D0 {np.median(d0):.3f} [{q25:.3f}, {q75:.3f}] and D10 {np.median(d10):.3f}" in README
+
+
+def test_content_pages_similarity_table_is_study_as_shape_files():
+    """docs/content.md's table of RSA, dcor, CKA and anisotropy per world: the medians of study A's shape.json."""
+    page = (ROOT / "docs" / "content.md").read_text()
+    for world in ("reference", "new_rooms", "plain", "ether", "checker", "replacement"):
+        shapes = json.loads((ROOT / "docs" / "content_same_h" / world / "shape.json").read_text())
+        cells = [np.median([shapes[r]["nominal"][k] for r in shapes]) for k in ("rsa", "dcor", "cka", "anisotropy")]
+        assert f"| `{world}` | " + " | ".join(f"{v:.3f}" for v in cells) + " |" in page, world

@@ -121,6 +121,7 @@ class Setting:
     overrides: dict[str, Any]
     runs: int
     seed: int
+    lines: dict[str, str] = field(default_factory=dict, compare=False)  # each override's 'FILE:LINE'
 
 
 @dataclass(frozen=True)
@@ -141,7 +142,7 @@ class Study:
         """The validated Config of one setting."""
         if label not in self.configs:
             s = self.settings[label]
-            self.configs[label] = load_config(s.experiment, self.file, {**s.overrides, "n_runs": s.runs})
+            self.configs[label] = load_config(s.experiment, self.file, {**s.overrides, "n_runs": s.runs}, s.lines)
         return self.configs[label]
 
 
@@ -263,7 +264,9 @@ def parse_study(name: str, raw: Any, path: Path) -> Study:
     if not isinstance(raw_settings, dict) or not raw_settings:
         raise ConfigError(f"{where}: settings must be a mapping of labels to overrides ({{}} for the baseline itself)")
     settings = {}
+    base_lines = {k: f"{path}:{n}" for k, n in getattr(base.get("set"), "lines", {}).items()}
     for label, over in raw_settings.items():
+        over_lines = {k: f"{path}:{n}" for k, n in getattr(over, "lines", {}).items()}
         label, over = str(label), dict(over or {})
         if "/" in label:
             raise ConfigError(f"{where}: setting label {label!r} may not contain '/'")
@@ -273,7 +276,9 @@ def parse_study(name: str, raw: Any, path: Path) -> Study:
                 f"{where}: setting '{label}': no experiment '{experiment}' (available: {', '.join(experiments)})"
             )
         s_seed, s_runs = over.pop("seed", seed), over.pop("n_runs", runs)
-        settings[label] = Setting(label, experiment, {**(base.get("set") or {}), **over}, s_runs, s_seed)
+        overrides = {**(base.get("set") or {}), **over}
+        lines = {k: v for k, v in (base_lines | over_lines).items() if k in overrides}
+        settings[label] = Setting(label, experiment, overrides, s_runs, s_seed, lines)
     claims = _claims(raw.get("claims"), settings, f"{where}: claims")
     explore = _claims(raw.get("explore"), settings, f"{where}: explore", explore=True)
     if not claims and not explore:
