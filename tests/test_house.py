@@ -79,7 +79,7 @@ def test_imports_are_at_the_top_of_modules_but_the_named_exceptions():
 
 
 def test_the_sweeps_path_imports_none_of_the_studies_heavy_libraries():
-    """Modules are split by their heavy dependencies: a sweep imports neither scikit-dimension, scikit-learn nor dcor."""
+    """Modules are split by their heavy dependencies: a sweep imports none of scikit-dimension, scikit-learn, dcor."""
     code = "import sys, mjx_space.sweep; print(sorted(m for m in ('skdim', 'sklearn', 'dcor') if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
