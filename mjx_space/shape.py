@@ -17,7 +17,7 @@ from sklearn.linear_model import Ridge
 from sklearn.metrics import r2_score
 
 from mjx_space.files import atomic_write, npz_bytes
-from mjx_space.intrinsic import estimate
+from mjx_space.intrinsic import SKDIM_VERSION, estimate, twonn_scales
 from mjx_space.metric import between, dissimilarity
 from mjx_space.results import DIM_SHARE
 from mjx_space.similarity import MEASURES as SIMILARITY
@@ -40,6 +40,17 @@ MEASURES = {
     **{
         f"id_{e}_{x}": f"{e} intrinsic dimension of {x} on the motor sample"
         for e in ("twonn", "mle", "lpca")
+        for x in ("h", "p")
+    },
+    **{
+        f"id_twonn{s}_{x}": f"TwoNN of {x} on the motor sample, {what}"
+        for s, what in (
+            ("_discard1", "the largest 1% of ratios discarded"),
+            ("_discard25", "the largest 25% of ratios discarded"),
+            ("_discard50", "the largest 50% discarded"),
+            ("_every2", "on every 2nd point"),
+            ("_every4", "on every 4th point"),
+        )
         for x in ("h", "p")
     },
     "probe_r2": "R^2 of p decoded from h by ridge regression, fitted on one half of the grid, scored on the other",
@@ -165,7 +176,8 @@ def of_embedding(h: np.ndarray, p: np.ndarray, m: np.ndarray, sample_h: np.ndarr
     out = {"directions": directions(h, p), **split(h, p), **wrap(h, p, m), "probe_r2": probe(h, p)}
     out |= similarity_of(h, p)
     if sample_h is not None:
-        out |= {f"id_{k}_h": v for k, v in estimate(sample_h).items()}
+        out |= {f"id_{k}_h": v for k, v in (estimate(sample_h) | twonn_scales(sample_h)).items()}
+        out["skdim"] = SKDIM_VERSION
     return out
 
 
@@ -184,7 +196,11 @@ def of_sweep(folder: Path, modes: tuple[str, ...]) -> dict[str, dict[str, dict]]
         return None
     out = {}
     for run, z in sorted(runs.items()):
-        ids_p = {f"id_{k}_p": v for k, v in estimate(z["sample_p"]).items()} if "sample_p" in z else {}
+        ids_p = (
+            {f"id_{k}_p": v for k, v in (estimate(z["sample_p"]) | twonn_scales(z["sample_p"])).items()}
+            if "sample_p" in z
+            else {}
+        )
         out[str(run)] = {
             mode: of_embedding(z[mode], z["p"], z["m"], z.get(f"sample_{mode}")) | ids_p for mode in modes if mode in z
         }

@@ -70,3 +70,18 @@ def test_local_pca_is_scikit_dimensions_pointwise_count():
         np.testing.assert_array_equal(
             local_pca(x), skdim.id.lPCA().fit_pw(x, n_neighbors=50, n_jobs=1).dimension_pw_, err_msg=name
         )
+
+
+def test_twonn_over_scales_tells_a_plane_from_a_plane_with_small_noise():
+    """On a flat square TwoNN reads 2 at every scale; with 1% off-plane noise it reads more at the finest scale and
+    falls towards 2 as the neighbours grow farther apart (every 4th point): the guard of claim 2. The tolerances from
+    six seeds: the flat square's largest deviation from 2 was 0.16, the noisy one's finest estimate 2.70 to 2.82."""
+    from mjx_space.intrinsic import twonn_scales
+
+    rng = np.random.default_rng(0)
+    flat = rng.uniform(-1, 1, (4096, 2))
+    noisy = np.c_[flat, 0.01 * rng.normal(size=4096)]
+    plane, bumpy = twonn_scales(flat), twonn_scales(noisy)
+    assert all(abs(v - 2) < 0.25 for v in plane.values()), plane
+    assert bumpy["twonn_discard1"] > 2.4
+    assert bumpy["twonn_every4"] < bumpy["twonn_every2"] < bumpy["twonn_discard1"]

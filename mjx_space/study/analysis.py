@@ -47,6 +47,9 @@ ESTIMATES = (
     "probe_r2",
     "id_twonn_p",
 )  # beside the counts, where recorded
+SCALES = tuple(
+    f"id_twonn_{s}_{x}" for x in ("h", "p") for s in ("discard1", "discard25", "discard50", "every2", "every4")
+)  # TwoNN over scales (exploratory), where recorded
 
 
 def test_claim(data: StudyData, c: Claim) -> dict:
@@ -135,10 +138,13 @@ def analyse(study: Study, folder: Path) -> Analysis:
                 entry["dimension_counts"][mode]["runs_each"] = {
                     f"{t:g}": [dimension_count(r["sv_h"], t) for r in recs] for t in THRESHOLDS
                 }
-                for key in ESTIMATES:
+                for key in ESTIMATES + SCALES:
                     v = [value(r, key, d.shapes) for r in recs]
                     if all(np.isfinite(v)):
                         entry["dimension_counts"][mode][key] = float(np.median(v))
+        versions = {m.get("skdim") for run in (d.shapes or {}).values() for m in run.values() if m.get("skdim")}
+        if versions:
+            entry["skdim"] = sorted(versions)
         settings[label] = entry
 
     per_run = Analysis({}, {}, data).per_run

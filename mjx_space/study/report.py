@@ -1,8 +1,10 @@
-"""A study's report: report.md, report.json and its figures (`study.figures`) in the study's folder, from its
+"""A study's report: report.md, report.json, tidy.csv and its figures (`study.figures`) in the study's folder, from its
 analysis (`study.analysis`)."""
 
 from __future__ import annotations
 
+import csv
+import io
 import json
 import math
 from pathlib import Path
@@ -12,7 +14,7 @@ from mjx_space.config import Config
 from mjx_space.files import atomic_write
 from mjx_space.results import strict
 from mjx_space.study import figures, tables
-from mjx_space.study.analysis import ESTIMATES, Analysis, analyse
+from mjx_space.study.analysis import ESTIMATES, SCALES, Analysis, analyse
 from mjx_space.study.spec import TABLES, Study
 
 
@@ -193,7 +195,64 @@ def markdown(analysis: Analysis) -> str:
                 f"| {label} | {mode} | {c['0.05']:g} | {c['0.1']:g} | {c['0.2']:g} | {est} | {_num(c['p'], 'g')} | "
                 f"{_num(c.get('id_twonn_p'), '.3g')} |"
             )
+    versions = sorted({v for s in res["settings"].values() for v in s.get("skdim", [])})
+    if versions:
+        lines += ["", f"The estimators: scikit-dimension {', '.join(versions)} (recorded in shape.json)."]
+    scaled = [
+        (label, mode, c)
+        for label, s in res["settings"].items()
+        for mode, c in s["dimension_counts"].items()
+        if any(k in c for k in SCALES)
+    ]
+    if scaled:
+        lines += [
+            "",
+            "TwoNN over scales (exploratory; medians over the runs): h's and p's estimate with 1%, 25% and 50% of the"
+            " largest ratios discarded (10% above), and at 10% on every 2nd and 4th point of the motor sample:",
+            "",
+            "| setting | mode | h: 1% | h: 25% | h: 50% | h: every 2nd | h: every 4th | p: 1% | p: 25% | p: 50% "
+            "| p: every 2nd | p: every 4th |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        ]
+        for label, mode, c in scaled:
+            lines.append(f"| {label} | {mode} | " + " | ".join(_num(c.get(k), ".3g") for k in SCALES) + " |")
     return "\n".join(lines) + "\n"
+
+
+def tidy_rows(study: Study, analysis: Analysis) -> list[dict]:
+    """One row per setting, run and mode: the setting, its experiment, each key its entry overrides (a grid's cell
+    values), the seed, the run, the mode and every scalar measure it has (recorded, and h's shape measures), for
+    pandas or R as is."""
+    keys = list(dict.fromkeys(k for s in study.settings.values() for k in s.overrides if k != "modes"))
+    rows = []
+    for label, s in study.settings.items():
+        if label not in analysis.data.settings:
+            continue
+        d = analysis.data[label]
+        for rec in sorted(d.runs, key=lambda r: (r["run"], r["mode"])):
+            shape = (d.shapes or {}).get(str(rec["run"]), {}).get(rec["mode"], {})
+            scalars = {
+                k: v
+                for k, v in {**rec, **shape}.items()
+                if isinstance(v, (int, float)) and not isinstance(v, bool) and k != "run"
+            }
+            over = {k: s.overrides.get(k, "") for k in keys}
+            rows.append(
+                {"setting": label, "experiment": s.experiment, **over, "seed": s.seed, "run": rec["run"]}
+                | {"mode": rec["mode"], **scalars}
+            )
+    return rows
+
+
+def tidy_csv(rows: list[dict]) -> str:
+    """The rows as CSV, every column any row has (empty where a row lacks it), lists and mappings as JSON."""
+    columns = list(dict.fromkeys(k for r in rows for k in r))
+    out = io.StringIO()
+    writer = csv.DictWriter(out, columns, restval="", lineterminator="\n")
+    writer.writeheader()
+    for r in rows:
+        writer.writerow({k: json.dumps(v) if isinstance(v, (list, dict)) else v for k, v in r.items()})
+    return out.getvalue()
 
 
 def write(study: Study, folder: Path) -> dict:
@@ -203,6 +262,7 @@ def write(study: Study, folder: Path) -> dict:
     folder.mkdir(parents=True, exist_ok=True)
     atomic_write(folder / "report.json", json.dumps(strict(analysis.report), indent=1, allow_nan=False) + "\n")
     atomic_write(folder / "report.md", markdown(analysis))
+    atomic_write(folder / "tidy.csv", tidy_csv(tidy_rows(study, analysis)))
     figures.claims_figure(analysis.report, folder / "study.png")
     figures.runs_figure(
         analysis.data,

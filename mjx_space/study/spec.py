@@ -48,7 +48,7 @@ DERIVED = {
 }
 COUNT_AT = re.compile(r"^dim_(h|p)_count@(0?\.\d+)$")
 PAIR = re.compile(r"^(hdist_D0|hdist_D10|procrustes)@(.+)$")  # this run's h against the same run's h in setting \2
-STUDY_KEYS = ("baseline", "runs", "seed", "settings", "claims", "explore", "description", "tables", "figure")
+STUDY_KEYS = ("baseline", "runs", "seed", "settings", "grid", "claims", "explore", "description", "tables", "figure")
 TABLES = {
     "changes": "each setting's median paired change of D0 and D10 against the first setting",
     "directions": "what h's principal directions past the second hold (space, a bend, neither)",
@@ -241,6 +241,41 @@ def _claims(raw: Any, settings: dict[str, Setting], where: str, explore: bool = 
     return out
 
 
+def cell_label(values: dict[str, Any]) -> str:
+    """A grid cell's setting label from its values: 'n_rooms=3,n_transitions=1000'."""
+    return ",".join(f"{k}={v}" for k, v in values.items())
+
+
+def grid_cells(raw: Any, where: str) -> dict[str, dict[str, Any]]:
+    """A `grid:` entry's cells, {label: overrides}: every combination of the `cross:` axes' values, each with every
+    row of the `zip:` axes (keys that change together, one value of each per row), in the order written."""
+    if not isinstance(raw, dict) or not raw or set(raw) - {"cross", "zip"}:
+        raise ConfigError(f"{where}: grid must be a mapping with cross: and/or zip: (each {{KEY: [VALUES]}})")
+    axes = {}
+    for part in ("cross", "zip"):
+        given = raw.get(part) or {}
+        if not isinstance(given, dict) or not all(isinstance(v, list) and v for v in given.values()):
+            raise ConfigError(f"{where}: grid {part}: expected {{KEY: [VALUE, ...]}} with non-empty lists")
+        if part == "zip" and len({len(v) for v in given.values()}) > 1:
+            sizes = ", ".join(f"{k}: {len(v)}" for k, v in given.items())
+            raise ConfigError(f"{where}: grid zip: its lists must be as long as each other ({sizes})")
+        if twice := set(given) & set(axes.get("cross", {})):
+            raise ConfigError(f"{where}: grid: key '{sorted(twice)[0]}' is both crossed and zipped")
+        axes[part] = {str(k): v for k, v in given.items()}
+    zipped = [dict(zip(axes["zip"], row, strict=True)) for row in zip(*axes["zip"].values(), strict=True)] or [{}]
+    cells: list[dict[str, Any]] = [{}]
+    for key, values in axes["cross"].items():
+        cells = [c | {key: v} for c in cells for v in values]
+    out = {}
+    for c in cells:
+        for z in zipped:
+            values = c | z
+            if (label := cell_label(values)) in out:
+                raise ConfigError(f"{where}: grid: the cell {label} appears twice")
+            out[label] = values
+    return out
+
+
 def parse_study(name: str, raw: Any, path: Path) -> Study:
     """A validated Study, or ConfigError in one line naming what is wrong."""
     where = f"{path}: study '{name}'"
@@ -260,13 +295,24 @@ def parse_study(name: str, raw: Any, path: Path) -> Study:
     for key, value, low in (("runs", runs, 1), ("seed", seed, 0)):
         if not isinstance(value, int) or isinstance(value, bool) or value < low:
             raise ConfigError(f"{where}: {key} must be an integer >= {low}, got {value!r}")
-    raw_settings = raw.get("settings")
+    raw_settings, grid_lines = raw.get("settings") or {}, {}
+    if raw.get("grid") is not None:
+        if isinstance(raw["grid"], dict):
+            grid_lines = {
+                k: f"{path}:{n}" for part in raw["grid"].values() for k, n in getattr(part, "lines", {}).items()
+            }
+        cells = grid_cells(raw["grid"], where)
+        if clash := set(cells) & set(raw_settings):
+            raise ConfigError(f"{where}: setting '{sorted(clash)[0]}' is also a cell of the grid")
+        raw_settings = {**raw_settings, **cells}
     if not isinstance(raw_settings, dict) or not raw_settings:
-        raise ConfigError(f"{where}: settings must be a mapping of labels to overrides ({{}} for the baseline itself)")
+        raise ConfigError(
+            f"{where}: settings must be a mapping of labels to overrides ({{}} for the baseline itself), or a grid"
+        )
     settings = {}
     base_lines = {k: f"{path}:{n}" for k, n in getattr(base.get("set"), "lines", {}).items()}
     for label, over in raw_settings.items():
-        over_lines = {k: f"{path}:{n}" for k, n in getattr(over, "lines", {}).items()}
+        over_lines = {k: f"{path}:{n}" for k, n in getattr(over, "lines", {}).items()} or grid_lines
         label, over = str(label), dict(over or {})
         if "/" in label:
             raise ConfigError(f"{where}: setting label {label!r} may not contain '/'")
