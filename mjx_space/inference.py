@@ -16,7 +16,7 @@ import math
 from functools import cache
 
 import numpy as np
-from scipy.stats import norm, wilcoxon
+from scipy.stats import binomtest, norm, page_trend_test, wilcoxon
 
 ALPHA = 0.01
 LEVEL = 0.95  # the interval's confidence
@@ -175,3 +175,33 @@ def correct(tests: list[dict], alpha: float = ALPHA) -> list[dict]:
             t["verdict"] = "shown" if adj < alpha else "not shown"
         out.append(t)
     return out
+
+
+TRENDS = ("increasing", "decreasing")
+
+
+def trend_test(values: np.ndarray, direction: str, alpha: float = ALPHA) -> dict:
+    """A trend along an ordered axis, on paired runs: values (runs, cells) in the axis's order, Page's L test for
+    ordered alternatives (`scipy.stats.page_trend_test`, one-sided: the cells' ranks within each run rise, or fall,
+    along the axis). Beside it, as for a paired claim, the last cell against the first: medians, the runs whose last
+    is beyond their first the claim's way, the Hodges-Lehmann ratio last / first with its 95% interval; the smallest p
+    Page's test can give at these sizes (every run ranked in the order), and whether it reaches alpha."""
+    if direction not in TRENDS:
+        raise ValueError(f"direction: expected one of {', '.join(TRENDS)}, got {direction!r}")
+    values = np.asarray(values, np.float64)
+    runs, k = values.shape
+    ranks = list(range(1, k + 1)) if direction == "increasing" else list(range(k, 0, -1))
+    out = paired_test(values[:, -1], values[:, 0], "greater" if direction == "increasing" else "less", alpha=alpha)
+    perfect = np.tile(np.array(ranks, np.float64), (runs, 1))
+    best = float(page_trend_test(perfect, predicted_ranks=ranks).pvalue) if runs >= 2 and k >= 3 else 1.0
+    out |= {"cells": k, "smallest_p": best, "testable": best < alpha}
+    test = page_trend_test(values, predicted_ranks=ranks) if out["testable"] else None
+    out["p"] = float(test.pvalue) if test is not None else None
+    out["page_L"] = float(test.statistic) if test is not None else None
+    return out
+
+
+def rate(hits: int, n: int, level: float = 0.95) -> dict:
+    """A share of runs with its Wilson interval (`scipy.stats.binomtest(...).proportion_ci`)."""
+    ci = binomtest(hits, n).proportion_ci(confidence_level=level, method="wilson")
+    return {"hits": hits, "n": n, "rate": hits / n if n else float("nan"), "low": float(ci.low), "high": float(ci.high)}

@@ -82,3 +82,71 @@ def test_the_tidy_csv_has_a_row_per_run_and_mode_with_the_cells_values(tmp_path)
     assert np.isclose(
         sum(float(r["D0"]) for r in rows), sum(0.01 * h + 0.001 * r for h in (2, 3) for r in range(2)) * 3 + 0.01 * 4
     )
+
+
+def test_the_trend_test_is_pages_and_says_which_way():
+    from scipy.stats import page_trend_test
+
+    from mjx_space.inference import trend_test
+
+    rng = np.random.default_rng(0)
+    falling = np.array([3.0, 2.0, 1.5, 1.0]) * (1 + 0.1 * rng.random((10, 4)))
+    down = trend_test(falling, "decreasing")
+    assert down["p"] == pytest.approx(page_trend_test(falling, predicted_ranks=[4, 3, 2, 1]).pvalue)
+    assert down["p"] < 1e-4 and down["testable"]
+    assert trend_test(falling, "increasing")["p"] > 0.99
+    assert down["median_a"] == pytest.approx(np.median(falling[:, -1]))  # the last cell against the first
+    assert down["median_b"] == pytest.approx(np.median(falling[:, 0]))
+    with pytest.raises(ValueError, match="increasing, decreasing"):
+        trend_test(falling, "less")
+
+
+def test_a_rate_has_wilsons_interval():
+    from mjx_space.inference import rate
+
+    hits, n, z = 7, 10, 1.959963984540054
+    p = hits / n
+    centre = (p + z**2 / (2 * n)) / (1 + z**2 / n)
+    half = z * np.sqrt(p * (1 - p) / n + z**2 / (4 * n**2)) / (1 + z**2 / n)
+    got = rate(hits, n)
+    assert got["rate"] == 0.7
+    assert (got["low"], got["high"]) == pytest.approx((centre - half, centre + half), abs=1e-9)
+
+
+def test_a_trend_claim_runs_along_an_axis_at_each_value_of_the_others_and_is_tested(tmp_path):
+    grid = {"cross": {"dim_h": [2, 3]}, "zip": {"n_transitions": [64, 128, 256], "n_epochs": [8, 4, 2]}}
+    claim = {"measure": "D0", "trend": "n_transitions", "a": "nominal", "direction": "decreasing", "text": "falls"}
+    s = study(tmp_path, grid, claims=[claim])
+    assert [c.label for c in s.claims] == [
+        "D0 nominal decreasing along n_transitions at dim_h=2",
+        "D0 nominal decreasing along n_transitions at dim_h=3",
+    ]
+    assert [lb for lb, _ in s.claims[0].series] == [
+        "dim_h=2,n_transitions=64,n_epochs=8",
+        "dim_h=2,n_transitions=128,n_epochs=4",
+        "dim_h=2,n_transitions=256,n_epochs=2",
+    ]
+    out = tmp_path / "out"
+    rng = np.random.default_rng(1)
+    for label, values in s.settings.items():
+        d0 = {64: 0.03, 128: 0.02, 256: 0.01}[values.overrides["n_transitions"]]
+        recs = [
+            {"run": r, "mode": m, "D0": d0 * (1 + 0.2 * rng.random()), "D10": 0.001, "sv_h": [3.0, 2.0]}
+            for r in range(2)
+            for m in ("nominal", "static", "dynamic")
+        ]
+        (out / label).mkdir(parents=True)
+        (out / label / "unfinished_runs.json").write_text(json.dumps(recs))
+    registration.register(s, out, list(s.settings))
+    tests = analyse(s, out).report["claims"]
+    assert len(tests) == 2 and all(t["registration"].startswith("registered") for t in tests)  # read back as written
+    assert all(t["runs"] == [0, 1] and t["p"] is None and not t["testable"] for t in tests)  # 2 runs cannot reach 0.01
+    for bad, needle in (
+        (claim | {"trend": "lr"}, "not an axis"),
+        (claim | {"direction": "less"}, "increasing or decreasing|must be one of increasing"),
+        (claim | {"b": "static"}, "neither b: nor setting:"),
+    ):
+        with pytest.raises(ConfigError, match=needle):
+            study(tmp_path, grid, claims=[bad])
+    with pytest.raises(ConfigError, match="a trend needs at least 3"):
+        study(tmp_path, {"cross": {"n_transitions": [64, 128]}}, claims=[claim])

@@ -179,6 +179,7 @@ def test_a_claim_between_two_measures_of_one_side_pairs_them_run_by_run(tmp_path
     (test,) = out.report["claims"]
     assert test["label"] == "D10 defaults/nominal < D0 defaults/nominal"
     assert test["measure_b"] == "D0"
+    assert test["registration"].startswith("registered") and "warning" not in test["registration"]
     d0 = np.array([r["D0"] for r in runs["defaults"] if r["mode"] == "nominal"])
     d10 = np.array([r["D10"] for r in runs["defaults"] if r["mode"] == "nominal"])
     assert test["p"] == pytest.approx(wilcoxon(d10 - d0, alternative="less").pvalue)

@@ -57,6 +57,16 @@ def test_claim(data: StudyData, c: Claim) -> dict:
     out = {"label": c.label, **c.as_dict(), **({"why": c.why} if c.why else {})}
     if c.a[0] not in data.settings or c.b[0] not in data.settings:
         return out | {"runs": [], "pairs": 0, "n": 0, "p": None, "testable": False, "smallest_p": 1.0, "missing": True}
+    missing = {"pairs": 0, "n": 0, "p": None, "testable": False, "smallest_p": 1.0, "missing": True}
+    if c.series:
+        if any(s[0] not in data.settings for s in c.series):
+            return out | {"runs": []} | missing
+        sides = [side_values(data, s, c.measure) for s in c.series]
+        runs = sorted(r for r in set.intersection(*map(set, sides)) if all(np.isfinite(v[r]) for v in sides))
+        out["runs"] = runs
+        if len(runs) < 2:
+            return out | missing
+        return out | inference.trend_test(np.array([[v[r] for v in sides] for r in runs]), c.direction)
     a, b = side_values(data, c.a, c.measure), side_values(data, c.b, c.measure_of_b)
     runs = sorted(r for r in set(a) & set(b) if np.isfinite(a[r]) and np.isfinite(b[r]))
     out["runs"] = runs

@@ -73,8 +73,18 @@ def registered_claims(reg: dict | None) -> list[Claim]:
         seen.add(e["sha256"])
         a, b = e["a"].rpartition("/"), e["b"].rpartition("/")
         bounds = tuple(e["bounds"]) if e.get("bounds") else None
+        series = tuple(tuple(s.rsplit("/", 1)) for s in e.get("series", ()))
         claim = Claim(
-            e["measure"], (a[0], a[2]), (b[0], b[2]), e["direction"], e.get("margin"), e.get("text", ""), bounds
+            e["measure"],
+            (a[0], a[2]),
+            (b[0], b[2]),
+            e["direction"],
+            e.get("margin"),
+            e.get("text", ""),
+            bounds,
+            measure_b=e.get("measure_b"),
+            series=series,
+            trend=e.get("trend"),
         )
         out.append(claim)
     return out
@@ -91,7 +101,8 @@ def registration_status(claim: Claim, reg: dict | None) -> tuple[bool, str]:
         return False, f"exploratory: {'changed since its registration' if same else 'not in the registration'}"
     e = entries[0]
     started = reg.get("started", {})
-    starts = [started.get(label, reg["first_run_at"] if not started else None) for label in (claim.a[0], claim.b[0])]
+    labels = {claim.a[0], claim.b[0]} | {label for label, _ in claim.series}
+    starts = [started.get(label, reg["first_run_at"] if not started else None) for label in sorted(labels)]
     start = None if None in starts else max(starts)
     when = e["registered_at"][:10] + (f" ({e['evidence'].split(':')[0]})" if e.get("evidence") else "")
     if start is not None and e["registered_at"] > start:

@@ -34,7 +34,7 @@ import jax.numpy as jnp
 
 from mjx_space.config import Config, ConfigError, motor_count
 from mjx_space.experiments import default_file, load_config, load_experiments, read_yaml
-from mjx_space.inference import DIRECTIONS
+from mjx_space.inference import DIRECTIONS, TRENDS
 from mjx_space.lifetime import MEASURES as SWITCH_MEASURES
 from mjx_space.measures import measure
 from mjx_space.results import DIMS, METRICS, POSE_METRICS, SHARES
@@ -57,7 +57,7 @@ TABLES = {
     "height": "how the median run's h holds the sensor's height (a 3-D p)",
 }
 FIGURE = ("D0", "D10")  # runs.png's measures unless a study's figure: names others
-CLAIM_KEYS = ("measure", "measure_b", "a", "b", "direction", "margin", "bounds", "why", "setting", "text")
+CLAIM_KEYS = ("measure", "measure_b", "a", "b", "direction", "margin", "bounds", "why", "setting", "text", "trend")
 
 
 @dataclass(frozen=True)
@@ -73,6 +73,14 @@ class Claim:
     bounds: tuple[float, float] | None = None  # direction equivalent: a / b inside (low, high)
     why: str = field(default="", compare=False)  # why the margin or bounds are that size: outside the hash
     measure_b: str | None = None  # side b's measure, where it is another than side a's (the same runs, two measures)
+    series: tuple[tuple[str, str], ...] = ()  # a trend's sides, in its axis's order (b the first, a the last)
+    trend: str | None = None  # the grid's axis a trend runs along
+
+    @property
+    def trend_keys(self) -> set[str]:
+        """The keys that change along a trend's series (its axis and the keys zipped with it)."""
+        cells = [dict(kv.split("=", 1) for kv in label.split(",")) for label, _ in self.series]
+        return {k for k in cells[0] if len({c.get(k) for c in cells}) > 1} if cells else set()
 
     @property
     def measure_of_b(self) -> str:
@@ -82,6 +90,11 @@ class Claim:
     @property
     def label(self) -> str:
         """'D0 h4/nominal <= 1.25 x default/nominal', 'D0 new/nominal within [0.8, 1.25] x ref/nominal'."""
+        if self.trend is not None:
+            fixed = ",".join(
+                kv for kv in self.a[0].split(",") if kv.split("=")[0] not in self.trend_keys and kv in self.b[0]
+            )
+            return f"{self.measure} {self.a[1]} {self.direction} along {self.trend}" + (f" at {fixed}" if fixed else "")
         if self.direction == "equivalent":
             rel = f"within [{self.bounds[0]:g}, {self.bounds[1]:g}] x"
         elif self.direction == "at_most":
@@ -104,6 +117,7 @@ class Claim:
             }
             | ({"bounds": list(self.bounds)} if self.bounds is not None else {})
             | ({"measure_b": self.measure_b} if self.measure_b else {})
+            | ({"trend": self.trend, "series": ["/".join(s) for s in self.series]} if self.trend else {})
         )
 
     @property
@@ -173,7 +187,44 @@ def _side(text: Any, setting: str | None, where: str) -> tuple[str, str]:
     return setting, text
 
 
-def _claims(raw: Any, settings: dict[str, Setting], where: str, explore: bool = False) -> list[Claim]:
+def _trend_claims(c: dict, at: str, grid: dict[str, dict[str, Any]], text: str) -> list[Claim]:
+    """A trend claim's expansion: one per combination of the grid's other keys, its series the cells along the axis
+    in the order written (the keys zipped with the axis change with it)."""
+    axis, mode, direction = str(c["trend"]), c["a"], c["direction"]
+    if direction not in TRENDS:
+        raise ConfigError(f"{at}: a trend's direction must be one of {', '.join(TRENDS)}, got {direction!r}")
+    if not isinstance(mode, str) or "/" in mode or "b" in c or "setting" in c:
+        raise ConfigError(f"{at}: a trend names its mode as a: MODE, with neither b: nor setting:")
+    if not grid or not all(axis in v for v in grid.values()):
+        raise ConfigError(f"{at}: trend: '{axis}' is not an axis of the study's grid ({', '.join(_axes(grid))})")
+    order = list(dict.fromkeys(str(v[axis]) for v in grid.values()))
+    if len(order) < 3:
+        raise ConfigError(f"{at}: trend: '{axis}' has {len(order)} values; a trend needs at least 3")
+    moving = {k for k in _axes(grid) if k == axis or _zipped_with(grid, axis, k)}
+    groups: dict[tuple, list[str]] = {}
+    for label, values in grid.items():
+        groups.setdefault(tuple((k, str(v)) for k, v in values.items() if k not in moving), []).append(label)
+    out = []
+    for labels in groups.values():
+        labels = sorted(labels, key=lambda lb: order.index(str(grid[lb][axis])))
+        series = tuple((lb, mode) for lb in labels)
+        out.append(Claim(str(c["measure"]), series[-1], series[0], direction, None, text, series=series, trend=axis))
+    return out
+
+
+def _axes(grid: dict[str, dict[str, Any]]) -> list[str]:
+    return list(dict.fromkeys(k for v in grid.values() for k in v))
+
+
+def _zipped_with(grid: dict[str, dict[str, Any]], axis: str, key: str) -> bool:
+    """Whether key changes together with axis in every cell (a zipped partner): each axis value has one key value."""
+    pairs = {(str(v[axis]), str(v[key])) for v in grid.values()}
+    return len(pairs) == len({a for a, _ in pairs}) == len({b for _, b in pairs})
+
+
+def _claims(
+    raw: Any, settings: dict[str, Setting], where: str, explore: bool = False, grid: dict | None = None
+) -> list[Claim]:
     if raw is None:
         return []
     if not isinstance(raw, list):
@@ -185,6 +236,11 @@ def _claims(raw: Any, settings: dict[str, Setting], where: str, explore: bool = 
             raise ConfigError(f"{at}: expected a mapping (measure, a, b, direction, ...)")
         if unknown := [k for k in c if k not in CLAIM_KEYS]:
             raise ConfigError(f"{at}: unknown key '{unknown[0]}' (accepted: {', '.join(CLAIM_KEYS)})")
+        if "trend" in c:
+            if "measure" not in c or "a" not in c or "direction" not in c:
+                raise ConfigError(f"{at}: a trend needs measure:, a: MODE and direction: (increasing or decreasing)")
+            out += _trend_claims(c, at, grid or {}, str(c.get("text", "")))
+            continue
         for key in ("measure", "a", "b", "direction"):
             if key not in c:
                 raise ConfigError(f"{at}: missing key '{key}'")
@@ -295,13 +351,13 @@ def parse_study(name: str, raw: Any, path: Path) -> Study:
     for key, value, low in (("runs", runs, 1), ("seed", seed, 0)):
         if not isinstance(value, int) or isinstance(value, bool) or value < low:
             raise ConfigError(f"{where}: {key} must be an integer >= {low}, got {value!r}")
-    raw_settings, grid_lines = raw.get("settings") or {}, {}
+    raw_settings, grid_lines, grid = raw.get("settings") or {}, {}, {}
     if raw.get("grid") is not None:
         if isinstance(raw["grid"], dict):
             grid_lines = {
                 k: f"{path}:{n}" for part in raw["grid"].values() for k, n in getattr(part, "lines", {}).items()
             }
-        cells = grid_cells(raw["grid"], where)
+        cells = grid = grid_cells(raw["grid"], where)
         if clash := set(cells) & set(raw_settings):
             raise ConfigError(f"{where}: setting '{sorted(clash)[0]}' is also a cell of the grid")
         raw_settings = {**raw_settings, **cells}
@@ -325,8 +381,8 @@ def parse_study(name: str, raw: Any, path: Path) -> Study:
         overrides = {**(base.get("set") or {}), **over}
         lines = {k: v for k, v in (base_lines | over_lines).items() if k in overrides}
         settings[label] = Setting(label, experiment, overrides, s_runs, s_seed, lines)
-    claims = _claims(raw.get("claims"), settings, f"{where}: claims")
-    explore = _claims(raw.get("explore"), settings, f"{where}: explore", explore=True)
+    claims = _claims(raw.get("claims"), settings, f"{where}: claims", grid=grid)
+    explore = _claims(raw.get("explore"), settings, f"{where}: explore", explore=True, grid=grid)
     if not claims and not explore:
         raise ConfigError(f"{where}: no claims and nothing to explore")
     tables, figure = raw.get("tables") or [], raw.get("figure") or list(FIGURE)
