@@ -278,3 +278,18 @@ def test_content_pages_similarity_table_is_study_as_shape_files():
         shapes = json.loads((ROOT / "docs" / "content_same_h" / world / "shape.json").read_text())
         cells = [np.median([shapes[r]["nominal"][k] for r in shapes]) for k in ("rsa", "dcor", "cka", "anisotropy")]
         assert f"| `{world}` | " + " | ".join(f"{v:.3f}" for v in cells) + " |" in page, world
+
+
+def test_the_readmes_3d_line_is_the_registered_estimator_studys_report():
+    """The README's 3-D line on `dimension_estimators`: the settings run, and the claims tested and shown, with the bodies
+    whose claim 1 is shown, from its report.json."""
+    report = json.loads((ROOT / "docs" / "dimension_estimators" / "report.json").read_text())
+    line = next(x for x in README.splitlines() if x.startswith("- **3-D**"))
+    run = sum(s["runs_done"] == s["runs_planned"] for s in report["settings"].values())
+    tested = [c for c in report["claims"] if c["verdict"] in ("shown", "not shown")]
+    shown = [c for c in tested if c["verdict"] == "shown"]
+    assert f"{run} of its {len(report['settings'])} settings run" in line
+    assert f"{len(tested)} of the {len(report['claims'])} registered claims tested so far, {len(shown)} shown" in line
+    names = {"lift": "the lift", "vertical": "the vertical arm", "flying": "the flying base", "jaco": "the Jaco"}
+    for c in shown:
+        assert names[c["a"].split("/")[0]] in line
