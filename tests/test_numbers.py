@@ -281,7 +281,7 @@ def test_content_pages_similarity_table_is_study_as_shape_files():
 
 
 def test_the_readmes_3d_line_is_the_registered_estimator_studys_report():
-    """The README's 3-D line on `dimension_estimators`: the settings run, and the claims tested and shown, with the bodies
+    """The README's 3-D line on `dimension_estimators`: the settings run, the claims tested and shown, and the bodies
     whose claim 1 is shown, from its report.json."""
     report = json.loads((ROOT / "docs" / "dimension_estimators" / "report.json").read_text())
     line = next(x for x in README.splitlines() if x.startswith("- **3-D**"))
