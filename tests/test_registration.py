@@ -189,3 +189,14 @@ def test_a_finished_study_run_again_registers_nothing_new_and_reports_the_same(t
     capsys.readouterr()
     assert report(out) == first and (out / "registration.json").read_text() == reg
     assert first["family_size"] == 3 and all("warning" not in t["registration"] for t in first["claims"])
+
+
+def test_the_report_says_what_each_claim_says_and_the_sizes_below_the_papers(tmp_path, capsys):
+    """report.md gives each claim's text, the settings' sizes, and a line saying they are below the paper's."""
+    path = write_study(tmp_path, [CLAIM | {"text": "the wide network no worse"}, ORDER])
+    out = finish(tmp_path, path)
+    assert study_main(["demo", "--config", str(path), "--out", str(out), "--report-only"]) == 0
+    md = (out / "report.md").read_text()
+    assert "- D0 wide/nominal <= 1.25 x default/nominal: the wide network no worse" in md
+    assert "Sizes: 8 runs of 2 rooms x 128 transitions, 2 epochs (every setting)." in md
+    assert "Below the paper's (30 runs of 10 rooms x 10,000 transitions, 50 epochs)" in md

@@ -226,7 +226,10 @@ def test_a_local_cluster_gives_the_local_runners_numbers_even_with_a_worker_kill
     finally:
         cluster.close()
     assert killed, "the worker was never killed: the run finished before its first checkpoint was seen"
-    assert "one task per group of runs" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "one task per group of runs" in err
+    assert "s of wall time since the tasks were submitted" in err
+    assert "of its tasks' time summed over the workers" in err
     for label in ("default", "h4"):
         assert numbers(tmp_path / "dask" / label) == numbers(tmp_path / "local" / label), label
         groups = sorted(p.name for p in (tmp_path / "dask" / label / "checkpoints").glob("runs_group_*.json"))
