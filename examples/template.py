@@ -1,4 +1,4 @@
-"""A template to copy: a network, an exploration, a world and a measure, each registered under a name of yours.
+"""A template to copy: a network, an exploration, a world, a measure and an objective, each under a name of yours.
 
 Copy this file and template.yaml, rename the components and change their bodies. Then
 `python -m mjx_space.sweep --config template.yaml --experiment template --check` tries them at the run's sizes, and
@@ -16,7 +16,7 @@ import jax
 import jax.numpy as jnp
 
 from mjx_space.plugins import get, register
-from mjx_space.types import HOP, Exploration, Moves, Network, NetworkBase, SensorPose, World
+from mjx_space.types import HOP, Apply, Batch, Exploration, Moves, Network, NetworkBase, Objective, SensorPose, World
 
 ROOM: World = get("world", "room")  # the built-in world, reused: its rooms and our camera
 
@@ -76,3 +76,11 @@ def my_measure(h: jax.Array, p: jax.Array, grid_m: jax.Array) -> dict[str, jax.A
     d_h = jnp.linalg.norm(h[:, None] - h[None], axis=-1)[pairs]
     d_p = jnp.linalg.norm(p[:, None] - p[None], axis=-1)[pairs]
     return {"distance_r": jnp.corrcoef(d_h, d_p)[0, 1]}
+
+
+def absolute_error(f: Apply, b: Batch) -> jax.Array:
+    """The prediction of s_t+1 from (m_t, s_t, m_t+1), its mean absolute error (the paper's is the squared error)."""
+    return jnp.mean(jnp.abs(f.predict(b.m_t, b.s_t, b.m_tp1) - b.s_tp1))
+
+
+register("objective", "my_objective")(Objective(absolute_error, doc="s_t+1 predicted, its mean absolute error"))

@@ -5,6 +5,7 @@ experiments:
     modes: [nominal, my_exploration]
     world: my_world
     measures: [my_measure]
+    objective: my_objective
     n_runs: 2
     n_rooms: 1
     n_transitions: 256
