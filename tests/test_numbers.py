@@ -243,7 +243,10 @@ def test_the_readmes_sizes_knob_defaults_and_projection_are_the_configs_and_file
     ]
 
 
-@pytest.mark.parametrize("prefix, study", [("- **Content**", "content_same_h"), ("- **Lifetime**", "content_lifetime")])
+@pytest.mark.parametrize(
+    "prefix, study",
+    [("- **Content**", "content_same_h"), ("- **Lifetime**", "content_lifetime"), ("- **Controls**", "controls")],
+)
 def test_the_readmes_content_lines_are_their_studys_reports(prefix, study):
     """The README's line on each content study: how many registered claims were tested and shown, and each one not
     shown's paired ratio (the Hodges-Lehmann estimate) with its world, from the study's report.json."""
@@ -293,3 +296,12 @@ def test_the_readmes_3d_line_is_the_registered_estimator_studys_report():
     names = {"lift": "the lift", "vertical": "the vertical arm", "flying": "the flying base", "jaco": "the Jaco"}
     for c in shown:
         assert names[c["a"].split("/")[0]] in line
+
+
+def test_the_readmes_controls_line_gives_the_d0_claims_ratio_and_interval():
+    """The README's controls line: the untrained control's paired D0 ratio and its 95% interval, from the report."""
+    report = json.loads((ROOT / "docs" / "controls" / "report.json").read_text())
+    line = next(x for x in README.splitlines() if x.startswith("- **Controls**"))
+    (d0,) = [c for c in report["claims"] if c["label"] == "D0 untrained/nominal > predict/nominal"]
+    assert f"{np.exp(d0['hl']):.1f} x the trained predictor's [{np.exp(d0['hl_low']):.1f}, " in line
+    assert f"{np.exp(d0['hl_high']):.1f}]" in line and f"in {d0['n_way']} of {d0['pairs']} paired runs" in line
