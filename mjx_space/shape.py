@@ -194,13 +194,14 @@ def of_sweep(folder: Path, modes: tuple[str, ...]) -> dict[str, dict[str, dict]]
                 return found
     if not runs:
         return None
-    out = {}
+    out, of_p = {}, {}  # p's dimensions, once per motor sample (every run of a sweep shares one)
     for run, z in sorted(runs.items()):
-        ids_p = (
-            {f"id_{k}_p": v for k, v in (estimate(z["sample_p"]) | twonn_scales(z["sample_p"])).items()}
-            if "sample_p" in z
-            else {}
-        )
+        ids_p = {}
+        if "sample_p" in z:
+            key = z["sample_p"].tobytes()
+            if key not in of_p:
+                of_p[key] = {f"id_{k}_p": v for k, v in (estimate(z["sample_p"]) | twonn_scales(z["sample_p"])).items()}
+            ids_p = of_p[key]
         out[str(run)] = {
             mode: of_embedding(z[mode], z["p"], z["m"], z.get(f"sample_{mode}")) | ids_p for mode in modes if mode in z
         }

@@ -59,7 +59,7 @@ def test_the_world_is_sensed_at_the_warped_eye_and_the_truth_is_kept():
     assert not np.array_equal(np.asarray(plain.s_t), np.asarray(data.s_t))
 
 
-def test_warp_is_checked_and_recorded_as_measures():
+def test_warp_is_checked():
     with pytest.raises(Exception, match="warp"):
         make_config({"warp": -1})
     with pytest.raises(Exception, match="warp"):

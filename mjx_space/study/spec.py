@@ -91,9 +91,7 @@ class Claim:
     def label(self) -> str:
         """'D0 h4/nominal <= 1.25 x default/nominal', 'D0 new/nominal within [0.8, 1.25] x ref/nominal'."""
         if self.trend is not None:
-            fixed = ",".join(
-                kv for kv in self.a[0].split(",") if kv.split("=")[0] not in self.trend_keys and kv in self.b[0]
-            )
+            fixed = ",".join(kv for kv in self.a[0].split(",") if kv.split("=")[0] not in self.trend_keys)
             return f"{self.measure} {self.a[1]} {self.direction} along {self.trend}" + (f" at {fixed}" if fixed else "")
         if self.direction == "equivalent":
             rel = f"within [{self.bounds[0]:g}, {self.bounds[1]:g}] x"
