@@ -57,6 +57,7 @@ def test_n_joint_arms_follow_the_closed_form_and_keep_the_reach(n_joints):
     np.testing.assert_allclose(wrap(heading), 0.0, atol=1e-6)  # the compensating wrist keeps yaw 0
 
 
+@pytest.mark.slow
 def test_distractors_change_no_position_and_no_sensation():
     body = Body(n_joints=3, n_distractors=3)
     rng = np.random.default_rng(0)
@@ -69,6 +70,7 @@ def test_distractors_change_no_position_and_no_sensation():
     assert motor_grid(3, body.n_motors).shape == (3**6, 6)
 
 
+@pytest.mark.slow
 def test_a_motor_driven_wrist_turns_the_camera_as_mujoco_says():
     body = Body(camera_yaw="motor")
     assert body.n_motors == 5

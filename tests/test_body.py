@@ -16,6 +16,7 @@ def closed_form(m, base):
     return np.stack([0.5 * np.cos(angles).sum(-1), 0.5 * np.sin(angles).sum(-1)], -1) + base
 
 
+@pytest.mark.slow
 def test_sensor_position_equals_closed_form():
     rng = np.random.default_rng(0)
     m = rng.uniform(-1, 1, (500, 4))
@@ -23,6 +24,7 @@ def test_sensor_position_equals_closed_form():
     np.testing.assert_allclose(ms.sensor_position(m, base), closed_form(m, base), atol=2e-5)
 
 
+@pytest.mark.slow
 def test_known_postures():
     np.testing.assert_allclose(ms.sensor_position(np.zeros(4), np.zeros(2)), [1.5, 0.0], atol=1e-6)
     np.testing.assert_allclose(ms.sensor_position(np.array([0.5, 0, 0, 0]), np.zeros(2)), [0.0, 1.5], atol=1e-6)

@@ -148,6 +148,7 @@ def test_turned_camera_agrees_with_mujoco():
         ms.render(room, eyes, yaw=np.zeros(3))
 
 
+@pytest.mark.slow
 def test_image_orientation_rows_and_columns():
     """Row 0 is the top (walls, far away), the last row the floor near the agent; column 0 is +y."""
     room = ms.sample_room(jax.random.key(0))
@@ -177,6 +178,7 @@ def test_render_batches_and_vmaps_over_rooms():
     assert ms.render(jax.tree.map(lambda x: x[0], rooms), np.zeros((4, 5, 2)), resolution=8).shape == (4, 5, 8, 8, 3)
 
 
+@pytest.mark.slow
 def test_shadows_darken_and_light_matters():
     room = ms.sample_room(jax.random.key(2))
     eyes = np.random.default_rng(0).uniform(-3, 3, (64, 2))
@@ -192,6 +194,7 @@ def _room_with_one_box(style):
     return room.replace(active=active, centre=room.centre.at[0].set(jnp.array([2.0, 0.0, 0.425])))
 
 
+@pytest.mark.slow
 def test_reference_shading_is_the_closed_form():
     """Floor pixels: albedo x (0.6 + v (0.35 l_z + 0.05 l_z^2)), v = 1 lit, 0.8 in the box's shadow; the same from every
     view."""
@@ -257,6 +260,7 @@ def test_eyes_at_any_height_agree_with_mujoco(z):
     assert np.concatenate(agree).mean() >= 0.998
 
 
+@pytest.mark.slow
 def test_a_pose_without_heights_is_the_planar_eye():
     """SensorPose(xy) is the eye at 1.6 m, bit for bit; its heights at 1.6 m give the same pictures."""
     room = ms.sample_room(jax.random.key(3))

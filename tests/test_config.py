@@ -97,6 +97,7 @@ def test_resume_without_checkpoints(tmp_path, capsys):
     assert "--resume" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_exit_code_from_the_command_line(tmp_path):
     path = write(tmp_path, "experiments:\n  tiny:\n    n_epoch: 3\n")
     r = subprocess.run(
@@ -120,6 +121,7 @@ def test_exit_code_from_the_command_line(tmp_path):
     ]
 
 
+@pytest.mark.slow
 def test_shipped_experiments_are_valid():
     from mjx_space.experiments import load_experiments
 
@@ -220,6 +222,7 @@ def test_config_needs_no_jax():
     assert n > 20 and scheduled >= 1
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", ["file", "unwritable"])
 def test_bad_out_is_one_line_and_exit_2(tmp_path, capsys, kind):
     if kind == "file":
@@ -259,6 +262,7 @@ def test_cpu_devices_below_one_is_refused(tmp_path, capsys):
     assert "--cpu-devices" in capsys.readouterr().err and not (tmp_path / "x").exists()
 
 
+@pytest.mark.slow
 def test_check_says_a_sweep_can_run_and_writes_nothing(tmp_path):
     import subprocess
     import sys

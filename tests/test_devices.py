@@ -113,6 +113,7 @@ def test_compilation_cache_folder_is_per_cpu_and_can_be_turned_off(monkeypatch, 
     assert devices.compilation_cache_dir() != folder
 
 
+@pytest.mark.slow
 def test_a_second_process_reads_its_programs_from_the_cache(tmp_path):
     """A program compiled by one process is written to the cache and read back by the next (a hit, no new entry)."""
     import subprocess

@@ -68,6 +68,7 @@ def _template():
     return sys.modules["examples_template"]
 
 
+@pytest.mark.slow
 def test_the_templates_measure_is_the_pearson_r_of_scipys_pairwise_distances_and_its_world_is_the_rooms_grey():
     import jax
     from scipy.spatial.distance import pdist
@@ -285,6 +286,7 @@ def test_a_measure_is_checked_on_the_grids_size_and_a_nan_is_written_as_null(tmp
     )
 
 
+@pytest.mark.slow
 def test_python_m_plugins_lists_every_component_with_its_doc(tmp_path):
     import subprocess
     import sys
@@ -400,6 +402,7 @@ def test_an_installed_plugin_that_cannot_import_is_one_line_naming_its_package(t
     ), done.stderr
 
 
+@pytest.mark.slow
 def test_the_listing_shows_a_loaded_plugins_doc_and_its_file(tmp_path):
     """`python -m mjx_space.plugins FILE`: a component of the file with its own docstring's first paragraph, one without
     with the file's, each beside the file it came from (not the import machinery's module name)."""

@@ -78,6 +78,7 @@ def test_imports_are_at_the_top_of_modules_but_the_named_exceptions():
     assert found == set(LAZY)
 
 
+@pytest.mark.slow
 def test_the_sweeps_path_imports_none_of_the_studies_heavy_libraries():
     """Modules are split by their heavy dependencies: a sweep imports none of scikit-dimension, scikit-learn, dcor."""
     code = "import sys, mjx_space.sweep; print(sorted(m for m in ('skdim', 'sklearn', 'dcor') if m in sys.modules))"

@@ -82,6 +82,7 @@ def test_a_phases_world_changes_the_pictures_and_not_the_motor_draws():
     assert np.mean(first.s_t != second.s_t) > 0.5
 
 
+@pytest.mark.slow
 def test_adam_starts_over_with_a_learning_rate_that_decays_over_the_phase():
     """The restarted phase's optimiser: lr at its first step, lr x lr_final_ratio after its 4 epochs (optax's closed
     form:
@@ -147,6 +148,7 @@ def test_a_bad_schedule_is_one_line(schedule, needle):
         make_config({**TINY, "schedule": schedule})
 
 
+@pytest.mark.slow
 def test_a_bad_schedule_on_the_command_line_is_exit_2_and_nothing_written(tmp_path):
     path = tmp_path / "my.yaml"
     path.write_text(json.dumps({"experiments": {"bad": {**TINY, "schedule": BAD[2][0]}}}))

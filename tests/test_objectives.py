@@ -44,6 +44,7 @@ def test_unknown_objective_is_refused():
         make_config(TOY | {"objective": "predicts"})
 
 
+@pytest.mark.slow
 def test_untrained_keeps_the_paired_runs_initial_weights():
     key = jax.random.key(3)
     t, p = toy("untrained"), toy("predict")
@@ -91,6 +92,7 @@ def test_shuffle_targets_against_numpy():
         assert sorted(out[r * n : (r + 1) * n]) == list(range(r * n, (r + 1) * n))
 
 
+@pytest.mark.slow
 def test_motor_autoencoder_learns_to_give_m_back_and_starts_from_the_paired_weights():
     key = jax.random.key(7)
     t, p = toy("motor_autoencoder"), toy("predict")

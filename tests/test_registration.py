@@ -179,6 +179,7 @@ def test_each_setting_starts_at_its_own_time(tmp_path, monkeypatch):
     assert started["wide"] > started["default"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("flag", [[], ["--resume"]])
 def test_a_finished_study_run_again_registers_nothing_new_and_reports_the_same(tmp_path, capsys, flag):
     path = write_study(tmp_path, [CLAIM, ORDER])

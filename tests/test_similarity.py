@@ -22,6 +22,7 @@ def test_rsa_is_spearman_of_the_distances():
     assert similarity.rsa(h, P) == pytest.approx(np.corrcoef(a, b)[0, 1], abs=1e-10)
 
 
+@pytest.mark.slow
 def test_dcor_against_the_double_centred_formula():
     h = P @ M.T + 0.3 * RNG.normal(size=(len(P), 2))
 

@@ -44,6 +44,7 @@ def vertical_xyz(m, base):
     return np.stack([r * np.cos(yaw) + base[:, 0], r * np.sin(yaw) + base[:, 1], z], -1)
 
 
+@pytest.mark.slow
 def test_the_lift_slides_the_planar_arms_sensor_vertically():
     body = Body(n_distractors=0, lift=0.2)
     p = np.asarray(ms.sensor_position(M, BASE, body))
@@ -69,6 +70,7 @@ def test_the_vertical_arm_follows_its_closed_form_and_its_distractor_moves_nothi
         (Body(n_distractors=0, lift=0.3), ("theta1", "theta2", "theta3", "lift")),
     ],
 )
+@pytest.mark.slow
 def test_a_body_written_as_mjcf_and_read_back_gives_its_positions(tmp_path, body, joints):
     """body_xml's file as `body: {mjcf, sensor, joints}`: the same positions to float32 rounding (the file's ranges: the
     hinges unlimited (+-pi), the pitches' and the lift's as written)."""
@@ -130,6 +132,7 @@ def test_beyond_50000_states_the_grid_is_a_balanced_sobol_set():
     assert motor_grid(7, 5).shape == (16807, 5)
 
 
+@pytest.mark.slow
 def test_the_dimension_estimates_follow_their_closed_forms():
     assert participation_ratio([1, 1, 1]) == pytest.approx(3) and participation_ratio([1, 0, 0]) == pytest.approx(1)
     assert participation_ratio([1, 1, 0.5]) == pytest.approx(2.25**2 / 2.0625)
@@ -139,6 +142,7 @@ def test_the_dimension_estimates_follow_their_closed_forms():
         assert dimension_count(np.linalg.svd(p - p.mean(0), compute_uv=False)) == want
 
 
+@pytest.mark.slow
 def test_a_workspace_that_leaves_the_room_is_refused_with_its_share(tmp_path):
     path = tmp_path / "agent.xml"
     path.write_text(body_xml(Body(n_distractors=0, lift=0.3)))
@@ -191,6 +195,7 @@ def test_bad_mjcf_bodies_one_line_exit_2_nothing_written(tmp_path, capsys, monke
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
 def test_a_joint_that_never_moves_the_sensor_is_a_named_warning_and_the_body_passes_its_check(
     tmp_path, capsys, monkeypatch
 ):
@@ -298,6 +303,7 @@ def dimension_report(folder: Path) -> dict:
     return {t["label"]: t for t in res["claims"] + res["explore"]} | {"_": res}
 
 
+@pytest.mark.slow
 def test_an_arc_setting_is_paired_with_its_full_turn_one(tmp_path):
     """The dimension study pairs dim_vertical_arc with dim_vertical run by run: here the committed dim_vertical with
     every D halved and every affine R^2 raised by 0.01 stands for the arc, so each D is half the full turn's in 10 of 10

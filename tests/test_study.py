@@ -245,6 +245,7 @@ def committed(name: str) -> dict:
     return json.loads((Path(__file__).parent.parent / "docs" / name).read_text())
 
 
+@pytest.mark.slow
 def test_the_dimension_study_regenerated_gives_the_committed_numbers(tmp_path):
     """The study entry's report, from the committed files alone, gives the medians, ratios, runs its way and raw p that
     the study's first report (dimension.json) gave for the same comparisons; every verdict now comes from Holm's
@@ -320,6 +321,7 @@ def test_the_dimension_study_regenerated_gives_the_committed_numbers(tmp_path):
     assert all(t["registration"].startswith("registered 2026-12-1") for t in res["claims"])
 
 
+@pytest.mark.slow
 def test_the_dimension_reports_tables_are_the_first_reports(tmp_path):
     """The first report's (table.md, dimension.json; written by the script this study replaced) height, directions,
     split and circle tables are rows of the study's report verbatim, and its medians per setting are the study's."""
@@ -355,6 +357,7 @@ def test_the_dimension_reports_tables_are_the_first_reports(tmp_path):
             )
 
 
+@pytest.mark.slow
 def test_the_committed_dimension_report_is_what_the_study_gives_from_its_files(tmp_path):
     import shutil
 
@@ -387,6 +390,7 @@ def report_of(name: str, folder: str) -> dict:
     return {t["label"]: t for t in res["claims"] + res["explore"]} | {"_": res}
 
 
+@pytest.mark.slow
 def test_the_robustness_study_regenerated_gives_the_committed_numbers():
     by = report_of("robustness", "robustness")
     rel = {"less": "<", "as_low_as": "<= 1.25 x"}
@@ -454,6 +458,7 @@ def test_the_precision_study_regenerated_gives_the_committed_numbers():
     assert by["_"]["family_size"] == 0 and not by["_"]["claims"]
 
 
+@pytest.mark.slow
 def test_report_only_without_a_folder_and_an_unreachable_scheduler_are_one_line(tmp_path, capsys):
     import socket
 

@@ -139,6 +139,7 @@ def test_the_ablations_settings_change_one_part_each_at_the_papers_size():
         assert (cfg["n_rooms"], cfg["n_transitions"], cfg["n_epochs"], cfg["n_runs"]) == (10, 10_000, 50, 8)
 
 
+@pytest.mark.slow
 def test_the_robustness_variants_change_one_knob_at_the_papers_size():
     study = spec.get_study("robustness")
     assert {"robust_dim_h2", "robust_dim_h4", "robust_dim_h6", "robust_dim_h10"} <= set(study.settings)

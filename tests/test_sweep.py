@@ -437,6 +437,7 @@ def test_checkpoints_from_before_a_key_existed_resume_at_its_default(tmp_path):
         Ledger(root, identity).check_identity()
 
 
+@pytest.mark.slow
 def test_a_checkpoint_of_another_structure_is_an_error_and_nothing_is_deleted(tmp_path, monkeypatch):
     """State written by other code (a leaf more): CheckpointMismatch naming the leaf; the checkpoints stay where they
     were."""

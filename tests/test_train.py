@@ -34,6 +34,7 @@ def test_the_network_imports_no_simulator():
     assert done.stdout.strip() == "[]"
 
 
+@pytest.mark.slow
 def test_model_shapes_and_shared_encoder():
     model = Predictor(dim_h=5)
     params = model.init(jax.random.PRNGKey(0), jnp.zeros((1, 4)), jnp.zeros((1, 768)), jnp.zeros((1, 4)))
@@ -78,6 +79,7 @@ def test_lecun_init_has_zero_biases_and_variance_one_over_fan_in():
     np.testing.assert_allclose(np.asarray(p["kernel"]).std(), 1 / np.sqrt(300), rtol=0.02)
 
 
+@pytest.mark.slow
 def test_predictor_init_reaches_every_layer():
     """The model's `param_init` is used by all seven layers: every bias is non-zero under torch, zero under lecun."""
     for init, nonzero in (("torch", True), ("lecun", False)):
@@ -98,6 +100,7 @@ def test_wrist_reading_is_the_wrapped_compensating_angle():
     np.testing.assert_allclose(np.asarray(wrist_reading(jnp.array([[1.0, 0.0, 0.0, 0.0]]))), [[-1.0]])
 
 
+@pytest.mark.slow
 def test_encoder_reads_the_reference_5d_vector_and_the_paper_4d_state():
     """encode(m) is the encoder MLP on (m_1, m_2, m_3, w, m_4) for "reference" and on m for "paper"."""
     m = np.random.default_rng(1).uniform(-1, 1, (16, 4)).astype(np.float32)
@@ -266,6 +269,7 @@ def test_adam_steps_follow_the_schedule():
     assert int(jax.tree.leaves(s1.opt_state)[0]) == 1
 
 
+@pytest.mark.slow
 def test_the_schedule_reaches_the_optimiser():
     """Two configs differing only in lr_final_ratio: the same first step, second steps in the ratio of their rates.
 
@@ -319,6 +323,7 @@ def test_training_lowers_the_loss_and_is_pure():
         np.testing.assert_allclose(x, y, rtol=1e-5, atol=1e-6)
 
 
+@pytest.mark.slow
 def test_each_epoch_reshuffles():
     """The batches the epoch code draws: distinct samples, a new order after each epoch, the same for the same state."""
     t = make_train(CFG)

@@ -43,6 +43,7 @@ def test_the_warp_of_the_studies_is_five_times_the_trained_d0_on_the_grid():
     assert float(dissimilarity(jnp.asarray(w), p)) > 5 * 0.0067
 
 
+@pytest.mark.slow
 def test_the_world_is_sensed_at_the_warped_eye_and_the_truth_is_kept():
     spec = Exploration(n_rooms=1, n_transitions=32, modes=("nominal",), resolution=4)
     warped = dataclasses.replace(spec, warp=3.0)
