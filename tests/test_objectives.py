@@ -63,6 +63,7 @@ def test_untrained_keeps_the_paired_runs_initial_weights():
     assert float(np.asarray(losses)[0, 0]) == pytest.approx(float(expected), rel=1e-5)
 
 
+@pytest.mark.slow
 def test_shuffled_permutes_the_targets_within_each_room_once_per_run():
     key = jax.random.key(5)
     plain, shuffled = toy("predict").data(key), toy("shuffled").data(key)
@@ -108,6 +109,7 @@ def test_motor_autoencoder_learns_to_give_m_back_and_starts_from_the_paired_weig
     assert np.all(np.asarray(losses)[:, -1] < 0.5 / 3)
 
 
+@pytest.mark.slow
 def test_no_context_ignores_the_current_motor_state_and_sensation():
     t = toy("no_context")
     key = jax.random.key(9)

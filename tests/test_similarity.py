@@ -44,6 +44,7 @@ def test_cka_against_hsic_with_linear_kernels():
     assert similarity.linear_cka(h, P) == pytest.approx(expected, rel=1e-10)
 
 
+@pytest.mark.slow
 def test_an_affine_copy_reads_as_space_and_noise_does_not():
     rotation = np.array([[np.cos(0.7), -np.sin(0.7)], [np.sin(0.7), np.cos(0.7)]])
     copy = similarity.of_embedding(3 * P @ rotation.T + 5, P)

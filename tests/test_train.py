@@ -214,6 +214,7 @@ def test_bf16_step_multiplies_in_bfloat16_forward_and_backward():
     assert all(t == {"bf16"} for t in types), types
 
 
+@pytest.mark.slow
 def test_bfloat16_model_is_close_to_float32_with_the_same_parameters():
     rng = np.random.default_rng(4)
     m1, m2, s = rng.uniform(-1, 1, (32, 4)), rng.uniform(-1, 1, (32, 4)), rng.uniform(-1, 1, (32, 768))
