@@ -4,6 +4,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
+from test_train import synthetic
 
 from mjx_space.config import make_config
 from mjx_space.objectives import shuffle_targets
@@ -85,9 +86,7 @@ def test_shuffled_permutes_the_targets_within_each_room_once_per_run():
 def test_shuffle_targets_against_numpy():
     n_rooms, n = 3, 5
     s = jnp.arange(n_rooms * n)[:, None] * jnp.ones((1, 2), jnp.int32)
-    fake = toy("predict").data(jax.random.key(0))
-    one = jax.tree.map(lambda x: x[0], fake)
-    one = one.replace(s_tp1=s)
+    one = synthetic(n_rooms * n).replace(s_tp1=s)
     out = np.asarray(shuffle_targets(jax.random.key(1), one, n_rooms).s_tp1[:, 0])
     for r in range(n_rooms):
         assert sorted(out[r * n : (r + 1) * n]) == list(range(r * n, (r + 1) * n))

@@ -1,0 +1,75 @@
+"""The emergence criterion: the chance level is the untrained control's D0 computed without its exploration, and a
+run has emerged only below it and at p's dimension."""
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mjx_space.config import make_config, upgrade_recorded
+from mjx_space.emergence import CHANCE, FLAT_TOLERANCE, chance_d0, emerged, main, of_setting, threshold
+
+DOCS = Path(__file__).parent.parent / "docs"
+
+
+@pytest.mark.slow
+def test_the_chance_level_is_what_the_untrained_control_recorded():
+    """D0 at the initial weights of the controls study's 20 runs, computed from their keys alone, is the D0 its
+    `untrained` setting recorded after a whole sweep (exploration, epochs without updates, evaluation)."""
+    results = json.loads((DOCS / "controls" / "untrained" / "results.json").read_text())
+    cfg = make_config(upgrade_recorded(results["config"])).replace(objective="predict")
+    got = chance_d0(cfg, results["seed"], cfg.n_runs)
+    want = np.array([r["D0"] for r in sorted(results["runs"], key=lambda r: r["run"])])
+    np.testing.assert_allclose(got, want, rtol=1e-5)
+
+
+def test_the_threshold_is_numpys_5th_percentile():
+    d0 = np.arange(1.0, 21.0)
+    assert threshold(d0) == pytest.approx(1.95)  # 5% of the way from 1 to 20: 0.95 past the first order statistic
+
+
+@pytest.mark.parametrize(
+    "d0, twonn_h, twonn_p, want",
+    [
+        (0.007, 2.36, 2.07, True),  # the planar predictor's run 0
+        (0.184, 2.36, 2.07, False),  # the chance level's D0: not below it
+        (0.007, 2.5 + 1e-9, 2.07, False),  # just more than half a dimension away
+        (0.007, 2.5 - 1e-9, 2.07, True),
+        (0.007, 3.1, 2.9, True),  # a 3-D space
+        (0.007, 2.2, 2.9, False),  # flat, but of a dimension below the space's
+    ],
+)
+def test_a_run_has_emerged_below_the_chance_level_and_at_ps_dimension(d0, twonn_h, twonn_p, want):
+    assert FLAT_TOLERANCE == 0.5
+    assert emerged(d0, twonn_h, twonn_p, chance=0.15) is want
+
+
+def test_a_settings_rate_counts_its_runs_by_the_criterion_with_wilsons_interval(tmp_path):
+    """The committed predictor's and untrained control's settings against their own recorded D0 and TwoNN."""
+    for label in ("predict", "untrained"):
+        shutil.copytree(DOCS / "controls" / label, tmp_path / label)
+    results = json.loads((tmp_path / "untrained" / "results.json").read_text())
+    chance = threshold(np.array([r["D0"] for r in results["runs"]]))
+    shape = json.loads((tmp_path / "predict" / "shape.json").read_text())
+    runs = json.loads((tmp_path / "predict" / "results.json").read_text())["runs"]
+    want = sum(
+        r["D0"] < chance and abs(shape[str(r["run"])]["nominal"]["id_twonn_h"] - 2) < 0.5 for r in runs
+    )  # every run of p's sample has TwoNN about 2.07
+    got = of_setting(tmp_path / "predict", chance)["nominal"]
+    assert got["hits"] == want and got["n"] == 20
+    assert got["low"] <= got["rate"] <= got["high"]
+    assert of_setting(tmp_path / "untrained", chance)["nominal"]["hits"] <= 1  # at most the runs under the 5th pct
+
+
+def test_a_folder_without_runs_h_is_one_line_and_exit_2(tmp_path, capsys):
+    (tmp_path / "x").mkdir()
+    (tmp_path / "x" / "results.json").write_text(json.dumps({"runs": [{"run": 0, "mode": "nominal", "D0": 0.1}]}))
+    assert main([str(tmp_path / "x")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "keeps no run's h" in err[0]
+    assert not (tmp_path / "x" / CHANCE).exists()
+    assert main([str(tmp_path / "x" / "results.json")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "not a finished setting or study" in err[0]
