@@ -144,6 +144,11 @@ class Config(BaseModel):
     n_runs: int = _int(1, "an integer >= 1 (independent runs)", 30)
     n_rooms: int = _int(1, "an integer >= 1 (rooms per run)", 10)
     n_transitions: int = _int(1, "an integer >= 1 (transitions per room)", 10_000)
+    n_heldout: int = _int(
+        0,
+        "an integer >= 0 (transitions per room held out of training, in the same rooms: their loss is heldout_loss)",
+        0,
+    )
     n_epochs: int = _int(1, "an integer >= 1", 50)
     batch_size: int = _int(1, "an integer >= 1, at most n_rooms * n_transitions", 128)
     lr: Number = Field(3e-3, gt=0, description="a number > 0 (Adam's initial learning rate)")
@@ -382,6 +387,8 @@ class Config(BaseModel):
         """The rules between keys, once every key is valid alone (so that no rule depends on the fields' order)."""
         if self.batch_size > self.n_rooms * self.n_transitions:
             raise _Conflict("batch_size", "batch larger than the data")
+        if 0 < self.n_rooms * self.n_heldout < self.batch_size:
+            raise _Conflict("n_heldout", "the held-out transitions are fewer than one batch")
         if self.arm != "planar" and self.camera_yaw == "motor":
             raise _Conflict("arm", "camera_yaw motor turns the planar arm's camera only")
         if self.lift > 0 and self.arm != "planar":

@@ -211,12 +211,15 @@ def explore(
     return explore_program(key, check_spec(spec))
 
 
-@functools.partial(jax.jit, static_argnames=("spec",))
-def explore_program(key: jax.Array, spec: Exploration):
-    """`explore` of a spec taken as valid (the training program's, from its Config)."""
+@functools.partial(jax.jit, static_argnames=("spec", "draw"))
+def explore_program(key: jax.Array, spec: Exploration, draw: int = 0):
+    """`explore` of a spec taken as valid (the training program's, from its Config); a `draw` other than 0 gives the
+    same rooms with other motor draws and hops (a run's held-out transitions)."""
     k_rooms, k_explore = jax.random.split(key)
     if spec.room_seed:  # other rooms, the same motor draws and hops (k_explore)
         k_rooms = jax.random.fold_in(k_rooms, spec.room_seed)
+    if draw:
+        k_explore = jax.random.fold_in(k_explore, draw)
     w = world(spec.world)
     rooms = jax.vmap(lambda k: w.sample(k, spec))(jax.random.split(k_rooms, spec.n_rooms))
     room_keys = jax.random.split(k_explore, spec.n_rooms)

@@ -214,6 +214,11 @@ def train_group(
     metrics = prog.evaluate(state.params)
     if path:
         metrics["path"] = path
+    if cfg.n_heldout:
+        source = program(parts[-1].data, prog.group) if cfg.schedule else prog
+        held = source.heldout(keys)
+        loss = devices.to_host(source.heldout_loss((state.params, held)))
+        metrics["measures"] = dict(metrics.get("measures", {}), heldout_loss=loss)
     return metrics, curve, {"data": t_data, "train": t_train, "metric": time.perf_counter() - t0}
 
 

@@ -52,6 +52,10 @@ class Program:
         # drawn with replacement) says so: a device's runs are then made one after the other.
         sequential = not world(cfg.world).batched(Exploration.of(cfg))
         self.data = devices.over_runs(lambda keys: jax.lax.map(t.data, keys) if sequential else jax.vmap(t.data)(keys))
+        self.heldout = devices.over_runs(
+            lambda keys: jax.lax.map(t.heldout, keys) if sequential else jax.vmap(t.heldout)(keys)
+        )
+        self.heldout_loss = devices.over_runs(lambda pd: jax.vmap(jax.vmap(t.heldout_loss))(*pd))
         self.start = devices.over_runs(jax.vmap(t.start))
         # The metric runs on one device: its LAPACK calls (lstsq, SVD) from two device threads at
         # once were seen to deadlock on CPU. It is a small part of the time.

@@ -4,6 +4,7 @@
 (purejaxrl style). A run's key gives its data and its initial states:
   data(key) -> Transitions (every mode), start(key) -> TrainState (every mode),
   chunk(state, data, n_epochs) -> (state, losses), evaluate(params) -> metrics  (one mode; vmap over modes),
+  heldout(key) -> Transitions (every mode), heldout_loss(params, data) -> the loss on them (one mode),
 and `experiment(key)` = data + start + all epochs + the metric as one program. The evaluation
 protocol is `make_evaluate(cfg)`; `Train.parts` holds the pieces (model, optimiser, batches)
 for tests and the bench. The sweep compiles the
@@ -12,6 +13,7 @@ same pieces in chunks (`mjx_space.run`), so both give the same numbers.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from typing import Any, NamedTuple
 
@@ -32,6 +34,8 @@ from mjx_space.objectives import PREDICT, mse
 from mjx_space.plugins import get as get_component
 from mjx_space.types import Apply, Batch, Objective
 from mjx_space.warp import warp_positions
+
+HELDOUT_DRAW = 1  # explore_program's draw of a run's held-out transitions (0 is its training data's)
 
 
 @struct.dataclass
@@ -66,6 +70,8 @@ class Train(NamedTuple):
     experiment: Callable
     steps_per_epoch: int
     parts: Parts
+    heldout: Callable
+    heldout_loss: Callable
 
 
 def alphas_profile(cfg: Config) -> jax.Array:
@@ -297,11 +303,37 @@ def make_train(cfg: Config) -> Train:
         k = jax.random.fold_in(key, 2)
         return jax.vmap(lambda d: objective.prepare(k, d, cfg.n_rooms))(out)
 
+    heldout_spec = dataclasses.replace(exploration, n_transitions=max(cfg.n_heldout, 1))
+
+    def heldout(key: jax.Array) -> Transitions:
+        """A run's held-out transitions for every mode: n_heldout a room in the run's own rooms, from other motor draws
+        and hops than its training data's, prepared as those are."""
+        out = explore_program(jax.random.fold_in(key, 0), heldout_spec, draw=HELDOUT_DRAW)[1]
+        if objective.prepare is None:
+            return out
+        k = jax.random.fold_in(key, 2 + HELDOUT_DRAW)
+        return jax.vmap(lambda d: objective.prepare(k, d, cfg.n_rooms))(out)
+
+    def heldout_loss(params, data: Transitions) -> jax.Array:
+        """The run's loss (its objective's; the prediction's for one that does not train) on held-out transitions of one
+        mode: the mean over their whole batches, in order."""
+        n = data.m_t.shape[0] // cfg.batch_size
+        idx = jnp.arange(n * cfg.batch_size).reshape(n, cfg.batch_size)
+        return jnp.mean(jax.lax.map(lambda i: loss_fn(params, *batch(data, i, None)), idx))
+
     def experiment(key: jax.Array) -> tuple[jax.Array, dict[str, jax.Array]]:
         """One whole run, pure in its key: data, training of every mode, metrics. Returns (losses, metrics)."""
         states, losses = jax.vmap(chunk, in_axes=(0, 0, None))(start(key), data(key), cfg.n_epochs)
         return losses, jax.vmap(evaluate)(states.params)
 
     return Train(
-        data, start, chunk, evaluate, experiment, steps, Parts(model, init, batches, batch, loss_fn, tx, schedule)
+        data,
+        start,
+        chunk,
+        evaluate,
+        experiment,
+        steps,
+        Parts(model, init, batches, batch, loss_fn, tx, schedule),
+        heldout,
+        heldout_loss,
     )
