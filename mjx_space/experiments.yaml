@@ -557,3 +557,42 @@ studies:
       - {measure: D10, setting: new_rooms, a: nominal, b: same_rooms/nominal, direction: differs}
       - {measure: drift_procrustes, setting: new_rooms, a: nominal, b: same_rooms/nominal, direction: differs}
       - {measure: D0_at_switch, setting: new_rooms, a: nominal, b: same_rooms/nominal, direction: differs}
+
+  # How much exploration does space take (docs/emergence.md): the total transitions from 1,000 to 100,000, log-spaced,
+  # in ten rooms, the three modes, 10 paired runs a cell, float32, seed 3 (runs no study drew). The number of gradient
+  # steps is held at the paper's (781 a epoch x 50 = 39,050): each cell's epochs are 39,050 over its steps a epoch
+  # (n_rooms x n_transitions // 128), and its checkpoint chunks a tenth of its epochs, so that only the exploration
+  # changes. 10,000 transitions in the run's own rooms are held out (n_heldout) in every cell: their loss against the
+  # training loss tells exploration from memorisation. Beside the curve: the rooms (1, 3) at the paper's total, and the
+  # two smallest amounts at the paper's 50 epochs. Registered before its first run (this entry is in git first), one
+  # Holm family of five: D0 falls with exploration in each mode (Page's test along n_transitions), and at the paper's
+  # amount nominal's D0 below static's and static's below dynamic's (the method's control). Explored: the held-out
+  # loss, D10, and the emergence criterion's rate per cell (python -m mjx_space.emergence).
+  emergence_curve:
+    description: "How much exploration does space take? D0 against the total transitions (1,000 to 100,000 in ten rooms) with the gradient steps held at the paper's; the three modes, 10 paired runs a cell."
+    baseline: {experiment: paper, set: {precision: float32, n_heldout: 1000}}
+    runs: 10
+    seed: 3
+    figure: [D0, heldout_loss, final_loss]
+    grid:
+      zip:
+        n_transitions: [100, 316, 1000, 3162, 10000]
+        n_epochs: [5579, 1627, 501, 158, 50]
+        chunk_epochs: [558, 163, 50, 16, 5]
+    settings:
+      rooms_1: {n_rooms: 1, n_transitions: 100000, n_heldout: 10000}
+      rooms_3: {n_rooms: 3, n_transitions: 33333, n_heldout: 3333}
+      t100_e50: {n_transitions: 100, n_epochs: 50, chunk_epochs: 5}
+      t316_e50: {n_transitions: 316, n_epochs: 50, chunk_epochs: 5}
+    claims:
+      - {measure: D0, trend: n_transitions, a: nominal, direction: decreasing, text: "nominal's D0 falls with exploration"}
+      - {measure: D0, trend: n_transitions, a: static, direction: decreasing, text: "static's D0 falls with exploration"}
+      - {measure: D0, trend: n_transitions, a: dynamic, direction: decreasing, text: "dynamic's D0 falls with exploration"}
+      - {measure: D0, setting: "n_transitions=10000,n_epochs=50,chunk_epochs=5", a: nominal, b: static, direction: less, text: "at the paper's amount, nominal's D0 below static's"}
+      - {measure: D0, setting: "n_transitions=10000,n_epochs=50,chunk_epochs=5", a: static, b: dynamic, direction: less, text: "at the paper's amount, static's D0 below dynamic's"}
+    explore:
+      - {measure: heldout_loss, setting: all, a: nominal, b: nominal, measure_b: final_loss, direction: differs}
+      - {measure: D10, trend: n_transitions, a: nominal, direction: decreasing}
+      - {measure: D0, setting: [rooms_1, rooms_3], a: nominal, b: "n_transitions=10000,n_epochs=50,chunk_epochs=5/nominal", direction: differs}
+      - {measure: D0, setting: t100_e50, a: nominal, b: "n_transitions=100,n_epochs=5579,chunk_epochs=558/nominal", direction: differs}
+      - {measure: D0, setting: t316_e50, a: nominal, b: "n_transitions=316,n_epochs=1627,chunk_epochs=163/nominal", direction: differs}

@@ -33,6 +33,7 @@ from mjx_space.ledger import Ledger
 from mjx_space.plugins import records as plugin_records
 from mjx_space.results import (
     EMBEDDING,
+    HELDOUT,
     MEDIAN,
     atomic_write,
     embedding_arrays,
@@ -218,7 +219,7 @@ def train_group(
         source = program(parts[-1].data, prog.group) if cfg.schedule else prog
         held = source.heldout(keys)
         loss = devices.to_host(source.heldout_loss((state.params, held)))
-        metrics["measures"] = dict(metrics.get("measures", {}), heldout_loss=loss)
+        metrics["measures"] = dict(metrics.get("measures", {})) | {HELDOUT: loss}
     return metrics, curve, {"data": t_data, "train": t_train, "metric": time.perf_counter() - t0}
 
 

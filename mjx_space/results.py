@@ -22,6 +22,7 @@ from mjx_space.files import atomic_write, npz_bytes
 from mjx_space.stats import claim_tests, format_tests
 
 METRICS = ("D0", "D10")
+HELDOUT = "heldout_loss"  # with n_heldout: the run's loss on transitions of its rooms it never trained on
 POSE_METRICS = ("D0_pose", "D10_pose")  # with a turning camera: against the configuration (x, y, r cos yaw, r sin yaw)
 SHARES = ("r2_position", "r2_pose")  # with a turning camera: h's variance linear in the position, in the configuration
 EMBEDDING = "embedding_run0.npz"

@@ -73,3 +73,26 @@ def test_a_folder_without_runs_h_is_one_line_and_exit_2(tmp_path, capsys):
     assert main([str(tmp_path / "x" / "results.json")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "not a finished setting or study" in err[0]
+
+
+def test_the_registered_curve_holds_the_papers_gradient_steps_in_every_cell():
+    """emergence_curve changes the exploration alone: each setting's epochs x steps a epoch within 0.1% of the paper's
+    781 x 50, its checkpoints about ten a run, 10,000 held-out transitions a run, the totals log-spaced."""
+    from mjx_space.study import spec
+
+    study = spec.get_study("emergence_curve")
+    paper = (10 * 10_000 // 128) * 50
+    totals = []
+    for label in study.settings:
+        cfg = study.config(label)
+        steps = (cfg.n_rooms * cfg.n_transitions // cfg.batch_size) * cfg.n_epochs
+        assert abs(cfg.n_rooms * cfg.n_heldout - 10_000) <= 1 and cfg.precision == "float32", label
+        if cfg.n_epochs == 50 and cfg.n_rooms * cfg.n_transitions < 10_000:
+            continue  # the two smallest amounts at the paper's 50 epochs
+        assert abs(steps / paper - 1) < 1e-3, (label, steps)
+        assert 9 <= cfg.n_epochs / cfg.chunk_epochs <= 11, label
+        if cfg.n_rooms == 10:
+            totals.append(cfg.n_rooms * cfg.n_transitions)
+    ratios = np.diff(np.log10(sorted(totals)))
+    assert len(totals) == 5 and sorted(totals)[0] == 1000 and sorted(totals)[-1] == 100_000
+    np.testing.assert_allclose(ratios, 0.5, atol=0.001)
