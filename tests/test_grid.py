@@ -39,6 +39,21 @@ def test_crossed_axes_give_every_combination_and_zipped_ones_change_together(tmp
     assert len(s.claims) == 6  # setting: all names every cell
 
 
+def test_a_list_valued_axis_labels_its_cells_by_items_and_a_trend_runs_along_another_axis(tmp_path):
+    """Widths are lists: a cell's label joins their items with 'x', so that its commas still separate keys alone."""
+    widths = {"encoder_hidden": [[8, 4], [16, 8]], "predictor_hidden": [[8], [16]]}
+    trend = [{"measure": "D0", "trend": "dim_h", "a": "nominal", "direction": "increasing"}]
+    s = study(tmp_path, {"cross": {"dim_h": [2, 3, 4]}, "zip": widths}, claims=trend)
+    label = "dim_h=3,encoder_hidden=16x8,predictor_hidden=16"
+    assert label in s.settings and len(s.settings) == 6
+    cfg = s.config(label)
+    assert (cfg.dim_h, cfg.encoder_hidden, cfg.predictor_hidden) == (3, (16, 8), (16,))
+    assert sorted(c.label for c in s.claims) == [
+        f"D0 nominal increasing along dim_h at encoder_hidden={e},predictor_hidden={p}"
+        for e, p in (("16x8", 16), ("8x4", 8))
+    ]
+
+
 @pytest.mark.parametrize(
     "grid, needle",
     [

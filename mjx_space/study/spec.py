@@ -296,8 +296,10 @@ def _claims(
 
 
 def cell_label(values: dict[str, Any]) -> str:
-    """A grid cell's setting label from its values: 'n_rooms=3,n_transitions=1000'."""
-    return ",".join(f"{k}={v}" for k, v in values.items())
+    """A grid cell's setting label from its values: 'n_rooms=3,n_transitions=1000'; a list's items joined by 'x'
+    ('encoder_hidden=15x10x5'), so that a label's commas separate its keys alone."""
+    show = lambda v: "x".join(str(x) for x in v) if isinstance(v, (list, tuple)) else str(v)  # noqa: E731
+    return ",".join(f"{k}={show(v)}" for k, v in values.items())
 
 
 def grid_cells(raw: Any, where: str) -> dict[str, dict[str, Any]]:
