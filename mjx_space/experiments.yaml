@@ -596,3 +596,32 @@ studies:
       - {measure: D0, setting: [rooms_1, rooms_3], a: nominal, b: "n_transitions=10000,n_epochs=50,chunk_epochs=5/nominal", direction: differs}
       - {measure: D0, setting: t100_e50, a: nominal, b: "n_transitions=100,n_epochs=5579,chunk_epochs=558/nominal", direction: differs}
       - {measure: D0, setting: t316_e50, a: nominal, b: "n_transitions=316,n_epochs=1627,chunk_epochs=163/nominal", direction: differs}
+
+  # Over which hyperparameters does h emerge (docs/emergence.md)? quick's size (ten rooms of 5,000 transitions, 10
+  # epochs), nominal, 10 paired runs a cell, float32, seed 4 (runs no study drew), 500 transitions a room held out.
+  # 18 cells: dim_h 2, 3, 8 (the space's dimension, the paper's, many more) x the learning rate a tenth of, at and ten
+  # times the paper's x the hidden widths at a tenth of the reference's and at them (encoder and predictor zipped).
+  # Chosen to reach where emergence fails: an Adam step ten times the paper's, a tenth of its widths, a tenth of its
+  # step in 10 epochs. Registered before its first run (this entry is in git first), one Holm family of six: D0 rises
+  # with dim_h (Page's test along 2, 3, 8) at each learning rate and width, as it does at the paper's size and
+  # hyperparameters (the robustness study: 0.0059, 0.0067, 0.0081, 0.0123 at 2, 3, 4, 10). Reported from the data: each
+  # cell's emergence rate by the committed criterion (python -m mjx_space.emergence) with its Wilson interval, the map of
+  # rates beside the map of median D0.
+  emergence_map:
+    description: "Over which hyperparameters does h emerge? dim_h x learning rate x hidden widths at quick's size; nominal, 10 paired runs a cell, each cell's emergence rate."
+    baseline: {experiment: quick, set: {modes: [nominal], precision: float32, n_heldout: 500}}
+    runs: 10
+    seed: 4
+    figure: [D0, heldout_loss, id_twonn_h]
+    grid:
+      cross:
+        dim_h: [2, 3, 8]
+        lr: [0.0003, 0.003, 0.03]
+      zip:
+        encoder_hidden: [[15, 10, 5], [150, 100, 50]]
+        predictor_hidden: [[20, 15, 10], [200, 150, 100]]
+    claims:
+      - {measure: D0, trend: dim_h, a: nominal, direction: increasing, text: "D0 rises with dim_h at each learning rate and width"}
+    explore:
+      - {measure: heldout_loss, setting: all, a: nominal, b: nominal, measure_b: final_loss, direction: differs}
+      - {measure: id_twonn_h, trend: dim_h, a: nominal, direction: increasing}

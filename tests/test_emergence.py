@@ -96,3 +96,23 @@ def test_the_registered_curve_holds_the_papers_gradient_steps_in_every_cell():
     ratios = np.diff(np.log10(sorted(totals)))
     assert len(totals) == 5 and sorted(totals)[0] == 1000 and sorted(totals)[-1] == 100_000
     np.testing.assert_allclose(ratios, 0.5, atol=0.001)
+
+
+def test_the_registered_map_crosses_dim_h_the_learning_rate_and_the_widths_at_quicks_size():
+    from mjx_space.experiments import load_config
+    from mjx_space.study import spec
+
+    study = spec.get_study("emergence_map")
+    quick = load_config("quick")
+    cfgs = [study.config(label) for label in study.settings]
+    assert len(cfgs) >= 12
+    assert {c.dim_h for c in cfgs} == {2, 3, 8} and {c.lr for c in cfgs} == {3e-4, 3e-3, 3e-2}
+    assert {c.encoder_hidden for c in cfgs} == {(15, 10, 5), (150, 100, 50)}
+    for c in cfgs:
+        assert (c.n_rooms, c.n_transitions, c.n_epochs, c.modes) == (
+            quick.n_rooms,
+            quick.n_transitions,
+            quick.n_epochs,
+            ("nominal",),
+        )
+    assert len(study.claims) == 6  # the trend along dim_h at each learning rate and width
