@@ -191,8 +191,8 @@ def test_the_top_level_experiments_file_is_the_packages():
 
 @pytest.mark.slow
 def test_config_needs_no_jax():
-    """In a process where `import jax` fails, every shipped experiment and study setting validates (`experiments`,
-    `config`), the schedules' phases included."""
+    """In a process where `import jax` fails, every shipped experiment, study setting and grid cell validates
+    (`experiments`, `config`), the schedules' phases included."""
     code = (
         "import sys\n"
         "class NoJax:\n"
@@ -205,7 +205,13 @@ def test_config_needs_no_jax():
         "cfgs = [c.load_config(n) for n in names]\n"
         "for study in yaml.safe_load(c.PACKAGE_FILE.read_text())['studies'].values():\n"
         "    base = study['baseline'] if isinstance(study['baseline'], dict) else {'experiment': study['baseline']}\n"
-        "    for over in study['settings'].values():\n"
+        "    grid, cells = study.get('grid') or {}, [{}]\n"
+        "    for k, vs in (grid.get('cross') or {}).items():\n"
+        "        cells = [dict(cell, **{k: v}) for cell in cells for v in vs]\n"
+        "    z = grid.get('zip') or {}\n"
+        "    rows = [dict(zip(z, vals)) for vals in zip(*z.values())] if z else [{}]\n"
+        "    cells = [dict(cell, **row) for cell in cells for row in rows] if grid else []\n"
+        "    for over in list((study.get('settings') or {}).values()) + cells:\n"
         "        over = dict(over or {})\n"
         "        name = over.pop('experiment', base['experiment'])\n"
         "        over = {k: v for k, v in over.items() if k not in ('seed', 'n_runs')}\n"
