@@ -33,7 +33,7 @@ from mjx_space.files import atomic_write
 from mjx_space.inference import rate
 from mjx_space.run import run_key
 from mjx_space.shape import of_sweep
-from mjx_space.train import make_evaluate, make_train
+from mjx_space.train import make_train
 
 CHANCE_PERCENTILE = 5.0
 FLAT_TOLERANCE = 0.5
@@ -44,7 +44,8 @@ def chance_d0(cfg: Config, seed: int, n_runs: int) -> np.ndarray:
     """D0 of each run's initial weights (runs 0..n_runs-1 of seed): what the `untrained` control records, without
     its exploration."""
     cfg = cfg.replace(modes=[cfg.modes[0]], objective="untrained")
-    start, evaluate = make_train(cfg).start, make_evaluate(cfg)
+    train = make_train(cfg)
+    start, evaluate = train.start, train.evaluate
     keys = jax.numpy.stack([run_key(seed, run) for run in range(n_runs)])
     d0 = jax.jit(jax.vmap(lambda k: evaluate(jax.tree.map(lambda x: x[0], start(k).params))["D0"]))(keys)
     return np.asarray(d0, np.float64)
