@@ -27,6 +27,7 @@ WORLD_KEYS = (
     "warp",
 )  # what a schedule's phase may change
 
+READS = ("m", "s")  # what an objective reads h from: the motor state (the network's encode) or a sensation
 ENCODER_HIDDEN = (150, 100, 50)  # the reference's hidden widths, m -> h
 PREDICTOR_HIDDEN = (200, 150, 100)  # and (h_t, h_t+1, s_t) -> s_t+1
 

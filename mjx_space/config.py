@@ -290,7 +290,7 @@ class Config(BaseModel):
         "predict",
         description=(
             "predict or a registered objective (what the network is trained for: predict, the paper's; the controls "
-            "untrained, shuffled, motor_autoencoder, no_context: docs/controls.md)"
+            "untrained, shuffled, motor_autoencoder, no_context, sensory_autoencoder: docs/controls.md)"
         ),
     )
     modes: Annotated[tuple[str, ...], BeforeValidator(_tuple)] = Field(

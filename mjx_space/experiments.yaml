@@ -474,6 +474,34 @@ studies:
       - {measure: probe_r2, setting: [untrained, shuffled, motor_autoencoder, no_context], a: nominal, b: predict/nominal, direction: less}
       - {measure: anisotropy, setting: [untrained, shuffled, motor_autoencoder, no_context], a: nominal, b: predict/nominal, direction: differs}
 
+  # The fifth control (docs/controls.md): is p already in the pictures? h = g(s), a sensory autoencoder trained to give
+  # s back (its encoder 768 -> 200 -> 150 -> 100 -> 3, the predictor's hidden widths; its decoder those reversed),
+  # evaluated on the grid's motor states seen in each of the run's 10 rooms from the base at the origin, pooled: one
+  # affine fit for all the rooms, the demand the predictor's h, the same in every room, meets. Nominal, the planar
+  # body, the paper's size, 20 paired runs, float32, seed 1 (the runs of `controls`: its predict setting is rerun here
+  # and must give its numbers bit for bit). Registered before its first run (this entry is in git first), one Holm
+  # family of two directional claims; each room's own D0 (its median over the rooms) and the similarity measures are
+  # explored.
+  controls_sensory:
+    description: "Is p already in the pictures? A sensory autoencoder h = g(s), evaluated on the grid's poses seen in each of the run's rooms, pooled, against the paper's predictor; nominal, 20 paired runs at the paper's size."
+    baseline: {experiment: paper, set: {modes: [nominal], precision: float32}}
+    runs: 20
+    seed: 1
+    figure: [D0, rsa, cka, anisotropy]
+    settings:
+      sensory_autoencoder: {objective: sensory_autoencoder}
+      predict: {}
+    claims:
+      - {measure: D0, setting: sensory_autoencoder, a: nominal, b: predict/nominal, direction: greater, text: "the predictor's D0 lower than the sensory autoencoder's, pooled over the rooms"}
+      - {measure: rsa, setting: sensory_autoencoder, a: nominal, b: predict/nominal, direction: less, text: "the predictor's spatial RSA higher than the sensory autoencoder's"}
+    explore:
+      - {measure: D0_room_median, measure_b: D0, setting: sensory_autoencoder, a: nominal, b: predict/nominal, direction: greater}
+      - {measure: D10, setting: sensory_autoencoder, a: nominal, b: predict/nominal, direction: greater}
+      - {measure: cka, setting: sensory_autoencoder, a: nominal, b: predict/nominal, direction: less}
+      - {measure: dcor, setting: sensory_autoencoder, a: nominal, b: predict/nominal, direction: less}
+      - {measure: probe_r2, setting: sensory_autoencoder, a: nominal, b: predict/nominal, direction: less}
+      - {measure: anisotropy, setting: sensory_autoencoder, a: nominal, b: predict/nominal, direction: differs}
+
   # A world that can refute the claim (docs/controls.md): the sensor senses at W(x), x its position in the room, W a
   # swirl of the room about its centre (warp: 3 radians there, less towards the walls; mjx_space/warp.py), chosen so
   # that D0(W(p), p) on the grid is 0.044, 6.6 x the trained D0 (0.0067): if h encodes the space the agent moves in, it

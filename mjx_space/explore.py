@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+from typing import Any
 
 import jax
 import jax.numpy as jnp
@@ -142,8 +143,16 @@ def sense_moves(moves: Moves, env, spec: Exploration) -> Transitions:
     With a turning camera, the base's turn rotates the arm's pose; with a flying base its height lifts the eye; with a
     warp the world is sensed at W(eye) (`mjx_space.warp`), the truth left as it is.
     """
-    body, n = spec.body, moves.m.shape[1]
-    m, base = moves.m, moves.base
+    n = moves.m.shape[1]
+    p, yaw, turn, eye = eye_of(moves, spec)
+    s = world(spec.world).sense(env, eye, spec.resolution).reshape(2, n, -1)
+    return Transitions(moves.m[0], s[0], moves.m[1], s[1], p[0], p[1], *moves.base, yaw[0], yaw[1], turn[0], turn[1])
+
+
+def eye_of(moves: Moves, spec: Exploration) -> tuple[jax.Array, jax.Array, jax.Array, SensorPose]:
+    """Where moves put the eye: (p egocentric, its yaw, the base's turn, the eye's pose in the room as the world senses
+    it), each of the moves' leading dims."""
+    body, m, base = spec.body, moves.m, moves.base
     if body.turns:
         pose = sensor_pose(m, jnp.zeros(2), body)
         p, yaw = pose[..., :2], pose[..., 2]
@@ -162,8 +171,28 @@ def sense_moves(moves: Moves, env, spec: Exploration) -> Transitions:
         eye = eye._replace(z=(EYE_HEIGHT if eye.z is None else eye.z) + base[..., 2])
     if spec.warp:
         eye = eye._replace(xy=swirl(eye.xy, spec.warp))
-    s = world(spec.world).sense(env, eye, spec.resolution).reshape(2, n, -1)
-    return Transitions(m[0], s[0], m[1], s[1], p[0], p[1], base[0], base[1], yaw[0], yaw[1], turn[0], turn[1])
+    return p, yaw, turn, eye
+
+
+def views(rooms, m: jax.Array, spec: Exploration) -> jax.Array:
+    """What the eye sees at motor states m (N, n_motors), the base at the origin unturned, in each of rooms: uint8
+    (n_rooms, N, dim_s). The pictures a static run at the origin gets at those motor states (the sensory autoencoder's
+    evaluation)."""
+    zero = jnp.zeros((1, m.shape[0], 3 if spec.hop_z > 0 else 2))
+    eye = eye_of(Moves(m[None], zero, jnp.zeros(zero.shape[:2]) if spec.body.turns else None), spec)[3]
+    eye = jax.tree.map(lambda x: x[0], eye)
+    w = world(spec.world)
+    one = lambda env: w.sense(env, eye, spec.resolution).reshape(m.shape[0], -1)  # noqa: E731
+    return jax.vmap(one)(rooms) if w.batched(spec) else jax.lax.map(one, rooms)
+
+
+def rooms_of(key: jax.Array, spec: Exploration) -> tuple[Any, jax.Array]:
+    """A run's rooms (the world's environments, stacked) and the key of its motor draws and hops, from its data key."""
+    k_rooms, k_explore = jax.random.split(key)
+    if spec.room_seed:  # other rooms, the same motor draws and hops (k_explore)
+        k_rooms = jax.random.fold_in(k_rooms, spec.room_seed)
+    w = world(spec.world)
+    return jax.vmap(lambda k: w.sample(k, spec))(jax.random.split(k_rooms, spec.n_rooms)), k_explore
 
 
 def explore_room(key: jax.Array, env, spec: Exploration) -> Transitions:
@@ -215,13 +244,10 @@ def explore(
 def explore_program(key: jax.Array, spec: Exploration, draw: int = 0):
     """`explore` of a spec taken as valid (the training program's, from its Config); a `draw` other than 0 gives the
     same rooms with other motor draws and hops (a run's held-out transitions)."""
-    k_rooms, k_explore = jax.random.split(key)
-    if spec.room_seed:  # other rooms, the same motor draws and hops (k_explore)
-        k_rooms = jax.random.fold_in(k_rooms, spec.room_seed)
+    rooms, k_explore = rooms_of(key, spec)
     if draw:
         k_explore = jax.random.fold_in(k_explore, draw)
     w = world(spec.world)
-    rooms = jax.vmap(lambda k: w.sample(k, spec))(jax.random.split(k_rooms, spec.n_rooms))
     room_keys = jax.random.split(k_explore, spec.n_rooms)
     one = functools.partial(explore_room, spec=spec)
     if w.batched(spec):

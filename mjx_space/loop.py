@@ -212,7 +212,7 @@ def train_group(
         bar.update(n)
         bar.set_postfix(loss=f"{losses[..., -1].mean():.4f}", runs=f"{runs[0]}-{runs[-1]}")
     t0 = time.perf_counter()
-    metrics = prog.evaluate(state.params)
+    metrics = prog.evaluate(state.params, keys)
     if path:
         metrics["path"] = path
     if cfg.n_heldout:

@@ -8,11 +8,14 @@ each changes one thing (docs/controls.md):
 - `untrained`: no training, the run's start(key) evaluated (D's chance level for this architecture and motor draw);
 - `shuffled`: the targets s_t+1 permuted within each room, once per run (the sensorimotor contingency broken);
 - `motor_autoencoder`: h = encode(m) trained to give m back through a decoder (what the motor distribution makes of h);
-- `no_context`: s_t+1 from h_t+1 alone, m_t and s_t given as zeros (prediction without the current sensation).
+- `no_context`: s_t+1 from h_t+1 alone, m_t and s_t given as zeros (prediction without the current sensation);
+- `sensory_autoencoder`: h = g(s) trained to give s back (is p already in the pictures?); its h is read from the grid's
+  poses seen in each of the run's rooms, pooled (the one change this control cannot avoid: h is not a function of m).
 """
 
 from __future__ import annotations
 
+import flax.linen as nn
 import jax
 import jax.numpy as jnp
 
@@ -58,6 +61,41 @@ def reconstruct_loss(f: Apply, b: Batch) -> jax.Array:
     return mse(f.head(f.encode(m)), m)
 
 
+class SensoryAutoencoder(nn.Module):
+    """g: s -> h through the predictor's hidden widths (768 -> 200 -> 150 -> 100 -> dim_h by default), narrowing as
+    the motor encoder does, and h -> s back through them reversed."""
+
+    dim_h: int
+    dim_s: int
+    hidden: tuple[int, ...]
+    activation: str = "selu"
+    precision: str = "float32"
+    param_init: str = "torch"
+
+    def setup(self):
+        self.encoder = MLP((*self.hidden, self.dim_h), self.activation, self.precision, self.param_init)
+        self.decoder = MLP((*reversed(self.hidden), self.dim_s), self.activation, self.precision, self.param_init)
+
+    def encode(self, s: jax.Array) -> jax.Array:
+        """h = g(s) of sensations scaled to [-1, 1] (N, dim_s)."""
+        return self.encoder(s)
+
+    def __call__(self, s: jax.Array) -> jax.Array:
+        """s given back from g(s)."""
+        return self.decoder(self.encode(s))
+
+
+def sensory_autoencoder(cfg, body: Body, dim_s: int, precision: str) -> SensoryAutoencoder:
+    """The sensory autoencoder of a Config: its dim_h, predictor widths, activation and init."""
+    return SensoryAutoencoder(cfg.dim_h, dim_s, tuple(cfg.predictor_hidden), cfg.activation, precision, cfg.init)
+
+
+def reconstruct_sensation_loss(f: Apply, b: Batch) -> jax.Array:
+    """The mean squared error of s given back from h = g(s), over the batch's s_t and s_t+1."""
+    s = jnp.concatenate([b.s_t, b.s_tp1], 0)
+    return mse(f.head(s), s)
+
+
 PREDICT = register("objective", "predict")(
     Objective(predict_loss, doc="s_t+1 predicted from (m_t, s_t, m_t+1): the paper's objective")
 )
@@ -80,4 +118,13 @@ MOTOR_AUTOENCODER = register("objective", "motor_autoencoder")(
 )
 NO_CONTEXT = register("objective", "no_context")(
     Objective(no_context_loss, doc="s_t+1 predicted from h_t+1 alone (m_t and s_t given as zeros)")
+)
+SENSORY_AUTOENCODER = register("objective", "sensory_autoencoder")(
+    Objective(
+        reconstruct_sensation_loss,
+        head=sensory_autoencoder,
+        reads="s",
+        measures=(("D0_room_median", "the median over the run's rooms of D0 of h seen in that room alone"),),
+        doc="h = g(s) trained to give s back, read from the grid's pictures in every room, pooled (is p in them?)",
+    )
 )

@@ -139,8 +139,11 @@ def embedding_figure(results: dict, embedding: dict):
         if k == 0:
             ax.legend(loc="upper left", fontsize=8)
     fig.colorbar(dots, ax=fig.axes, shrink=0.6, label=colour_label)
+    m = np.asarray(embedding["m"] if "m" in embedding else p)
+    seen = len(np.unique(m, axis=0))
+    where = f"{seen:,}-state grid" + (f" seen in {len(m) // seen} rooms (pooled)" if len(m) > seen else "")
     fig.suptitle(
-        f"{_whose(results, embedding)} h on the {len(p):,}-state grid over the projected positions\n{FLAT_NOTE}",
+        f"{_whose(results, embedding)} h on the {where} over the projected positions\n{FLAT_NOTE}",
         fontsize=10,
     )
     return fig

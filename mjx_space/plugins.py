@@ -47,7 +47,7 @@ BUILT_IN = {
     "exploration": ("nominal", "static", "dynamic"),
     "world": ("room", "ether"),
     "measure": (),
-    "objective": ("predict", "untrained", "shuffled", "motor_autoencoder", "no_context"),
+    "objective": ("predict", "untrained", "shuffled", "motor_autoencoder", "no_context", "sensory_autoencoder"),
 }
 _HOME = {
     "network": "mjx_space.model",

@@ -14,7 +14,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from mjx_space.body import Body
-from mjx_space.choices import ConfigError, first_line
+from mjx_space.choices import READS, ConfigError, first_line
 from mjx_space.config import Config
 from mjx_space.explore import motor_grid
 from mjx_space.measures import measure
@@ -138,11 +138,25 @@ def check(cfg: Config) -> None:
             f"objective '{cfg.objective}': registered a {type(objective).__name__}, "
             "expected a mjx_space.types.Objective"
         )
-    parts = make_train(cfg).parts
+    if objective.reads not in READS:
+        raise ConfigError(f"objective '{cfg.objective}': reads {objective.reads!r}, expected one of {READS}")
+    if objective.reads == "s" and (objective.head is None or cfg.schedule):
+        why = "no head to read them with" if objective.head is None else "a schedule's path of h reads the motor grid"
+        raise ConfigError(f"objective '{cfg.objective}': reads h from sensations, but {why}")
+    train = make_train(cfg)
+    parts = train.parts
     state = _trace(f"objective '{cfg.objective}': init", lambda k: parts.init(jax.random.wrap_key_data(k)), key)
     loss = _trace(f"objective '{cfg.objective}': loss {at_b}", parts.loss, state.params, m, ss, m, ss)
     _expect(f"objective '{cfg.objective}': loss {at_b}", loss, (), "float")
+    if objective.reads == "s":
+        seen = _trace(f"objective '{cfg.objective}': views", lambda k: train.views(jax.random.wrap_key_data(k)), key)
+        _expect(f"objective '{cfg.objective}': views", seen.grid, (cfg.n_rooms, n_grid, dim_s), "uint8")
+        metrics = _trace(
+            f"objective '{cfg.objective}': evaluate", lambda p, v: train.evaluate(p, v), state.params, seen
+        )
+        _expect(f"objective '{cfg.objective}': h", metrics["h"], (cfg.n_rooms * n_grid, cfg.dim_h), "float")
     taken = set(METRICS + POSE_METRICS + SHARES + DIMS) | {"final_loss", "run", "mode"}
+    taken |= {name for name, _ in objective.measures}
     for name in cfg.measures:
         out = _trace(
             f"measure '{name}' (on the {n_grid:,} grid states)",

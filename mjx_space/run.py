@@ -17,7 +17,7 @@ from mjx_space import devices
 from mjx_space.builtin_worlds import world
 from mjx_space.config import Config
 from mjx_space.explore import Exploration
-from mjx_space.train import make_evaluate_sample, make_train
+from mjx_space.train import make_evaluate_sample, make_train, reads_sensations
 
 
 def run_key(seed: int, run: int) -> jax.Array:
@@ -60,8 +60,9 @@ class Program:
         # The metric runs on one device: its LAPACK calls (lstsq, SVD) from two device threads at
         # once were seen to deadlock on CPU. It is a small part of the time.
         # It runs per run, so that a run's numbers do not depend on how many runs share its group.
-        self._evaluate = jax.jit(jax.vmap(t.evaluate))
-        self._sample = jax.jit(jax.vmap(make_evaluate_sample(cfg)))
+        self._evaluate = jax.jit(jax.vmap(t.evaluate, in_axes=(0, None)))
+        self._sample = jax.jit(jax.vmap(make_evaluate_sample(cfg), in_axes=(0, None)))
+        self._views = jax.jit(t.views) if reads_sensations(cfg) else None
         self._chunks: dict[int, Any] = {}
         self._restart = None
 
@@ -96,13 +97,18 @@ class Program:
         ]
         return jax.tree.map(lambda *runs: np.stack(runs), *per_run)
 
-    def evaluate(self, params) -> dict[str, np.ndarray]:
-        """Metrics of every (run, mode) of a group, one run at a time on this process's first device, on the host."""
+    def evaluate(self, params, keys: jax.Array | None = None) -> dict[str, np.ndarray]:
+        """Metrics of every (run, mode) of a group, one run at a time on this process's first device, on the host; an
+        objective that reads h from sensations needs the runs' keys (its views of their rooms)."""
+        if self._views is not None and keys is None:
+            raise ValueError(f"objective {self.cfg.objective!r} reads h from sensations: evaluate needs the runs' keys")
         params = devices.on_first_device(params)
         one = lambda i: jax.tree.map(lambda x: x[i], params)  # noqa: E731
-        per_run = [
-            devices.to_host(self._evaluate(one(i))) | devices.to_host(self._sample(one(i))) for i in range(self.group)
-        ]
+        keys = None if self._views is None else devices.on_first_device(keys)
+        per_run = []
+        for i in range(self.group):
+            seen = None if keys is None else self._views(keys[i])
+            per_run.append(devices.to_host(self._evaluate(one(i), seen)) | devices.to_host(self._sample(one(i), seen)))
         return jax.tree.map(lambda *runs: np.stack(runs), *per_run)
 
     def keys(self, runs: list[int], seed: int) -> jax.Array:

@@ -5,6 +5,7 @@
   data(key) -> Transitions (every mode), start(key) -> TrainState (every mode),
   chunk(state, data, n_epochs) -> (state, losses), evaluate(params) -> metrics  (one mode; vmap over modes),
   heldout(key) -> Transitions (every mode), heldout_loss(params, data) -> the loss on them (one mode),
+  views(key) -> Views (the pictures of the grid in the run's rooms: evaluate's second argument where h reads them),
 and `experiment(key)` = data + start + all epochs + the metric as one program. The evaluation
 protocol is `make_evaluate(cfg)`; `Train.parts` holds the pieces (model, optimiser, batches)
 for tests and the bench. The sweep compiles the
@@ -26,7 +27,16 @@ from mjx_space.body import Body, pose_embedding, sensor_position
 from mjx_space.builtin_worlds import world
 from mjx_space.config import Config
 from mjx_space.devices import precision_for
-from mjx_space.explore import Exploration, Transitions, explore_program, grid_poses, grid_positions, motor_sample
+from mjx_space.explore import (
+    Exploration,
+    Transitions,
+    explore_program,
+    grid_poses,
+    grid_positions,
+    motor_sample,
+    rooms_of,
+    views,
+)
 from mjx_space.measures import measure
 from mjx_space.metric import dissimilarity, explained, project_positions, singular_values
 from mjx_space.model import Network, scale_sensation
@@ -72,6 +82,41 @@ class Train(NamedTuple):
     parts: Parts
     heldout: Callable
     heldout_loss: Callable
+    views: Callable
+
+
+class Views(NamedTuple):
+    """What the eye sees in a run's rooms, for an objective whose h is read from sensations (`Objective.reads` "s"):
+    the grid's motor states in each room (n_rooms, G, dim_s) and the motor sample's in the first (S, dim_s), uint8."""
+
+    grid: jax.Array
+    sample: jax.Array
+
+
+def make_views(cfg: Config) -> Callable[[jax.Array], Views]:
+    """views(key): the pictures of the grid's poses in each of the run's rooms (those its data key draws) and of the
+    motor sample in the first, the base at the origin."""
+    body = Body.of(cfg)
+    spec = Exploration.of(cfg)
+    grid_m = motor_grid_of(cfg, body)
+    sample_m = motor_sample(body.n_motors)
+
+    def of(key: jax.Array) -> Views:
+        rooms = rooms_of(jax.random.fold_in(key, 0), spec)[0]
+        first = jax.tree.map(lambda x: x[:1], rooms)
+        return Views(views(rooms, grid_m, spec), views(first, sample_m, spec)[0])
+
+    return of
+
+
+def motor_grid_of(cfg: Config, body: Body) -> jax.Array:
+    """The evaluation grid's motor states of cfg."""
+    return (grid_poses if body.turns else grid_positions)(cfg.grid_n, body)[0]
+
+
+def reads_sensations(cfg: Config) -> bool:
+    """Whether cfg's objective reads h from sensations (its evaluation needs the run's `Views`)."""
+    return objective_of(cfg).reads == "s"
 
 
 def alphas_profile(cfg: Config) -> jax.Array:
@@ -94,11 +139,25 @@ def network_params(cfg: Config, params: Any) -> Any:
     return params["net"] if objective_of(cfg).head is not None else params
 
 
+def make_encode(cfg: Config) -> Callable:
+    """encode(params, m, s) -> h at float32 products: the network's encode(m), or for an objective that reads
+    sensations the head's encode of s (uint8, scaled here)."""
+    body = Body.of(cfg)
+    dim_s = world(cfg.world).dim_s(cfg.resolution)
+    objective = objective_of(cfg)
+    if objective.reads == "s":
+        head = objective.head(cfg, body, dim_s, "float32")
+        return lambda params, m, s: head.apply(params["head"], scale_sensation(s), method="encode")
+    exact = network_of(cfg).make(cfg, body, dim_s, "float32")
+    return lambda params, m, s: exact.apply(network_params(cfg, params), m, method="encode")
+
+
 def make_evaluate(cfg: Config) -> Callable:
     """The evaluation: h of the motor grid (float32 products whatever trained it) against the true positions."""
     body = Body.of(cfg)
     network = network_of(cfg)
-    exact = network.make(cfg, body, world(cfg.world).dim_s(cfg.resolution), "float32")
+    encode = make_encode(cfg)
+    sensed = reads_sensations(cfg)
     measures = [measure(name) for name in cfg.measures]
     if body.turns:
         grid_m, grid_pose = grid_poses(cfg.grid_n, body)
@@ -107,29 +166,43 @@ def make_evaluate(cfg: Config) -> Callable:
         grid_m, grid_p = grid_positions(cfg.grid_n, body)
     alphas = alphas_profile(cfg)
 
-    def evaluate(params) -> dict[str, jax.Array]:
+    def evaluate(params, seen: Views | None = None) -> dict[str, jax.Array]:
         """h on the motor grid against the true positions: D0, D10, the profile, singular values (of h, p, the first
         layer's weights on h); h, A p + b and the grid.
 
         With a warp, D0_warp and D10_warp against W(p) (measures of their own). With a turning camera also against
         the egocentric configuration (x, y, r cos yaw, r sin yaw): D0_pose, D10_pose, profile_pose; the share of h's
-        variance linear in the position and in the configuration (r2_position, r2_pose), and the grid's yaws."""
-        params = network_params(cfg, params)
-        h = exact.apply(params, grid_m, method="encode")
-        profile = dissimilarity(h, grid_p, alphas)  # alphas run from 0 to 10: D0 and D10 are its ends
+        variance linear in the position and in the configuration (r2_position, r2_pose), and the grid's yaws.
+
+        An objective that reads sensations needs the run's `Views` (seen): h is then that of the grid's pictures in
+        every room, pooled (the grid repeated once a room, one affine fit for all), and D0_room_median, the median over
+        the rooms of each room's own D0, is a measure of its own."""
+        if sensed and seen is None:
+            raise ValueError(f"objective {cfg.objective!r} reads h from sensations: evaluate needs the run's views")
+        m_at, p_at, rooms = grid_m, grid_p, 1
+        if sensed:
+            rooms = seen.grid.shape[0]
+            m_at, p_at = jnp.tile(grid_m, (rooms, 1)), jnp.tile(grid_p, (rooms, 1))
+            h = encode(params, m_at, seen.grid.reshape(-1, seen.grid.shape[-1]))
+        else:
+            h = encode(params, grid_m, None)
+        profile = dissimilarity(h, p_at, alphas)  # alphas run from 0 to 10: D0 and D10 are its ends
         pose, extra = {}, {}
-        if network.weights_on_h is not None:
-            w_t, w_tp1 = network.weights_on_h(params, cfg.dim_h)
+        if sensed:
+            per_room = jax.vmap(lambda x: dissimilarity(x, grid_p, alphas[:1])[0])(h.reshape(rooms, -1, h.shape[-1]))
+            extra["measures"] = {"D0_room_median": jnp.median(per_room)}
+        if network.weights_on_h is not None and not sensed:
+            w_t, w_tp1 = network.weights_on_h(network_params(cfg, params), cfg.dim_h)
             extra = {
                 "sv_w_t": jnp.linalg.svd(w_t, compute_uv=False),
                 "sv_w_tp1": jnp.linalg.svd(w_tp1, compute_uv=False),
             }
         if measures:
-            extra["measures"] = {
-                k: jnp.asarray(v, jnp.float32) for f in measures for k, v in f(h, grid_p, grid_m).items()
+            extra["measures"] = extra.get("measures", {}) | {
+                k: jnp.asarray(v, jnp.float32) for f in measures for k, v in f(h, p_at, m_at).items()
             }
         if cfg.warp:
-            warped = dissimilarity(h, warp_positions(grid_p, cfg.warp), alphas)
+            warped = dissimilarity(h, warp_positions(p_at, cfg.warp), alphas)
             extra["measures"] = extra.get("measures", {}) | {"D0_warp": warped[0], "D10_warp": warped[-1]}
         if body.turns:
             profile_pose = dissimilarity(h, grid_c, alphas)
@@ -149,11 +222,11 @@ def make_evaluate(cfg: Config) -> Callable:
                 "D10": profile[-1],
                 "profile": profile,
                 "sv_h": singular_values(h),
-                "sv_p": singular_values(grid_p),
+                "sv_p": singular_values(p_at),
                 "h": h,
-                "q": project_positions(h, grid_p),
-                "grid_m": grid_m,
-                "grid_p": grid_p,
+                "q": project_positions(h, p_at),
+                "grid_m": m_at,
+                "grid_p": p_at,
             }
         )
 
@@ -171,18 +244,24 @@ def make_evaluate_sample(cfg: Config) -> Callable:
     """h on the fixed sample of motor states (`explore.motor_sample`), the sample's positions, and the mean singular
     values of the Jacobian dh/dm over it; a program of its own, so that the grid's numbers stay those of before."""
     body = Body.of(cfg)
-    exact = network_of(cfg).make(cfg, body, world(cfg.world).dim_s(cfg.resolution), "float32")
+    encode = make_encode(cfg)
+    sensed = reads_sensations(cfg)
     sample_m = motor_sample(body.n_motors)
     sample_p = sensor_position(sample_m, jnp.zeros(2), body)
 
-    def evaluate_sample(params) -> dict[str, jax.Array]:
-        params = network_params(cfg, params)
-        encode = lambda m: exact.apply(params, m, method="encode")  # noqa: E731
+    def evaluate_sample(params, seen: Views | None = None) -> dict[str, jax.Array]:
+        """h on the sample, its m and p, and the Jacobian's singular values; an objective that reads sensations gets h
+        of the sample's pictures in the run's first room (seen) and no Jacobian (its h is not a function of m)."""
+        if sensed:
+            if seen is None:
+                raise ValueError(f"objective {cfg.objective!r} reads h from sensations: the sample needs the views")
+            return {"sample_h": encode(params, sample_m, seen.sample), "sample_m": sample_m, "sample_p": sample_p}
+        of_m = lambda m: encode(params, m, None)  # noqa: E731
         return {
-            "sample_h": encode(sample_m),
+            "sample_h": of_m(sample_m),
             "sample_m": sample_m,
             "sample_p": sample_p,
-            "sv_jac": jacobian_singular_values(encode, sample_m),
+            "sv_jac": jacobian_singular_values(of_m, sample_m),
         }
 
     return evaluate_sample
@@ -215,7 +294,8 @@ def make_train(cfg: Config) -> Train:
         m = jnp.zeros((1, body.n_motors))
         params = model.init(k_init, m, jnp.zeros((1, dim_s)), m)
         if head is not None:
-            params = {"net": params, "head": head.init(jax.random.fold_in(k_init, 1), jnp.zeros((1, cfg.dim_h)))}
+            on = jnp.zeros((1, dim_s if objective.reads == "s" else cfg.dim_h))
+            params = {"net": params, "head": head.init(jax.random.fold_in(k_init, 1), on)}
         return TrainState(params, tx.init(params), jnp.int32(0), k_train)
 
     def start(key: jax.Array) -> TrainState:
@@ -321,10 +401,13 @@ def make_train(cfg: Config) -> Train:
         idx = jnp.arange(n * cfg.batch_size).reshape(n, cfg.batch_size)
         return jnp.mean(jax.lax.map(lambda i: loss_fn(params, *batch(data, i, None)), idx))
 
+    views = make_views(cfg)
+
     def experiment(key: jax.Array) -> tuple[jax.Array, dict[str, jax.Array]]:
         """One whole run, pure in its key: data, training of every mode, metrics. Returns (losses, metrics)."""
         states, losses = jax.vmap(chunk, in_axes=(0, 0, None))(start(key), data(key), cfg.n_epochs)
-        return losses, jax.vmap(evaluate)(states.params)
+        seen = views(key) if objective.reads == "s" else None
+        return losses, jax.vmap(evaluate, in_axes=(0, None))(states.params, seen)
 
     return Train(
         data,
@@ -336,4 +419,5 @@ def make_train(cfg: Config) -> Train:
         Parts(model, init, batches, batch, loss_fn, tx, schedule),
         heldout,
         heldout_loss,
+        views,
     )

@@ -215,9 +215,14 @@ class Objective(NamedTuple):
     transitions (`explore.Transitions`, the rooms in blocks of n_transitions) before training, pure in key.
     head(cfg, body, dim_s, precision) -> a Flax module on h (N, dim_h), trained beside the network and drawn from a
     key of its own, so that the network's initial weights stay those of the paired run. doc: its line in
-    `python -m mjx_space.plugins`."""
+    `python -m mjx_space.plugins`. reads: what h is a function of, "m" (the network's encode(m), the default) or "s"
+    (the head's `encode` of a sensation: the head is drawn on (1, dim_s), and the evaluation reads h from the grid's
+    poses seen in each of the run's rooms, pooled, `train.make_evaluate`). measures: (name, what it is) of the numbers
+    its evaluation records beside D0 and D10, which a study's claims may name."""
 
     loss: Callable[[Apply, Batch], jax.Array] | None
     prepare: Callable[[jax.Array, Any, int], Any] | None = None
     head: Callable[[Any, Body, int, str], nn.Module] | None = None
     doc: str = ""
+    reads: str = "m"
+    measures: tuple[tuple[str, str], ...] = ()

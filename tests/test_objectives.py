@@ -6,10 +6,15 @@ import numpy as np
 import pytest
 from test_train import synthetic
 
+from mjx_space import precheck
+from mjx_space.body import DEFAULT, sensor_position
+from mjx_space.choices import ConfigError
 from mjx_space.config import make_config
-from mjx_space.objectives import shuffle_targets
+from mjx_space.explore import motor_grid, rooms_of, views
+from mjx_space.objectives import SensoryAutoencoder, shuffle_targets
 from mjx_space.plugins import listing, names
 from mjx_space.train import make_train, network_params
+from mjx_space.types import Exploration
 
 TOY = dict(
     n_runs=1,
@@ -34,7 +39,7 @@ def leaves_equal(a, b) -> bool:
 
 def test_every_control_is_listed_with_its_doc():
     out = listing()
-    for name in ("predict", "untrained", "shuffled", "motor_autoencoder", "no_context"):
+    for name in ("predict", "untrained", "shuffled", "motor_autoencoder", "no_context", "sensory_autoencoder"):
         assert name in names("objective")
         line = next(x for x in out.splitlines() if x.strip().startswith(name))
         assert len(line.split(None, 1)[1]) > 20, line
@@ -120,3 +125,81 @@ def test_no_context_ignores_the_current_motor_state_and_sensation():
     assert float(a) == float(b)
     predict = toy("predict").parts.loss(params, m_t, s_t, m_tp1, s_tp1)
     assert float(predict) != float(a)
+
+
+def motor_grid_positions(cfg) -> np.ndarray:
+    """The grid's sensor positions of the planar arm, base at the origin."""
+    return np.asarray(sensor_position(motor_grid(cfg.grid_n), jnp.zeros(2), DEFAULT))
+
+
+def numpy_d0(h: np.ndarray, p: np.ndarray) -> float:
+    """The paper's D0 written out in numpy: p regressed onto h (with intercept), each set of pairwise distances over its
+    maximum, the mean absolute difference over pairs i < j."""
+    x = np.concatenate([p, np.ones((len(p), 1))], 1).astype(np.float64)
+    q = x @ np.linalg.lstsq(x, h.astype(np.float64), rcond=None)[0]
+    i, j = np.triu_indices(len(h), 1)
+    d_h, d_q = np.linalg.norm(h[i] - h[j], axis=1), np.linalg.norm(q[i] - q[j], axis=1)
+    return float(np.mean(np.abs(d_h / d_h.max() - d_q / d_q.max())))
+
+
+@pytest.mark.slow
+def test_sensory_views_are_the_pictures_a_static_run_at_the_origin_sees_in_its_own_rooms():
+    cfg = make_config(TOY | {"objective": "sensory_autoencoder", "modes": ["static"]})
+    t = make_train(cfg)
+    key = jax.random.key(11)
+    data = jax.tree.map(lambda x: x[0], t.data(key))
+    rooms = rooms_of(jax.random.fold_in(key, 0), Exploration.of(cfg))[0]
+    n = TOY["n_transitions"]
+    seen = np.asarray(views(rooms, data.m_t, Exploration.of(cfg)))
+    for r in range(TOY["n_rooms"]):
+        rows = slice(r * n, (r + 1) * n)
+        assert np.array_equal(seen[r, rows], np.asarray(data.s_t[rows])), r
+    assert not np.array_equal(seen[0], seen[1])  # two rooms, two looks
+    grid = np.asarray(t.views(key).grid)
+    assert grid.shape == (TOY["n_rooms"], TOY["grid_n"] ** DEFAULT.n_motors, 3 * TOY["resolution"] ** 2)
+    assert np.array_equal(grid, np.asarray(views(rooms, motor_grid(TOY["grid_n"]), Exploration.of(cfg))))
+
+
+@pytest.mark.slow
+def test_sensory_autoencoder_learns_to_give_s_back_and_leaves_the_predictor_untouched():
+    key = jax.random.key(13)
+    t = make_train(make_config(TOY | {"objective": "sensory_autoencoder", "n_epochs": 30}))
+    start = t.start(key)
+    data = t.data(key)
+    state, losses = jax.vmap(t.chunk, in_axes=(0, 0, None))(start, data, 30)
+    s = np.concatenate([data.s_t, data.s_tp1], 1).astype(np.float64) / 127.5 - 1.0
+    constant = s.var(axis=1).mean(-1)  # the error of the best picture that ignores s: the data's mean picture
+    # below 0.85 x that: 0.45 to 0.69 over seeds 0-4 and both modes (AMD EPYC); an encoder blind to s cannot go below 1
+    assert np.all(np.asarray(losses)[:, -1] < 0.85 * constant)
+    assert leaves_equal(state.params["net"], start.params["net"])  # no gradient reaches the motor network
+
+
+@pytest.mark.slow
+def test_sensory_evaluation_pools_the_rooms_into_one_d0_and_gives_each_rooms_median():
+    cfg = make_config(TOY | {"objective": "sensory_autoencoder"})
+    t = make_train(cfg)
+    key = jax.random.key(17)
+    state = jax.tree.map(lambda x: x[0], t.start(key))
+    state, _ = t.chunk(state, jax.tree.map(lambda x: x[0], t.data(key)), 5)
+    seen = t.views(key)
+    out = t.evaluate(state.params, seen)
+    head = SensoryAutoencoder(cfg.dim_h, seen.grid.shape[-1], tuple(cfg.predictor_hidden), param_init=cfg.init)
+    h = np.asarray(
+        head.apply(state.params["head"], np.asarray(seen.grid, np.float32) / 127.5 - 1.0, method="encode"), np.float64
+    )
+    p = np.asarray(motor_grid_positions(cfg))
+    rooms = h.shape[0]
+    assert np.asarray(out["h"]).shape == (rooms * len(p), cfg.dim_h)
+    assert float(out["D0"]) == pytest.approx(numpy_d0(h.reshape(-1, cfg.dim_h), np.tile(p, (rooms, 1))), rel=2e-4)
+    per_room = [numpy_d0(h[r], p) for r in range(rooms)]
+    assert float(out["measures"]["D0_room_median"]) == pytest.approx(float(np.median(per_room)), rel=2e-4)
+    assert float(out["D0"]) > max(per_room)  # pooled, h must also agree across the rooms
+    with pytest.raises(ValueError, match="needs the run's views"):
+        t.evaluate(state.params)
+
+
+def test_an_objective_reading_sensations_is_refused_with_a_schedule_by_the_precheck():
+    sched = {"schedule": [{"epochs": 1}, {"epochs": 1, "set": {"room_seed": 1}}]}
+    cfg = make_config(TOY | {"objective": "sensory_autoencoder"} | sched)
+    with pytest.raises(ConfigError, match="reads h from sensations, but a schedule"):
+        precheck.check(cfg)

@@ -37,6 +37,7 @@ from mjx_space.experiments import default_file, load_config, load_experiments, r
 from mjx_space.inference import DIRECTIONS, TRENDS
 from mjx_space.lifetime import MEASURES as SWITCH_MEASURES
 from mjx_space.measures import measure
+from mjx_space.plugins import get as get_component
 from mjx_space.results import DIMS, HELDOUT, METRICS, POSE_METRICS, SHARES
 from mjx_space.shape import MEASURES
 from mjx_space.warp import MEASURES as WARP_MEASURES
@@ -473,6 +474,7 @@ def measures_of(cfg: Config) -> set[str]:
         known |= set(WARP_MEASURES)
     if cfg.n_heldout > 0:
         known.add(HELDOUT)
+    known |= {name for name, _ in get_component("objective", cfg.objective).measures}
     if cfg.measures:
         known |= plugin_measure_names(cfg)
     return known
