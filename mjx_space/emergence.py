@@ -2,7 +2,10 @@
 
     python -m mjx_space.emergence docs/controls docs/dimension_estimators/planar ...
 
-(a study's folder stands for each of its finished settings.)
+(a study's folder stands for each of its finished settings.) The figures of a grid study:
+
+    python -m mjx_space.emergence docs/emergence_map --map dim_h lr encoder_hidden
+    python -m mjx_space.emergence docs/emergence_curve --curve
 
 A run's h has *emerged* in a mode when both hold:
 1. its D0 is below the chance level of its own architecture: the CHANCE_PERCENTILE-th percentile of the D0 that the
@@ -23,14 +26,18 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import NamedTuple
 
 import jax
+import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.colors import LogNorm
 
 from mjx_space import devices
 from mjx_space.config import Config, make_config, upgrade_recorded
 from mjx_space.files import atomic_write
 from mjx_space.inference import rate
+from mjx_space.plots import COLOURS, save
 from mjx_space.run import run_key
 from mjx_space.shape import of_sweep
 from mjx_space.train import make_train
@@ -106,10 +113,147 @@ def settings(folder: Path) -> list[Path]:
     return inside
 
 
+class Cell(NamedTuple):
+    """One finished setting as the figures read it: its label, config, runs and each mode's emergence rate."""
+
+    label: str
+    config: dict
+    runs: list[dict]
+    rates: dict[str, dict]
+
+
+def cells(folder: Path) -> list[Cell]:
+    """Every finished setting of a study's folder with its emergence rates (its chance level computed where it has
+    none)."""
+    out = []
+    for f in settings(Path(folder)):
+        results = json.loads((f / "results.json").read_text())
+        out.append(Cell(f.name, results["config"], results["runs"], of_setting(f)))
+    return out
+
+
+def median_d0(cell: Cell, mode: str) -> tuple[float, float, float]:
+    """The cell's mode's D0: its median and its quartiles."""
+    d0 = [r["D0"] for r in cell.runs if r["mode"] == mode]
+    q1, q2, q3 = np.percentile(d0, [25, 50, 75])
+    return float(q2), float(q1), float(q3)
+
+
+def _value(v) -> str:
+    return "x".join(map(str, v)) if isinstance(v, list) else f"{v:g}" if isinstance(v, float) else str(v)
+
+
+def map_figure(found: list[Cell], rows: str, cols: str, panels: str | None = None, mode: str = "nominal"):
+    """The emergence map: for each value of `panels` (a key the cells differ in, or none), a heatmap of the emergence
+    rate over rows x cols with each cell's hits, rate and Wilson 95% interval written in it, above one of its median D0;
+    a cell not run yet is left grey."""
+    grid = [c for c in found if all(k in c.config for k in (rows, cols) + ((panels,) if panels else ()))]
+    if not grid:
+        raise ValueError(f"no finished setting has the keys {rows!r} and {cols!r}")
+    keys = lambda k: sorted({json.dumps(c.config[k]) for c in grid}, key=lambda v: json.loads(v))  # noqa: E731
+    row_v, col_v = keys(rows), keys(cols)
+    panel_v = keys(panels) if panels else [None]
+    fig, axes = plt.subplots(2, len(panel_v), figsize=(4.2 * len(panel_v), 7.4), squeeze=False)
+    d0_all = [median_d0(c, mode)[0] for c in grid]
+    norm = LogNorm(min(d0_all), max(max(d0_all), min(d0_all) * 1.01))
+    for j, pv in enumerate(panel_v):
+        rate_m = np.full((len(row_v), len(col_v)), np.nan)
+        d0_m = np.full_like(rate_m, np.nan)
+        text = {}
+        for c in grid:
+            if pv is not None and json.dumps(c.config[panels]) != pv:
+                continue
+            i, k = row_v.index(json.dumps(c.config[rows])), col_v.index(json.dumps(c.config[cols]))
+            r = c.rates[mode]
+            rate_m[i, k], d0_m[i, k] = r["rate"], median_d0(c, mode)[0]
+            text[i, k] = (f"{r['hits']}/{r['n']}\n[{r['low']:.2f}, {r['high']:.2f}]", f"{d0_m[i, k]:.3g}")
+        for a, (m, cmap, kw) in enumerate(
+            ((rate_m, "viridis", {"vmin": 0.0, "vmax": 1.0}), (d0_m, "magma_r", {"norm": norm}))
+        ):
+            ax = axes[a, j]
+            ax.set_facecolor("0.85")
+            im = ax.imshow(np.ma.masked_invalid(m), cmap=cmap, aspect="auto", **kw)
+            for (i, k), t in text.items():
+                r, g, b, _ = im.cmap(im.norm(m[i, k]))
+                dark = 0.299 * r + 0.587 * g + 0.114 * b < 0.5
+                ax.text(k, i, t[a], ha="center", va="center", fontsize=8, color="white" if dark else "black")
+            for i in range(len(row_v)):
+                for k in range(len(col_v)):
+                    if (i, k) not in text:
+                        ax.text(k, i, "not run", ha="center", va="center", fontsize=7, color="0.4")
+            ax.set_xticks(range(len(col_v)), [_value(json.loads(v)) for v in col_v], fontsize=8)
+            ax.set_yticks(range(len(row_v)), [_value(json.loads(v)) for v in row_v], fontsize=8)
+            ax.set_xlabel(cols)
+            ax.set_ylabel(rows)
+            what = "emerged runs [Wilson 95%]" if a == 0 else "median D0"
+            ax.set_title(f"{what}" + (f"\n{panels} {_value(json.loads(pv))}" if pv is not None else ""), fontsize=9)
+            fig.colorbar(im, ax=ax, shrink=0.8, label="emergence rate" if a == 0 else "median D0 (log)")
+    fig.suptitle(f"The emergence map ({mode}): D0 below the untrained chance level and h flat by TwoNN", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def curve_figure(found: list[Cell], x: str = "transitions"):
+    """The exploration curve: each mode's median D0 (quartiles shaded) against the total transitions (n_rooms x
+    n_transitions, log), a line through the grid's cells (labels with '=') and a marker for each named setting, the
+    cells' chance level drawn across (a named setting's modes nudged apart in x, 6% a mode)."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    total = lambda c: c.config["n_rooms"] * c.config["n_transitions"]  # noqa: E731
+    grid = sorted((c for c in found if "=" in c.label), key=total)
+    named = [c for c in found if "=" not in c.label]
+    modes = list(dict.fromkeys(r["mode"] for c in found for r in c.runs))
+    markers = "sD^v<>ph"
+    for j, mode in enumerate(modes):
+        colour = COLOURS.get(mode, None)
+        nudge = 1.0 + 0.06 * (j - (len(modes) - 1) / 2)  # the named settings' modes side by side
+        if grid:
+            xs = [total(c) for c in grid]
+            med = np.array([median_d0(c, mode) for c in grid])
+            ax.plot(xs, med[:, 0], "o-", color=colour, label=mode, lw=1.5, ms=4)
+            ax.fill_between(xs, med[:, 1], med[:, 2], color=colour, alpha=0.2, lw=0)
+        for n, c in enumerate(named):
+            m, lo, hi = median_d0(c, mode)
+            ax.errorbar(
+                total(c) * nudge,
+                m,
+                [[m - lo], [hi - m]],
+                fmt=markers[n % len(markers)],
+                color=colour,
+                mfc="none",
+                ms=6,
+                label=f"{c.label}" if mode == modes[0] else None,
+                capsize=2,
+            )
+    levels = sorted({c.rates[modes[0]]["threshold"] for c in found})
+    ax.axhline(levels[0], color="0.3", ls="--", lw=1, label=f"chance (untrained 5th pct), {levels[0]:.3f}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(f"total {x} (rooms x transitions a room)")
+    ax.set_ylabel("D0 (median, quartiles shaded)")
+    ax.set_title("How much exploration does space take? (gradient steps held at the paper's on the line)", fontsize=9)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    ax.grid(alpha=0.3, which="both")
+    return fig
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m mjx_space.emergence", description=__doc__.split("\n")[0])
     parser.add_argument("folders", type=Path, nargs="+", help="finished settings that keep every run's h")
+    parser.add_argument(
+        "--map",
+        nargs="+",
+        metavar="KEY",
+        help="ROWS COLS [PANELS]: also write FOLDER/emergence_map.png, the rates and median D0 over those config keys",
+    )
+    parser.add_argument(
+        "--curve", action="store_true", help="also write FOLDER/emergence_curve.png, D0 against exploration"
+    )
+    parser.add_argument("--mode", default="nominal", help="the mode the map shows (default nominal)")
     args = parser.parse_args(argv)
+    if args.map is not None and not 2 <= len(args.map) <= 3:
+        parser.error("--map: ROWS COLS [PANELS], two or three config keys")
+    if (args.map or args.curve) and len(args.folders) != 1:
+        parser.error("--map and --curve draw one study's folder")
     devices.use_cpu_cores()
     print(f"{'setting':40s} {'mode':8s} {'chance D0':>9s} {'emerged':>8s} {'rate [Wilson 95%]':>22s}")
     try:
@@ -118,6 +262,14 @@ def main(argv: list[str] | None = None) -> int:
             for mode, r in of_setting(folder).items():
                 interval = f"{r['rate']:.2f} [{r['low']:.2f}, {r['high']:.2f}]"
                 print(f"{str(folder):40s} {mode:8s} {r['threshold']:9.4f} {r['hits']:>4d}/{r['n']:<3d} {interval:>22s}")
+        if args.map or args.curve:
+            found = cells(args.folders[0])
+            if args.map:
+                print(
+                    "wrote", save(map_figure(found, *args.map, mode=args.mode), args.folders[0] / "emergence_map.png")
+                )
+            if args.curve:
+                print("wrote", save(curve_figure(found), args.folders[0] / "emergence_curve.png"))
     except (OSError, ValueError, KeyError) as e:
         print(str(e).splitlines()[0], file=sys.stderr)
         return 2

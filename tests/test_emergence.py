@@ -5,11 +5,24 @@ import json
 import shutil
 from pathlib import Path
 
+import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from scipy.stats import binomtest
 
 from mjx_space.config import make_config, upgrade_recorded
-from mjx_space.emergence import CHANCE, FLAT_TOLERANCE, chance_d0, emerged, main, of_setting, threshold
+from mjx_space.emergence import (
+    CHANCE,
+    FLAT_TOLERANCE,
+    cells,
+    chance_d0,
+    curve_figure,
+    emerged,
+    main,
+    map_figure,
+    of_setting,
+    threshold,
+)
 
 DOCS = Path(__file__).parent.parent / "docs"
 
@@ -116,3 +129,62 @@ def test_the_registered_map_crosses_dim_h_the_learning_rate_and_the_widths_at_qu
             ("nominal",),
         )
     assert len(study.claims) == 6  # the trend along dim_h at each learning rate and width
+
+
+def fake_setting(folder: Path, config: dict, d0: list[float], twonn_h: list[float], chance: float) -> None:
+    """A finished setting as the figures read it: results (config, D0 per run), shape.json (TwoNN of h and p) and its
+    chance level."""
+    folder.mkdir(parents=True)
+    runs = [{"run": i, "mode": "nominal", "D0": d} for i, d in enumerate(d0)]
+    (folder / "results.json").write_text(json.dumps({"config": config, "runs": runs}))
+    shape = {str(i): {"nominal": {"id_twonn_h": t, "id_twonn_p": 2.07}} for i, t in enumerate(twonn_h)}
+    (folder / "shape.json").write_text(json.dumps(shape))
+    (folder / CHANCE).write_text(json.dumps({"percentile": 5.0, "threshold": chance, "d0_untrained": []}))
+
+
+def test_the_map_writes_each_cells_hits_and_wilson_interval_and_leaves_a_cell_not_run_grey(tmp_path):
+    rng = np.random.default_rng(0)
+    hits = {}
+    for dim_h in (2, 3):
+        for lr in (0.001, 0.01):
+            if (dim_h, lr) == (3, 0.01):
+                continue  # not run
+            d0 = rng.uniform(0.005, 0.2, 10).tolist()
+            twonn = rng.uniform(1.4, 2.6, 10).tolist()
+            fake_setting(tmp_path / f"dim_h={dim_h},lr={lr}", {"dim_h": dim_h, "lr": lr}, d0, twonn, 0.15)
+            hits[dim_h, lr] = sum(d < 0.15 and abs(t - 2) < 0.5 for d, t in zip(d0, twonn, strict=True))
+    fig = map_figure(cells(tmp_path), "dim_h", "lr")
+    rate_ax = fig.axes[0]
+    texts = {(round(t.get_position()[1]), round(t.get_position()[0])): t.get_text() for t in rate_ax.texts}
+    for (dim_h, lr), k in hits.items():
+        ci = binomtest(k, 10).proportion_ci(method="wilson")
+        assert texts[(2, 3).index(dim_h), (0.001, 0.01).index(lr)] == f"{k}/10\n[{ci.low:.2f}, {ci.high:.2f}]"
+    assert texts[1, 1] == "not run"
+    assert [t.get_text() for t in rate_ax.get_yticklabels()] == ["2", "3"]
+    plt.close(fig)
+
+
+def test_the_curve_draws_each_cells_median_d0_in_order_of_exploration_and_the_chance_level(tmp_path):
+    rng = np.random.default_rng(1)
+    want = {}
+    for n_t in (1000, 100, 10000):
+        d0 = rng.uniform(0.005, 0.05, 10).tolist()
+        fake_setting(tmp_path / f"n_transitions={n_t}", {"n_rooms": 10, "n_transitions": n_t}, d0, [2.0] * 10, 0.16)
+        want[10 * n_t] = np.median(d0)
+    fake_setting(tmp_path / "rooms_1", {"n_rooms": 1, "n_transitions": 100000}, [0.01] * 10, [2.0] * 10, 0.16)
+    fig = curve_figure(cells(tmp_path))
+    ax = fig.axes[0]
+    line = next(ln for ln in ax.get_lines() if ln.get_label() == "nominal")
+    assert list(line.get_xdata()) == sorted(want)
+    assert np.allclose(line.get_ydata(), [want[x] for x in sorted(want)])
+    chance = next(ln for ln in ax.get_lines() if ln.get_label().startswith("chance"))
+    assert np.allclose(chance.get_ydata(), 0.16)
+    assert "rooms_1" in [t.get_text() for t in ax.get_legend().get_texts()]
+    plt.close(fig)
+
+
+def test_the_map_refuses_keys_no_setting_has_in_one_line(tmp_path, capsys):
+    fake_setting(tmp_path / "a", {"dim_h": 2, "lr": 0.01}, [0.01], [2.0], 0.15)
+    assert main([str(tmp_path), "--map", "dim_h", "width"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "no finished setting has the keys 'dim_h' and 'width'" in err[0]
