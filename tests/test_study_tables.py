@@ -193,3 +193,27 @@ def test_a_claim_between_two_measures_of_one_side_pairs_them_run_by_run(tmp_path
         (tmp_path / name).mkdir()
         with pytest.raises(Exception, match=needle):
             study_folder(tmp_path / name, runs, [bad])
+
+
+def test_study_png_draws_every_tested_claim_ratios_on_a_log_axis_and_differences_on_a_linear_one(tmp_path, monkeypatch):
+    """The controls' report has RSA claims whose estimate is a difference (negative medians): none is left out."""
+    import matplotlib.pyplot as plt
+
+    from mjx_space.study import figures
+
+    report = json.loads((Path(__file__).parent.parent / "docs" / "controls" / "report.json").read_text())
+    drawn = {}
+    monkeypatch.setattr(figures, "save", lambda fig, path: drawn.setdefault("fig", fig))
+    figures.claims_figure(report, tmp_path / "study.png")
+    axes = drawn["fig"].axes
+    tested = [t for t in report["claims"] + report["explore"] if "hl" in t]
+    kinds = {t["estimate"] for t in tested}
+    assert kinds == {"log_ratio", "difference"} and len(axes) == 2
+    labels = [[x.get_text() for x in ax.get_yticklabels()] for ax in axes]
+    assert sorted(labels[0] + labels[1]) == sorted(t["label"] for t in tested)
+    assert axes[0].get_xscale() == "log" and axes[1].get_xscale() == "linear"
+    for t in (t for t in tested if t["estimate"] == "difference"):
+        y = len(labels[1]) - 1 - list(reversed(labels[1])).index(t["label"])
+        dots = [ln for ln in axes[1].get_lines() if ln.get_marker() == "o" and ln.get_ydata()[0] == y]
+        assert dots and np.isclose(dots[0].get_xdata()[0], t["hl"])
+    plt.close(drawn["fig"])

@@ -41,17 +41,49 @@ NICE = (
 
 
 def claims_figure(res: dict, path: Path) -> None:
-    """study.png: every claim's Hodges-Lehmann ratio with its 95% interval (log scale), the null's line, the verdict."""
-    rows = [t for t in res["claims"] + res["explore"] if "hl" in t and t["estimate"] == "log_ratio"]
-    fig, ax = plt.subplots(figsize=(9, 0.32 * max(len(rows), 4) + 1.2), constrained_layout=True)
+    """study.png: every claim's Hodges-Lehmann estimate with its 95% interval and the null's line, coloured by verdict:
+    the paired ratios on a log scale, and below them, where a measure can be negative, the paired differences."""
+    tested = [t for t in res["claims"] + res["explore"] if "hl" in t]
+    panels = [
+        (kind, rows) for kind in ("log_ratio", "difference") if (rows := [t for t in tested if t["estimate"] == kind])
+    ] or [("log_ratio", [])]
+    heights = [max(len(rows), 2) for _, rows in panels]
+    fig, axes = plt.subplots(
+        len(panels),
+        1,
+        figsize=(9, 0.32 * max(sum(heights), 4) + 1.2 + 0.5 * (len(panels) - 1)),
+        constrained_layout=True,
+        gridspec_kw={"height_ratios": heights},
+        squeeze=False,
+    )
+    for ax, (kind, rows) in zip(axes[:, 0], panels, strict=True):
+        _claims_panel(ax, rows, res, log=kind == "log_ratio")
+    axes[0, 0].set_title(
+        f"{res['study']}: green shown, red not shown (Holm, p < {res['alpha']:g}), grey exploratory or not testable",
+        fontsize=9,
+    )
+    save(fig, path)
+
+
+def _claims_panel(ax, rows: list[dict], res: dict, log: bool) -> None:
+    """One panel of study.png: rows' estimates and intervals, as ratios (log) or differences (linear, null 0)."""
     colour = {"shown": "tab:green", "not shown": "tab:red"}
+    scale = math.exp if log else float
     for i, t in enumerate(rows):
         y = len(rows) - 1 - i
-        lo, hi = (math.exp(v) if math.isfinite(v) else None for v in (t["hl_low"], t["hl_high"]))
+        lo, hi = (scale(v) if math.isfinite(v) else None for v in (t["hl_low"], t["hl_high"]))
         c = colour.get(t["verdict"], "0.55")
-        ax.plot([lo or 1e-3, hi or 1e3], [y, y], color=c, lw=2, solid_capstyle="butt")
-        ax.plot(math.exp(t["hl"]), y, "o", color=c, ms=5)
-        nulls = t["bounds"] if t["direction"] == "equivalent" else [t["margin"] if t["direction"] == "at_most" else 1.0]
+        mid = scale(t["hl"])
+        ends = [1e-3 if log else mid, 1e3 if log else mid]  # an unbounded side: far off on a log axis, else not drawn
+        ends = [ends[0] if lo is None else lo, ends[1] if hi is None else hi]
+        ax.plot(ends, [y, y], color=c, lw=2, solid_capstyle="butt")
+        ax.plot(mid, y, "o", color=c, ms=5)
+        if not log:
+            nulls = [0.0]
+        elif t["direction"] == "equivalent":
+            nulls = t["bounds"]
+        else:
+            nulls = [t["margin"] if t["direction"] == "at_most" else 1.0]
         for null in nulls:
             ax.plot([null, null], [y - 0.4, y + 0.4], color="k", lw=1)
     n_confirm = sum(t in res["claims"] for t in rows)
@@ -68,22 +100,20 @@ def claims_figure(res: dict, path: Path) -> None:
             transform=ax.get_yaxis_transform(),
         )
     ax.set_yticks(range(len(rows)), [t["label"] for t in reversed(rows)], fontsize=7)
-    ax.set_xscale("log")
-    lo, hi = ax.get_xlim()
-    nice = []
-    for t in (t for t in NICE if lo <= t <= hi):  # no two ticks closer than a twelfth of the axis (log scale)
-        if not nice or math.log(t / nice[-1]) >= math.log(hi / lo) / 12:
-            nice.append(t)
-    ax.xaxis.set_major_locator(FixedLocator(nice) if 3 <= len(nice) <= 12 else LogLocator(subs=(1.0, 2.0, 5.0)))
-    ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
-    ax.xaxis.set_minor_formatter(NullFormatter())
-    ax.set_xlabel("a / b, paired: Hodges-Lehmann estimate and 95% interval (black tick: the claim's bound)")
-    ax.set_title(
-        f"{res['study']}: green shown, red not shown (Holm, p < {res['alpha']:g}), grey exploratory or not testable",
-        fontsize=9,
-    )
+    if log:
+        ax.set_xscale("log")
+        lo, hi = ax.get_xlim()
+        nice = []
+        for t in (t for t in NICE if lo <= t <= hi):  # no two ticks closer than a twelfth of the axis (log scale)
+            if not nice or math.log(t / nice[-1]) >= math.log(hi / lo) / 12:
+                nice.append(t)
+        ax.xaxis.set_major_locator(FixedLocator(nice) if 3 <= len(nice) <= 12 else LogLocator(subs=(1.0, 2.0, 5.0)))
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.set_xlabel("a / b, paired: Hodges-Lehmann estimate and 95% interval (black tick: the claim's bound)")
+    else:
+        ax.set_xlabel("a - b, paired (a measure that can be negative): Hodges-Lehmann estimate and 95% interval")
     ax.grid(axis="x", alpha=0.3, which="both")
-    save(fig, path)
 
 
 def path_figure(study: Study, folder: Path, data: StudyData) -> None:
