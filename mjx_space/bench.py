@@ -22,14 +22,15 @@ import numpy as np
 import optax
 
 import mjx_space as ms
-from mjx_space import devices
+from mjx_space import devices, projection
 from mjx_space.config import PRECISIONS, Config, ConfigError, make_config
 from mjx_space.devices import group_size, over_runs, put_runs, use_cpu_cores
 from mjx_space.experiments import load_config
 from mjx_space.explore import grid_positions
 from mjx_space.loop import run_sweep
 from mjx_space.metric import dissimilarity_split
-from mjx_space.run import Program, groups, program
+from mjx_space.projection import epoch_samples
+from mjx_space.run import Program, program
 
 
 def median_seconds(fn: Callable[[], object], repeats: int = 5) -> float:
@@ -101,12 +102,7 @@ def bench_train(group: Group, repeats: int = 3) -> float:
     One epoch per timed call of the sweep's own compiled chunk (the sweep runs chunk_epochs of them per call).
     """
     chunk = group.prog.chunk(1)
-    return _epoch_samples(group.prog) / median_seconds(lambda: chunk((group.state, group.data)), repeats)
-
-
-def _epoch_samples(prog) -> int:
-    """Training samples in one epoch of a group: runs x modes x steps x batch."""
-    return prog.group * len(prog.cfg.modes) * prog.train.steps_per_epoch * prog.cfg.batch_size
+    return epoch_samples(group.prog) / median_seconds(lambda: chunk((group.state, group.data)), repeats)
 
 
 PROFILE_PARTS = (
@@ -198,7 +194,7 @@ def profile_step(experiment: str = "paper", precision: str | None = None) -> dic
         "largest": largest,
         "ms_per_step_ops_total": round(sum(per_step.values()), 3),
         "ms_per_step_wall": round(1e3 * wall / n_steps, 3),
-        "samples_per_s": round(_epoch_samples(prog) / wall),
+        "samples_per_s": round(epoch_samples(prog) / wall),
         "experiment": experiment,
         "steps": n_steps,
         "precision": devices.precision_for(cfg.precision),
@@ -329,57 +325,11 @@ def bench_metric(repeats: int = 7) -> float:
     return 1e3 * median_seconds(lambda: dissimilarity_split(h, p, 0.0), repeats)
 
 
-def timed(fn: Callable[[], object]) -> tuple[object, float]:
-    """fn()'s result and its wall time in seconds."""
-    t0 = time.perf_counter()
-    out = jax.block_until_ready(fn())
-    return out, time.perf_counter() - t0
-
-
 def project(experiment: str = "paper", log=print, precision: str | None = None) -> dict:
-    """Each stage of one group of `experiment` measured at full size, and the whole sweep projected.
-
-    Compiles and runs the sweep's own programs once (first call: compile + run) and again (run
-    only): the data of one group, one epoch of its training, and its metric. The projection is
-    compile + n_groups x (data + n_epochs x epoch + metric). precision None: the experiment's.
-    """
+    """`projection.project` of an experiment (precision None: the experiment's), with its name and this machine."""
     cfg = load_config(experiment)
     cfg = cfg.replace(precision=precision) if precision else cfg
-    prog = program(cfg, group_size(cfg.runs_per_step))
-    keys = prog.keys(list(range(prog.group)), seed=0)
-    stages = {}
-    data, first = timed(lambda: prog.data(keys))
-    _, stages["data"] = timed(lambda: prog.data(keys))
-    compile_s = first - stages["data"]
-    log(f"data of one group: {stages['data']:.1f} s")
-    state = prog.start(keys)
-    chunk = prog.chunk(1)
-    (state, _), first = timed(lambda: chunk((state, data)))
-    (state, _), stages["epoch"] = timed(lambda: chunk((state, data)))
-    compile_s += first - stages["epoch"]
-    log(f"one epoch of one group: {stages['epoch']:.1f} s")
-    _, first = timed(lambda: prog.evaluate(state.params))
-    _, stages["metric"] = timed(lambda: prog.evaluate(state.params))
-    compile_s += first - stages["metric"]
-    n_groups = len(groups(cfg.n_runs, prog.group))
-    samples = _epoch_samples(prog)
-    per_group = stages["data"] + cfg.n_epochs * stages["epoch"] + stages["metric"]
-    return {
-        "experiment": experiment,
-        "runs_per_group": prog.group,
-        "groups": n_groups,
-        "seconds": {"compile": round(compile_s, 2), **{k: round(v, 3) for k, v in stages.items()}},
-        "train_samples_per_s": round(samples / stages["epoch"]),
-        "projected_s": {
-            "compile": round(compile_s, 1),
-            "data": round(n_groups * stages["data"], 1),
-            "train": round(n_groups * cfg.n_epochs * stages["epoch"], 1),
-            "metric": round(n_groups * stages["metric"], 1),
-            "total": round(compile_s + n_groups * per_group, 1),
-        },
-        "precision": devices.precision_for(cfg.precision),
-        **machine(),
-    }
+    return {"experiment": experiment, **projection.project(cfg, log), **machine()}
 
 
 def format_projection(p: dict) -> str:

@@ -117,6 +117,35 @@ def test_check_passes_every_setting_or_names_the_one_that_fails_and_writes_nothi
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
+def test_check_with_project_times_each_setting_and_adds_up_the_study_writing_nothing(tmp_path, capsys):
+    path = study_file(tmp_path)
+    assert study_main(["demo", "--config", str(path), "--out", str(tmp_path / "out"), "--check", "--project"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    minutes = []
+    for label, line in zip(("default", "h4"), out[:2], strict=True):
+        assert line.startswith(f"ok: {label}: ") and "; projected here " in line, line
+        minutes.append(float(line.split("; projected here ")[1].split(" min")[0]))
+    total = float(out[2].split("projected here: ")[1].split(" min")[0])
+    assert total == pytest.approx(sum(minutes), abs=0.11)  # each line and the total rounded to 0.1 min
+    assert "nothing was written" in out[-1] and not (tmp_path / "out").exists()
+    assert study_main(["demo", "--config", str(path), "--project"]) == 2
+    assert capsys.readouterr().err.strip() == "error: --project: only with --check"
+
+
+@pytest.mark.slow
+def test_projection_is_compile_and_each_group_s_data_epochs_and_metric():
+    """The projection's total from its stages, as the bench and a study's --check --project print it."""
+    from mjx_space.config import make_config
+    from mjx_space.projection import project
+
+    cfg = make_config(TINY | {"n_runs": 3, "n_epochs": 4})
+    p = project(cfg, log=lambda _: None)
+    s, total = p["seconds"], p["projected_s"]["total"]
+    want = s["compile"] + p["groups"] * (s["data"] + cfg.n_epochs * s["epoch"] + s["metric"])
+    assert total == pytest.approx(want, abs=0.2) and p["groups"] == -(-3 // p["runs_per_group"])
+
+
 def test_unknown_study_and_setting_are_one_line(tmp_path, capsys):
     path = study_file(tmp_path)
     assert study_main(["nope", "--config", str(path)]) == 2

@@ -4,6 +4,7 @@
     python -m mjx_space.study NAME [--config F] [--out DIR] [--only LABEL ...] [--resume] [--report-only]
                                    [--dask [SCHEDULER]]
     python -m mjx_space.study NAME --check   # every setting's config, plugins and body at its sizes; nothing written
+    python -m mjx_space.study NAME --check --project   # and each setting's cost here, timed at its size
 
 Each setting is a sweep into OUT/LABEL (default OUT: runs/study_NAME); a finished one is skipped, an unfinished one
 continues with --resume. Before the first run the claims are registered in OUT/registration.json. With --dask each
@@ -23,6 +24,7 @@ from mjx_space.choices import EXIT_CONFIG, EXIT_DIVERGED, EXIT_WRITE
 from mjx_space.config import ConfigError
 from mjx_space.experiments import default_file
 from mjx_space.loop import Diverged, check_sweep
+from mjx_space.projection import project
 from mjx_space.study.data import setting_runs
 from mjx_space.study.local import run_local
 from mjx_space.study.registration import check_owner, register, state
@@ -60,6 +62,14 @@ def parser() -> argparse.ArgumentParser:
         help="run nothing: check every setting (config, plugins, body, memory) at its real sizes, write nothing",
     )
     p.add_argument(
+        "--project",
+        action="store_true",
+        help=(
+            "with --check: also time one group of each setting at its real size and project its sweep's cost here"
+            " (compiles and runs each setting's programs once: minutes a setting on a CPU)"
+        ),
+    )
+    p.add_argument(
         "--dask",
         nargs="?",
         const="",
@@ -82,22 +92,33 @@ def parser() -> argparse.ArgumentParser:
     return p
 
 
-def check(study: Study, folder: Path, labels: list[str]) -> list[str]:
-    """Each setting through the sweep's own checks (ConfigError naming the setting); its 'ok' line. Writes nothing."""
-    lines = []
+def check(study: Study, folder: Path, labels: list[str], cost: bool = False) -> list[str]:
+    """Each setting through the sweep's own checks (ConfigError naming the setting); its 'ok' line, and with cost its
+    sweep's projected time here (`projection.project`), each line printed as it is known. Writes nothing."""
+    lines, total = [], 0.0
     for label in labels:
         cfg = study.config(label)
+        cfg = cfg.replace(precision=devices.precision_for(cfg.precision))
         try:
             need = check_sweep(
-                cfg.replace(precision=devices.precision_for(cfg.precision)),
-                folder / label,
-                warn=lambda line: print(f"warning: setting '{label}': {line}", file=sys.stderr),
+                cfg, folder / label, warn=lambda line: print(f"warning: setting '{label}': {line}", file=sys.stderr)
             )
         except ConfigError as e:
             raise ConfigError(f"setting '{label}': {e}") from None
-        lines.append(
-            f"ok: {label}: {cfg.n_runs} runs x {len(cfg.modes)} modes, about {need['total'] / 1e9:.1f} GB of memory"
-        )
+        line = f"ok: {label}: {cfg.n_runs} runs x {len(cfg.modes)} modes, about {need['total'] / 1e9:.1f} GB of memory"
+        if cost:
+            p = project(cfg, log=lambda _: None)["projected_s"]
+            total += p["total"]
+            line += (
+                f"; projected here {p['total'] / 60:.1f} min (compile {p['compile']:.0f} s, data {p['data']:.0f} s,"
+                f" training {p['train'] / 60:.1f} min, metric {p['metric']:.0f} s)"
+            )
+        print(line, flush=True)
+        lines.append(line)
+    if cost:
+        line = f"projected here: {total / 60:.1f} min ({total / 3600:.1f} hours) for the {len(labels)} settings in turn"
+        print(line)
+        lines.append(line)
     return lines
 
 
@@ -144,9 +165,11 @@ def main(argv: list[str] | None = None) -> int:
             )
         if folder.exists() and not folder.is_dir():
             raise ConfigError(f"--out {folder}: exists and is not a folder")
+        if args.project and not args.check:
+            raise ConfigError("--project: only with --check")
         if args.check:
             devices.use_cpu_cores(args.cpu_devices)
-            print("\n".join(check(study, folder, labels)))
+            check(study, folder, labels, cost=args.project)
             print(f"ok: study {study.name} can run here ({len(labels)} settings); nothing was written")
             return 0
         if args.report_only and not folder.is_dir():
