@@ -124,7 +124,6 @@ SENSORY_AUTOENCODER = register("objective", "sensory_autoencoder")(
         reconstruct_sensation_loss,
         head=sensory_autoencoder,
         reads="s",
-        measures=(("D0_room_median", "the median over the run's rooms of D0 of h seen in that room alone"),),
         doc="h = g(s) trained to give s back, read from the grid's pictures in every room, pooled (is p in them?)",
     )
 )

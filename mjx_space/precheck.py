@@ -21,7 +21,7 @@ from mjx_space.measures import measure
 from mjx_space.plugins import get
 from mjx_space.results import DIMS, METRICS, POSE_METRICS, SHARES
 from mjx_space.room import HALF_SIZE
-from mjx_space.train import make_train
+from mjx_space.train import SENSED, make_train
 from mjx_space.types import HOP, Exploration, Moves, Network, Objective, SensorPose, World
 
 SHAPE = jax.ShapeDtypeStruct
@@ -156,7 +156,7 @@ def check(cfg: Config) -> None:
         )
         _expect(f"objective '{cfg.objective}': h", metrics["h"], (cfg.n_rooms * n_grid, cfg.dim_h), "float")
     taken = set(METRICS + POSE_METRICS + SHARES + DIMS) | {"final_loss", "run", "mode"}
-    taken |= {name for name, _ in objective.measures}
+    taken |= set(SENSED) if objective.reads == "s" else set()
     for name in cfg.measures:
         out = _trace(
             f"measure '{name}' (on the {n_grid:,} grid states)",

@@ -217,12 +217,10 @@ class Objective(NamedTuple):
     key of its own, so that the network's initial weights stay those of the paired run. doc: its line in
     `python -m mjx_space.plugins`. reads: what h is a function of, "m" (the network's encode(m), the default) or "s"
     (the head's `encode` of a sensation: the head is drawn on (1, dim_s), and the evaluation reads h from the grid's
-    poses seen in each of the run's rooms, pooled, `train.make_evaluate`). measures: (name, what it is) of the numbers
-    its evaluation records beside D0 and D10, which a study's claims may name."""
+    poses seen in each of the run's rooms, pooled, and `train.SENSED` recorded beside D0, `train.make_evaluate`)."""
 
     loss: Callable[[Apply, Batch], jax.Array] | None
     prepare: Callable[[jax.Array, Any, int], Any] | None = None
     head: Callable[[Any, Body, int, str], nn.Module] | None = None
     doc: str = ""
     reads: str = "m"
-    measures: tuple[tuple[str, str], ...] = ()

@@ -40,6 +40,7 @@ from mjx_space.measures import measure
 from mjx_space.plugins import get as get_component
 from mjx_space.results import DIMS, HELDOUT, METRICS, POSE_METRICS, SHARES
 from mjx_space.shape import MEASURES
+from mjx_space.train import SENSED
 from mjx_space.warp import MEASURES as WARP_MEASURES
 
 RECORDED = METRICS + DIMS + ("final_loss",)
@@ -474,7 +475,8 @@ def measures_of(cfg: Config) -> set[str]:
         known |= set(WARP_MEASURES)
     if cfg.n_heldout > 0:
         known.add(HELDOUT)
-    known |= {name for name, _ in get_component("objective", cfg.objective).measures}
+    if get_component("objective", cfg.objective).reads == "s":
+        known |= set(SENSED)
     if cfg.measures:
         known |= plugin_measure_names(cfg)
     return known
