@@ -90,7 +90,7 @@ class Program:
         per_run = [
             {
                 k: v
-                for k, v in devices.to_host(self._evaluate(jax.tree.map(lambda x: x[i], params))).items()
+                for k, v in devices.to_host(self._evaluate(jax.tree.map(lambda x: x[i], params), None)).items()
                 if k in keep
             }
             for i in range(self.group)
