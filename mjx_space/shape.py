@@ -22,6 +22,7 @@ from mjx_space.metric import between, dissimilarity
 from mjx_space.results import DIM_SHARE
 from mjx_space.similarity import MEASURES as SIMILARITY
 from mjx_space.similarity import of_embedding as similarity_of
+from mjx_space.similarity import subsample
 
 DEGREE = 3
 FAITHFUL = 5  # the degree of the polynomial in p that tells whether h is a function of the sensor's position at all
@@ -122,10 +123,14 @@ def split(h: np.ndarray, p: np.ndarray) -> dict:
     }
 
 
+WRAP_POINTS = 4096  # wrap_gap's median distance over a fixed draw of this many of the grid's states where it has more
+
+
 def wrap(h: np.ndarray, p: np.ndarray, m: np.ndarray) -> dict:
     """Where the first motor turns the sensor a full circle (m_1 = -1 and +1 put it at one place): h's median distance
-    between the grid's states that differ in m_1's end alone over its median distance between grid states; and D0, D10
-    and the R^2 of h affine in p on the states away from those ends. Empty for another body."""
+    between the grid's states that differ in m_1's end alone over its median distance between grid states (WRAP_POINTS
+    of them at most: every grid of the committed studies has fewer, the sensory control's pooled 24,010 more); and D0,
+    D10 and the R^2 of h affine in p on the states away from those ends. Empty for another body."""
     rest = [tuple(np.round(row[1:], 4)) for row in m]
     ends = {rest[i]: i for i in np.flatnonzero(np.isclose(m[:, 0], -1))}
     pairs = np.array(
@@ -136,8 +141,9 @@ def wrap(h: np.ndarray, p: np.ndarray, m: np.ndarray) -> dict:
         return {}
     away = np.abs(m[:, 0]) <= AWAY + 1e-6
     d0, d10 = np.asarray(dissimilarity(h[away], p[away], np.array([0.0, 10.0])), np.float64)
+    spread = np.median(pdist(h[subsample(len(h), WRAP_POINTS)]))
     return {
-        "wrap_gap": float(np.median(np.linalg.norm(h[a] - h[b], axis=1)) / np.median(pdist(h))),
+        "wrap_gap": float(np.median(np.linalg.norm(h[a] - h[b], axis=1)) / spread),
         "D0_away": float(d0),
         "D10_away": float(d10),
         "r2_affine_away": r2(polynomial(p[away], 1), h[away]),

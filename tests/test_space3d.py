@@ -294,6 +294,21 @@ def test_the_first_motors_circle_is_measured_closed_open_or_absent():
     assert dimension.wrap(m, m, m) == {}
 
 
+def test_the_circles_gap_on_a_grid_seen_in_ten_rooms_is_the_one_rooms():
+    """A grid larger than WRAP_POINTS (the sensory control's pooled h: 10 rooms x 2,401 states) spreads its median
+    distance over a fixed draw: ten identical copies of the committed predictor's h give each run's own wrap_gap to 1%
+    (0.1% to 0.2% on runs 0-2); the committed grids have fewer points, so their numbers stay as they were."""
+    from mjx_space import shape
+
+    runs = shape.embeddings(Path(__file__).parent.parent / "docs" / "controls" / "predict")
+    for run in (0, 1, 2):
+        h, p, m = (np.asarray(runs[run][k], np.float64) for k in ("nominal", "p", "m"))
+        assert len(h) <= shape.WRAP_POINTS
+        one = shape.wrap(h, p, m)["wrap_gap"]
+        ten = shape.wrap(np.tile(h, (10, 1)), np.tile(p, (10, 1)), np.tile(m, (10, 1)))["wrap_gap"]
+        assert ten == pytest.approx(one, rel=0.01), run
+
+
 def dimension_report(folder: Path) -> dict:
     """The dimension study's report of a folder holding some of its settings: its tests by label."""
     from mjx_space.study import spec
