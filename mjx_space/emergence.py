@@ -10,7 +10,8 @@
 A run's h has *emerged* in a mode when both hold:
 1. its D0 is below the chance level of its own architecture: the CHANCE_PERCENTILE-th percentile of the D0 that the
    same runs (the setting's seed and run indices) give at their initial weights, the `untrained` control, which needs
-   no exploration and no training, so every setting (every cell of a grid) has its own;
+   no exploration and no training, so every setting (every cell of a grid) has its own (the sensory autoencoder's is
+   its own head's at its initial weights, on the pictures its evaluation reads);
 2. h is flat, of the dimension of the sensor's space: TwoNN's estimate of h's dimension on the run's motor sample
    (threshold-free: the ratio of each point's two nearest neighbours' distances) within FLAT_TOLERANCE of the
    dimension of p (TwoNN of p on the same sample, rounded to the nearest integer).
@@ -40,7 +41,7 @@ from mjx_space.inference import rate
 from mjx_space.plots import COLOURS, save
 from mjx_space.run import run_key
 from mjx_space.shape import of_sweep
-from mjx_space.train import make_train
+from mjx_space.train import make_train, reads_sensations
 
 CHANCE_PERCENTILE = 5.0
 FLAT_TOLERANCE = 0.5
@@ -49,13 +50,18 @@ CHANCE = "chance.json"
 
 def chance_d0(cfg: Config, seed: int, n_runs: int) -> np.ndarray:
     """D0 of each run's initial weights (runs 0..n_runs-1 of seed): what the `untrained` control records, without
-    its exploration."""
-    cfg = cfg.replace(modes=[cfg.modes[0]], objective="untrained")
+    its exploration; for an objective whose h reads sensations (the sensory autoencoder), its own head at its initial
+    weights on the run's views, pooled as its runs are."""
+    sensed = reads_sensations(cfg)
+    cfg = cfg.replace(modes=[cfg.modes[0]]) if sensed else cfg.replace(modes=[cfg.modes[0]], objective="untrained")
     train = make_train(cfg)
     start, evaluate = train.start, train.evaluate
+
+    def d0(k):
+        return evaluate(jax.tree.map(lambda x: x[0], start(k).params), train.views(k) if sensed else None)["D0"]
+
     keys = jax.numpy.stack([run_key(seed, run) for run in range(n_runs)])
-    d0 = jax.jit(jax.vmap(lambda k: evaluate(jax.tree.map(lambda x: x[0], start(k).params))["D0"]))(keys)
-    return np.asarray(d0, np.float64)
+    return np.asarray(jax.jit(jax.vmap(d0))(keys), np.float64)
 
 
 def threshold(d0_untrained: np.ndarray) -> float:

@@ -10,9 +10,11 @@ from mjx_space import precheck
 from mjx_space.body import DEFAULT, sensor_position
 from mjx_space.choices import ConfigError
 from mjx_space.config import make_config
+from mjx_space.emergence import chance_d0
 from mjx_space.explore import motor_grid, rooms_of, views
 from mjx_space.objectives import SensoryAutoencoder, shuffle_targets
 from mjx_space.plugins import listing, names
+from mjx_space.run import run_key
 from mjx_space.train import make_train, network_params
 from mjx_space.types import Exploration
 
@@ -196,6 +198,20 @@ def test_sensory_evaluation_pools_the_rooms_into_one_d0_and_gives_each_rooms_med
     assert float(out["D0"]) > max(per_room)  # pooled, h must also agree across the rooms
     with pytest.raises(ValueError, match="needs the run's views"):
         t.evaluate(state.params)
+
+
+@pytest.mark.slow
+def test_the_sensory_autoencoders_chance_level_is_its_own_head_at_its_initial_weights():
+    """emergence.chance_d0 for an objective that reads sensations: numpy's pooled D0 of the untrained head's h."""
+    cfg = make_config(TOY | {"objective": "sensory_autoencoder", "modes": ["nominal"]})
+    t = make_train(cfg)
+    key = run_key(0, 0)
+    seen = t.views(key)
+    head = SensoryAutoencoder(cfg.dim_h, seen.grid.shape[-1], tuple(cfg.predictor_hidden), param_init=cfg.init)
+    params = jax.tree.map(lambda x: x[0], t.start(key).params)["head"]
+    h = np.asarray(head.apply(params, np.asarray(seen.grid, np.float32) / 127.5 - 1.0, method="encode"), np.float64)
+    p = np.tile(motor_grid_positions(cfg), (h.shape[0], 1))
+    assert chance_d0(cfg, 0, 1)[0] == pytest.approx(numpy_d0(h.reshape(-1, cfg.dim_h), p), rel=2e-4)
 
 
 def test_an_objective_reading_sensations_is_refused_with_a_schedule_by_the_precheck():
