@@ -120,21 +120,27 @@ def settings(folder: Path) -> list[Path]:
 
 
 class Cell(NamedTuple):
-    """One finished setting as the figures read it: its label, config, runs and each mode's emergence rate."""
+    """One finished setting as the table and the figures read it: its folder, config, runs and each mode's rate."""
 
-    label: str
+    folder: Path
     config: dict
     runs: list[dict]
     rates: dict[str, dict]
 
+    @property
+    def label(self) -> str:
+        """The setting's label: its folder's name."""
+        return self.folder.name
+
 
 def cells(folder: Path) -> list[Cell]:
-    """Every finished setting of a study's folder with its emergence rates (its chance level computed where it has
-    none)."""
+    """Every finished setting that a folder names (`settings`) with its emergence rates (its chance level computed
+    where it has none)."""
     out = []
     for f in settings(Path(folder)):
+        rates = of_setting(f)  # first: a folder without every run's h says so in one line
         results = json.loads((f / "results.json").read_text())
-        out.append(Cell(f.name, results["config"], results["runs"], of_setting(f)))
+        out.append(Cell(f, results["config"], results["runs"], rates))
     return out
 
 
@@ -263,13 +269,14 @@ def main(argv: list[str] | None = None) -> int:
     devices.use_cpu_cores()
     print(f"{'setting':40s} {'mode':8s} {'chance D0':>9s} {'emerged':>8s} {'rate [Wilson 95%]':>22s}")
     try:
-        folders = [f for given in args.folders for f in settings(given)]
-        for folder in folders:
-            for mode, r in of_setting(folder).items():
+        found = [c for given in args.folders for c in cells(given)]
+        for c in found:
+            for mode, r in c.rates.items():
                 interval = f"{r['rate']:.2f} [{r['low']:.2f}, {r['high']:.2f}]"
-                print(f"{str(folder):40s} {mode:8s} {r['threshold']:9.4f} {r['hits']:>4d}/{r['n']:<3d} {interval:>22s}")
+                print(
+                    f"{str(c.folder):40s} {mode:8s} {r['threshold']:9.4f} {r['hits']:>4d}/{r['n']:<3d} {interval:>22s}"
+                )
         if args.map or args.curve:
-            found = cells(args.folders[0])
             if args.map:
                 print(
                     "wrote", save(map_figure(found, *args.map, mode=args.mode), args.folders[0] / "emergence_map.png")

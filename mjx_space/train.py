@@ -45,7 +45,8 @@ from mjx_space.plugins import get as get_component
 from mjx_space.types import Apply, Batch, Objective
 from mjx_space.warp import warp_positions
 
-SENSED = {"D0_room_median": "the median over the run's rooms of D0 of h seen in that room alone"}  # reads "s"
+ROOM_MEDIAN = "D0_room_median"  # recorded for an objective that reads sensations
+SENSED = {ROOM_MEDIAN: "the median over the run's rooms of D0 of h seen in that room alone"}
 HELDOUT_DRAW = 1  # explore_program's draw of a run's held-out transitions (0 is its training data's)
 
 
@@ -191,7 +192,7 @@ def make_evaluate(cfg: Config) -> Callable:
         pose, extra = {}, {}
         if sensed:
             per_room = jax.vmap(lambda x: dissimilarity(x, grid_p, alphas[:1])[0])(h.reshape(rooms, -1, h.shape[-1]))
-            extra["measures"] = {name: jnp.median(per_room) for name in SENSED}
+            extra["measures"] = {ROOM_MEDIAN: jnp.median(per_room)}
         if network.weights_on_h is not None and not sensed:
             w_t, w_tp1 = network.weights_on_h(network_params(cfg, params), cfg.dim_h)
             extra = {
