@@ -111,7 +111,7 @@ def test_exploring_with_a_turning_camera_renders_from_the_turned_pose():
         np.testing.assert_allclose(
             wrap(data.yaw_t[mode] - np.asarray(sensor_pose(data.m_t[mode], np.zeros(2), body))[:, 2]), 0, atol=1e-6
         )
-    _, fixed = explore(jax.random.key(3), n_rooms=1, n_transitions=8)
+    _, fixed = explore(jax.random.key(3), n_rooms=2, n_transitions=50)  # test_explore's program: compiled once
     assert not np.any(np.asarray(fixed.turn_t)) and not np.any(np.asarray(fixed.yaw_tp1))
     _, still = explore(jax.random.key(3), n_rooms=2, n_transitions=40, body=body, turn_base=False)
     assert not np.any(np.asarray(still.turn_t)) and not np.any(np.asarray(still.turn_tp1))

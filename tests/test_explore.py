@@ -130,8 +130,9 @@ def test_modes_share_rooms_and_motor_draws():
 
 @pytest.mark.slow
 def test_seeds_matter():
-    _, a = explore(jax.random.key(1), n_rooms=1, n_transitions=10)
-    _, b = explore(jax.random.key(2), n_rooms=1, n_transitions=10)
+    """(The sizes of the other tests' explorations at the origin, so that the suite compiles their program once.)"""
+    _, a = explore(jax.random.key(1), n_rooms=2, n_transitions=50)
+    _, b = explore(jax.random.key(2), n_rooms=2, n_transitions=50)
     assert not np.array_equal(a.s_t, b.s_t)
 
 

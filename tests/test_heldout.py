@@ -28,6 +28,12 @@ TOY = dict(
 )
 
 
+@pytest.fixture(scope="module")
+def toy():
+    """One training program for the module's tests: its data, start and held-out loss compile once."""
+    return make_train(make_config(TOY))
+
+
 def test_held_out_transitions_are_fewer_than_a_batch_or_negative_is_refused():
     with pytest.raises(ConfigError, match="n_heldout"):
         make_config(TOY | {"n_heldout": 4})  # 2 rooms x 4 < a batch of 16
@@ -37,8 +43,8 @@ def test_held_out_transitions_are_fewer_than_a_batch_or_negative_is_refused():
 
 
 @pytest.mark.slow
-def test_held_out_transitions_are_the_runs_rooms_with_other_draws_and_their_loss_is_the_mse_by_hand():
-    t = make_train(make_config(TOY))
+def test_held_out_transitions_are_the_runs_rooms_with_other_draws_and_their_loss_is_the_mse_by_hand(toy):
+    t = toy
     key = jax.random.key(4)
     train, held = t.data(key), t.heldout(key)
     assert held.m_t.shape[:2] == (2, 2 * 32) and train.m_t.shape[:2] == (2, 2 * 64)
@@ -65,13 +71,13 @@ def test_held_out_transitions_are_the_runs_rooms_with_other_draws_and_their_loss
 
 
 @pytest.mark.slow
-def test_a_sweep_records_each_runs_held_out_loss_and_none_without(tmp_path):
+def test_a_sweep_records_each_runs_held_out_loss_and_none_without(tmp_path, toy):
     res = run_sweep(make_config(TOY), tmp_path / "held", "held", progress=False, log=lambda *_: None)
     losses = [r["heldout_loss"] for r in res["runs"]]
     assert len(losses) == 4 and all(np.isfinite(losses)) and len(set(losses)) == 4
     # a trained predictor predicts new transitions of its rooms about as well as those it trained on, here better
     # than at its initial weights
-    t = make_train(make_config(TOY))
+    t = toy
     key = jax.random.fold_in(jax.random.PRNGKey(0), 0)
     untrained = float(
         t.heldout_loss(jax.tree.map(lambda x: x[0], t.start(key).params), jax.tree.map(lambda x: x[0], t.heldout(key)))

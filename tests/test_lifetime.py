@@ -2,6 +2,7 @@
 bit; a phase's world changes its pictures and not its motor draws; Adam starts over where a phase says so; a run stopped
 in the second world resumes to the same numbers; a bad schedule is one line and exit 2, nothing written."""
 
+import hashlib
 import json
 import subprocess
 import sys
@@ -163,11 +164,13 @@ def test_a_bad_schedule_on_the_command_line_is_exit_2_and_nothing_written(tmp_pa
     assert not out.exists()
 
 
-@pytest.mark.slow
 def test_resume_refuses_a_body_file_changed_since_its_checkpoints(tmp_path, monkeypatch):
-    """A sweep records the sha256 of its body's MJCF file; resumed after the file changed, it is refused in one line."""
+    """A sweep records the sha256 of its body's MJCF file with its identity, before anything is compiled; resumed after
+    the file changed, it is refused in one line (the sweep is stopped where its programs would be built: the refusal
+    comes first, so nothing here compiles)."""
     import shutil
 
+    from mjx_space import loop
     from mjx_space.body import mjcf_path
 
     xml = tmp_path / "arm.xml"
@@ -175,26 +178,25 @@ def test_resume_refuses_a_body_file_changed_since_its_checkpoints(tmp_path, monk
     cfg = make_config(
         {
             **TINY,
-            "n_epochs": 4,
             "body": {
                 "mjcf": str(xml),
                 "sensor": "sensor",
                 "joints": ["theta1", "theta2", "theta3"],
                 "ranges": [[-2.5, 2.5], [-1, 1], [-1, 1]],
             },
-            "modes": ["nominal"],
         }
     )
-    save = Checkpoints.save
 
-    def stop(self, g, epoch, tree):
-        save(self, g, epoch, tree)
+    def stop(*_):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(Checkpoints, "save", stop)
+    monkeypatch.setattr(loop, "program", stop)
     with pytest.raises(KeyboardInterrupt):
         run_sweep(cfg, tmp_path / "out", "arm", progress=False, log=lambda *_: None)
-    monkeypatch.setattr(Checkpoints, "save", save)
+    meta = json.loads((tmp_path / "out" / "checkpoints" / "meta.json").read_text())
+    assert list(meta["sources"]["body"].values()) == [hashlib.sha256(xml.read_bytes()).hexdigest()]
+    with pytest.raises(KeyboardInterrupt):  # the same file: resuming goes on to build its programs
+        run_sweep(cfg, tmp_path / "out", "arm", resume=True, progress=False, log=lambda *_: None)
     xml.write_text(xml.read_text().replace("<mujoco", "<!-- edited -->\n<mujoco", 1))
     with pytest.raises(ConfigError, match="arm.xml changed since these checkpoints were written"):
         run_sweep(cfg, tmp_path / "out", "arm", resume=True, progress=False, log=lambda *_: None)
