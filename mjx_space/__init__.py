@@ -1,7 +1,8 @@
 """mjx_space: emergence of spatial coordinates via exploration (Laflaquiere, 2020) in JAX + MuJoCo MJX.
 
 The public API is loaded on first use, so that `import mjx_space.config` needs no JAX and importing
-the package sets nothing up: entry points choose the devices (`mjx_space.devices.use_cpu_cores`).
+the package sets nothing up but one guard (`_unshadow_warp`): entry points choose the devices
+(`mjx_space.devices.use_cpu_cores`).
 Every function computes on one device; to use every core, call `devices.use_cpu_cores()` before
 anything else and split a batch with `over_batch`, e.g. `ms.over_batch(ms.render, (1,))(room, eyes)`.
 """
@@ -9,7 +10,20 @@ anything else and split a batch with `over_batch`, e.g. `ms.over_batch(ms.render
 from __future__ import annotations
 
 import importlib
+import importlib.util
+import sys
 from typing import Any
+
+
+def _unshadow_warp() -> None:
+    """A folder named `warp` on the import path (the `warp` study's output in the working folder, which `python -m` puts
+    first) is a namespace package that MuJoCo's optional `import warp` takes for NVIDIA Warp and then fails on with an
+    AttributeError; such a folder is marked absent, and MuJoCo goes on without Warp as where none is installed."""
+    if "warp" not in sys.modules and (spec := importlib.util.find_spec("warp")) is not None and spec.origin is None:
+        sys.modules["warp"] = None
+
+
+_unshadow_warp()
 
 _API = {
     "Body": "body",

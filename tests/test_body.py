@@ -1,5 +1,8 @@
 """The forward model through MJX against the closed form of a planar three-segment arm."""
 
+import subprocess
+import sys
+
 import jax
 import jax.numpy as jnp
 import mujoco
@@ -78,3 +81,15 @@ def test_batch_shapes_jit_and_vmap():
 def test_bad_input(m, base, match):
     with pytest.raises(ValueError, match=match):
         ms.sensor_position(m, base)
+
+
+@pytest.mark.slow  # a subprocess that imports JAX and MuJoCo
+def test_a_folder_named_warp_in_the_working_folder_leaves_mujoco_importable(tmp_path):
+    """`python -m mjx_space.study warp --out warp`, resumed from the same folder, puts the study's output first on the
+    import path: MuJoCo's optional `import warp` must not take that folder for NVIDIA Warp (it did, and every command
+    failed on an AttributeError before it began)."""
+    (tmp_path / "warp" / "room").mkdir(parents=True)
+    code = "import mjx_space.body, mujoco.mjx, sys; print(sys.modules['warp'])"
+    r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert r.stdout.strip().splitlines()[-1] == "None"
