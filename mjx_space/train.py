@@ -207,14 +207,15 @@ def make_evaluate(cfg: Config) -> Callable:
             warped = dissimilarity(h, warp_positions(p_at, cfg.warp), alphas)
             extra["measures"] = extra.get("measures", {}) | {"D0_warp": warped[0], "D10_warp": warped[-1]}
         if body.turns:
-            profile_pose = dissimilarity(h, grid_c, alphas)
+            c_at, yaw_at = jnp.tile(grid_c, (rooms, 1)), jnp.tile(grid_pose[:, 2], rooms)
+            profile_pose = dissimilarity(h, c_at, alphas)
             pose = {
                 "D0_pose": profile_pose[0],
                 "D10_pose": profile_pose[-1],
                 "profile_pose": profile_pose,
-                "r2_position": explained(h, grid_p),
-                "r2_pose": explained(h, grid_c),
-                "grid_yaw": grid_pose[:, 2],
+                "r2_position": explained(h, p_at),
+                "r2_pose": explained(h, c_at),
+                "grid_yaw": yaw_at,
             }
         return (
             pose

@@ -7,11 +7,11 @@ import pytest
 from test_train import synthetic
 
 from mjx_space import precheck
-from mjx_space.body import DEFAULT, sensor_position
+from mjx_space.body import DEFAULT, Body, sensor_position
 from mjx_space.choices import ConfigError
 from mjx_space.config import make_config
 from mjx_space.emergence import chance_d0
-from mjx_space.explore import motor_grid, rooms_of, views
+from mjx_space.explore import grid_poses, motor_grid, rooms_of, views
 from mjx_space.objectives import SensoryAutoencoder, shuffle_targets
 from mjx_space.plugins import listing, names
 from mjx_space.run import run_key
@@ -198,6 +198,22 @@ def test_sensory_evaluation_pools_the_rooms_into_one_d0_and_gives_each_rooms_med
     assert float(out["D0"]) > max(per_room)  # pooled, h must also agree across the rooms
     with pytest.raises(ValueError, match="needs the run's views"):
         t.evaluate(state.params)
+
+
+@pytest.mark.slow
+def test_a_turning_camera_pools_its_pose_measures_over_the_rooms_as_it_pools_h():
+    """With camera_yaw: motor, h read from the pictures of every room is measured against the configuration (x, y,
+    r cos yaw, r sin yaw) and the yaws repeated once a room, as p is (they were one room's, and the pre-run check
+    refused every such sweep on the shapes' mismatch). Traced only: the shapes are the claim."""
+    cfg = make_config(TOY | {"objective": "sensory_autoencoder", "camera_yaw": "motor"})
+    precheck.check(cfg)
+    t = make_train(cfg)
+    first = lambda k: jax.tree.map(lambda x: x[0], t.start(k).params)  # noqa: E731
+    out = jax.eval_shape(lambda k: t.evaluate(first(k), t.views(k)), jax.random.key(0))
+    grid = grid_poses(cfg.grid_n, Body.of(cfg))[0].shape[0]
+    assert out["h"].shape[0] == TOY["n_rooms"] * grid
+    assert out["grid_yaw"].shape == (TOY["n_rooms"] * grid,) and out["grid_p"].shape == (TOY["n_rooms"] * grid, 2)
+    assert out["D0_pose"].shape == () and out["r2_pose"].shape == ()
 
 
 @pytest.mark.slow
