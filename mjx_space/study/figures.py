@@ -100,6 +100,8 @@ def _claims_panel(ax, rows: list[dict], res: dict, log: bool) -> None:
             transform=ax.get_yaxis_transform(),
         )
     ax.set_yticks(range(len(rows)), [t["label"] for t in reversed(rows)], fontsize=7)
+    if not rows:
+        _empty(ax, "no claim tested yet: the settings it compares have not run")
     if log:
         ax.set_xscale("log")
         lo, hi = ax.get_xlim()
@@ -128,6 +130,12 @@ def path_figure(study: Study, folder: Path, data: StudyData) -> None:
                 settings[label] = (runs, dict(z))
     if settings and all(int(s[1]["switch"]) >= 0 for s in settings.values()):
         save(lifetime_figure(settings, study.config(next(iter(settings))).modes[0]), folder / "path.png")
+
+
+def _empty(ax, line: str) -> None:
+    """A panel with nothing to draw says why, rather than being left blank."""
+    ax.text(0.5, 0.5, line, ha="center", va="center", fontsize=8, color="0.35", transform=ax.transAxes)
+    ax.set_yticks([])
 
 
 def runs_figure(data: StudyData, measures: tuple[str, ...], per_run: PerRun, path: Path, title: str) -> None:
@@ -170,6 +178,8 @@ def runs_figure(data: StudyData, measures: tuple[str, ...], per_run: PerRun, pat
             ax.yaxis.set_minor_formatter(NullFormatter())
         elif values and all(float(v).is_integer() for v in values):
             ax.yaxis.set_major_locator(MaxNLocator(integer=True))
+        if not values:
+            _empty(ax, "no value yet: no setting run so far records it")
         ax.set_xticks(range(len(labels)), labels, rotation=35, ha="right", fontsize=7)
         ax.set_xlim(-0.6, len(labels) - 0.4)
         ax.set_title(f"{mode}: {measure}", fontsize=9)
