@@ -287,7 +287,7 @@ def test_a_dead_sweeps_lock_is_taken_over(tmp_path):
     out = tmp_path / "stale"
     out.mkdir()
     (out / ".sweep.lock").write_text(str(dead.pid))
-    res = run_sweep(SMOKE.replace(n_runs=1, modes=["nominal"]), out, "smoke", progress=False, log=lambda *_: None)
+    res = run_sweep(TINY, out, "tiny", progress=False, log=lambda *_: None)  # the interrupted sweeps' programs
     assert res["runs"] and not (out / ".sweep.lock").exists()
 
 
