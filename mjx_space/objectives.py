@@ -100,7 +100,7 @@ PREDICT = register("objective", "predict")(
     Objective(predict_loss, doc="s_t+1 predicted from (m_t, s_t, m_t+1): the paper's objective")
 )
 UNTRAINED = register("objective", "untrained")(
-    Objective(None, doc="no training: the run's initial weights evaluated (the chance level of D)")
+    Objective(None, doc="no training: the run's initial weights evaluated (the chance level of D)", trains_on_h=())
 )
 SHUFFLED = register("objective", "shuffled")(
     Objective(
@@ -113,11 +113,16 @@ MOTOR_AUTOENCODER = register("objective", "motor_autoencoder")(
     Objective(
         reconstruct_loss,
         head=motor_decoder,
+        trains_on_h=(),
         doc="h = encode(m) trained to give m back through a decoder (what the motor distribution makes of h)",
     )
 )
 NO_CONTEXT = register("objective", "no_context")(
-    Objective(no_context_loss, doc="s_t+1 predicted from h_t+1 alone (m_t and s_t given as zeros)")
+    Objective(
+        no_context_loss,
+        doc="s_t+1 predicted from h_t+1 alone (m_t and s_t given as zeros)",
+        trains_on_h=("tp1",),  # h_t is one constant: its weights learn a bias along it alone
+    )
 )
 SENSORY_AUTOENCODER = register("objective", "sensory_autoencoder")(
     Objective(

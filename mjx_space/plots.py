@@ -270,7 +270,7 @@ def spectra_figure(results: dict):
             ax.text(
                 0.5,
                 0.5,
-                "not recorded: the network\ngives no weights on h",
+                "not recorded: the network gives\nno weights on h, or the objective\ndoes not train them",
                 ha="center",
                 va="center",
                 fontsize=8,

@@ -140,6 +140,10 @@ def check(cfg: Config) -> None:
         )
     if objective.reads not in READS:
         raise ConfigError(f"objective '{cfg.objective}': reads {objective.reads!r}, expected one of {READS}")
+    if not set(objective.trains_on_h) <= {"t", "tp1"}:
+        raise ConfigError(
+            f"objective '{cfg.objective}': trains_on_h {objective.trains_on_h!r}, expected some of ('t', 'tp1')"
+        )
     if objective.reads == "s" and (objective.head is None or cfg.schedule):
         why = "no head to read them with" if objective.head is None else "a schedule's path of h reads the motor grid"
         raise ConfigError(f"objective '{cfg.objective}': reads h from sensations, but {why}")

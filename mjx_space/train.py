@@ -160,6 +160,7 @@ def make_evaluate(cfg: Config) -> Callable:
     network = network_of(cfg)
     encode = make_encode(cfg)
     sensed = reads_sensations(cfg)
+    trained_on_h = objective_of(cfg).trains_on_h
     measures = [measure(name) for name in cfg.measures]
     if body.turns:
         grid_m, grid_pose = grid_poses(cfg.grid_n, body)
@@ -193,12 +194,9 @@ def make_evaluate(cfg: Config) -> Callable:
         if sensed:
             per_room = jax.vmap(lambda x: dissimilarity(x, grid_p, alphas[:1])[0])(h.reshape(rooms, -1, h.shape[-1]))
             extra["measures"] = {ROOM_MEDIAN: jnp.median(per_room)}
-        if network.weights_on_h is not None and not sensed:
-            w_t, w_tp1 = network.weights_on_h(network_params(cfg, params), cfg.dim_h)
-            extra = {
-                "sv_w_t": jnp.linalg.svd(w_t, compute_uv=False),
-                "sv_w_tp1": jnp.linalg.svd(w_tp1, compute_uv=False),
-            }
+        if network.weights_on_h is not None and not sensed and trained_on_h:
+            w = dict(zip(("t", "tp1"), network.weights_on_h(network_params(cfg, params), cfg.dim_h), strict=True))
+            extra = {f"sv_w_{k}": jnp.linalg.svd(w[k], compute_uv=False) for k in trained_on_h}
         if measures:
             extra["measures"] = extra.get("measures", {}) | {
                 k: jnp.asarray(v, jnp.float32) for f in measures for k, v in f(h, p_at, m_at).items()

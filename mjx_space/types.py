@@ -217,10 +217,13 @@ class Objective(NamedTuple):
     key of its own, so that the network's initial weights stay those of the paired run. doc: its line in
     `python -m mjx_space.plugins`. reads: what h is a function of, "m" (the network's encode(m), the default) or "s"
     (the head's `encode` of a sensation: the head is drawn on (1, dim_s), and the evaluation reads h from the grid's
-    poses seen in each of the run's rooms, pooled, and `train.SENSED` recorded beside D0, `train.make_evaluate`)."""
+    poses seen in each of the run's rooms, pooled, and `train.SENSED` recorded beside D0, `train.make_evaluate`).
+    trains_on_h: which of the predictor's first-layer weights on h its loss trains, of ("t", "tp1") (on h_t, h_t+1):
+    their spectra are recorded for those alone (weights it never trains would show their initial values)."""
 
     loss: Callable[[Apply, Batch], jax.Array] | None
     prepare: Callable[[jax.Array, Any, int], Any] | None = None
     head: Callable[[Any, Body, int, str], nn.Module] | None = None
     doc: str = ""
     reads: str = "m"
+    trains_on_h: tuple[str, ...] = ("t", "tp1")

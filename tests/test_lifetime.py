@@ -164,6 +164,7 @@ def test_a_bad_schedule_on_the_command_line_is_exit_2_and_nothing_written(tmp_pa
     assert not out.exists()
 
 
+@pytest.mark.slow  # its pre-run check traces and compiles the body's kinematics
 def test_resume_refuses_a_body_file_changed_since_its_checkpoints(tmp_path, monkeypatch):
     """A sweep records the sha256 of its body's MJCF file with its identity, before anything is compiled; resumed after
     the file changed, it is refused in one line (the sweep is stopped where its programs would be built: the refusal

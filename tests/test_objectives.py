@@ -235,3 +235,23 @@ def test_an_objective_reading_sensations_is_refused_with_a_schedule_by_the_prech
     cfg = make_config(TOY | {"objective": "sensory_autoencoder"} | sched)
     with pytest.raises(ConfigError, match="reads h from sensations, but a schedule"):
         precheck.check(cfg)
+
+
+@pytest.mark.parametrize(
+    "objective,spectra",
+    [
+        ("predict", {"sv_w_t", "sv_w_tp1"}),
+        ("untrained", set()),
+        ("motor_autoencoder", set()),
+        ("no_context", {"sv_w_tp1"}),
+    ],
+)
+def test_the_spectra_of_the_predictors_weights_on_h_are_recorded_only_where_the_objective_trains_them(
+    objective, spectra
+):
+    """Untrained, the motor autoencoder (whose predictor is never used) and no_context's weights on its constant h_t
+    keep their initial values: spectra of those would read as learned (traced only: which keys, not their values)."""
+    t = toy(objective)
+    first = lambda k: jax.tree.map(lambda x: x[0], t.start(k).params)  # noqa: E731
+    out = jax.eval_shape(lambda k: t.evaluate(first(k)), jax.random.key(0))
+    assert {k for k in out if k.startswith("sv_w")} == spectra
