@@ -111,6 +111,7 @@ def test_the_registered_curve_holds_the_papers_gradient_steps_in_every_cell():
     np.testing.assert_allclose(ratios, 0.5, atol=0.001)
 
 
+@pytest.mark.slow
 def test_the_registered_map_crosses_dim_h_the_learning_rate_and_the_widths_at_quicks_size():
     from mjx_space.experiments import load_config
     from mjx_space.study import spec

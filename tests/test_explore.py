@@ -136,6 +136,7 @@ def test_seeds_matter():
     assert not np.array_equal(a.s_t, b.s_t)
 
 
+@pytest.mark.slow
 def test_grid():
     m, p = grid_positions()
     assert m.shape == (2401, 4)

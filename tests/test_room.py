@@ -79,6 +79,7 @@ def test_objects_drawn_with_replacement_count_as_binomials():
     np.testing.assert_array_equal(balanced.kind, SLOT_KIND)
 
 
+@pytest.mark.slow
 def test_checker_floor_is_not_uniform():
     room = ms.sample_room(jax.random.key(3), CHECKER_LOOK)
     room = room.replace(active=room.active & False)

@@ -56,6 +56,7 @@ def test_an_affine_copy_reads_as_space_and_noise_does_not():
     assert abs(noise["rsa"]) < 0.05 and noise["dcor"] < 0.15 and noise["cka"] < 0.02
 
 
+@pytest.mark.slow
 def test_a_stretch_is_seen_by_anisotropy_and_cka_but_not_by_d():
     h = P @ M.T  # x doubled, y halved: D is 0, the map from h to p stretches 4:1
     out = similarity.of_embedding(h, P)

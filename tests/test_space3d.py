@@ -84,6 +84,7 @@ def test_a_body_written_as_mjcf_and_read_back_gives_its_positions(tmp_path, body
         np.testing.assert_allclose(got[:, 2], 1.6, atol=1e-6)
 
 
+@pytest.mark.slow
 def test_dim_vertical_arcs_body_is_the_vertical_arm_with_its_yaw_short_of_a_turn():
     """The shipped MJCF of dim_vertical_arc (the package's bodies/vertical_arm.xml, read with the experiment's ranges)
     puts the sensor where the vertical arm's closed form does with the yaw 2.5 m_1 instead of pi m_1, with the same 4
@@ -294,6 +295,7 @@ def test_the_first_motors_circle_is_measured_closed_open_or_absent():
     assert dimension.wrap(m, m, m) == {}
 
 
+@pytest.mark.slow
 def test_the_circles_gap_on_a_grid_seen_in_ten_rooms_is_the_one_rooms():
     """A grid larger than WRAP_POINTS (the sensory control's pooled h: 10 rooms x 2,401 states) spreads its median
     distance over a fixed draw: ten identical copies of the committed predictor's h give each run's own wrap_gap to 1%

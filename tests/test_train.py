@@ -129,6 +129,7 @@ def test_variants_of_the_wrist_reading():
         motor_features(jnp.asarray(m), "polar")
 
 
+@pytest.mark.slow
 def test_swapping_motor_states_swaps_h_inputs():
     """The same encoder serves m_t and m_t+1: swapping them equals swapping the weight rows."""
     model = Predictor()
@@ -251,6 +252,7 @@ def test_schedule_falls_to_ratio_after_n_epochs():
     )
 
 
+@pytest.mark.slow
 def test_adam_steps_follow_the_schedule():
     """Adam's first update moves each weight by the learning rate (m / sqrt(v) = sign(g)); after one epoch by less."""
     t = make_train(CFG)
