@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+import jax
 import numpy as np
 import pytest
 
@@ -227,20 +228,19 @@ def _free_port() -> int:
 
 
 @pytest.mark.slow
-def test_two_devices_and_two_processes_give_the_numbers_of_one_device(tmp_path):
+def test_two_devices_and_two_processes_give_the_numbers_of_one_device(tmp_path, smoke):
     """The runs axis sharded over 2 XLA devices, or over 2 processes joined by jax.distributed, changes no number beyond
-    rounding.
+    rounding. Two devices: the module's smoke sweep, run in this process on the suite's devices where there are two.
 
     Not bit for bit: one device runs the same per-run program with other threading. Measured over
     seeds 0-4 (docs/distributed.md): D differs by up to 0.66%, losses by up to 6.5e-5 (relative);
     the bounds here are three times that.
     """
-    one = _smoke_in_subprocess(tmp_path / "one", {"MJX_SPACE_CPU_DEVICES": "1"})
-    two = _smoke_in_subprocess(
-        tmp_path / "two", {"MJX_SPACE_CPU_DEVICES": "2"}
-    )  # at once: one compiles while the other runs
-    _finish(one)
-    _finish(two)
+    two = smoke[0]
+    if len(jax.devices()) != 2:  # more cores than two: the two-device sweep in a subprocess of its own
+        two = tmp_path / "two"
+        _finish(_smoke_in_subprocess(two, {"MJX_SPACE_CPU_DEVICES": "2"}))
+    _finish(_smoke_in_subprocess(tmp_path / "one", {"MJX_SPACE_CPU_DEVICES": "1"}))
     port = _free_port()
     procs = [
         _smoke_in_subprocess(
@@ -255,7 +255,7 @@ def test_two_devices_and_two_processes_give_the_numbers_of_one_device(tmp_path):
     ref = json.loads((tmp_path / "one" / "results.json").read_text())
     assert ref["devices"] == 1
     for name, devices in (("two", 2), ("procs", 2)):
-        res = json.loads((tmp_path / name / "results.json").read_text())
+        res = json.loads(((two if name == "two" else tmp_path / name) / "results.json").read_text())
         assert res["devices"] == devices
         assert res["processes"] == (2 if name == "procs" else 1)
         for a, b in zip(numbers(ref), numbers(res), strict=True):
