@@ -14,6 +14,7 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
+from scipy.spatial.distance import cdist
 
 from mjx_space.files import atomic_write
 from mjx_space.results import FLAT, is_flat, load
@@ -156,6 +157,13 @@ def principal_axes(h: np.ndarray, k: int = 2) -> tuple[np.ndarray, np.ndarray]:
     return centre, vt[:k]
 
 
+def diameter(x: np.ndarray, rows: int = 1024) -> float:
+    """The largest distance between two rows of x (N, d), in blocks of rows: a pooled h of 10 rooms has 24,010 points,
+    whose full difference array would take 14 GB."""
+    x = np.unique(np.asarray(x, float), axis=0)
+    return max((float(cdist(x[i : i + rows], x).max()) for i in range(0, len(x), rows)), default=0.0)
+
+
 def embedding_2d_figure(results: dict, embedding: dict):
     """Figure 2b flat: the drawn run's h on its two main axes (dots) over the projected positions A p + b (rings), same
     frame.
@@ -179,7 +187,7 @@ def embedding_2d_figure(results: dict, embedding: dict):
         h = np.asarray(embedding[mode], float)
         q = np.asarray(embedding[f"q_{mode}"], float)
         centre, axes2 = principal_axes(h)
-        unit = max(float(np.max(np.linalg.norm(q[:, None] - q[None], axis=-1))), 1e-12)
+        unit = max(diameter(q), 1e-12)
         hh, qq = (h - centre) @ axes2.T / unit, (q - centre) @ axes2.T / unit
         ax.scatter(qq[:, 0], qq[:, 1], s=60, facecolors="none", edgecolors="red", linewidths=0.9, zorder=1)
         dots = ax.scatter(hh[:, 0], hh[:, 1], s=3, c=np.asarray(p[:, 0]), cmap="viridis", alpha=0.6, zorder=2)

@@ -551,3 +551,22 @@ def test_the_pages_slurm_recipe_asks_slurm_for_what_the_page_says():
     ):
         assert line in script.splitlines(), (line, script)
     assert "--nthreads 1" in script
+
+
+def test_a_setting_whose_process_died_after_its_results_is_finished_when_the_study_runs_again(tmp_path, monkeypatch):
+    """results.json is written before the figures and the published runs (RUNS_H): a process killed between them (the
+    OOM killer did, on a pooled h's figure) left a setting the runner skipped; it is now finished from its
+    checkpoints, once."""
+    from mjx_space.shape import RUNS_H
+    from mjx_space.study import local
+
+    sub = tmp_path / "setting"
+    (sub / "checkpoints" / "embeddings").mkdir(parents=True)
+    (sub / "results.json").write_text("{}")
+    done = []
+    monkeypatch.setattr(local, "load", lambda folder: ({}, {}))
+    monkeypatch.setattr(local, "save_all", lambda folder, results, embedding: done.append("figures"))
+    monkeypatch.setattr(local, "publish_runs", lambda folder: done.append("runs") or (folder / RUNS_H).write_bytes(b""))
+    assert local.finish_published(sub) and done == ["figures", "runs"]
+    assert not local.finish_published(sub) and done == ["figures", "runs"]
+    assert not local.finish_published(tmp_path / "committed")  # no checkpoints: a published folder is left as it is

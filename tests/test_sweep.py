@@ -469,3 +469,14 @@ def test_checkpoints_of_the_earlier_layout_are_adopted(tmp_path, monkeypatch, ti
     (state / "group_0").rename(tmp_path / "rest")
     resumed = run_sweep(TINY, out, "tiny", resume=True, progress=False, log=lambda *_: None)
     assert numbers(resumed) == numbers(ref)
+
+
+def test_the_flat_figures_scale_is_the_largest_distance_taken_in_blocks():
+    """plots.diameter against scipy's pdist: 3,000 points in blocks of 256, and repeated rows (a pooled h's grid)."""
+    from scipy.spatial.distance import pdist
+
+    from mjx_space import plots
+
+    x = np.random.default_rng(0).normal(size=(3000, 3))
+    assert plots.diameter(x, rows=256) == pytest.approx(pdist(x).max(), rel=1e-12)
+    assert plots.diameter(np.tile(x[:7], (5, 1))) == pytest.approx(pdist(x[:7]).max(), rel=1e-12)

@@ -11,8 +11,10 @@ from pathlib import Path
 from mjx_space import devices
 from mjx_space.config import ConfigError
 from mjx_space.loop import run_sweep
+from mjx_space.plots import save_all
+from mjx_space.results import load
 from mjx_space.run import groups
-from mjx_space.shape import publish_runs
+from mjx_space.shape import RUNS_H, publish_runs
 from mjx_space.study.registration import register
 from mjx_space.study.spec import Study, get_study
 
@@ -29,6 +31,7 @@ def run_setting(
     sub = Path(folder) / label
     resume = (sub / "checkpoints" / "meta.json").exists() and not (sub / "results.json").exists()
     if (sub / "results.json").exists():
+        finish_published(sub)
         return {"label": label, "ran": False, "seconds": 0.0}
     t0 = time.perf_counter()
     s = study.settings[label]
@@ -50,6 +53,16 @@ def run_setting(
         "seconds": round(time.perf_counter() - t0, 1),
         "pid": os.getpid(),
     }
+
+
+def finish_published(sub: Path) -> bool:
+    """A setting whose results.json was written but whose process died before the rest (the figures, then the runs
+    published as RUNS_H): both done now from its checkpoints' embeddings; whether there was anything to finish."""
+    if (sub / RUNS_H).exists() or not (sub / "checkpoints" / "embeddings").is_dir():
+        return False
+    save_all(sub, *load(sub))
+    publish_runs(sub)
+    return True
 
 
 def setting_groups(file: str, name: str, label: str) -> int:
