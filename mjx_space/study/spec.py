@@ -37,10 +37,9 @@ from mjx_space.experiments import default_file, load_config, load_experiments, r
 from mjx_space.inference import DIRECTIONS, TRENDS
 from mjx_space.lifetime import MEASURES as SWITCH_MEASURES
 from mjx_space.measures import measure
-from mjx_space.plugins import get as get_component
 from mjx_space.results import DIMS, HELDOUT, METRICS, POSE_METRICS, SHARES
 from mjx_space.shape import MEASURES
-from mjx_space.train import SENSED
+from mjx_space.train import SENSED, reads_sensations
 from mjx_space.warp import MEASURES as WARP_MEASURES
 
 RECORDED = METRICS + DIMS + ("final_loss",)
@@ -475,7 +474,7 @@ def measures_of(cfg: Config) -> set[str]:
         known |= set(WARP_MEASURES)
     if cfg.n_heldout > 0:
         known.add(HELDOUT)
-    if get_component("objective", cfg.objective).reads == "s":
+    if reads_sensations(cfg):
         known |= set(SENSED)
     if cfg.measures:
         known |= plugin_measure_names(cfg)
