@@ -299,9 +299,32 @@ def test_the_readmes_3d_line_is_the_registered_estimator_studys_report():
 
 
 def test_the_readmes_controls_line_gives_the_d0_claims_ratio_and_interval():
-    """The README's controls line: the untrained control's paired D0 ratio and its 95% interval, from the report."""
+    """The README's controls line: the untrained control's paired D0 ratio and its 95% interval, and the sensory
+    autoencoder's D0 ratio and claims shown, from the two studies' reports."""
     report = json.loads((ROOT / "docs" / "controls" / "report.json").read_text())
     line = next(x for x in README.splitlines() if x.startswith("- **Controls**"))
     (d0,) = [c for c in report["claims"] if c["label"] == "D0 untrained/nominal > predict/nominal"]
     assert f"{np.exp(d0['hl']):.1f} x the trained predictor's [{np.exp(d0['hl_low']):.1f}, " in line
     assert f"{np.exp(d0['hl_high']):.1f}]" in line and f"in {d0['n_way']} of {d0['pairs']} paired runs" in line
+    sensory = json.loads((ROOT / "docs" / "controls_sensory" / "report.json").read_text())
+    shown = sum(c["verdict"] == "shown" for c in sensory["claims"])
+    (d0,) = [c for c in sensory["claims"] if c["label"].startswith("D0 sensory_autoencoder/nominal > ")]
+    assert f"a D0 {np.exp(d0['hl']):.1f} x the predictor's" in line
+    assert f"(`controls_sensory`: {shown} of its {len(sensory['claims'])} registered claims shown)" in line
+
+
+@pytest.mark.parametrize("rerun", ["controls_sensory/predict", "warp/room"])
+def test_a_committed_rerun_of_the_controls_predictor_gives_its_numbers_bit_for_bit(rerun):
+    """docs/controls.md says that these settings, the `controls` study's `predict` config and seed run again from later
+    snapshots, give its numbers bit for bit: every recorded field of every run and every run's h."""
+    ours, theirs = (ROOT / "docs" / rerun, ROOT / "docs" / "controls" / "predict")
+    a, b = (json.loads((f / "results.json").read_text()) for f in (ours, theirs))
+    new_keys = {"n_heldout": 0, "warp": 0.0}  # added since, at their defaults
+    assert {k: v for k, v in a["config"].items() if k not in new_keys or v != new_keys[k]} == b["config"]
+    assert a["seed"] == b["seed"]
+    drop = {"timings_s"}
+    assert [{k: v for k, v in r.items() if k not in drop} for r in a["runs"]] == [
+        {k: v for k, v in r.items() if k not in drop} for r in b["runs"]
+    ]
+    with np.load(ours / "runs_h.npz") as x, np.load(theirs / "runs_h.npz") as y:
+        assert x.files == y.files and all(np.array_equal(x[k], y[k]) for k in x.files)
