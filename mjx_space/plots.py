@@ -126,10 +126,20 @@ def embedding_figure(results: dict, embedding: dict):
             h, q = (h - centre) @ main.T, (q - centre) @ main.T
             names = [f"h's axis {i + 1}" for i in range(cols)]
         ax = fig.add_subplot(1, len(modes), k + 1, projection="3d" if cols == 3 else None)
+        if cols == 3:
+            ax.computed_zorder = False  # the rings stay over a pooled h's thousands of dots, seen from any side
         ax.scatter(
-            *[q[:, i] for i in range(cols)], s=45, facecolors="none", edgecolors="0.35", linewidths=0.7, label="A p + b"
+            *[q[:, i] for i in range(cols)],
+            s=45,
+            facecolors="none",
+            edgecolors="0.35",
+            linewidths=0.7,
+            label="A p + b",
+            zorder=2,
         )
-        dots = ax.scatter(*[h[:, i] for i in range(cols)], s=3, c=np.asarray(colour), cmap="viridis", label="h")
+        dots = ax.scatter(
+            *[h[:, i] for i in range(cols)], s=3, c=np.asarray(colour), cmap="viridis", label="h", zorder=1
+        )
         ax.set_title(_panel_title(_drawn(results, embedding, mode)), fontsize=9)
         ax.set_xlabel(names[0], fontsize=8, labelpad=-4)
         ax.set_ylabel(names[1], fontsize=8, labelpad=-4)

@@ -395,3 +395,33 @@ def test_an_h_of_five_dimensions_is_drawn_on_its_first_three_principal_axes():
     for k, column in enumerate((2, 3, 4)):
         assert abs(np.corrcoef(drawn[:, k], centred[:, column])[0, 1]) > 1 - 1e-9
     assert fig.axes[0].get_xlabel() == "h's axis 1"
+
+
+def test_the_3d_figure_draws_the_rings_over_the_dots():
+    """plots.embedding_figure in 3-D: matplotlib's depth sort would bury the rings A p + b under a pooled h's thousands
+    of dots; they are drawn last, from any side."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from mjx_space import plots
+
+    rng = np.random.default_rng(0)
+    p = rng.uniform(-1, 1, (50, 2))
+    h = rng.normal(size=(500, 3))
+    results = {
+        "experiment": "t",
+        "config": {"modes": ["nominal"]},
+        "runs": [{"run": 0, "mode": "nominal", "D0": 0.2, "D10": 0.05}],
+    }
+    embedding = {"p": np.tile(p, (10, 1)), "m": np.tile(p, (10, 1)), "nominal": h, "q_nominal": h[:50] * 0.1}
+    fig = plots.embedding_figure(results, embedding | {"run_nominal": np.asarray(0)})
+    ax = fig.axes[0]
+    rings, dots = ax.collections
+    assert not ax.computed_zorder and rings.get_zorder() > dots.get_zorder()
+    drawn = []
+    for artist in (rings, dots):
+        artist.draw = (lambda a, old: lambda renderer: (drawn.append(a), old(renderer))[1])(artist, artist.draw)
+    FigureCanvasAgg(fig).draw()
+    assert drawn == [dots, rings]
