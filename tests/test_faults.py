@@ -20,19 +20,11 @@ import time
 from pathlib import Path
 
 import pytest
+from toys import TOY
 
 pytestmark = pytest.mark.slow
 
-TINY = {
-    "n_runs": 2,
-    "n_rooms": 1,
-    "n_transitions": 256,
-    "n_epochs": 2,
-    "batch_size": 64,
-    "chunk_epochs": 1,
-    "grid_n": 3,
-    "n_alphas": 3,
-}
+TINY = TOY
 
 
 def _cannot(reason: str) -> None:

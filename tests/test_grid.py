@@ -7,13 +7,14 @@ import json
 import numpy as np
 import pytest
 import yaml
+from toys import TOY
 
 from mjx_space.config import ConfigError
 from mjx_space.study import registration, spec
 from mjx_space.study.analysis import analyse
 from mjx_space.study.report import tidy_csv, tidy_rows
 
-TINY = {"n_runs": 2, "n_rooms": 2, "n_transitions": 128, "n_epochs": 2, "batch_size": 64, "grid_n": 3}
+TINY = TOY
 
 
 def study(tmp_path, grid, settings=None, claims=None):

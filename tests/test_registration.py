@@ -9,13 +9,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from toys import TOY
 
 from mjx_space.config import MODES
 from mjx_space.study import local, registration, spec
 from mjx_space.study.__main__ import main as study_main
 from mjx_space.sweep import main as sweep_main
 
-TINY = {"n_runs": 8, "n_rooms": 2, "n_transitions": 128, "n_epochs": 2, "batch_size": 64, "grid_n": 3, "n_alphas": 3}
+TINY = TOY | {"n_runs": 8}
 CLAIM = {"measure": "D0", "a": "wide/nominal", "b": "default/nominal", "direction": "at_most", "margin": 1.25}
 ORDER = {"measure": "D0", "setting": "all", "a": "nominal", "b": "dynamic", "direction": "less"}
 

@@ -13,21 +13,12 @@ from pathlib import Path
 
 import pytest
 import yaml
+from toys import TOY
 
 from mjx_space.study import registration, spec
 from mjx_space.study.__main__ import main as study_main
 
-TINY = {
-    "n_runs": 2,
-    "n_rooms": 2,
-    "n_transitions": 128,
-    "n_epochs": 2,
-    "batch_size": 64,
-    "chunk_epochs": 1,
-    "grid_n": 3,
-    "n_alphas": 3,
-    "precision": "float32",
-}
+TINY = TOY
 CLAIMS = [
     {"measure": "D0", "a": "h4/nominal", "b": "default/nominal", "direction": "at_most", "margin": 1.25},
     {"measure": "D0", "setting": "all", "a": "nominal", "b": "dynamic", "direction": "less"},

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from toys import TOY
 
 from mjx_space.config import MODES
 from mjx_space.experiments import load_config
@@ -15,16 +16,7 @@ from mjx_space.study import registration, spec
 from mjx_space.study import tables as study_tables
 from mjx_space.study.analysis import analyse
 
-TINY = {
-    "n_runs": 8,
-    "n_rooms": 2,
-    "n_transitions": 128,
-    "n_epochs": 2,
-    "batch_size": 64,
-    "grid_n": 3,
-    "n_alphas": 3,
-    "precision": "float32",
-}
+TINY = TOY | {"n_runs": 8}
 
 
 def synthetic(shift: float, flat: bool, seed: int) -> list[dict]:

@@ -12,6 +12,7 @@ from pathlib import Path
 import jax
 import numpy as np
 import pytest
+from toys import TOY
 
 from mjx_space.checkpoints import Checkpoints
 from mjx_space.config import make_config
@@ -301,8 +302,7 @@ def test_incomplete_distributed_flags_are_refused(tmp_path, capsys):
 def test_resume_after_sigkill_gives_identical_results(tmp_path):
     cfg_file = tmp_path / "exp.yaml"
     cfg_file.write_text(
-        "experiments:\n  kill:\n    n_runs: 3\n    n_rooms: 1\n    n_transitions: 256\n    n_epochs: 4\n"
-        "    batch_size: 64\n    chunk_epochs: 1\n    grid_n: 3\n    n_alphas: 3\n    runs_per_step: 2\n"
+        "experiments:\n  kill: " + json.dumps(TOY | {"n_runs": 3, "n_epochs": 4, "runs_per_step": 2}) + "\n"
     )  # two groups: runs 0-1, then run 2 (and a copy)
     cmd = [sys.executable, "-m", "mjx_space.sweep", "--experiment", "kill", "--config", str(cfg_file), "--no-progress"]
     ref = subprocess.run(cmd + ["--out", str(tmp_path / "ref")], capture_output=True, text=True)
@@ -346,18 +346,7 @@ def test_unfinished_sweep_is_not_overwritten_without_resume(tmp_path, capsys):
     assert (out / "checkpoints" / "meta.json").exists()
 
 
-TINY = make_config(
-    {
-        "n_runs": 2,
-        "n_rooms": 1,
-        "n_transitions": 256,
-        "n_epochs": 4,
-        "batch_size": 64,
-        "chunk_epochs": 1,
-        "grid_n": 3,
-        "n_alphas": 3,
-    }
-)
+TINY = make_config(TOY | {"n_epochs": 4})
 
 
 @pytest.fixture(scope="module")
