@@ -299,8 +299,8 @@ def test_the_readmes_3d_line_is_the_registered_estimator_studys_report():
 
 
 def test_the_readmes_controls_line_gives_the_d0_claims_ratio_and_interval():
-    """The README's controls line: the untrained control's paired D0 ratio and its 95% interval, and the sensory
-    autoencoder's D0 ratio and claims shown, from the two studies' reports."""
+    """The README's controls line: the untrained control's paired D0 ratio and its 95% interval, the sensory
+    autoencoder's D0 ratio and claims shown, and the warp's, from the three studies' reports."""
     report = json.loads((ROOT / "docs" / "controls" / "report.json").read_text())
     line = next(x for x in README.splitlines() if x.startswith("- **Controls**"))
     (d0,) = [c for c in report["claims"] if c["label"] == "D0 untrained/nominal > predict/nominal"]
@@ -311,6 +311,15 @@ def test_the_readmes_controls_line_gives_the_d0_claims_ratio_and_interval():
     (d0,) = [c for c in sensory["claims"] if c["label"].startswith("D0 sensory_autoencoder/nominal > ")]
     assert f"a D0 {np.exp(d0['hl']):.1f} x the predictor's" in line
     assert f"(`controls_sensory`: {shown} of its {len(sensory['claims'])} registered claims shown)" in line
+    warp = json.loads((ROOT / "docs" / "warp" / "report.json").read_text())
+    tested = [c for c in warp["claims"] if c["verdict"] in ("shown", "not shown")]
+    run = sum(x["runs_done"] == x["runs_planned"] for x in warp["settings"].values())
+    room = next(c for c in tested if c["a"] == "room_warp/nominal")
+    assert f"D0 against p {np.exp(room['hl']):.2f} x D0 against W(p)" in line
+    n_shown = sum(c["verdict"] == "shown" for c in tested)
+    n_set, n_claims = len(warp["settings"]), len(warp["claims"])
+    assert f"(`warp`: {run} of its {n_set} settings run, {len(tested)} of the {n_claims} " in line
+    assert f"registered claims tested so far, {n_shown} shown)" in line
 
 
 @pytest.mark.parametrize("rerun", ["controls_sensory/predict", "warp/room"])
