@@ -8,6 +8,9 @@ its results.json (the recorded config, seed and precision; a run's numbers depen
 index alone), checks each retrained D0 and D10 against the recorded one, writes
 `embedding_median.npz`, records the comparison as `median_runs_retrained` in results.json and
 redraws the figures. Resumable: it checkpoints into FOLDER/median_checkpoints/, removed at the end.
+
+It refuses (exit 1, the folder left as it was) where a drawn run's retrained D0 is off its record by more than
+TOLERANCE: then the code no longer gives that sweep's runs, and the figure would show runs the sweep did not make.
 """
 
 from __future__ import annotations
@@ -22,12 +25,27 @@ from tqdm.auto import tqdm
 
 from mjx_space import devices, plots
 from mjx_space.checkpoints import Checkpoints
+from mjx_space.choices import EXIT_FAILED
 from mjx_space.config import make_config, upgrade_recorded
 from mjx_space.files import atomic_write
 from mjx_space.ledger import Ledger
 from mjx_space.loop import train_group
 from mjx_space.results import MEDIAN, embedding_arrays, load, median_embedding, median_runs, npz_bytes, run_records
 from mjx_space.run import groups, program
+
+# The paper's drawn runs retrained on another CPU in another precision came within 9% of their records (0.91-1.005x):
+# 1.5 lets through five times that spread, and refuses a sweep whose runs the code no longer gives (the precision
+# sweep's drawn static and dynamic runs came back at 0.55x and 0.75x on 2026-12-24).
+TOLERANCE = 1.5
+
+
+def off_record(compared: dict, chosen: dict[str, int], tolerance: float = TOLERANCE) -> list[str]:
+    """The drawn (mode, run) whose retrained D0 is over `tolerance` x or under 1 / `tolerance` x its record."""
+    return [
+        f"run {run} {mode}: D0 {compared[str(run)][mode]['D0']['ratio']:.3f}x the recorded"
+        for mode, run in chosen.items()
+        if not 1 / tolerance <= compared[str(run)][mode]["D0"]["ratio"] <= tolerance
+    ]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -63,6 +81,15 @@ def main(argv: list[str] | None = None) -> int:
                 }
     bar.close()
     ckpt.close()
+    off = off_record(compared, chosen)
+    if off:
+        shutil.rmtree(args.folder / "median_checkpoints")
+        print(
+            f"error: {args.folder}: the retrained runs are not the recorded ones ({'; '.join(off)}; allowed: within "
+            f"{TOLERANCE}x): this code no longer gives that sweep's runs; nothing written",
+            file=sys.stderr,
+        )
+        return EXIT_FAILED
     results["median_runs"] = chosen
     results["median_runs_retrained"] = {
         "cpu": devices.cpu_info()["model"],

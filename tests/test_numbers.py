@@ -337,3 +337,18 @@ def test_a_committed_rerun_of_the_controls_predictor_gives_its_numbers_bit_for_b
     ]
     with np.load(ours / "runs_h.npz") as x, np.load(theirs / "runs_h.npz") as y:
         assert x.files == y.files and all(np.array_equal(x[k], y[k]) for k in x.files)
+
+
+def test_a_retrain_that_does_not_give_the_recorded_runs_is_refused():
+    """retrain.off_record: the drawn runs' D0 against their records; the paper's retrain on an EPYC passes, the
+    precision sweep's, whose runs this code no longer gives (measured 2026-12-24: its drawn static 0.55 x), not."""
+    from mjx_space.retrain import TOLERANCE, off_record
+
+    retrained = PAPER["median_runs_retrained"]["runs"]
+    assert off_record(retrained, PAPER["median_runs"]) == []
+    ratio = lambda r: {"D0": {"ratio": r}}  # noqa: E731
+    moved = {"2": {"nominal": ratio(0.9)}, "10": {"static": ratio(0.55)}, "13": {"dynamic": ratio(TOLERANCE * 1.01)}}
+    assert off_record(moved, {"nominal": 2, "static": 10, "dynamic": 13}) == [
+        "run 10 static: D0 0.550x the recorded",
+        f"run 13 dynamic: D0 {TOLERANCE * 1.01:.3f}x the recorded",
+    ]
