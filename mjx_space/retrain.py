@@ -5,7 +5,8 @@
 Sweeps since 2026-12-17 keep every run's embedding and draw each mode's median run
 (`embedding_median.npz`). An earlier sweep kept run 0's only. This retrains the median runs of
 its results.json (the recorded config, seed and precision; a run's numbers depend on its seed and
-index alone), checks each retrained D0 and D10 against the recorded one, writes
+index alone), each in the modes it is drawn for only (`plan`), checks each retrained D0 and D10 against the recorded
+one, writes
 `embedding_median.npz`, records the comparison as `median_runs_retrained` in results.json and
 redraws the figures. Resumable: it checkpoints into FOLDER/median_checkpoints/, removed at the end.
 
@@ -48,6 +49,25 @@ def off_record(compared: dict, chosen: dict[str, int], tolerance: float = TOLERA
     ]
 
 
+def plan(chosen: dict[str, int], modes: tuple[str, ...]) -> list[tuple[tuple[str, ...], list[int]]]:
+    """Which runs to train in which modes: each drawn run in the modes it is drawn for, the runs of one set of modes
+    trained together, the sets in the order of `modes`.
+
+    The modes of a run share its keys (its rooms, motor draws, initial weights and batches), so a mode trained without
+    the others gives its losses bit for bit and h to rounding (float32 on an EPYC, 2026-12-24: D0 equal to 7 digits):
+    training the three drawn run-modes instead of every mode of the drawn runs costs a third of the data and half the
+    training or less.
+    """
+    by_run: dict[int, list[str]] = {}
+    for mode in modes:
+        if mode in chosen:
+            by_run.setdefault(chosen[mode], []).append(mode)
+    sets: dict[tuple[str, ...], list[int]] = {}
+    for run in sorted(by_run):
+        sets.setdefault(tuple(by_run[run]), []).append(run)
+    return sorted(sets.items(), key=lambda item: [modes.index(m) for m in item[0]])
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m mjx_space.retrain", description=__doc__.split("\n")[0])
     parser.add_argument("folder", type=Path, help="a finished sweep (results.json)")
@@ -57,28 +77,37 @@ def main(argv: list[str] | None = None) -> int:
     results, _ = load(args.folder)
     cfg = make_config(upgrade_recorded(results["config"]))
     chosen = median_runs(results["runs"], cfg.modes)
-    todo = sorted(set(chosen.values()))
+    todo = plan(chosen, cfg.modes)
     group = devices.group_size(cfg.runs_per_step)
-    prog = program(cfg, group)
-    plan = groups(len(todo), group)
-    identity = {"folder": str(args.folder), "runs": todo, "config": cfg.to_dict(), "seed": results["seed"]}
+    identity = {
+        "folder": str(args.folder),
+        "plan": [[list(modes), runs] for modes, runs in todo],
+        "config": cfg.to_dict(),
+        "seed": results["seed"],
+    }
     Ledger(args.folder / "median_checkpoints", identity, devices.is_main()).check_identity()
     ckpt = Checkpoints(args.folder / "median_checkpoints")
     recorded = {(r["run"], r["mode"]): r for r in results["runs"]}
-    per_run, compared = {}, {}
-    bar = tqdm(total=len(plan) * cfg.n_epochs, unit="epoch", desc="median runs", file=sys.stderr)
-    for g, (slots, real) in enumerate(plan):
-        runs = [todo[i] for i in slots]
-        metrics, curve, _ = train_group(
-            prog, ckpt, g, runs, results["seed"], bar, lambda line: print(line, file=sys.stderr)
-        )
-        for i in range(real):
-            per_run[runs[i]] = embedding_arrays(cfg.modes, metrics, i)
-            for rec in run_records([runs[i]], cfg.modes, {k: v[[i]] for k, v in metrics.items()}, curve[[i]]):
-                old = recorded[rec["run"], rec["mode"]]
-                compared.setdefault(str(rec["run"]), {})[rec["mode"]] = {
-                    k: {"recorded": old[k], "retrained": rec[k], "ratio": rec[k] / old[k]} for k in ("D0", "D10")
-                }
+    per_run: dict[int, dict] = {}
+    compared: dict[str, dict] = {}
+    n_groups = sum(len(groups(len(runs), group)) for _, runs in todo)
+    bar = tqdm(total=n_groups * cfg.n_epochs, unit="epoch", desc="median runs", file=sys.stderr)
+    g = 0
+    for modes, drawn in todo:
+        prog = program(make_config({**cfg.to_dict(), "modes": list(modes)}), group)
+        for slots, real in groups(len(drawn), group):
+            runs = [drawn[i] for i in slots]
+            metrics, curve, _ = train_group(
+                prog, ckpt, g, runs, results["seed"], bar, lambda line: print(line, file=sys.stderr)
+            )
+            g += 1
+            for i in range(real):
+                per_run.setdefault(runs[i], {}).update(embedding_arrays(modes, metrics, i))
+                for rec in run_records([runs[i]], modes, {k: v[[i]] for k, v in metrics.items()}, curve[[i]]):
+                    old = recorded[rec["run"], rec["mode"]]
+                    compared.setdefault(str(rec["run"]), {})[rec["mode"]] = {
+                        k: {"recorded": old[k], "retrained": rec[k], "ratio": rec[k] / old[k]} for k in ("D0", "D10")
+                    }
     bar.close()
     ckpt.close()
     off = off_record(compared, chosen)
