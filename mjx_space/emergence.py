@@ -5,7 +5,7 @@
 (a study's folder stands for each of its finished settings.) The figures of a grid study:
 
     python -m mjx_space.emergence docs/emergence_map --map dim_h lr encoder_hidden
-    python -m mjx_space.emergence docs/emergence_curve --curve
+    python -m mjx_space.emergence docs/emergence_curve --curve      # and least_exploration.json
 
 A run's h has *emerged* in a mode when both hold:
 1. its D0 is below the chance level of its own architecture: the CHANCE_PERCENTILE-th percentile of the D0 that the
@@ -46,6 +46,12 @@ from mjx_space.train import make_train, reads_sensations
 CHANCE_PERCENTILE = 5.0
 FLAT_TOLERANCE = 0.5
 CHANCE = "chance.json"
+# The curve's report: the least exploration whose median D0 is within WITHIN x the paper-size cell's. 1.25 is the
+# paper's "as low as" (the sweep's claim D10 nominal <= 1.25 x static), the margin the curve's issue named; a reported
+# number, not a registered claim.
+WITHIN = 1.25
+PAPER_TOTAL = 10 * 10_000  # the paper's exploration: ten rooms of 10,000 transitions
+LEAST = "least_exploration.json"
 
 
 def chance_d0(cfg: Config, seed: int, n_runs: int) -> np.ndarray:
@@ -205,12 +211,41 @@ def map_figure(found: list[Cell], rows: str, cols: str, panels: str | None = Non
     return fig
 
 
+def total_transitions(cell: Cell) -> int:
+    """A cell's exploration: its rooms x its transitions a room."""
+    return cell.config["n_rooms"] * cell.config["n_transitions"]
+
+
+def least_exploration(found: list[Cell], within: float = WITHIN, reference: int = PAPER_TOTAL) -> dict[str, dict]:
+    """For each mode, the least total transitions on the curve's line (the grid's cells, labels with '=') from which
+    every cell's median D0 stays within `within` x that of the line's cell at `reference` total transitions; None where
+    no cell of the line is. A dip below the bound followed by a cell over it does not count: the bound must hold from
+    there on."""
+    line = sorted((c for c in found if "=" in c.label), key=total_transitions)
+    at = [c for c in line if total_transitions(c) == reference]
+    if len(at) != 1:
+        raise ValueError(f"the curve's line has {len(at)} cells at {reference:,} transitions; it needs one")
+    modes = list(dict.fromkeys(r["mode"] for c in line for r in c.runs))
+    out = {}
+    for mode in modes:
+        bound = within * median_d0(at[0], mode)[0]
+        medians = {total_transitions(c): median_d0(c, mode)[0] for c in line}
+        least = None
+        for total in sorted(medians, reverse=True):
+            if medians[total] > bound:
+                break
+            least = total
+        out[mode] = {"least_transitions": least, "bound": bound, "within": within, "reference": reference}
+        out[mode]["medians"] = {str(k): v for k, v in medians.items()}
+    return out
+
+
 def curve_figure(found: list[Cell], x: str = "transitions"):
     """The exploration curve: each mode's median D0 (quartiles shaded) against the total transitions (n_rooms x
     n_transitions, log), a line through the grid's cells (labels with '=') and a marker for each named setting, the
     cells' chance level drawn across (a named setting's modes nudged apart in x, 6% a mode)."""
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    total = lambda c: c.config["n_rooms"] * c.config["n_transitions"]  # noqa: E731
+    total = total_transitions
     grid = sorted((c for c in found if "=" in c.label), key=total)
     named = [c for c in found if "=" not in c.label]
     modes = list(dict.fromkeys(r["mode"] for c in found for r in c.runs))
@@ -224,6 +259,8 @@ def curve_figure(found: list[Cell], x: str = "transitions"):
             ax.plot(xs, med[:, 0], "o-", color=colour, label=mode, lw=1.5, ms=4)
             ax.fill_between(xs, med[:, 1], med[:, 2], color=colour, alpha=0.2, lw=0)
         for n, c in enumerate(named):
+            if not any(r["mode"] == mode for r in c.runs):
+                continue
             m, lo, hi = median_d0(c, mode)
             ax.errorbar(
                 total(c) * nudge,
@@ -283,6 +320,15 @@ def main(argv: list[str] | None = None) -> int:
                 )
             if args.curve:
                 print("wrote", save(curve_figure(found), args.folders[0] / "emergence_curve.png"))
+                least = least_exploration(found)
+                for mode, r in least.items():
+                    amount = f"{r['least_transitions']:,}" if r["least_transitions"] is not None else "none"
+                    print(
+                        f"{mode}: the least exploration whose median D0 stays within {r['within']} x that at "
+                        f"{r['reference']:,} transitions ({r['bound']:.4f}): {amount} transitions"
+                    )
+                atomic_write(args.folders[0] / LEAST, json.dumps(least, indent=1))
+                print("wrote", args.folders[0] / LEAST)
     except (OSError, ValueError, KeyError) as e:
         print(str(e).splitlines()[0], file=sys.stderr)
         return 2

@@ -18,6 +18,7 @@ from mjx_space.emergence import (
     chance_d0,
     curve_figure,
     emerged,
+    least_exploration,
     main,
     map_figure,
     of_setting,
@@ -182,6 +183,39 @@ def test_the_curve_draws_each_cells_median_d0_in_order_of_exploration_and_the_ch
     assert np.allclose(chance.get_ydata(), 0.16)
     assert "rooms_1" in [t.get_text() for t in ax.get_legend().get_texts()]
     plt.close(fig)
+
+
+def test_the_least_exploration_is_where_the_medians_stay_within_the_bound_from_there_on(tmp_path, capsys):
+    """nominal's medians by hand: 0.030, 0.011 (inside 1.25 x 0.010), 0.0130 (outside), 0.0120, 0.0100 at the paper's
+    100,000: the least from which every cell stays inside is 31,620, not the dip at 3,160; static never gets inside but
+    at the paper's own cell."""
+    totals = (1000, 3160, 10000, 31620, 100000)
+    for total, nominal, static in zip(
+        totals, (0.030, 0.011, 0.0130, 0.0120, 0.0100), (0.09, 0.08, 0.07, 0.06, 0.02), strict=True
+    ):
+        folder = tmp_path / f"n_transitions={total // 10}"
+        fake_setting(
+            folder, {"n_rooms": 10, "n_transitions": total // 10}, [nominal * f for f in (0.9, 1, 1.1)], [2.0] * 3, 0.16
+        )
+        results = json.loads((folder / "results.json").read_text())
+        results["runs"] += [{"run": i, "mode": "static", "D0": static * f} for i, f in enumerate((0.8, 1, 1.3))]
+        (folder / "results.json").write_text(json.dumps(results))
+        shape = json.loads((folder / "shape.json").read_text())
+        for i in shape:
+            shape[i]["static"] = shape[i]["nominal"]
+        (folder / "shape.json").write_text(json.dumps(shape))
+    fake_setting(tmp_path / "rooms_1", {"n_rooms": 1, "n_transitions": 100000}, [0.001] * 3, [2.0] * 3, 0.16)
+    least = least_exploration(cells(tmp_path))
+    assert least["nominal"]["least_transitions"] == 31620
+    assert least["nominal"]["bound"] == pytest.approx(1.25 * 0.0100)
+    assert least["static"]["least_transitions"] == 100000
+    assert least_exploration(cells(tmp_path), within=4.0)["static"]["least_transitions"] == 3160
+    assert main([str(tmp_path), "--curve"]) == 0
+    assert "nominal: the least exploration whose median D0 stays within 1.25 x" in capsys.readouterr().out
+    assert json.loads((tmp_path / "least_exploration.json").read_text())["nominal"]["least_transitions"] == 31620
+    shutil.rmtree(tmp_path / "n_transitions=10000")
+    with pytest.raises(ValueError, match="0 cells at 100,000 transitions"):
+        least_exploration(cells(tmp_path))
 
 
 def test_the_map_refuses_keys_no_setting_has_in_one_line(tmp_path, capsys):
