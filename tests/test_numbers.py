@@ -352,3 +352,51 @@ def test_a_retrain_that_does_not_give_the_recorded_runs_is_refused():
         "run 10 static: D0 0.550x the recorded",
         f"run 13 dynamic: D0 {TOLERANCE * 1.01:.3f}x the recorded",
     ]
+
+
+PAGES = {
+    "dimension": "dimension.md",
+    "robustness": "robustness.md",
+    "ablation": "ablation.md",
+    "precision": "precision.md",
+    "content_same_h": "content.md",
+    "content_lifetime": "content.md",
+    "dimension_estimators": "dimension.md",
+    "controls": "controls.md",
+    "controls_sensory": "controls.md",
+    "warp": "controls.md",
+    "content_confirm": "content.md",
+    "lifetime_continued": "content.md",
+    "emergence_curve": "emergence.md",
+    "emergence_map": "emergence.md",
+}
+
+
+def standing(name: str) -> list[str]:
+    """A study's row of docs/studies.md's table, from its committed report.json (which lists every setting of the entry,
+    run or not) or, for a study not started, from its entry."""
+    report = ROOT / "docs" / name / "report.json"
+    row = [f"`{name}`", f"`docs/{PAGES[name]}`"]
+    if not report.exists():
+        from mjx_space.study.spec import get_study
+
+        study = get_study(name)
+        return row + [f"0 of {len(study.settings)} (not started)", str(len(study.claims)), "0", "0"]
+    r = json.loads(report.read_text())
+    run = sum(s["runs_done"] == s["runs_planned"] for s in r["settings"].values())
+    tested = [c for c in r["claims"] if c["verdict"] in ("shown", "not shown")]
+    shown = sum(c["verdict"] == "shown" for c in tested)
+    return row + [f"{run} of {len(r['settings'])}", str(len(r["claims"])), str(len(tested)), str(shown)]
+
+
+def test_the_table_of_studies_says_where_each_stands_as_its_report_does():
+    """docs/studies.md's table: every study of the package, its settings run and its claims tested and shown, as its
+    committed report.json counts them (a study without a folder in docs/: not started)."""
+    from mjx_space.study.spec import load_studies
+
+    text = (ROOT / "docs" / "studies.md").read_text()
+    section = text[text.index("## Where each study stands") :]
+    rows = [
+        [cell.strip() for cell in line.strip("|").split("|")] for line in section.splitlines() if line.startswith("| `")
+    ]
+    assert rows == [standing(name) for name in load_studies()]
