@@ -67,8 +67,12 @@ def precision_for(precision: str) -> str:
     """
     if precision != "auto":
         return precision
-    native = jax.default_backend() != "cpu" or "amx_bf16" in cpu_info()["flags"]
-    return "bfloat16" if native else "float32"
+    return "bfloat16" if bf16_native() else "float32"
+
+
+def bf16_native() -> bool:
+    """Whether bfloat16 products are native here (a GPU, or a CPU with AMX), not emulated."""
+    return jax.default_backend() != "cpu" or "amx_bf16" in cpu_info()["flags"]
 
 
 def compilation_cache_dir() -> Path | None:

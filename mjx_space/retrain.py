@@ -78,6 +78,13 @@ def main(argv: list[str] | None = None) -> int:
     cfg = make_config(upgrade_recorded(results["config"]))
     chosen = median_runs(results["runs"], cfg.modes)
     todo = plan(chosen, cfg.modes)
+    if cfg.precision == "bfloat16" and not devices.bf16_native():
+        print(
+            f"warning: {args.folder} ran in bfloat16, which this CPU emulates: its products round otherwise than an "
+            "AMX Xeon's or a GPU's, so a drawn run may come back off its record (retrain it on the kind of machine "
+            "it ran on)",
+            file=sys.stderr,
+        )
     group = devices.group_size(cfg.runs_per_step)
     identity = {
         "folder": str(args.folder),
@@ -113,9 +120,15 @@ def main(argv: list[str] | None = None) -> int:
     off = off_record(compared, chosen)
     if off:
         shutil.rmtree(args.folder / "median_checkpoints")
+        within = [
+            f"run {run} {mode} {compared[str(run)][mode]['D0']['ratio']:.3f}x"
+            for mode, run in chosen.items()
+            if not any(line.startswith(f"run {run} {mode}:") for line in off)
+        ]
         print(
             f"error: {args.folder}: the retrained runs are not the recorded ones ({'; '.join(off)}; allowed: within "
-            f"{TOLERANCE}x): this code no longer gives that sweep's runs; nothing written",
+            f"{TOLERANCE}x; within it: {', '.join(within) or 'none'}): this code, on this CPU in {cfg.precision}, does "
+            "not give that sweep's runs; nothing written",
             file=sys.stderr,
         )
         return EXIT_FAILED

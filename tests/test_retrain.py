@@ -28,7 +28,8 @@ def test_the_plan_trains_each_drawn_run_in_the_modes_it_is_drawn_for_and_nothing
 def test_a_retrain_gives_the_sweeps_own_median_runs(tmp_path, capsys):
     """A toy sweep keeps its median runs' h as it trained every mode of every run together; its retrain, which trains
     each drawn run in its drawn modes alone, gives the same h and D to float32 rounding (measured 1e-7 relative on D0;
-    the bound is a thousand times that), and the figures."""
+    the bound is a thousand times that), and the figures; against a record it does not give, it refuses in one line
+    naming the drawn runs off it and within it, and writes nothing."""
     out = tmp_path / "toy"
     run_sweep(make_config(TOY), out, "toy", progress=False, log=lambda *_: None)
     swept = dict(np.load(out / "embedding_median.npz"))
@@ -49,3 +50,17 @@ def test_a_retrain_gives_the_sweeps_own_median_runs(tmp_path, capsys):
             assert d["D0"]["ratio"] == pytest.approx(1, abs=1e-4) and d["D10"]["ratio"] == pytest.approx(1, abs=1e-4)
     assert not (out / "median_checkpoints").exists()
     assert "embedding_2d.png" in capsys.readouterr().out
+
+    mode, run = "static", after["median_runs"]["static"]
+    for r in after["runs"]:
+        if (r["mode"], r["run"]) == (mode, run):
+            r["D0"] /= 2  # a record the code no longer gives (still the mode's median: the lower of two)
+    (out / "results.json").write_text(json.dumps(after))
+    before = {f.name: f.read_bytes() for f in out.iterdir() if f.is_file()}
+    assert main([str(out)]) == 1
+    err = [line for line in capsys.readouterr().err.splitlines() if line.strip() and "median runs:" not in line]
+    assert len(err) == 1 and f"run {run} static: D0 2.000x the recorded" in err[0], err
+    others = [f"run {r} {m} 1.000x" for m, r in after["median_runs"].items() if m != mode]
+    assert all(o in err[0] for o in others), err
+    assert {f.name: f.read_bytes() for f in out.iterdir() if f.is_file()} == before
+    assert not (out / "median_checkpoints").exists()
