@@ -314,12 +314,12 @@ def test_the_readmes_controls_line_gives_the_d0_claims_ratio_and_interval():
     warp = json.loads((ROOT / "docs" / "warp" / "report.json").read_text())
     tested = [c for c in warp["claims"] if c["verdict"] in ("shown", "not shown")]
     run = sum(x["runs_done"] == x["runs_planned"] for x in warp["settings"].values())
-    room = next(c for c in tested if c["a"] == "room_warp/nominal")
-    assert f"D0 against p {np.exp(room['hl']):.2f} x D0 against W(p)" in line
+    room, ether = (next(c for c in tested if c["a"] == f"{w}_warp/nominal") for w in ("room", "ether"))
+    assert f"D0 against p {np.exp(room['hl']):.2f} x and {np.exp(ether['hl']):.2f} x D0 against W(p)" in line
     n_shown = sum(c["verdict"] == "shown" for c in tested)
     n_set, n_claims = len(warp["settings"]), len(warp["claims"])
     assert f"(`warp`: {run} of its {n_set} settings run, {len(tested)} of the {n_claims} " in line
-    assert f"registered claims tested so far, {n_shown} shown)" in line
+    assert f"registered claims tested, {n_shown} shown)" in line
 
 
 @pytest.mark.parametrize("rerun", ["controls_sensory/predict", "warp/room"])
