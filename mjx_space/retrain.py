@@ -11,7 +11,8 @@ one, writes
 redraws the figures. Resumable: it checkpoints into FOLDER/median_checkpoints/, removed at the end.
 
 It refuses (exit 1, the folder left as it was) where a drawn run's retrained D0 is off its record by more than
-TOLERANCE: then the code no longer gives that sweep's runs, and the figure would show runs the sweep did not make.
+TOLERANCE: then this code, on this CPU in the sweep's precision, does not give that sweep's runs, and the figure
+would show runs the sweep did not make.
 """
 
 from __future__ import annotations
@@ -123,7 +124,7 @@ def main(argv: list[str] | None = None) -> int:
         within = [
             f"run {run} {mode} {compared[str(run)][mode]['D0']['ratio']:.3f}x"
             for mode, run in chosen.items()
-            if not any(line.startswith(f"run {run} {mode}:") for line in off)
+            if 1 / TOLERANCE <= compared[str(run)][mode]["D0"]["ratio"] <= TOLERANCE
         ]
         print(
             f"error: {args.folder}: the retrained runs are not the recorded ones ({'; '.join(off)}; allowed: within "
