@@ -245,7 +245,12 @@ def test_the_readmes_sizes_knob_defaults_and_projection_are_the_configs_and_file
 
 @pytest.mark.parametrize(
     "prefix, study",
-    [("- **Content**", "content_same_h"), ("- **Lifetime**", "content_lifetime"), ("- **Controls**", "controls")],
+    [
+        ("- **Content**", "content_same_h"),
+        ("- **Lifetime**", "content_lifetime"),
+        ("- **Lifetime**", "lifetime_continued"),
+        ("- **Controls**", "controls"),
+    ],
 )
 def test_the_readmes_content_lines_are_their_studys_reports(prefix, study):
     """The README's line on each content study: how many registered claims were tested and shown, and each one not
