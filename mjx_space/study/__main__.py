@@ -5,12 +5,15 @@
                                    [--dask [SCHEDULER]]
     python -m mjx_space.study NAME --check   # every setting's config, plugins and body at its sizes; nothing written
     python -m mjx_space.study NAME --check --project   # and each setting's cost here, timed at its size
+    python -m mjx_space.study NAME --publish FROM --out DIR   # FROM's finished settings into DIR, then DIR's report
 
 Each setting is a sweep into OUT/LABEL (default OUT: runs/study_NAME); a finished one is skipped, an unfinished one
 continues with --resume. Before the first run the claims are registered in OUT/registration.json. With --dask each
 setting is a task of Dask's distributed scheduler (a LocalCluster on 127.0.0.1 without an address), in a worker process
 of its own; a worker that dies is replaced and its task resumes from the checkpoints. The report (OUT/report.md,
-report.json, study.png) is made from the files alone (`mjx_space.study.report`).
+report.json, study.png) is made from the files alone (`mjx_space.study.report`). With --publish, the settings finished
+in FROM (the folder a study runs into) are copied into OUT without their checkpoints (`mjx_space.study.publish`), with
+the registration, and OUT's report written: what a committed study folder holds, while the study runs on.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ from mjx_space.loop import Diverged, check_sweep
 from mjx_space.projection import project
 from mjx_space.study.data import setting_runs
 from mjx_space.study.local import run_local
+from mjx_space.study.publish import publish
 from mjx_space.study.registration import check_owner, register, state
 from mjx_space.study.report import write
 from mjx_space.study.spec import Study, get_study, load_studies, parse_study
@@ -56,6 +60,12 @@ def parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--resume", action="store_true", help="continue the settings that have unfinished checkpoints")
     p.add_argument("--report-only", action="store_true", help="run nothing: write the report from the folder's files")
+    p.add_argument(
+        "--publish",
+        type=Path,
+        metavar="FROM",
+        help="run nothing: copy the settings finished in FROM (without checkpoints) into --out, then write its report",
+    )
     p.add_argument(
         "--check",
         action="store_true",
@@ -167,6 +177,12 @@ def main(argv: list[str] | None = None) -> int:
             raise ConfigError(f"--out {folder}: exists and is not a folder")
         if args.project and not args.check:
             raise ConfigError("--project: only with --check")
+        if args.publish is not None:
+            if args.out is None or args.check or args.resume or args.dask is not None or args.only:
+                raise ConfigError("--publish FROM: with --out DIR, the folder to publish into, and nothing to run")
+            for label in publish(study, args.publish, folder):
+                print(f"{label}: published into {folder / label}", file=sys.stderr)
+            args.report_only = True
         if args.check:
             devices.use_cpu_cores(args.cpu_devices)
             check(study, folder, labels, cost=args.project)
