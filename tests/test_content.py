@@ -103,3 +103,38 @@ def test_the_floor_is_as_far_as_an_unrelated_run_in_study_a():
     assert np.median([x["procrustes"] for x in null]) == pytest.approx(0.0044, abs=5e-5)
     assert np.median([floor[r]["nominal"]["hdist_D0"] for r in floor]) == pytest.approx(0.0071, abs=5e-5)
     assert np.median([floor[r]["nominal"]["procrustes"] for r in floor]) == pytest.approx(0.0039, abs=5e-5)
+
+
+def test_the_confirmations_procrustes_excess_is_the_third_axis_or_the_stretch():
+    """docs/content.md's table of content_confirm's Procrustes disparity to the reference's h (medians over the 20
+    runs): of all of h, of h on its two leading principal axes, and of those two axes whitened, by scipy from the
+    committed runs' h; the page's rows are these numbers."""
+    from pathlib import Path
+
+    from scipy.spatial import procrustes
+
+    root = Path(__file__).parent.parent / "docs"
+    page = (root / "content.md").read_text()
+    ref = np.load(root / "content_confirm" / "reference" / "runs_h.npz")
+
+    def plane(h: np.ndarray, white: bool) -> np.ndarray:
+        u, s, _ = np.linalg.svd(h - h.mean(0), full_matrices=False)
+        return u[:, :2] if white else u[:, :2] * s[:2]
+
+    for world in ("new_rooms", "plain", "ether", "checker"):
+        runs = np.load(root / "content_confirm" / world / "runs_h.npz")
+        pairs = [
+            (runs[f"run_{r}_nominal"].astype(np.float64), ref[f"run_{r}_nominal"].astype(np.float64)) for r in range(20)
+        ]
+        cells = np.median(
+            [
+                [
+                    procrustes(a, b)[2],
+                    procrustes(plane(a, False), plane(b, False))[2],
+                    procrustes(plane(a, True), plane(b, True))[2],
+                ]
+                for a, b in pairs
+            ],
+            axis=0,
+        )
+        assert f"| `{world}` | " + " | ".join(f"{v:.4f}" for v in cells) + " |" in page, (world, cells)

@@ -247,6 +247,7 @@ def test_the_readmes_sizes_knob_defaults_and_projection_are_the_configs_and_file
     "prefix, study",
     [
         ("- **Content**", "content_same_h"),
+        ("- **Content**", "content_confirm"),
         ("- **Lifetime**", "content_lifetime"),
         ("- **Lifetime**", "lifetime_continued"),
         ("- **Controls**", "controls"),
