@@ -91,12 +91,13 @@ def _claims_panel(ax, rows: list[dict], res: dict, log: bool) -> None:
         ax.axhline(len(rows) - n_confirm - 0.5, color="0.3", ls="--", lw=0.8)
         ax.text(
             0.99,
-            len(rows) - n_confirm - 0.35,
+            len(rows) - n_confirm - 0.5,
             "registered above, exploratory below",
             ha="right",
-            va="bottom",
+            va="center",
             fontsize=7,
             color="0.3",
+            bbox={"fc": "white", "ec": "none", "pad": 1},  # on the dashed line, between the rows' intervals
             transform=ax.get_yaxis_transform(),
         )
     ax.set_yticks(range(len(rows)), [t["label"] for t in reversed(rows)], fontsize=7)
