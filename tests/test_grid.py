@@ -166,3 +166,31 @@ def test_a_trend_claim_runs_along_an_axis_at_each_value_of_the_others_and_is_tes
             study(tmp_path, grid, claims=[bad])
     with pytest.raises(ConfigError, match="a trend needs at least 3"):
         study(tmp_path, {"cross": {"n_transitions": [64, 128]}}, claims=[claim])
+
+
+def test_a_reports_trend_claims_say_they_are_pages_test_and_reach_pages_smallest_p(tmp_path):
+    """report.md of a grid with a testable trend claim names Page's test and gives the best adjusted p as the family
+    size times Page's p with every run's cells in the axis's order (scipy), not 2^-N."""
+    from scipy.stats import page_trend_test
+
+    from mjx_space.study.report import TREND_NOTE, markdown
+
+    grid = {"zip": {"n_transitions": [64, 128, 256], "n_epochs": [8, 4, 2]}}
+    claim = {"measure": "D0", "trend": "n_transitions", "a": "nominal", "direction": "decreasing", "text": "falls"}
+    s = study(tmp_path, grid, claims=[claim])
+    out = tmp_path / "out"
+    n_runs = 8
+    for label, values in s.settings.items():
+        d0 = {64: 0.03, 128: 0.02, 256: 0.01}[values.overrides["n_transitions"]]
+        recs = [
+            {"run": r, "mode": m, "D0": d0 * (1 + 0.01 * r), "D10": 0.001, "sv_h": [3.0, 2.0]}
+            for r in range(n_runs)
+            for m in ("nominal", "static", "dynamic")
+        ]
+        (out / label).mkdir(parents=True)
+        (out / label / "unfinished_runs.json").write_text(json.dumps(recs))
+    registration.register(s, out, list(s.settings))
+    md = markdown(analyse(s, out))
+    best = page_trend_test(np.tile([3.0, 2.0, 1.0], (n_runs, 1)), predicted_ranks=[3, 2, 1]).pvalue
+    assert TREND_NOTE in md
+    assert f"In a family of 1, a claim can reach an adjusted p of {best:.2g} at best (1 x {best:.2g}," in md

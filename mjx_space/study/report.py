@@ -17,6 +17,12 @@ from mjx_space.study import figures, tables
 from mjx_space.study.analysis import ESTIMATES, SCALES, Analysis, analyse
 from mjx_space.study.spec import TABLES, Study
 
+TREND_NOTE = (
+    " A claim 'along AXIS' is Page's L test for ordered alternatives instead (`scipy.stats.page_trend_test`, one-sided,"
+    " the runs as blocks and the axis's cells in its order): its p is Page's; its medians, runs its way and interval"
+    " compare the axis's last cell with its first."
+)
+
 
 def _num(x: float | None, fmt: str = ".2g") -> str:
     return "-" if x is None or (isinstance(x, float) and not math.isfinite(x)) else format(x, fmt)
@@ -117,19 +123,30 @@ def markdown(analysis: Analysis) -> str:
             f" at N pairs': 2^-N, the smallest p N pairs can give, is not under {a:g}, so the claim is not tested). The"
             " interval is the Hodges-Lehmann estimate of the paired ratio a / b (the exponential of the paired"
             " log-ratio's) with its 95% interval from the signed-rank distribution: the effect sizes the data leave"
-            " possible."
+            " possible." + (TREND_NOTE if any("cells" in t for t in res["claims"] + res["explore"]) else "")
         ),
         "",
         head + " Holm p | verdict |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     if res["family_size"]:
-        n = max(t["n"] for t in res["claims"] if t.get("p") is not None)
+        tested = [t for t in res["claims"] if t.get("p") is not None]
+        n = max(t["n"] for t in tested)
         reach = res["family_size"] * inference.smallest_p(n)
+        said = f"a claim at {n} pairs can reach an adjusted p of {min(reach, 1):.2g} at best "
+        said += f"({res['family_size']} x 2^-{n})"
+        every = "every pair its way"
+        if any("cells" in t for t in tested):  # Page's smallest p is not 2^-n
+            every = "every pair its way, or every run's cells ranked in the axis's order"
+            best = min(t["smallest_p"] for t in tested)
+            reach = res["family_size"] * best
+            said = (
+                f"a claim can reach an adjusted p of {min(reach, 1):.2g} at best ({res['family_size']} x {best:.2g}, "
+                "the smallest p of its test at its runs and cells)"
+            )
         lines[-2:-2] = [
-            f"In a family of {res['family_size']}, a claim at {n} pairs can reach an adjusted p of "
-            f"{min(reach, 1):.2g} at best ({res['family_size']} x 2^-{n}): "
-            + ("none can be shown at this count." if reach >= a else f"under {a:g} only with every pair its way."),
+            f"In a family of {res['family_size']}, {said}: "
+            + ("none can be shown at this count." if reach >= a else f"under {a:g} only with {every}."),
             "",
         ]
     lines += [_row(t, True) for t in res["claims"]] or ["| (none) |"]
