@@ -223,3 +223,39 @@ def test_the_map_refuses_keys_no_setting_has_in_one_line(tmp_path, capsys):
     assert main([str(tmp_path), "--map", "dim_h", "width"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "no finished setting has the keys 'dim_h' and 'width'" in err[0]
+
+
+def test_the_maps_criterion_table_is_the_committed_runs():
+    """docs/emergence.md's table of the map's runs by dim_h: how many emerged by the committed criterion, and the
+    medians of D0, the probe's R^2 and TwoNN of h among them and among the rest, from each cell's files."""
+    from mjx_space.emergence import settings
+
+    docs = DOCS
+    page = (docs / "emergence.md").read_text()
+    rows: dict[int, list[tuple]] = {}
+    for cell in settings(docs / "emergence_map"):
+        results = json.loads((cell / "results.json").read_text())
+        shape = json.loads((cell / "shape.json").read_text())
+        verdicts = of_setting(cell)["nominal"]["runs"]
+        for r in results["runs"]:
+            s = shape[str(r["run"])]["nominal"]
+            rows.setdefault(results["config"]["dim_h"], []).append(
+                (verdicts[r["run"]], r["D0"], s["probe_r2"], s["id_twonn_h"])
+            )
+    for dim_h, runs in rows.items():
+        med = [np.median([x[1:] for x in runs if x[0] is e], axis=0) for e in (True, False)]
+        cells = [f"{sum(x[0] for x in runs)} of {len(runs)}"] + [f"{m[0]:.3f}, {m[1]:.3f}, {m[2]:.2f}" for m in med]
+        assert f"| {dim_h} | " + " | ".join(cells) + " |" in page, (dim_h, cells)
+
+
+def test_the_maps_claims_table_is_its_report():
+    """docs/emergence.md's table of the map's registered claims: each one's interval, Page's p, Holm's p and verdict,
+    as the committed report.json gives them."""
+    page = (DOCS / "emergence.md").read_text()
+    report = json.loads((DOCS / "emergence_map" / "report.json").read_text())
+    assert len(report["claims"]) == 6
+    for c in report["claims"]:
+        hl = f"{np.exp(c['hl']):.3g}" + f" [{np.exp(c['hl_low']):.3g}, {np.exp(c['hl_high']):.3g}]"
+        assert f"| {c['n_way']} of 10 | {hl} | {c['p']:.2g} | {c['p_adjusted']:.2f} | {c['verdict']} |" in page, c[
+            "label"
+        ]

@@ -406,3 +406,17 @@ def test_the_table_of_studies_says_where_each_stands_as_its_report_does():
         [cell.strip() for cell in line.strip("|").split("|")] for line in section.splitlines() if line.startswith("| `")
     ]
     assert rows == [standing(name) for name in load_studies()]
+
+
+def test_the_readmes_emergence_line_is_the_maps_report():
+    """The README's emergence line: the map's registered claims shown, and the D0 range of the paper's column (the
+    paper's learning rate with the reference's widths), from the committed report.json and results."""
+    report = json.loads((ROOT / "docs" / "emergence_map" / "report.json").read_text())
+    line = next(x for x in README.splitlines() if x.startswith("- **Emergence**"))
+    shown = sum(c["verdict"] == "shown" for c in report["claims"])
+    assert f"{shown} of the {len(report['claims'])} registered claims shown" in line
+    d0 = [
+        np.median([r["D0"] for r in json.loads((f / "results.json").read_text())["runs"]])
+        for f in (ROOT / "docs" / "emergence_map").glob("dim_h=*,lr=0.003,encoder_hidden=150x100x50,*")
+    ]
+    assert len(d0) == 3 and f"median D0 {min(d0):.3f} to {max(d0):.3f} at every `dim_h`" in line
