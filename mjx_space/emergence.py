@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 from typing import NamedTuple
@@ -33,6 +34,7 @@ import jax
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import LogNorm
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
 from mjx_space import devices
 from mjx_space.config import Config, make_config, upgrade_recorded
@@ -205,7 +207,13 @@ def map_figure(found: list[Cell], rows: str, cols: str, panels: str | None = Non
             ax.set_ylabel(rows)
             what = "emerged runs [Wilson 95%]" if a == 0 else "median D0"
             ax.set_title(f"{what}" + (f"\n{panels} {_value(json.loads(pv))}" if pv is not None else ""), fontsize=9)
-            fig.colorbar(im, ax=ax, shrink=0.8, label="emergence rate" if a == 0 else "median D0 (log)")
+            bar = fig.colorbar(im, ax=ax, shrink=0.8, label="emergence rate" if a == 0 else "median D0 (log)")
+            if a == 1:  # plain numbers on the log scale's ticks, not powers of ten
+                decades = math.log10(norm.vmax / norm.vmin)  # about four to eight labelled ticks whatever the range
+                subs = (1.0, 1.5, 2.0, 3.0, 5.0, 7.0) if decades < 1 else (1.0, 2.0, 5.0) if decades < 2.5 else (1.0,)
+                bar.ax.yaxis.set_major_locator(LogLocator(subs=subs))
+                bar.ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+                bar.ax.yaxis.set_minor_formatter(NullFormatter())
     fig.suptitle(f"The emergence map ({mode}): D0 below the untrained chance level and h flat by TwoNN", fontsize=10)
     fig.tight_layout()
     return fig
